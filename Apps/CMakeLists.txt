@@ -1,0 +1,15 @@
+# Tools users run: sq-render (the main job).
+add_library(sq_app_support STATIC SceneSetup.cxx)
+target_include_directories(sq_app_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(sq_app_support PUBLIC
+  SQ::SegmentQueryVolumeMapper
+  VTK::CommonCore VTK::CommonDataModel VTK::CommonSystem VTK::FiltersCore VTK::FiltersGeneral
+  VTK::IOLegacy VTK::IOXML VTK::IOExodus VTK::IOImage
+  VTK::RenderingCore VTK::RenderingVolume VTK::RenderingVolumeOpenGL2 VTK::RenderingOpenGL2
+  VTK::InteractionStyle)
+
+add_executable(sq-render sq-render.cxx)
+target_link_libraries(sq-render PRIVATE sq_app_support)
+vtk_module_autoinit(TARGETS sq-render sq_app_support MODULES
+  VTK::RenderingOpenGL2 VTK::RenderingVolumeOpenGL2 VTK::InteractionStyle)
+install(TARGETS sq-render RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -1,0 +1,51 @@
+// Shared by sq-render and the tests: reading meshes from files, choosing the scalars, the
+// default transfer function and VTK's own mappers for side-by-side comparison.
+#pragma once
+
+#include <string>
+
+#include "vtkSmartPointer.h"
+
+class vtkAbstractVolumeMapper;
+class vtkUnstructuredGrid;
+class vtkVolumeProperty;
+
+namespace sqapp
+{
+
+/// Reads .vtu, legacy .vtk (any dataset, converted to an unstructured grid) or ExodusII
+/// (.ex2/.exo/.e/.g, all element blocks and result arrays, blocks merged on shared points).
+/// Returns nullptr and sets `error` when the file cannot be read or holds no cells.
+vtkSmartPointer<vtkUnstructuredGrid> ReadUnstructuredGrid(const std::string& path, std::string& error);
+
+/// The array to render: `name` (empty: the active point scalars, else the first point array,
+/// else the active then the first cell array) in `association` ("point", "cell" or empty for
+/// either). Sets name/association to the choice; false and `error` when there is none.
+bool ChooseScalars(vtkUnstructuredGrid* grid, std::string& name, std::string& association,
+  std::string& error);
+
+/// Range of the chosen array (magnitude for vectors, as the mapper reads it).
+void ScalarRange(vtkUnstructuredGrid* grid, const std::string& name,
+  const std::string& association, double range[2]);
+
+/// The default transfer function, a documented ramp over `range`:
+/// color: ParaView's "Cool to Warm" map (blue (0.23, 0.30, 0.75) at range[0], gray (0.87, 0.87,
+/// 0.87) at the middle, red (0.71, 0.02, 0.15) at range[1]);
+/// opacity: linear from 0 at range[0] to `maxOpacity` at range[1];
+/// unit distance: `unitDistance`.
+vtkSmartPointer<vtkVolumeProperty> DefaultProperty(
+  const double range[2], double maxOpacity, double unitDistance);
+
+/// Mean cell size of a grid's 3D cells: cube root of (bounding box volume / 3D cell count).
+/// (The mapper's own figure uses the cells' volume; this one needs no face structure.)
+double BoundingBoxCellSize(vtkUnstructuredGrid* grid);
+
+/// One of VTK's unstructured-grid volume mappers: "vtk-raycast"
+/// (vtkUnstructuredGridVolumeRayCastMapper), "vtk-zsweep" (vtkUnstructuredGridVolumeZSweepMapper)
+/// or "vtk-projected" (vtkProjectedTetrahedraMapper); nullptr for another name.
+vtkSmartPointer<vtkAbstractVolumeMapper> CreateVtkMapper(const std::string& name);
+
+/// The grid split into tetrahedra (vtkDataSetTriangleFilter), as ParaView does for VTK's mappers.
+vtkSmartPointer<vtkUnstructuredGrid> Tetrahedralize(vtkUnstructuredGrid* grid);
+
+} // namespace sqapp

@@ -1,0 +1,328 @@
+// sq-render: renders an unstructured grid with the segment-query volume mapper (or, for
+// comparison, with one of VTK's own unstructured-grid volume mappers) into a PNG, and prints and
+// writes the frame's statistics.
+//
+//   sq-render INPUT [options]     (sq-render --help lists them)
+//
+// Exit status: 0 rendered; 1 the renderer refused or failed; 2 bad arguments or unreadable input.
+
+#include "SceneSetup.h"
+#include "vtkSegmentQueryVolumeMapper.h"
+
+#include "vtkAbstractVolumeMapper.h"
+#include "vtkCamera.h"
+#include "vtkImageData.h"
+#include "vtkNew.h"
+#include "vtkPNGWriter.h"
+#include "vtkRenderWindow.h"
+#include "vtkRenderer.h"
+#include "vtkTimerLog.h"
+#include "vtkUnstructuredGrid.h"
+#include "vtkUnstructuredGridVolumeMapper.h"
+#include "vtkVolume.h"
+#include "vtkVolumeProperty.h"
+#include "vtkWindowToImageFilter.h"
+
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <iostream>
+#include <sstream>
+#include <string>
+
+namespace
+{
+
+const char* Usage = R"(usage: sq-render INPUT [options]
+
+Renders INPUT (.vtu, legacy .vtk, ExodusII .ex2/.exo/.e) as a volume and writes a PNG and
+the frame's statistics.
+
+  --array NAME               array to render (default: active point scalars, else the first
+                             point array, else the first cell array); vectors by magnitude
+  --association point|cell   where --array lives (default: either, point first)
+  --method segment|point     segment query (default) or point query
+  --backend embree           ray-tracing core (default embree)
+  --mapper ours|vtk-raycast|vtk-zsweep|vtk-projected
+                             our mapper (default) or one of VTK's, same scene and camera
+  --size WxH                 image size (default 512x512)
+  --step S                   sampling distance in mesh units (default: half the mean cell size)
+  --azimuth DEG, --elevation DEG, --zoom F
+                             camera: VTK's ResetCamera view, then these (defaults 0, 0, 1)
+  --opacity A                opacity at the top of the range (default 1; linear ramp from 0)
+  --unit-distance U          scalar opacity unit distance (default: the bounding box diagonal / 8)
+  --background R,G,B         background color (default 0,0,0)
+  --frames N                 render N frames, report the last (default 2: the first builds)
+  --out image.png            rendered image (default sq-render.png)
+  --stats stats.json         statistics file (default: none; they are printed anyway)
+  --query-image q.png        queries-per-pixel image (blue 0 to red max; ours only)
+)";
+
+struct Options
+{
+  std::string input;
+  std::string array;
+  std::string association;
+  std::string method = "segment";
+  std::string backend = "embree";
+  std::string mapper = "ours";
+  int width = 512;
+  int height = 512;
+  double step = 0.0;
+  double azimuth = 0.0;
+  double elevation = 0.0;
+  double zoom = 1.0;
+  double opacity = 1.0;
+  double unitDistance = 0.0;
+  double background[3] = { 0.0, 0.0, 0.0 };
+  int frames = 2;
+  std::string out = "sq-render.png";
+  std::string stats;
+  std::string queryImage;
+};
+
+[[noreturn]] void badArguments(const std::string& message)
+{
+  std::cerr << "sq-render: " << message << "\n(sq-render --help lists the options)\n";
+  std::exit(2);
+}
+
+double parseNumber(const std::string& flag, const std::string& text)
+{
+  char* end = nullptr;
+  const double value = std::strtod(text.c_str(), &end);
+  if (text.empty() || *end != '\0' || !std::isfinite(value))
+  {
+    badArguments(flag + " needs a number, got '" + text + "'");
+  }
+  return value;
+}
+
+Options parseArguments(int argc, char* argv[])
+{
+  Options o;
+  for (int i = 1; i < argc; ++i)
+  {
+    const std::string arg = argv[i];
+    auto value = [&]() -> std::string {
+      if (i + 1 >= argc)
+      {
+        badArguments(arg + " needs a value");
+      }
+      return argv[++i];
+    };
+    if (arg == "--help" || arg == "-h")
+    {
+      std::cout << Usage;
+      std::exit(0);
+    }
+    else if (arg == "--array") o.array = value();
+    else if (arg == "--association") o.association = value();
+    else if (arg == "--method") o.method = value();
+    else if (arg == "--backend") o.backend = value();
+    else if (arg == "--mapper") o.mapper = value();
+    else if (arg == "--size")
+    {
+      const std::string s = value();
+      if (std::sscanf(s.c_str(), "%dx%d", &o.width, &o.height) != 2 || o.width <= 0 ||
+        o.height <= 0 || o.width > 16384 || o.height > 16384)
+      {
+        badArguments("--size needs WxH with 1 <= W, H <= 16384, got '" + s + "'");
+      }
+    }
+    else if (arg == "--step") o.step = parseNumber(arg, value());
+    else if (arg == "--azimuth") o.azimuth = parseNumber(arg, value());
+    else if (arg == "--elevation") o.elevation = parseNumber(arg, value());
+    else if (arg == "--zoom") o.zoom = parseNumber(arg, value());
+    else if (arg == "--opacity") o.opacity = parseNumber(arg, value());
+    else if (arg == "--unit-distance") o.unitDistance = parseNumber(arg, value());
+    else if (arg == "--frames") o.frames = static_cast<int>(parseNumber(arg, value()));
+    else if (arg == "--background")
+    {
+      const std::string s = value();
+      if (std::sscanf(s.c_str(), "%lf,%lf,%lf", &o.background[0], &o.background[1], &o.background[2]) != 3)
+      {
+        badArguments("--background needs R,G,B, got '" + s + "'");
+      }
+    }
+    else if (arg == "--out") o.out = value();
+    else if (arg == "--stats") o.stats = value();
+    else if (arg == "--query-image") o.queryImage = value();
+    else if (!arg.empty() && arg[0] == '-') badArguments("unknown option " + arg);
+    else if (o.input.empty()) o.input = arg;
+    else badArguments("more than one input file: '" + o.input + "' and '" + arg + "'");
+  }
+  if (o.input.empty()) badArguments("no input file");
+  if (o.method != "segment" && o.method != "point")
+    badArguments("--method must be segment or point, got '" + o.method + "'");
+  if (o.backend != "embree")
+    badArguments("--backend must be embree (the only core of this version), got '" + o.backend + "'");
+  if (o.mapper != "ours" && o.mapper != "vtk-raycast" && o.mapper != "vtk-zsweep" &&
+    o.mapper != "vtk-projected")
+    badArguments("--mapper must be ours, vtk-raycast, vtk-zsweep or vtk-projected, got '" + o.mapper + "'");
+  if (o.step < 0.0) badArguments("--step must be positive");
+  if (!(o.zoom > 0.0)) badArguments("--zoom must be positive");
+  if (o.opacity < 0.0 || o.opacity > 1.0) badArguments("--opacity must be in [0, 1]");
+  if (o.unitDistance < 0.0) badArguments("--unit-distance must be positive");
+  if (o.frames < 1) badArguments("--frames must be at least 1");
+  if (!o.queryImage.empty() && o.mapper != "ours")
+    badArguments("--query-image needs --mapper ours");
+  return o;
+}
+
+// Statistics of a frame rendered by one of VTK's mappers: only what can be known from outside.
+std::string vtkMapperStatsJson(const Options& o, double frameSeconds)
+{
+  std::ostringstream json;
+  json.precision(9);
+  json << "{\n  \"backend\": \"vtk\",\n  \"method\": null,\n  \"mapper\": \"" << o.mapper
+       << "\",\n  \"width\": " << o.width << ",\n  \"height\": " << o.height
+       << ",\n  \"build_seconds\": null,\n  \"render_seconds\": " << frameSeconds
+       << ",\n  \"frame_seconds\": " << frameSeconds
+       << ",\n  \"rays\": null,\n  \"queries_total\": null,\n  \"queries_per_ray_mean\": null,"
+          "\n  \"queries_per_ray_max\": null,\n  \"samples_total\": null,\n  \"cells_crossed\": null,"
+          "\n  \"lost_rays\": null,\n  \"nan_pixels\": null\n}\n";
+  return json.str();
+}
+
+bool writePng(vtkImageData* image, const std::string& path)
+{
+  vtkNew<vtkPNGWriter> writer;
+  writer->SetFileName(path.c_str());
+  writer->SetInputData(image);
+  writer->Write();
+  return writer->GetErrorCode() == 0;
+}
+
+} // namespace
+
+int main(int argc, char* argv[])
+{
+  const Options o = parseArguments(argc, argv);
+
+  std::string error;
+  vtkSmartPointer<vtkUnstructuredGrid> grid = sqapp::ReadUnstructuredGrid(o.input, error);
+  if (!grid)
+  {
+    std::cerr << "sq-render: " << error << "\n";
+    return 2;
+  }
+  std::string arrayName = o.array, association = o.association;
+  if (!sqapp::ChooseScalars(grid, arrayName, association, error))
+  {
+    std::cerr << "sq-render: " << o.input << ": " << error << "\n";
+    return 2;
+  }
+  double range[2];
+  sqapp::ScalarRange(grid, arrayName, association, range);
+  double bounds[6];
+  grid->GetBounds(bounds);
+  const double diagonal = std::sqrt((bounds[1] - bounds[0]) * (bounds[1] - bounds[0]) +
+    (bounds[3] - bounds[2]) * (bounds[3] - bounds[2]) + (bounds[5] - bounds[4]) * (bounds[5] - bounds[4]));
+  // Relative to the mesh's size, so that a scaled mesh renders the same image.
+  const double unitDistance = o.unitDistance > 0.0 ? o.unitDistance : diagonal / 8.0;
+  vtkSmartPointer<vtkVolumeProperty> property = sqapp::DefaultProperty(range, o.opacity, unitDistance);
+
+  vtkSmartPointer<vtkAbstractVolumeMapper> mapper;
+  vtkNew<vtkSegmentQueryVolumeMapper> ours;
+  if (o.mapper == "ours")
+  {
+    ours->SetInputData(grid);
+    ours->SetTraversalMethod(o.method == "point" ? vtkSegmentQueryVolumeMapper::POINT_QUERY
+                                                 : vtkSegmentQueryVolumeMapper::SEGMENT_QUERY);
+    ours->SetBackend(vtkSegmentQueryVolumeMapper::BACKEND_EMBREE);
+    ours->SetSampleDistance(o.step);
+    ours->SetGenerateQueryCountImage(!o.queryImage.empty());
+    mapper = ours;
+  }
+  else
+  {
+    mapper = sqapp::CreateVtkMapper(o.mapper);
+    vtkSmartPointer<vtkUnstructuredGrid> tetrahedra = sqapp::Tetrahedralize(grid);
+    vtkUnstructuredGridVolumeMapper::SafeDownCast(mapper)->SetInputData(tetrahedra);
+  }
+  mapper->SetScalarMode(association == "cell" ? VTK_SCALAR_MODE_USE_CELL_FIELD_DATA
+                                              : VTK_SCALAR_MODE_USE_POINT_FIELD_DATA);
+  mapper->SelectScalarArray(arrayName.c_str());
+
+  vtkNew<vtkVolume> volume;
+  volume->SetMapper(mapper);
+  volume->SetProperty(property);
+  vtkNew<vtkRenderer> renderer;
+  renderer->AddVolume(volume);
+  renderer->SetBackground(o.background[0], o.background[1], o.background[2]);
+  vtkNew<vtkRenderWindow> window;
+  window->SetOffScreenRendering(1);
+  window->SetSize(o.width, o.height);
+  window->AddRenderer(renderer);
+  renderer->ResetCamera();
+  vtkCamera* camera = renderer->GetActiveCamera();
+  camera->Azimuth(o.azimuth);
+  camera->Elevation(o.elevation);
+  camera->OrthogonalizeViewUp();
+  camera->Zoom(o.zoom);
+  renderer->ResetCameraClippingRange();
+
+  double frameSeconds = 0.0;
+  for (int frame = 0; frame < o.frames; ++frame)
+  {
+    vtkNew<vtkTimerLog> timer;
+    timer->StartTimer();
+    window->Render();
+    timer->StopTimer();
+    frameSeconds = timer->GetElapsedTime();
+    if (o.mapper == "ours" && ours->GetLastErrorMessage()[0] != '\0')
+    {
+      std::cerr << "sq-render: " << o.input << ": " << ours->GetLastErrorMessage() << "\n";
+      return 1;
+    }
+  }
+
+  vtkNew<vtkWindowToImageFilter> capture;
+  capture->SetInput(window);
+  capture->SetInputBufferTypeToRGB();
+  capture->ReadFrontBufferOff();
+  capture->Update();
+  if (!writePng(capture->GetOutput(), o.out))
+  {
+    std::cerr << "sq-render: cannot write '" << o.out << "'\n";
+    return 1;
+  }
+
+  std::string json;
+  if (o.mapper == "ours")
+  {
+    json = ours->GetLastRenderStatisticsJSON();
+    // Add the wall-clock time of the whole frame (VTK's compositing included), comparable with
+    // VTK's mappers' frame_seconds.
+    const std::size_t close = json.rfind('}');
+    std::ostringstream extra;
+    extra.precision(9);
+    extra << ",\n  \"frame_seconds\": " << frameSeconds << ",\n  \"array\": \"" << arrayName
+          << "\",\n  \"association\": \"" << association << "\",\n  \"step\": "
+          << ours->GetLastSampleDistance() << "\n}\n";
+    const std::size_t lastValue = json.find_last_not_of(" \n", close - 1);
+    json = json.substr(0, lastValue + 1) + extra.str();
+    if (!o.queryImage.empty() && !writePng(ours->GetQueryCountImage(), o.queryImage))
+    {
+      std::cerr << "sq-render: cannot write '" << o.queryImage << "'\n";
+      return 1;
+    }
+  }
+  else
+  {
+    json = vtkMapperStatsJson(o, frameSeconds);
+  }
+  std::cout << json;
+  if (!o.stats.empty())
+  {
+    std::ofstream file(o.stats);
+    file << json;
+    if (!file)
+    {
+      std::cerr << "sq-render: cannot write '" << o.stats << "'\n";
+      return 1;
+    }
+  }
+  return 0;
+}

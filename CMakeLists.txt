@@ -1,0 +1,83 @@
+cmake_minimum_required(VERSION 3.16)
+project(SegmentQueryVolumeMapper VERSION 0.1.0 LANGUAGES C CXX
+  DESCRIPTION "Ray-guided segment query volume mapper for unstructured grids (VTK, ParaView)")
+
+option(SQ_ENABLE_EMBREE "Build the Embree (CPU) core" ON)
+option(SQ_ENABLE_VULKAN "Build the Vulkan ray-query core" OFF)
+option(SQ_BUILD_PARAVIEW_PLUGIN "Build the ParaView plugin" OFF)
+option(SQ_BUILD_TESTING "Build the tests" ON)
+
+if(NOT SQ_ENABLE_EMBREE)
+  message(FATAL_ERROR "SQ_ENABLE_EMBREE=OFF: the Embree core is the only core so far; enable it.")
+endif()
+if(SQ_ENABLE_VULKAN)
+  message(FATAL_ERROR "SQ_ENABLE_VULKAN: the Vulkan core is not part of this version yet.")
+endif()
+if(SQ_BUILD_PARAVIEW_PLUGIN)
+  message(FATAL_ERROR "SQ_BUILD_PARAVIEW_PLUGIN: the ParaView plugin is not part of this version yet.")
+endif()
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+include(GNUInstallDirs)
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/${CMAKE_INSTALL_BINDIR}")
+set(CMAKE_LIBRARY_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/${CMAKE_INSTALL_LIBDIR}")
+set(CMAKE_ARCHIVE_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/${CMAKE_INSTALL_LIBDIR}")
+
+find_package(Threads REQUIRED)
+find_package(glm REQUIRED)
+find_package(embree 3.13 REQUIRED)
+find_package(VTK 9.1 REQUIRED COMPONENTS
+  CommonCore CommonDataModel CommonExecutionModel CommonSystem FiltersCore FiltersGeneral FiltersExtraction
+  IOLegacy IOXML IOExodus IOImage RenderingCore RenderingVolume RenderingVolumeOpenGL2
+  RenderingOpenGL2 InteractionStyle TestingRendering)
+
+# The VTK-free core, then the VTK module around it.
+add_subdirectory(Mapper/core)
+
+set(BUILD_SHARED_LIBS ON)
+vtk_module_scan(
+  MODULE_FILES "${CMAKE_CURRENT_SOURCE_DIR}/Mapper/vtk.module"
+  REQUEST_MODULES SQ::SegmentQueryVolumeMapper
+  PROVIDES_MODULES sq_modules
+  ENABLE_TESTS OFF)
+# Debian's VTK 9.1 refuses absolute destinations here: name them relative (DESIGN.md, "Facts").
+vtk_module_build(
+  MODULES ${sq_modules}
+  INSTALL_EXPORT SegmentQueryVolumeMapper
+  CMAKE_DESTINATION "${CMAKE_INSTALL_LIBDIR}/cmake/SegmentQueryVolumeMapper"
+  HEADERS_DESTINATION "${CMAKE_INSTALL_INCLUDEDIR}/SegmentQueryVolumeMapper"
+  LIBRARY_DESTINATION "${CMAKE_INSTALL_LIBDIR}"
+  ARCHIVE_DESTINATION "${CMAKE_INSTALL_LIBDIR}"
+  RUNTIME_DESTINATION "${CMAKE_INSTALL_BINDIR}"
+  VERSION "${PROJECT_VERSION}"
+  SOVERSION "0")
+
+add_subdirectory(Apps)
+
+if(SQ_BUILD_TESTING)
+  enable_testing()
+  add_subdirectory(Testing)
+endif()
+
+# An exported package: find_package(SegmentQueryVolumeMapper) gives SQ::SegmentQueryVolumeMapper.
+include(CMakePackageConfigHelpers)
+set(sq_cmake_dir "${CMAKE_INSTALL_LIBDIR}/cmake/SegmentQueryVolumeMapper")
+configure_package_config_file(
+  "${CMAKE_CURRENT_SOURCE_DIR}/CMake/SegmentQueryVolumeMapperConfig.cmake.in"
+  "${CMAKE_CURRENT_BINARY_DIR}/SegmentQueryVolumeMapperConfig.cmake"
+  INSTALL_DESTINATION "${sq_cmake_dir}")
+write_basic_package_version_file(
+  "${CMAKE_CURRENT_BINARY_DIR}/SegmentQueryVolumeMapperConfigVersion.cmake"
+  COMPATIBILITY SameMinorVersion)
+install(FILES
+  "${CMAKE_CURRENT_BINARY_DIR}/SegmentQueryVolumeMapperConfig.cmake"
+  "${CMAKE_CURRENT_BINARY_DIR}/SegmentQueryVolumeMapperConfigVersion.cmake"
+  DESTINATION "${sq_cmake_dir}")
+install(EXPORT SegmentQueryVolumeMapper NAMESPACE SQ::
+  FILE SegmentQueryVolumeMapperTargets.cmake DESTINATION "${sq_cmake_dir}")

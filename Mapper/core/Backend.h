@@ -1,0 +1,48 @@
+// The interface both cores implement (DESIGN.md, layer 4). The traversal method is a parameter
+// of the request, not a separate backend.
+#pragma once
+
+#include <memory>
+#include <string>
+
+#include "MeshGeometry.h"
+#include "RenderTypes.h"
+#include "TransferFunction.h"
+
+namespace sq
+{
+
+enum class BackendKind
+{
+  Embree,
+};
+
+const char* backendKindName(BackendKind kind);
+/// Parses "embree"; false for anything else.
+bool parseBackendKind(const std::string& text, BackendKind& kind);
+
+class Backend
+{
+public:
+  virtual ~Backend() = default;
+  virtual BackendKind kind() const = 0;
+
+  /// Builds the acceleration structure over the geometry's faces. Called only when the mesh's
+  /// points or cells change.
+  virtual void setGeometry(std::shared_ptr<const MeshGeometry> geometry) = 0;
+  /// New scalars on the same geometry (a time step): no rebuild of the acceleration structure.
+  virtual void setScalars(std::shared_ptr<const ScalarField> field) = 0;
+  virtual void setTransferFunction(const TransferFunction& transferFunction) = 0;
+
+  /// Renders one frame. Throws std::invalid_argument naming the problem when the request or
+  /// the state set before it is unusable, std::bad_alloc when the image cannot be allocated.
+  virtual RenderResult render(const RenderRequest& request) = 0;
+
+  /// Releases the acceleration structure and buffers; setGeometry must be called again.
+  virtual void release() = 0;
+};
+
+/// Creates a backend; throws std::runtime_error with the reason when it is not available.
+std::unique_ptr<Backend> createBackend(BackendKind kind);
+
+} // namespace sq

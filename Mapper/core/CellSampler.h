@@ -1,0 +1,125 @@
+// The scalar value at a point inside a known cell (DESIGN.md, layer 5 "Sampling").
+//
+// Segment query takes many samples in one cell, so the sampler is prepared once per cell and
+// then evaluated per sample: a tetrahedron's linear field becomes value = f0 + g . (p - x0); a
+// hexahedron, wedge or pyramid keeps its vertices and warm-starts Newton's iteration from the
+// previous sample's parametric coordinates.
+#pragma once
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <cstdint>
+
+#include <glm/geometric.hpp>
+#include <glm/mat3x3.hpp>
+#include <glm/matrix.hpp>
+
+#include "CellGeometry.h"
+#include "Mesh.h"
+
+namespace sq
+{
+
+template <ScalarCentering Centering>
+class CellSampler;
+
+/// Cell-centred data: constant over the cell.
+template <>
+class CellSampler<ScalarCentering::Cell>
+{
+public:
+  CellSampler(const Mesh& mesh, const ScalarField& field)
+    : values_(field.values.data())
+  {
+    (void)mesh;
+  }
+  void prepare(std::int32_t cell) { value_ = values_[cell]; }
+  float value(const glm::dvec3&) { return value_; }
+
+private:
+  const float* values_;
+  float value_ = 0.0f;
+};
+
+/// Vertex-centred data: barycentric in tetrahedra, inverse trilinear map (Newton) elsewhere.
+/// Values are clamped to the range of the cell's vertex values, which every convex
+/// combination of them already satisfies: exact fields are unchanged, and points slightly
+/// outside the cell (rounding at faces) cannot extrapolate.
+template <>
+class CellSampler<ScalarCentering::Point>
+{
+public:
+  CellSampler(const Mesh& mesh, const ScalarField& field)
+    : mesh_(mesh)
+    , values_(field.values.data())
+  {
+  }
+
+  void prepare(std::int32_t cell)
+  {
+    shape_ = mesh_.cellShapes[cell];
+    const std::int32_t* ids = mesh_.cellVertices(cell);
+    const int n = vertexCount(shape_);
+    for (int i = 0; i < n; ++i)
+    {
+      vertices_[i] = mesh_.points[ids[i]];
+      vertexValues_[i] = values_[ids[i]];
+    }
+    low_ = *std::min_element(vertexValues_, vertexValues_ + n);
+    high_ = *std::max_element(vertexValues_, vertexValues_ + n);
+    // A non-finite vertex value makes the whole cell's samples NaN: the integrator skips them.
+    finite_ = std::all_of(
+      vertexValues_, vertexValues_ + n, [](double x) { return std::isfinite(x); });
+    if (shape_ == CellShape::Tetrahedron)
+    {
+      // Gradient of the linear interpolant: solve E^T g = (f1 - f0, f2 - f0, f3 - f0) with the
+      // edge matrix E = [x1 - x0, x2 - x0, x3 - x0]. FaceSet dropped zero-volume cells, so E is
+      // invertible.
+      const glm::dmat3 edges(
+        vertices_[1] - vertices_[0], vertices_[2] - vertices_[0], vertices_[3] - vertices_[0]);
+      const glm::dvec3 differences(vertexValues_[1] - vertexValues_[0],
+        vertexValues_[2] - vertexValues_[0], vertexValues_[3] - vertexValues_[0]);
+      gradient_ = glm::inverse(glm::transpose(edges)) * differences;
+    }
+    pcoords_ = parametricCenter(shape_);
+  }
+
+  float value(const glm::dvec3& p)
+  {
+    if (!finite_)
+    {
+      return std::numeric_limits<float>::quiet_NaN();
+    }
+    double v;
+    if (shape_ == CellShape::Tetrahedron)
+    {
+      v = vertexValues_[0] + glm::dot(gradient_, p - vertices_[0]);
+    }
+    else
+    {
+      pcoords_ = parametricCoordinates(shape_, vertices_, p, pcoords_).pcoords;
+      double weights[8];
+      shapeFunctions(shape_, pcoords_, weights);
+      v = 0.0;
+      for (int i = 0; i < vertexCount(shape_); ++i)
+      {
+        v += weights[i] * vertexValues_[i];
+      }
+    }
+    return static_cast<float>(v < low_ ? low_ : (v > high_ ? high_ : v));
+  }
+
+private:
+  const Mesh& mesh_;
+  const float* values_;
+  CellShape shape_ = CellShape::Tetrahedron;
+  glm::dvec3 vertices_[8];
+  double vertexValues_[8];
+  double low_ = 0.0, high_ = 0.0;
+  bool finite_ = true;
+  glm::dvec3 gradient_{ 0.0 };
+  glm::dvec3 pcoords_{ 0.0 };
+};
+
+} // namespace sq

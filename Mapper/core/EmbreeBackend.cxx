@@ -1,0 +1,338 @@
+#include "EmbreeBackend.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstring>
+#include <limits>
+#include <stdexcept>
+#include <thread>
+#include <vector>
+
+#include "RayTraversal.h"
+
+namespace sq
+{
+
+namespace
+{
+
+// Embree reports build and allocation errors through this callback; keep the last one so the
+// failing call can throw with it.
+void recordEmbreeError(void* userPtr, RTCError code, const char* message)
+{
+  auto* last = static_cast<std::string*>(userPtr);
+  *last = std::string("Embree error ") + std::to_string(static_cast<int>(code)) + ": " +
+    (message ? message : "");
+}
+
+bool trackEmbreeMemory(void* userPtr, ssize_t bytes, bool /*post*/)
+{
+  static_cast<std::atomic<std::ptrdiff_t>*>(userPtr)->fetch_add(bytes);
+  return true;
+}
+
+struct EmbreeClosestHit
+{
+  RTCScene scene;
+
+  QueryHit operator()(const glm::dvec3& origin, const glm::vec3& direction) const
+  {
+    RTCIntersectContext context;
+    rtcInitIntersectContext(&context);
+    RTCRayHit rayHit;
+    rayHit.ray.org_x = static_cast<float>(origin.x);
+    rayHit.ray.org_y = static_cast<float>(origin.y);
+    rayHit.ray.org_z = static_cast<float>(origin.z);
+    rayHit.ray.dir_x = direction.x;
+    rayHit.ray.dir_y = direction.y;
+    rayHit.ray.dir_z = direction.z;
+    rayHit.ray.tnear = 0.0f;
+    rayHit.ray.tfar = std::numeric_limits<float>::infinity();
+    rayHit.ray.time = 0.0f;
+    rayHit.ray.mask = 0xFFFFFFFFu;
+    rayHit.ray.id = 0;
+    rayHit.ray.flags = 0;
+    rayHit.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+    rayHit.hit.primID = RTC_INVALID_GEOMETRY_ID;
+    rayHit.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+    rtcIntersect1(scene, &context, &rayHit);
+    QueryHit hit;
+    hit.hit = rayHit.hit.geomID != RTC_INVALID_GEOMETRY_ID;
+    hit.distance = rayHit.ray.tfar;
+    hit.triangle = rayHit.hit.primID;
+    return hit;
+  }
+};
+
+struct TileCounters
+{
+  std::uint64_t rays = 0;
+  std::uint64_t queries = 0;
+  std::uint64_t queriesMax = 0;
+  std::uint64_t samples = 0;
+  std::uint64_t cells = 0;
+  std::uint64_t lost = 0;
+  std::uint64_t nan = 0;
+};
+
+} // namespace
+
+EmbreeBackend::EmbreeBackend()
+{
+  device_ = rtcNewDevice(nullptr);
+  if (!device_)
+  {
+    throw std::runtime_error("could not create an Embree device (error " +
+      std::to_string(static_cast<int>(rtcGetDeviceError(nullptr))) + ")");
+  }
+  rtcSetDeviceErrorFunction(device_, recordEmbreeError, &lastError_);
+  rtcSetDeviceMemoryMonitorFunction(device_, trackEmbreeMemory, &bytesInUse_);
+}
+
+EmbreeBackend::~EmbreeBackend()
+{
+  release();
+  rtcReleaseDevice(device_);
+}
+
+void EmbreeBackend::release()
+{
+  if (scene_)
+  {
+    rtcReleaseScene(scene_);
+    scene_ = nullptr;
+  }
+  geometry_.reset();
+  bvhBytes_ = 0;
+}
+
+void EmbreeBackend::setGeometry(std::shared_ptr<const MeshGeometry> geometry)
+{
+  release();
+  const auto start = std::chrono::steady_clock::now();
+  lastError_.clear();
+  const std::ptrdiff_t bytesBefore = bytesInUse_.load();
+  const FaceSet& faces = geometry->faces;
+  const Mesh& mesh = geometry->mesh;
+
+  RTCScene scene = rtcNewScene(device_);
+  // Robust mode: watertight triangle tests, so rays through shared edges and vertices of the
+  // face triangulation cannot slip between triangles (Embree's RTC_SCENE_FLAG_ROBUST).
+  rtcSetSceneFlags(scene, RTC_SCENE_FLAG_ROBUST);
+  rtcSetSceneBuildQuality(scene, RTC_BUILD_QUALITY_MEDIUM);
+  RTCGeometry triangles = rtcNewGeometry(device_, RTC_GEOMETRY_TYPE_TRIANGLE);
+  auto* vertices = static_cast<float*>(rtcSetNewGeometryBuffer(triangles, RTC_BUFFER_TYPE_VERTEX,
+    0, RTC_FORMAT_FLOAT3, 3 * sizeof(float), mesh.pointCount()));
+  auto* indices = static_cast<std::uint32_t*>(rtcSetNewGeometryBuffer(triangles,
+    RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, 3 * sizeof(std::uint32_t), faces.triangles.size()));
+  if (!vertices || !indices)
+  {
+    rtcReleaseGeometry(triangles);
+    rtcReleaseScene(scene);
+    throw std::runtime_error("could not allocate Embree buffers: " + lastError_);
+  }
+  for (std::size_t i = 0; i < mesh.pointCount(); ++i)
+  {
+    vertices[3 * i + 0] = static_cast<float>(mesh.points[i].x);
+    vertices[3 * i + 1] = static_cast<float>(mesh.points[i].y);
+    vertices[3 * i + 2] = static_cast<float>(mesh.points[i].z);
+  }
+  std::memcpy(indices, faces.triangles.data(), faces.triangles.size() * sizeof(glm::u32vec3));
+  rtcCommitGeometry(triangles);
+  rtcAttachGeometry(scene, triangles);
+  rtcReleaseGeometry(triangles);
+  rtcCommitScene(scene);
+  if (!lastError_.empty())
+  {
+    rtcReleaseScene(scene);
+    throw std::runtime_error("could not build the Embree BVH: " + lastError_);
+  }
+  scene_ = scene;
+  geometry_ = std::move(geometry);
+  bvhBytes_ = static_cast<std::size_t>(std::max<std::ptrdiff_t>(0, bytesInUse_.load() - bytesBefore));
+  const auto stop = std::chrono::steady_clock::now();
+  buildSeconds_ = geometry_->faceSetSeconds + std::chrono::duration<double>(stop - start).count();
+}
+
+void EmbreeBackend::setScalars(std::shared_ptr<const ScalarField> field)
+{
+  field_ = std::move(field);
+}
+
+void EmbreeBackend::setTransferFunction(const TransferFunction& transferFunction)
+{
+  transferFunction_ = transferFunction;
+  hasTransferFunction_ = true;
+}
+
+RenderResult EmbreeBackend::render(const RenderRequest& request)
+{
+  if (!scene_ || !geometry_)
+  {
+    throw std::invalid_argument("no mesh was given to the renderer");
+  }
+  if (!field_)
+  {
+    throw std::invalid_argument("no scalars were given to the renderer");
+  }
+  if (!hasTransferFunction_)
+  {
+    throw std::invalid_argument("no transfer function was given to the renderer");
+  }
+  std::string problem = request.validate();
+  if (problem.empty())
+  {
+    problem = field_->validate(geometry_->mesh);
+  }
+  if (problem.empty())
+  {
+    problem = transferFunction_.validate();
+  }
+  // More than 1e7 samples along the mesh's diagonal is a mistake (a step in the wrong units),
+  // not a render anybody waits for.
+  const double diagonal = glm::length(geometry_->boundsUpper - geometry_->boundsLower);
+  if (problem.empty() && diagonal / request.step > 1e7)
+  {
+    problem = "the sampling step " + std::to_string(request.step) +
+      " is too small for a mesh of diagonal " + std::to_string(diagonal) +
+      " (more than 1e7 samples per ray)";
+  }
+  if (!problem.empty())
+  {
+    throw std::invalid_argument(problem);
+  }
+
+  RenderResult result;
+  result.width = request.camera.width;
+  result.height = request.camera.height;
+  const std::size_t pixels = static_cast<std::size_t>(result.width) * result.height;
+  result.rgba.assign(pixels, glm::vec4(0.0f));
+  if (request.queryCounts)
+  {
+    result.queryCounts.assign(pixels, 0);
+  }
+
+  const auto start = std::chrono::steady_clock::now();
+  const bool pointData = field_->centering == ScalarCentering::Point;
+  if (request.method == TraversalMethod::Segment)
+  {
+    pointData ? renderTiles<ScalarCentering::Point, TraversalMethod::Segment>(request, result)
+              : renderTiles<ScalarCentering::Cell, TraversalMethod::Segment>(request, result);
+  }
+  else
+  {
+    pointData ? renderTiles<ScalarCentering::Point, TraversalMethod::Point>(request, result)
+              : renderTiles<ScalarCentering::Cell, TraversalMethod::Point>(request, result);
+  }
+  const auto stop = std::chrono::steady_clock::now();
+
+  RenderStats& stats = result.stats;
+  stats.backend = backendKindName(kind());
+  stats.method = traversalMethodName(request.method);
+  stats.width = result.width;
+  stats.height = result.height;
+  stats.renderSeconds = std::chrono::duration<double>(stop - start).count();
+  stats.buildSeconds = buildSeconds_;
+  stats.queriesPerRayMean = stats.rays ? static_cast<double>(stats.queriesTotal) / stats.rays : 0.0;
+  stats.accelerationStructureBytes = bvhBytes_ + geometry_->faces.statistics.bytes;
+  const FaceSetStatistics& faceStats = geometry_->faces.statistics;
+  stats.renderedCells = faceStats.inputCells - faceStats.degenerateCellsDropped;
+  stats.degenerateCellsDropped = faceStats.degenerateCellsDropped;
+  stats.invertedCellsReoriented = faceStats.invertedCellsReoriented;
+  return result;
+}
+
+template <ScalarCentering Centering, TraversalMethod Method>
+void EmbreeBackend::renderTiles(const RenderRequest& request, RenderResult& result)
+{
+  constexpr int TileSize = 16;
+  const int width = result.width;
+  const int height = result.height;
+  const int tilesX = (width + TileSize - 1) / TileSize;
+  const int tilesY = (height + TileSize - 1) / TileSize;
+  const int tileCount = tilesX * tilesY;
+  const StepTable table(transferFunction_, request.step);
+  TraversalContext context;
+  context.geometry = geometry_.get();
+  context.field = field_.get();
+  context.table = &table;
+  context.step = request.step;
+  context.earlyTerminationOpacity = request.earlyTerminationOpacity;
+  const EmbreeClosestHit query{ scene_ };
+
+  int threadCount = request.threads > 0 ? request.threads
+                                        : static_cast<int>(std::thread::hardware_concurrency());
+  threadCount = std::clamp(threadCount, 1, std::max(1, tileCount));
+  std::atomic<int> nextTile{ 0 };
+  std::vector<TileCounters> counters(threadCount);
+
+  auto work = [&](int worker) {
+    TileCounters& c = counters[worker];
+    CellSampler<Centering> sampler(geometry_->mesh, *field_);
+    for (int tile = nextTile++; tile < tileCount; tile = nextTile++)
+    {
+      const int x0 = (tile % tilesX) * TileSize;
+      const int y0 = (tile / tilesX) * TileSize;
+      for (int y = y0; y < std::min(y0 + TileSize, height); ++y)
+      {
+        for (int x = x0; x < std::min(x0 + TileSize, width); ++x)
+        {
+          const std::size_t pixel = static_cast<std::size_t>(y) * width + x;
+          const Ray ray = request.camera.pixelRay(x, y);
+          double maxDistance = ray.farDistance;
+          if (!request.depthNdc.empty())
+          {
+            maxDistance = std::min(
+              maxDistance, request.camera.distanceAtDepth(ray, x, y, request.depthNdc[pixel]));
+          }
+          const RayOutcome outcome =
+            traceRay<Centering, Method>(context, query, ray, maxDistance, sampler);
+          glm::vec4 color = outcome.color;
+          if (!std::isfinite(color.r) || !std::isfinite(color.g) || !std::isfinite(color.b) ||
+            !std::isfinite(color.a))
+          {
+            ++c.nan;
+            color = glm::vec4(0.0f);
+          }
+          result.rgba[pixel] = color;
+          if (!result.queryCounts.empty())
+          {
+            result.queryCounts[pixel] = outcome.queries;
+          }
+          c.rays += outcome.reachedMesh ? 1 : 0;
+          c.queries += outcome.queries;
+          c.queriesMax = std::max<std::uint64_t>(c.queriesMax, outcome.queries);
+          c.samples += outcome.samples;
+          c.cells += outcome.cellsCrossed;
+          c.lost += outcome.lost ? 1 : 0;
+        }
+      }
+    }
+  };
+
+  std::vector<std::thread> workers;
+  for (int i = 1; i < threadCount; ++i)
+  {
+    workers.emplace_back(work, i);
+  }
+  work(0);
+  for (std::thread& worker : workers)
+  {
+    worker.join();
+  }
+
+  RenderStats& stats = result.stats;
+  for (const TileCounters& c : counters)
+  {
+    stats.rays += c.rays;
+    stats.queriesTotal += c.queries;
+    stats.queriesPerRayMax = std::max(stats.queriesPerRayMax, c.queriesMax);
+    stats.samplesTotal += c.samples;
+    stats.cellsCrossed += c.cells;
+    stats.lostRays += c.lost;
+    stats.nanPixels += c.nan;
+  }
+}
+
+} // namespace sq

@@ -1,0 +1,48 @@
+// The CPU core: an Embree BVH over the face triangles, traced with rtcIntersect1, multithreaded
+// over image tiles.
+#pragma once
+
+#include <atomic>
+
+#include <embree3/rtcore.h>
+
+#include "Backend.h"
+
+namespace sq
+{
+
+class EmbreeBackend final : public Backend
+{
+public:
+  EmbreeBackend();
+  ~EmbreeBackend() override;
+  EmbreeBackend(const EmbreeBackend&) = delete;
+  EmbreeBackend& operator=(const EmbreeBackend&) = delete;
+
+  BackendKind kind() const override { return BackendKind::Embree; }
+  void setGeometry(std::shared_ptr<const MeshGeometry> geometry) override;
+  void setScalars(std::shared_ptr<const ScalarField> field) override;
+  void setTransferFunction(const TransferFunction& transferFunction) override;
+  RenderResult render(const RenderRequest& request) override;
+  void release() override;
+
+  /// Bytes Embree allocated for the BVH (from its memory monitor), last build.
+  std::size_t bvhBytes() const { return bvhBytes_; }
+
+private:
+  template <ScalarCentering Centering, TraversalMethod Method>
+  void renderTiles(const RenderRequest& request, RenderResult& result);
+
+  RTCDevice device_ = nullptr;
+  RTCScene scene_ = nullptr;
+  std::shared_ptr<const MeshGeometry> geometry_;
+  std::shared_ptr<const ScalarField> field_;
+  TransferFunction transferFunction_;
+  bool hasTransferFunction_ = false;
+  double buildSeconds_ = 0.0;
+  std::size_t bvhBytes_ = 0;
+  std::string lastError_; // the last message of Embree's error callback
+  std::atomic<std::ptrdiff_t> bytesInUse_{ 0 }; // kept by Embree's memory monitor
+};
+
+} // namespace sq

@@ -1,0 +1,194 @@
+#include "FaceSet.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <limits>
+
+#include <glm/geometric.hpp>
+
+#include "CellGeometry.h"
+
+namespace sq
+{
+
+namespace
+{
+
+constexpr std::uint32_t NoVertex = std::numeric_limits<std::uint32_t>::max();
+
+// One face as seen from one cell. Faces of different cells are matched by sorting these
+// records on `key` (the sorted global vertex ids), which keeps the build deterministic and
+// memory-bounded: no hash table.
+struct FaceRecord
+{
+  std::array<std::uint32_t, 4> key;
+  std::int32_t cell;
+  std::uint8_t localFace;
+  std::uint8_t reversed; // the cell is inverted: its table face order points inwards
+
+  bool operator<(const FaceRecord& other) const
+  {
+    return key != other.key ? key < other.key : cell < other.cell;
+  }
+};
+
+// The face's global vertex ids as seen from `record`'s cell, wound outwards from that cell.
+int outwardVertices(const Mesh& mesh, const FaceRecord& record, std::int32_t* out)
+{
+  const CellShape shape = mesh.cellShapes[record.cell];
+  const CellFaceTable& table = cellFaceTable(shape);
+  const std::int32_t* ids = mesh.cellVertices(record.cell);
+  const int size = table.faceSize[record.localFace];
+  for (int k = 0; k < size; ++k)
+  {
+    const int local = table.faces[record.localFace][record.reversed ? size - 1 - k : k];
+    out[k] = ids[local];
+  }
+  return size;
+}
+
+} // namespace
+
+FaceSet FaceSet::build(const Mesh& mesh)
+{
+  FaceSet set;
+  const std::size_t cellCount = mesh.cellCount();
+  set.statistics.inputCells = cellCount;
+  set.cellRendered.assign(cellCount, 0);
+
+  // 1. Classify cells, emit one record per face of each rendered cell.
+  std::vector<FaceRecord> records;
+  records.reserve(cellCount * 5);
+  glm::dvec3 vertices[8];
+  for (std::size_t c = 0; c < cellCount; ++c)
+  {
+    const CellShape shape = mesh.cellShapes[c];
+    const std::int32_t* ids = mesh.cellVertices(c);
+    const int n = vertexCount(shape);
+    for (int i = 0; i < n; ++i)
+    {
+      vertices[i] = mesh.points[ids[i]];
+    }
+    const double volume = signedCellVolume(shape, vertices);
+    const double length = cellLengthScale(shape, vertices);
+    if (!(std::abs(volume) > 1e-12 * length * length * length))
+    {
+      ++set.statistics.degenerateCellsDropped;
+      continue;
+    }
+    const bool inverted = volume < 0.0;
+    set.statistics.invertedCellsReoriented += inverted ? 1 : 0;
+    set.cellRendered[c] = 1;
+    set.statistics.renderedVolume += std::abs(volume);
+
+    const CellFaceTable& table = cellFaceTable(shape);
+    for (int f = 0; f < table.faceCount; ++f)
+    {
+      FaceRecord record;
+      record.key = { NoVertex, NoVertex, NoVertex, NoVertex };
+      for (int k = 0; k < table.faceSize[f]; ++k)
+      {
+        record.key[k] = static_cast<std::uint32_t>(ids[table.faces[f][k]]);
+      }
+      std::sort(record.key.begin(), record.key.begin() + table.faceSize[f]);
+      record.cell = static_cast<std::int32_t>(c);
+      record.localFace = static_cast<std::uint8_t>(f);
+      record.reversed = inverted ? 1 : 0;
+      records.push_back(record);
+    }
+  }
+
+  // 2. Match the records of each face.
+  std::sort(records.begin(), records.end());
+  std::vector<std::uint32_t> facesPerCell(cellCount, 0);
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> cellFacePairs; // (cell, face)
+  cellFacePairs.reserve(records.size());
+  for (std::size_t begin = 0; begin < records.size();)
+  {
+    std::size_t end = begin + 1;
+    while (end < records.size() && records[end].key == records[begin].key)
+    {
+      ++end;
+    }
+    Face face{};
+    face.vertexCount =
+      static_cast<std::uint8_t>(outwardVertices(mesh, records[begin], face.vertices));
+    face.innerCell = records[begin].cell;
+    face.outerCell = end - begin >= 2 ? records[begin + 1].cell : -1;
+    if (end - begin > 2)
+    {
+      set.statistics.nonManifoldFaces += 1;
+    }
+    const std::uint32_t faceIndex = static_cast<std::uint32_t>(set.faces.size());
+    for (std::size_t r = begin; r < std::min(end, begin + 2); ++r)
+    {
+      cellFacePairs.emplace_back(static_cast<std::uint32_t>(records[r].cell), faceIndex);
+      ++facesPerCell[records[r].cell];
+    }
+    (face.outerCell < 0 ? set.statistics.boundaryFaces : set.statistics.interiorFaces) += 1;
+    set.faces.push_back(face);
+    begin = end;
+  }
+  records.clear();
+  records.shrink_to_fit();
+
+  // 3. Triangulate. A quad is split along the diagonal through its smallest global vertex id,
+  // a choice both of its cells agree on because it depends on the ids alone (DESIGN.md, layer 3).
+  set.triangles.reserve(set.faces.size() * 2);
+  for (std::size_t f = 0; f < set.faces.size(); ++f)
+  {
+    Face& face = set.faces[f];
+    face.firstTriangle = static_cast<std::uint32_t>(set.triangles.size());
+    const int n = face.vertexCount;
+    int first = 0;
+    if (n == 4)
+    {
+      for (int k = 1; k < 4; ++k)
+      {
+        if (face.vertices[k] < face.vertices[first])
+        {
+          first = k;
+        }
+      }
+    }
+    for (int k = 1; k + 1 < n; ++k)
+    {
+      const std::uint32_t a = static_cast<std::uint32_t>(face.vertices[first]);
+      const std::uint32_t b = static_cast<std::uint32_t>(face.vertices[(first + k) % n]);
+      const std::uint32_t c = static_cast<std::uint32_t>(face.vertices[(first + k + 1) % n]);
+      const glm::dvec3 normal =
+        glm::cross(mesh.points[b] - mesh.points[a], mesh.points[c] - mesh.points[a]);
+      const double length = glm::length(normal);
+      if (!(length > 0.0))
+      {
+        continue; // zero-area triangle (a collapsed quad corner): no ray can cross it
+      }
+      set.triangles.emplace_back(a, b, c);
+      set.triangleFace.push_back(static_cast<std::uint32_t>(f));
+      set.triangleNormals.emplace_back(glm::vec3(normal / length));
+    }
+    face.triangleCount = static_cast<std::uint8_t>(set.triangles.size() - face.firstTriangle);
+  }
+
+  // 4. Faces of each cell (for walking from cell to cell when a query needs checking).
+  set.cellFaceOffsets.assign(cellCount + 1, 0);
+  for (std::size_t c = 0; c < cellCount; ++c)
+  {
+    set.cellFaceOffsets[c + 1] = set.cellFaceOffsets[c] + facesPerCell[c];
+  }
+  set.cellFaces.resize(set.cellFaceOffsets.back());
+  std::vector<std::uint32_t> fill(set.cellFaceOffsets.begin(), set.cellFaceOffsets.end() - 1);
+  for (const auto& [cell, face] : cellFacePairs)
+  {
+    set.cellFaces[fill[cell]++] = face;
+  }
+
+  set.statistics.bytes = set.faces.size() * sizeof(Face) +
+    set.triangles.size() * (sizeof(glm::u32vec3) + sizeof(std::uint32_t) + sizeof(glm::vec3)) +
+    set.cellFaceOffsets.size() * sizeof(std::uint32_t) +
+    set.cellFaces.size() * sizeof(std::uint32_t) + set.cellRendered.size();
+  return set;
+}
+
+} // namespace sq

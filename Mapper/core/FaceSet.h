@@ -1,0 +1,86 @@
+// The unique faces of a mesh, each knowing the cells on both of its sides, and their
+// triangulation: what goes into a ray-tracing acceleration structure (DESIGN.md, layer 3).
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <glm/vec3.hpp>
+
+#include "Mesh.h"
+
+namespace sq
+{
+
+/// A face shared by at most two cells. Its vertex order defines its normal by the right-hand
+/// rule; the normal points out of `innerCell` and into `outerCell`.
+struct Face
+{
+  std::int32_t vertices[4];
+  std::uint8_t vertexCount;
+  /// The cell the face's normal points out of (always a valid cell).
+  std::int32_t innerCell;
+  /// The cell on the side the normal points into; -1 where the face is on the boundary.
+  std::int32_t outerCell;
+  /// The face's triangles are triangles[firstTriangle .. firstTriangle + triangleCount).
+  std::uint32_t firstTriangle;
+  std::uint8_t triangleCount;
+};
+
+/// Counts and sizes reported with the build (RenderStats takes them over).
+struct FaceSetStatistics
+{
+  std::size_t inputCells = 0;
+  std::size_t degenerateCellsDropped = 0; ///< zero-volume cells, not rendered
+  std::size_t invertedCellsReoriented = 0; ///< negative volume in VTK's convention
+  std::size_t boundaryFaces = 0;
+  std::size_t interiorFaces = 0;
+  std::size_t nonManifoldFaces = 0; ///< a third or later cell on one face; ignored
+  double renderedVolume = 0.0; ///< sum of |volume| of the rendered cells
+  std::size_t bytes = 0; ///< memory held by the FaceSet's arrays
+};
+
+/// How a ray crossing a face relates to the cells on its two sides.
+struct FaceCrossing
+{
+  std::int32_t cellBefore; ///< the cell the ray is in before the face (-1: outside the mesh)
+  std::int32_t cellAfter; ///< the cell the ray enters after the face (-1: outside the mesh)
+};
+
+class FaceSet
+{
+public:
+  /// Builds the unique faces of `mesh`. A cell whose |volume| is at most 1e-12 times the cube
+  /// of its longest vertex distance (the relative precision of a double-precision determinant
+  /// of O(1) entries, with margin) is treated as zero-volume and dropped.
+  static FaceSet build(const Mesh& mesh);
+
+  std::vector<Face> faces;
+  /// Triangles in local point ids, wound like their face.
+  std::vector<glm::u32vec3> triangles;
+  /// triangleFace[i] is the face that triangle i belongs to.
+  std::vector<std::uint32_t> triangleFace;
+  /// Unit normal of each triangle (the face's orientation), in the mesh's local frame.
+  std::vector<glm::vec3> triangleNormals;
+  /// cellFaces[cellFaceOffsets[c] .. cellFaceOffsets[c+1]) are the faces of cell c; empty for
+  /// dropped cells.
+  std::vector<std::uint32_t> cellFaceOffsets;
+  std::vector<std::uint32_t> cellFaces;
+  /// false for cells dropped as degenerate.
+  std::vector<std::uint8_t> cellRendered;
+
+  FaceSetStatistics statistics;
+
+  /// The crossing of triangle `triangle` by a ray of direction `direction`.
+  FaceCrossing crossing(std::uint32_t triangle, const glm::vec3& direction) const
+  {
+    const Face& face = faces[triangleFace[triangle]];
+    const glm::vec3& n = triangleNormals[triangle];
+    const bool leavingInner = n.x * direction.x + n.y * direction.y + n.z * direction.z > 0.0f;
+    return leavingInner ? FaceCrossing{ face.innerCell, face.outerCell }
+                        : FaceCrossing{ face.outerCell, face.innerCell };
+  }
+};
+
+} // namespace sq

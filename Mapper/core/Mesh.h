@@ -1,0 +1,101 @@
+// The VTK-free description of an unstructured grid that the cores render.
+//
+// Points are stored in a local frame centred on the mesh (double precision), so that meshes far
+// from the origin keep their float precision once they reach the ray-tracing structure
+// (DESIGN.md, "Numerics"). Everything downstream of Mesh works in that local frame.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <glm/vec3.hpp>
+
+namespace sq
+{
+
+/// The linear cell shapes the cores render. Vertex orderings are VTK's (vtkTetra, vtkHexahedron,
+/// vtkWedge, vtkPyramid); a vtkVoxel is reordered into a hexahedron on the way in.
+enum class CellShape : std::uint8_t
+{
+  Tetrahedron = 0,
+  Hexahedron = 1,
+  Wedge = 2,
+  Pyramid = 3,
+};
+
+constexpr int CellShapeCount = 4;
+
+constexpr int vertexCount(CellShape shape)
+{
+  switch (shape)
+  {
+    case CellShape::Tetrahedron: return 4;
+    case CellShape::Hexahedron: return 8;
+    case CellShape::Wedge: return 6;
+    case CellShape::Pyramid: return 5;
+  }
+  return 0;
+}
+
+const char* cellShapeName(CellShape shape);
+
+/// Where the scalar values live.
+enum class ScalarCentering : std::uint8_t
+{
+  Point = 0,
+  Cell = 1,
+};
+
+struct Mesh
+{
+  /// World position of the local frame's origin (the centre of the bounding box).
+  glm::dvec3 origin{ 0.0 };
+  /// Point coordinates relative to `origin`.
+  std::vector<glm::dvec3> points;
+  /// One entry per cell.
+  std::vector<CellShape> cellShapes;
+  /// cellOffsets[c] .. cellOffsets[c+1] index `connectivity` for cell c; size cells + 1.
+  std::vector<std::int64_t> cellOffsets{ 0 };
+  std::vector<std::int32_t> connectivity;
+
+  std::size_t cellCount() const { return cellShapes.size(); }
+  std::size_t pointCount() const { return points.size(); }
+  const std::int32_t* cellVertices(std::size_t cell) const
+  {
+    return connectivity.data() + cellOffsets[cell];
+  }
+
+  /// Appends a cell given by point ids (no validation; see validate()).
+  void addCell(CellShape shape, const std::int32_t* ids);
+
+  /// Local-frame bounds of all points.
+  void bounds(glm::dvec3& lower, glm::dvec3& upper) const;
+  /// Length of the bounding box diagonal (0 for an empty mesh).
+  double diagonal() const;
+
+  /// Checks sizes, finite coordinates and in-range connectivity. Returns an empty string when the
+  /// mesh is valid, else a message naming the first problem found.
+  std::string validate() const;
+
+  /// Sets points from world coordinates: chooses `origin` as their bounding-box centre.
+  void setWorldPoints(const std::vector<glm::dvec3>& worldPoints);
+};
+
+/// Scalar values that are mapped through the transfer function.
+struct ScalarField
+{
+  ScalarCentering centering = ScalarCentering::Point;
+  std::vector<float> values;
+  /// Range used to index the transfer function (VTK's volume mappers use the array's range).
+  double rangeMin = 0.0;
+  double rangeMax = 1.0;
+
+  /// Sets values and computes the range from the finite values.
+  void setValues(ScalarCentering c, std::vector<float> v);
+
+  /// Empty string when the field fits `mesh`, else a message naming the problem.
+  std::string validate(const Mesh& mesh) const;
+};
+
+} // namespace sq

@@ -1,0 +1,55 @@
+#include "MeshGeometry.h"
+
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+#include <glm/common.hpp>
+
+namespace sq
+{
+
+std::shared_ptr<const MeshGeometry> MeshGeometry::build(Mesh mesh)
+{
+  const std::string problem = mesh.validate();
+  if (!problem.empty())
+  {
+    throw std::invalid_argument("invalid mesh: " + problem);
+  }
+  if (mesh.cellCount() == 0)
+  {
+    throw std::invalid_argument("invalid mesh: it has no 3D cells to render");
+  }
+  const auto start = std::chrono::steady_clock::now();
+  auto geometry = std::make_shared<MeshGeometry>();
+  geometry->faces = FaceSet::build(mesh);
+  const auto stop = std::chrono::steady_clock::now();
+  geometry->faceSetSeconds = std::chrono::duration<double>(stop - start).count();
+
+  const std::size_t rendered =
+    geometry->faces.statistics.inputCells - geometry->faces.statistics.degenerateCellsDropped;
+  if (rendered == 0)
+  {
+    throw std::invalid_argument(
+      "invalid mesh: all " + std::to_string(mesh.cellCount()) + " cells have zero volume");
+  }
+  glm::dvec3 lower(std::numeric_limits<double>::max());
+  glm::dvec3 upper(-std::numeric_limits<double>::max());
+  for (const glm::u32vec3& t : geometry->faces.triangles)
+  {
+    for (int k = 0; k < 3; ++k)
+    {
+      lower = glm::min(lower, mesh.points[t[k]]);
+      upper = glm::max(upper, mesh.points[t[k]]);
+    }
+  }
+  geometry->boundsLower = lower;
+  geometry->boundsUpper = upper;
+  geometry->meanCellSize =
+    std::cbrt(geometry->faces.statistics.renderedVolume / static_cast<double>(rendered));
+  geometry->mesh = std::move(mesh);
+  return geometry;
+}
+
+} // namespace sq

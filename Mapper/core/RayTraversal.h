@@ -1,0 +1,298 @@
+// One primary ray through the mesh with point query or segment query, front-to-back
+// emission-absorption compositing and early ray termination (DESIGN.md, layers 4 and 5).
+//
+// The traversal is written once against a `Query` callable that returns the closest face hit
+// from a point along a direction; the Embree backend passes its BVH query, tests can pass a
+// brute-force double-precision one. It is a template on the scalar centering and the method so
+// that each combination compiles to a kernel that does only its own work (DESIGN.md, "Only the
+// effects the scene calls for").
+#pragma once
+
+#include <cmath>
+#include <cstdint>
+#include <limits>
+
+#include <glm/geometric.hpp>
+#include <glm/vec3.hpp>
+#include <glm/vec4.hpp>
+
+#include "CellSampler.h"
+#include "FaceSet.h"
+#include "MeshGeometry.h"
+#include "RenderTypes.h"
+#include "TransferFunction.h"
+
+namespace sq
+{
+
+/// The closest face hit of one query ray.
+struct QueryHit
+{
+  bool hit = false;
+  float distance = 0.0f; ///< from the query's origin
+  std::uint32_t triangle = 0; ///< index into FaceSet::triangles
+};
+
+struct TraversalContext
+{
+  const MeshGeometry* geometry = nullptr;
+  const ScalarField* field = nullptr;
+  const StepTable* table = nullptr;
+  double step = 0.0;
+  float earlyTerminationOpacity = 0.99f;
+};
+
+struct RayOutcome
+{
+  glm::vec4 color{ 0.0f }; ///< premultiplied RGBA
+  std::uint32_t queries = 0;
+  std::uint32_t samples = 0;
+  std::uint32_t cellsCrossed = 0;
+  bool reachedMesh = false;
+  bool lost = false;
+};
+
+/// The fixed direction of point-query rays. Any direction works (Wald et al. 2019); one that
+/// is not aligned with the axes or with the diagonals of axis-aligned grids keeps query rays
+/// away from the edges and faces of structured-looking meshes.
+inline glm::vec3 pointQueryDirection()
+{
+  return glm::normalize(glm::vec3(0.267261f, 0.534522f, 0.801784f)); // (1, 2, 3) / sqrt(14)
+}
+
+/// Slab test of a ray against an axis-aligned box; false when it misses.
+inline bool clipRayToBox(const Ray& ray, const glm::dvec3& lower, const glm::dvec3& upper,
+  double& tEnter, double& tExit)
+{
+  tEnter = 0.0;
+  tExit = std::numeric_limits<double>::max();
+  for (int axis = 0; axis < 3; ++axis)
+  {
+    const double o = ray.origin[axis];
+    const double d = ray.direction[axis];
+    if (d == 0.0)
+    {
+      if (o < lower[axis] || o > upper[axis])
+      {
+        return false;
+      }
+      continue;
+    }
+    double t0 = (lower[axis] - o) / d;
+    double t1 = (upper[axis] - o) / d;
+    if (t0 > t1)
+    {
+      std::swap(t0, t1);
+    }
+    tEnter = std::max(tEnter, t0);
+    tExit = std::min(tExit, t1);
+  }
+  return tEnter <= tExit;
+}
+
+/// Where a ray that entered `cell` at distance `entry` leaves it: the nearest plane of the
+/// cell's face triangles that faces along the ray. Exact for convex cells with planar faces.
+struct CellExit
+{
+  double distance = 0.0;
+  std::int32_t cellAfter = -1;
+};
+
+inline CellExit exitCell(
+  const MeshGeometry& geometry, std::int32_t cell, const Ray& ray, double entry)
+{
+  const FaceSet& faces = geometry.faces;
+  const Mesh& mesh = geometry.mesh;
+  CellExit exit{ std::numeric_limits<double>::max(), -1 };
+  for (std::uint32_t k = faces.cellFaceOffsets[cell]; k < faces.cellFaceOffsets[cell + 1]; ++k)
+  {
+    const Face& face = faces.faces[faces.cellFaces[k]];
+    const double sign = face.innerCell == cell ? 1.0 : -1.0;
+    for (std::uint32_t t = face.firstTriangle; t < face.firstTriangle + face.triangleCount; ++t)
+    {
+      const glm::dvec3 normal = sign * glm::dvec3(faces.triangleNormals[t]);
+      const double along = glm::dot(normal, ray.direction);
+      if (!(along > 0.0))
+      {
+        continue;
+      }
+      const glm::dvec3& a = mesh.points[faces.triangles[t].x];
+      const double distance = glm::dot(normal, a - ray.origin) / along;
+      if (distance < exit.distance)
+      {
+        exit.distance = distance;
+        exit.cellAfter = face.innerCell == cell ? face.outerCell : face.innerCell;
+      }
+    }
+  }
+  exit.distance = std::max(exit.distance, entry);
+  return exit;
+}
+
+/// Walks from `cell`, entered at `entry`, cell by cell along the ray until the cell holding
+/// distance `target` is found (returns it, with its exit) or the ray leaves the mesh (returns
+/// cell -1). Used only to check a query that claimed the ray is outside the mesh.
+struct WalkResult
+{
+  std::int32_t cell = -1;
+  CellExit exit;
+};
+
+inline WalkResult walkToDistance(
+  const MeshGeometry& geometry, std::int32_t cell, double entry, const Ray& ray, double target)
+{
+  // A walk is a check, not a traversal: bound it so a pathological mesh cannot stall a ray.
+  constexpr int MaxCells = 4096;
+  for (int i = 0; i < MaxCells && cell >= 0; ++i)
+  {
+    const CellExit exit = exitCell(geometry, cell, ray, entry);
+    if (target < exit.distance)
+    {
+      return { cell, exit };
+    }
+    entry = exit.distance;
+    cell = exit.cellAfter;
+  }
+  return {};
+}
+
+template <ScalarCentering Centering, TraversalMethod Method, class Query>
+RayOutcome traceRay(const TraversalContext& context, const Query& query, const Ray& ray,
+  double maxDistance, CellSampler<Centering>& sampler)
+{
+  RayOutcome outcome;
+  const MeshGeometry& geometry = *context.geometry;
+  const FaceSet& faces = geometry.faces;
+  double tEnter, tExit;
+  if (!clipRayToBox(ray, geometry.boundsLower, geometry.boundsUpper, tEnter, tExit))
+  {
+    return outcome;
+  }
+  tExit = std::min(tExit, maxDistance);
+  if (tEnter > tExit)
+  {
+    return outcome;
+  }
+  outcome.reachedMesh = true;
+
+  const double step = context.step;
+  const glm::vec3 direction(ray.direction);
+  const glm::vec3 queryDirection =
+    Method == TraversalMethod::Segment ? direction : pointQueryDirection();
+  // Samples sit at whole multiples of the step from the ray origin, so that the sample
+  // positions do not depend on where the ray meets the bounding box.
+  std::int64_t k = static_cast<std::int64_t>(std::ceil(tEnter / step));
+  std::int32_t cell = -1;
+  double segmentEnd = -std::numeric_limits<double>::max();
+  // Segment query: the cell beyond the current segment's exit face, and where that face is.
+  std::int32_t cellAfterSegment = -1;
+  double segmentExit = 0.0;
+  glm::vec4 color(0.0f);
+
+  for (;; ++k)
+  {
+    const double t = static_cast<double>(k) * step;
+    if (t > tExit)
+    {
+      break;
+    }
+    const glm::dvec3 p = ray.origin + t * ray.direction;
+    std::int32_t sampleCell;
+    if constexpr (Method == TraversalMethod::Segment)
+    {
+      if (cell < 0 || t >= segmentEnd)
+      {
+        const QueryHit hit = query(p, queryDirection);
+        ++outcome.queries;
+        FaceCrossing crossing{ -1, -1 };
+        double hitDistance = 0.0;
+        if (hit.hit)
+        {
+          crossing = faces.crossing(hit.triangle, queryDirection);
+          hitDistance = t + hit.distance;
+        }
+        if (crossing.cellBefore < 0 && cellAfterSegment >= 0)
+        {
+          // The query says "outside", but the last face crossed led into a cell. Either the
+          // ray left the mesh between samples (the walk reaches the boundary), or the query
+          // slipped through a crack between triangles: a lost ray, recovered by the walk.
+          const WalkResult walk = walkToDistance(geometry, cellAfterSegment, segmentExit, ray, t);
+          if (walk.cell >= 0)
+          {
+            outcome.lost = true;
+            crossing = { walk.cell, walk.exit.cellAfter };
+            hitDistance = walk.exit.distance;
+          }
+        }
+        if (crossing.cellBefore < 0)
+        {
+          cell = -1;
+          if (!hit.hit)
+          {
+            break; // nothing of the mesh lies ahead
+          }
+          // Outside the mesh: the hit is where the ray re-enters. Continue at the first
+          // sample at or beyond it.
+          cellAfterSegment = crossing.cellAfter;
+          segmentExit = hitDistance;
+          const std::int64_t next = static_cast<std::int64_t>(std::ceil(hitDistance / step));
+          k = std::max(k, next - 1);
+          continue;
+        }
+        if (crossing.cellBefore != cell)
+        {
+          ++outcome.cellsCrossed;
+          sampler.prepare(crossing.cellBefore);
+        }
+        cell = crossing.cellBefore;
+        segmentEnd = hitDistance;
+        cellAfterSegment = crossing.cellAfter;
+        segmentExit = hitDistance;
+      }
+      sampleCell = cell;
+    }
+    else
+    {
+      const QueryHit hit = query(p, queryDirection);
+      ++outcome.queries;
+      if (!hit.hit)
+      {
+        continue;
+      }
+      sampleCell = faces.crossing(hit.triangle, queryDirection).cellBefore;
+      if (sampleCell < 0)
+      {
+        continue;
+      }
+      if (sampleCell != cell)
+      {
+        ++outcome.cellsCrossed;
+        sampler.prepare(sampleCell);
+        cell = sampleCell;
+      }
+    }
+    (void)sampleCell;
+
+    ++outcome.samples;
+    const float value = sampler.value(p);
+    if (!std::isfinite(value))
+    {
+      continue; // NaN scalars are transparent
+    }
+    const glm::vec4 entry = context.table->lookup(value);
+    if (!(entry.a > 0.0f))
+    {
+      continue;
+    }
+    const float weight = (1.0f - color.a) * entry.a;
+    color += glm::vec4(weight * glm::vec3(entry), weight);
+    if (color.a >= context.earlyTerminationOpacity)
+    {
+      break;
+    }
+  }
+  outcome.color = color;
+  return outcome;
+}
+
+} // namespace sq

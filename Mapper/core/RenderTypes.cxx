@@ -1,0 +1,103 @@
+#include "RenderTypes.h"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+namespace sq
+{
+
+const char* traversalMethodName(TraversalMethod method)
+{
+  return method == TraversalMethod::Segment ? "segment" : "point";
+}
+
+bool parseTraversalMethod(const std::string& text, TraversalMethod& method)
+{
+  if (text == "segment")
+  {
+    method = TraversalMethod::Segment;
+    return true;
+  }
+  if (text == "point")
+  {
+    method = TraversalMethod::Point;
+    return true;
+  }
+  return false;
+}
+
+std::string RenderRequest::validate() const
+{
+  std::ostringstream why;
+  if (camera.width <= 0 || camera.height <= 0)
+  {
+    why << "the image size " << camera.width << "x" << camera.height << " is empty";
+  }
+  else if (!(step > 0.0) || !std::isfinite(step))
+  {
+    why << "the sampling step is " << step << ", it must be a positive finite distance";
+  }
+  else if (!depthNdc.empty() &&
+    depthNdc.size() != static_cast<std::size_t>(camera.width) * camera.height)
+  {
+    why << "the depth buffer has " << depthNdc.size() << " values for a " << camera.width << "x"
+        << camera.height << " image";
+  }
+  return why.str();
+}
+
+std::string RenderStats::toJson(const std::string& mapperName) const
+{
+  std::ostringstream json;
+  json.precision(9);
+  json << "{\n"
+       << "  \"backend\": \"" << backend << "\",\n"
+       << "  \"method\": \"" << method << "\",\n"
+       << "  \"mapper\": \"" << mapperName << "\",\n"
+       << "  \"width\": " << width << ",\n"
+       << "  \"height\": " << height << ",\n"
+       << "  \"build_seconds\": " << buildSeconds << ",\n"
+       << "  \"render_seconds\": " << renderSeconds << ",\n"
+       << "  \"rays\": " << rays << ",\n"
+       << "  \"queries_total\": " << queriesTotal << ",\n"
+       << "  \"queries_per_ray_mean\": " << queriesPerRayMean << ",\n"
+       << "  \"queries_per_ray_max\": " << queriesPerRayMax << ",\n"
+       << "  \"samples_total\": " << samplesTotal << ",\n"
+       << "  \"cells_crossed\": " << cellsCrossed << ",\n"
+       << "  \"lost_rays\": " << lostRays << ",\n"
+       << "  \"nan_pixels\": " << nanPixels << ",\n"
+       << "  \"acceleration_structure_bytes\": " << accelerationStructureBytes << ",\n"
+       << "  \"bytes_per_cell\": "
+       << (renderedCells ? static_cast<double>(accelerationStructureBytes) / renderedCells : 0.0)
+       << ",\n"
+       << "  \"rendered_cells\": " << renderedCells << ",\n"
+       << "  \"degenerate_cells_dropped\": " << degenerateCellsDropped << ",\n"
+       << "  \"inverted_cells_reoriented\": " << invertedCellsReoriented << "\n"
+       << "}\n";
+  return json.str();
+}
+
+std::vector<std::uint8_t> colorQueryCounts(
+  const std::vector<std::uint32_t>& counts, std::uint32_t maxCount)
+{
+  if (maxCount == 0 && !counts.empty())
+  {
+    maxCount = *std::max_element(counts.begin(), counts.end());
+  }
+  std::vector<std::uint8_t> rgb(counts.size() * 3);
+  for (std::size_t i = 0; i < counts.size(); ++i)
+  {
+    const double x = maxCount ? std::min(1.0, static_cast<double>(counts[i]) / maxCount) : 0.0;
+    // Piecewise-linear blue -> cyan -> green -> yellow -> red.
+    const double r = std::clamp(4.0 * x - 2.0, 0.0, 1.0);
+    const double g = x < 0.75 ? std::clamp(4.0 * x, 0.0, 1.0) : std::clamp(4.0 - 4.0 * x, 0.0, 1.0);
+    const double b = std::clamp(2.0 - 4.0 * x, 0.0, 1.0);
+    rgb[3 * i + 0] = static_cast<std::uint8_t>(std::lround(255.0 * r));
+    rgb[3 * i + 1] = static_cast<std::uint8_t>(std::lround(255.0 * g));
+    rgb[3 * i + 2] = static_cast<std::uint8_t>(std::lround(255.0 * b));
+  }
+  return rgb;
+}
+
+} // namespace sq

@@ -1,0 +1,95 @@
+// What a backend is asked to render and what it hands back.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <glm/vec4.hpp>
+
+#include "Camera.h"
+
+namespace sq
+{
+
+/// How the cell holding a sample is found (DESIGN.md, "The idea in one paragraph").
+enum class TraversalMethod : std::uint8_t
+{
+  /// Ray-guided segment query (Rajendiran, Sarton, Dischler): from the first sample in a cell a
+  /// ray along the view direction; the closest face names the cell and its exit distance, and
+  /// every sample before the exit is taken without another query.
+  Segment = 0,
+  /// Point query (Wald et al. HPG 2019; Morrical et al. TVCG 2022): from every sample a ray in
+  /// one fixed direction; the closest face, front or back, names the cell.
+  Point = 1,
+};
+
+const char* traversalMethodName(TraversalMethod method);
+/// Parses "segment" or "point"; false for anything else.
+bool parseTraversalMethod(const std::string& text, TraversalMethod& method);
+
+struct RenderRequest
+{
+  Camera camera;
+  TraversalMethod method = TraversalMethod::Segment;
+  /// Distance between samples along a ray, in the mesh's units.
+  double step = 0.0;
+  /// A ray stops once its accumulated opacity reaches this (VTK's ray cast mapper uses 0.99).
+  float earlyTerminationOpacity = 0.99f;
+  /// Optional per-pixel depth of opaque geometry, normalized device z in [-1, 1], row-major
+  /// with y = 0 at the bottom; empty when the scene has no opaque geometry.
+  std::vector<float> depthNdc;
+  /// Also return the number of queries each pixel's ray made.
+  bool queryCounts = false;
+  /// Worker threads; 0 uses every hardware thread.
+  int threads = 0;
+
+  /// Empty string when usable, else what is wrong.
+  std::string validate() const;
+};
+
+/// Per-frame figures (DESIGN.md, "Diagnostics a user can look at").
+struct RenderStats
+{
+  std::string backend;
+  std::string method;
+  int width = 0;
+  int height = 0;
+  double buildSeconds = 0.0; ///< faces + acceleration structure, last build
+  double renderSeconds = 0.0;
+  std::uint64_t rays = 0; ///< rays that reached the mesh's bounding box
+  std::uint64_t queriesTotal = 0;
+  double queriesPerRayMean = 0.0;
+  std::uint64_t queriesPerRayMax = 0;
+  std::uint64_t samplesTotal = 0;
+  std::uint64_t cellsCrossed = 0; ///< segments of a ray spent in one cell, summed over rays
+  /// Rays on which a query found no face although the ray was inside the mesh (found by
+  /// walking from the last cell crossed); every such query is recovered by that walk.
+  std::uint64_t lostRays = 0;
+  std::uint64_t nanPixels = 0; ///< pixels whose computed color was not finite (written as 0)
+  std::uint64_t accelerationStructureBytes = 0;
+  std::uint64_t renderedCells = 0;
+  std::uint64_t degenerateCellsDropped = 0;
+  std::uint64_t invertedCellsReoriented = 0;
+
+  /// The statistics as one JSON object (keys of the sq-render stats file).
+  std::string toJson(const std::string& mapperName) const;
+};
+
+struct RenderResult
+{
+  int width = 0;
+  int height = 0;
+  /// Premultiplied RGBA, row-major, y = 0 at the bottom.
+  std::vector<glm::vec4> rgba;
+  /// Queries per pixel (only when RenderRequest::queryCounts is set).
+  std::vector<std::uint32_t> queryCounts;
+  RenderStats stats;
+};
+
+/// Colors a query-count image as in the paper's Figure 3: blue for 0 through cyan, green and
+/// yellow to red for `maxCount` (the image's maximum when 0). Returns 8-bit RGB, row-major.
+std::vector<std::uint8_t> colorQueryCounts(
+  const std::vector<std::uint32_t>& counts, std::uint32_t maxCount = 0);
+
+} // namespace sq

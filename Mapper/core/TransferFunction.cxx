@@ -1,0 +1,72 @@
+#include "TransferFunction.h"
+
+#include <cmath>
+#include <sstream>
+#include <string>
+
+namespace sq
+{
+
+std::string TransferFunction::validate() const
+{
+  std::ostringstream why;
+  if (table.size() < 2)
+  {
+    why << "the transfer function table has " << table.size() << " entries, at least 2 needed";
+  }
+  else if (!std::isfinite(rangeMin) || !std::isfinite(rangeMax) || !(rangeMax >= rangeMin))
+  {
+    why << "the transfer function range [" << rangeMin << ", " << rangeMax << "] is not valid";
+  }
+  else if (!(unitDistance > 0.0) || !std::isfinite(unitDistance))
+  {
+    why << "the scalar opacity unit distance is " << unitDistance << ", it must be positive";
+  }
+  else
+  {
+    for (const glm::vec4& e : table)
+    {
+      if (!std::isfinite(e.r) || !std::isfinite(e.g) || !std::isfinite(e.b) || !std::isfinite(e.a))
+      {
+        why << "the transfer function table holds a non-finite value";
+        break;
+      }
+    }
+  }
+  return why.str();
+}
+
+TransferFunction TransferFunction::ramp(double rangeMin, double rangeMax, const glm::vec3& low,
+  const glm::vec3& high, float opacityLow, float opacityHigh, int size)
+{
+  TransferFunction tf;
+  tf.rangeMin = rangeMin;
+  tf.rangeMax = rangeMax;
+  tf.table.resize(size);
+  for (int i = 0; i < size; ++i)
+  {
+    const float f = size > 1 ? static_cast<float>(i) / (size - 1) : 0.0f;
+    tf.table[i] = glm::vec4(low + f * (high - low), opacityLow + f * (opacityHigh - opacityLow));
+  }
+  return tf;
+}
+
+StepTable::StepTable(const TransferFunction& tf, double step)
+{
+  size_ = static_cast<int>(tf.table.size());
+  entries_.resize(size_);
+  const double tauScale = step / tf.unitDistance;
+  for (int i = 0; i < size_; ++i)
+  {
+    const glm::vec4& e = tf.table[i];
+    const float alpha = static_cast<float>(1.0 - std::exp(-static_cast<double>(e.a) * tauScale));
+    entries_[i] = glm::vec4(e.r, e.g, e.b, alpha);
+    fullyTransparent_ = fullyTransparent_ && !(alpha > 0.0f);
+  }
+  rangeMin_ = tf.rangeMin;
+  const double span = tf.rangeMax - tf.rangeMin;
+  scale_ = span > 0.0 ? (size_ - 1) / span : 0.0;
+  last_ = size_ - 1;
+}
+
+} // namespace sq

@@ -1,0 +1,70 @@
+// A transfer function sampled into a table over a scalar range, and the per-step table the
+// integrator reads.
+//
+// Opacity follows VTK's unstructured-grid integrators (vtkUnstructuredGridHomogeneousRayIntegrator
+// and siblings): the scalar-opacity value divided by the property's ScalarOpacityUnitDistance is
+// an attenuation coefficient tau per unit length, and a segment of length L has opacity
+// 1 - exp(-tau L). A constant-opacity slab therefore has the same opacity in our mapper and in
+// vtkUnstructuredGridVolumeRayCastMapper.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include <glm/vec3.hpp>
+#include <glm/vec4.hpp>
+
+namespace sq
+{
+
+struct TransferFunction
+{
+  /// Scalars at rangeMin map to table.front(), at rangeMax to table.back(); outside, clamped.
+  double rangeMin = 0.0;
+  double rangeMax = 1.0;
+  /// rgb in [0, 1], a = scalar-opacity value in [0, 1].
+  std::vector<glm::vec4> table;
+  /// World distance over which the opacity value applies (vtkVolumeProperty's unit distance).
+  double unitDistance = 1.0;
+
+  /// Empty string when usable, else what is wrong.
+  std::string validate() const;
+
+  /// Linear ramp helper for tests: color from `low` to `high`, opacity from opacityLow to
+  /// opacityHigh, `size` entries.
+  static TransferFunction ramp(double rangeMin, double rangeMax, const glm::vec3& low,
+    const glm::vec3& high, float opacityLow, float opacityHigh, int size = 1024);
+};
+
+/// The transfer function baked for one sampling step: rgb and the opacity of one step,
+/// alpha = 1 - exp(-opacity / unitDistance * step).
+class StepTable
+{
+public:
+  StepTable(const TransferFunction& tf, double step);
+
+  /// rgb (not premultiplied) and step opacity for scalar `value`; linear interpolation between
+  /// table entries.
+  glm::vec4 lookup(double value) const
+  {
+    double x = (value - rangeMin_) * scale_;
+    x = x < 0.0 ? 0.0 : (x > last_ ? last_ : x);
+    const int i = static_cast<int>(x);
+    const int j = i + 1 < size_ ? i + 1 : i;
+    const float f = static_cast<float>(x - i);
+    return entries_[i] + f * (entries_[j] - entries_[i]);
+  }
+
+  /// True where every entry of the table has zero opacity.
+  bool fullyTransparent() const { return fullyTransparent_; }
+
+private:
+  std::vector<glm::vec4> entries_;
+  double rangeMin_ = 0.0;
+  double scale_ = 0.0;
+  double last_ = 0.0;
+  int size_ = 0;
+  bool fullyTransparent_ = true;
+};
+
+} // namespace sq

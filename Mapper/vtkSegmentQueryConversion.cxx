@@ -1,0 +1,332 @@
+#include "vtkSegmentQueryConversion.h"
+
+#include "vtkCellArray.h"
+#include "vtkCellData.h"
+#include "vtkCellType.h"
+#include "vtkColorTransferFunction.h"
+#include "vtkDataArray.h"
+#include "vtkDataSetTriangleFilter.h"
+#include "vtkGenericCell.h"
+#include "vtkMatrix4x4.h"
+#include "vtkNew.h"
+#include "vtkPiecewiseFunction.h"
+#include "vtkPoints.h"
+#include "vtkUnsignedCharArray.h"
+#include "vtkUnstructuredGrid.h"
+#include "vtkVolumeProperty.h"
+
+#include <cmath>
+#include <limits>
+#include <map>
+#include <sstream>
+
+namespace vtkSegmentQueryConversion
+{
+
+namespace
+{
+
+bool nativeShape(int vtkType, sq::CellShape& shape)
+{
+  switch (vtkType)
+  {
+    case VTK_TETRA: shape = sq::CellShape::Tetrahedron; return true;
+    case VTK_VOXEL:
+    case VTK_HEXAHEDRON: shape = sq::CellShape::Hexahedron; return true;
+    case VTK_WEDGE: shape = sq::CellShape::Wedge; return true;
+    case VTK_PYRAMID: shape = sq::CellShape::Pyramid; return true;
+    default: return false;
+  }
+}
+
+std::string cellTypeName(int vtkType)
+{
+  vtkNew<vtkGenericCell> cell;
+  cell->SetCellType(vtkType);
+  const char* name = cell->GetRepresentativeCell() ? cell->GetRepresentativeCell()->GetClassName()
+                                                   : nullptr;
+  return name ? std::string(name) : "VTK cell type " + std::to_string(vtkType);
+}
+
+int cellDimension(int vtkType)
+{
+  vtkNew<vtkGenericCell> cell;
+  cell->SetCellType(vtkType);
+  return cell->GetCellDimension();
+}
+
+} // namespace
+
+bool HasOnlyNativeCells(vtkUnstructuredGrid* grid, std::string* others)
+{
+  std::map<int, vtkIdType> otherTypes;
+  const vtkIdType cells = grid->GetNumberOfCells();
+  std::map<int, int> dimensionOfType;
+  for (vtkIdType c = 0; c < cells; ++c)
+  {
+    const int type = grid->GetCellType(c);
+    sq::CellShape shape;
+    if (nativeShape(type, shape))
+    {
+      continue;
+    }
+    auto it = dimensionOfType.find(type);
+    if (it == dimensionOfType.end())
+    {
+      it = dimensionOfType.emplace(type, cellDimension(type)).first;
+    }
+    if (it->second == 3)
+    {
+      ++otherTypes[type];
+    }
+  }
+  if (others && !otherTypes.empty())
+  {
+    std::ostringstream text;
+    bool first = true;
+    for (const auto& [type, count] : otherTypes)
+    {
+      text << (first ? "" : ", ") << count << " " << cellTypeName(type);
+      first = false;
+    }
+    *others = text.str();
+  }
+  return otherTypes.empty();
+}
+
+vtkSmartPointer<vtkUnstructuredGrid> Tessellate(vtkUnstructuredGrid* grid, std::string& error)
+{
+  vtkNew<vtkDataSetTriangleFilter> tessellate;
+  tessellate->SetInputData(grid);
+  tessellate->TetrahedraOnlyOn();
+  tessellate->Update();
+  vtkSmartPointer<vtkUnstructuredGrid> result = tessellate->GetOutput();
+  std::string others;
+  if (!result || result->GetNumberOfCells() == 0)
+  {
+    error = "VTK's vtkDataSetTriangleFilter produced no tetrahedra from the grid's cells";
+    return nullptr;
+  }
+  if (!HasOnlyNativeCells(result, &others))
+  {
+    error = "VTK's vtkDataSetTriangleFilter left cells it cannot tessellate: " + others;
+    return nullptr;
+  }
+  return result;
+}
+
+GridConversion ConvertGrid(vtkUnstructuredGrid* grid)
+{
+  GridConversion out;
+  vtkPoints* points = grid->GetPoints();
+  const vtkIdType pointCount = points ? points->GetNumberOfPoints() : 0;
+  if (pointCount > std::numeric_limits<std::int32_t>::max())
+  {
+    out.error = "the grid has " + std::to_string(pointCount) +
+      " points; the renderer supports up to 2^31 - 1";
+    return out;
+  }
+  std::vector<glm::dvec3> world(static_cast<std::size_t>(pointCount));
+  for (vtkIdType i = 0; i < pointCount; ++i)
+  {
+    double p[3];
+    points->GetPoint(i, p);
+    world[i] = glm::dvec3(p[0], p[1], p[2]);
+  }
+  out.mesh.setWorldPoints(world);
+
+  const vtkIdType cellCount = grid->GetNumberOfCells();
+  out.sourceCellCount = cellCount;
+  out.mesh.cellShapes.reserve(cellCount);
+  out.mesh.connectivity.reserve(cellCount * 4);
+  out.mesh.cellOffsets.reserve(cellCount + 1);
+  vtkNew<vtkIdList> ids;
+  std::map<int, int> dimensionOfType;
+  std::map<int, vtkIdType> unsupported;
+  for (vtkIdType c = 0; c < cellCount; ++c)
+  {
+    const int type = grid->GetCellType(c);
+    sq::CellShape shape;
+    if (!nativeShape(type, shape))
+    {
+      auto it = dimensionOfType.find(type);
+      if (it == dimensionOfType.end())
+      {
+        it = dimensionOfType.emplace(type, cellDimension(type)).first;
+      }
+      if (it->second < 3)
+      {
+        ++out.skippedLowerDimensionalCells;
+      }
+      else
+      {
+        ++unsupported[type];
+      }
+      continue;
+    }
+    grid->GetCellPoints(c, ids);
+    if (ids->GetNumberOfIds() != sq::vertexCount(shape))
+    {
+      out.error = "cell " + std::to_string(c) + " (" + cellTypeName(type) + ") has " +
+        std::to_string(ids->GetNumberOfIds()) + " points, expected " +
+        std::to_string(sq::vertexCount(shape));
+      return out;
+    }
+    std::int32_t v[8];
+    for (int k = 0; k < sq::vertexCount(shape); ++k)
+    {
+      const vtkIdType id = ids->GetId(k);
+      if (id < 0 || id >= pointCount)
+      {
+        out.error = "cell " + std::to_string(c) + " refers to point " + std::to_string(id) +
+          ", but the grid has " + std::to_string(pointCount) + " points";
+        return out;
+      }
+      v[k] = static_cast<std::int32_t>(id);
+    }
+    if (type == VTK_VOXEL)
+    {
+      // A voxel numbers its points in x, y, z order; a hexahedron goes around each face.
+      std::swap(v[2], v[3]);
+      std::swap(v[6], v[7]);
+    }
+    out.mesh.addCell(shape, v);
+    out.sourceCells.push_back(c);
+  }
+  if (!unsupported.empty())
+  {
+    std::ostringstream text;
+    text << "the grid has 3D cells the renderer does not take directly:";
+    for (const auto& [type, count] : unsupported)
+    {
+      text << " " << count << " " << cellTypeName(type);
+    }
+    text << " (tessellate them into tetrahedra first)";
+    out.error = text.str();
+    return out;
+  }
+  if (out.mesh.cellCount() == 0)
+  {
+    out.error = "the grid has no 3D cells (" + std::to_string(cellCount) +
+      " cells, none of them tetrahedra, hexahedra, voxels, wedges or pyramids)";
+    return out;
+  }
+  const std::string problem = out.mesh.validate();
+  if (!problem.empty())
+  {
+    out.error = problem;
+  }
+  return out;
+}
+
+bool ConvertScalars(vtkDataArray* array, bool cellData, const GridConversion& grid,
+  int vectorMode, int vectorComponent, sq::ScalarField& field, std::string& error)
+{
+  if (!array)
+  {
+    error = "no scalar array";
+    return false;
+  }
+  const int components = array->GetNumberOfComponents();
+  const std::string name = array->GetName() ? array->GetName() : "(unnamed)";
+  if (vectorMode == COMPONENT && (vectorComponent < 0 || vectorComponent >= components))
+  {
+    error = "component " + std::to_string(vectorComponent) + " of array '" + name +
+      "' was asked for, but it has " + std::to_string(components) + " components";
+    return false;
+  }
+  const vtkIdType tuples = array->GetNumberOfTuples();
+  const vtkIdType expected =
+    cellData ? grid.sourceCellCount : static_cast<vtkIdType>(grid.mesh.pointCount());
+  if (tuples != expected)
+  {
+    error = std::string(cellData ? "cell" : "point") + " array '" + name + "' has " +
+      std::to_string(tuples) + " values, the grid needs " + std::to_string(expected);
+    return false;
+  }
+  auto scalarOf = [&](vtkIdType tuple) -> float {
+    if (components == 1)
+    {
+      return static_cast<float>(array->GetComponent(tuple, 0));
+    }
+    if (vectorMode == COMPONENT)
+    {
+      return static_cast<float>(array->GetComponent(tuple, vectorComponent));
+    }
+    double sum = 0.0;
+    for (int k = 0; k < components; ++k)
+    {
+      const double x = array->GetComponent(tuple, k);
+      sum += x * x;
+    }
+    return static_cast<float>(std::sqrt(sum));
+  };
+  std::vector<float> values;
+  if (cellData)
+  {
+    values.resize(grid.sourceCells.size());
+    for (std::size_t i = 0; i < values.size(); ++i)
+    {
+      values[i] = scalarOf(grid.sourceCells[i]);
+    }
+  }
+  else
+  {
+    values.resize(grid.mesh.pointCount());
+    for (std::size_t i = 0; i < values.size(); ++i)
+    {
+      values[i] = scalarOf(static_cast<vtkIdType>(i));
+    }
+  }
+  field.setValues(cellData ? sq::ScalarCentering::Cell : sq::ScalarCentering::Point,
+    std::move(values));
+  return true;
+}
+
+sq::TransferFunction ConvertTransferFunction(
+  vtkVolumeProperty* property, const double range[2], int tableSize)
+{
+  sq::TransferFunction tf;
+  tf.rangeMin = range[0];
+  tf.rangeMax = range[1];
+  tf.unitDistance = property->GetScalarOpacityUnitDistance(0);
+  tf.table.resize(tableSize);
+  // vtkColorTransferFunction::GetTable and vtkPiecewiseFunction::GetTable sample at
+  // range[0] + i (range[1] - range[0]) / (size - 1), the same abscissae as StepTable's lookup.
+  double hi = range[1] > range[0] ? range[1] : range[0] + 1.0;
+  std::vector<float> rgb(3 * tableSize), opacity(tableSize);
+  if (property->GetColorChannels(0) == 1)
+  {
+    std::vector<float> gray(tableSize);
+    property->GetGrayTransferFunction(0)->GetTable(range[0], hi, tableSize, gray.data());
+    for (int i = 0; i < tableSize; ++i)
+    {
+      rgb[3 * i] = rgb[3 * i + 1] = rgb[3 * i + 2] = gray[i];
+    }
+  }
+  else
+  {
+    property->GetRGBTransferFunction(0)->GetTable(range[0], hi, tableSize, rgb.data());
+  }
+  property->GetScalarOpacity(0)->GetTable(range[0], hi, tableSize, opacity.data());
+  for (int i = 0; i < tableSize; ++i)
+  {
+    tf.table[i] = glm::vec4(rgb[3 * i], rgb[3 * i + 1], rgb[3 * i + 2], opacity[i]);
+  }
+  return tf;
+}
+
+glm::dmat4 ToGlm(vtkMatrix4x4* matrix)
+{
+  glm::dmat4 m(1.0);
+  for (int row = 0; row < 4; ++row)
+  {
+    for (int col = 0; col < 4; ++col)
+    {
+      m[col][row] = matrix->GetElement(row, col);
+    }
+  }
+  return m;
+}
+
+} // namespace vtkSegmentQueryConversion

@@ -1,0 +1,86 @@
+/**
+ * @file vtkSegmentQueryConversion.h
+ * @brief From VTK data objects to the core's plain types (sq::Mesh, sq::ScalarField,
+ * sq::TransferFunction, matrices).
+ *
+ * The only place where VTK's cell types, arrays and properties are read; the core never sees a
+ * VTK type. Used by vtkSegmentQueryVolumeMapper, by sq-render and by the tests.
+ */
+#ifndef vtkSegmentQueryConversion_h
+#define vtkSegmentQueryConversion_h
+
+#include "sqSegmentQueryVolumeMapperModule.h" // for export macro
+
+#include "vtkSmartPointer.h"
+#include "vtkType.h"
+
+#include <string>
+#include <vector>
+
+#include <glm/mat4x4.hpp>
+
+#include "Mesh.h"
+#include "TransferFunction.h"
+
+class vtkDataArray;
+class vtkMatrix4x4;
+class vtkUnstructuredGrid;
+class vtkVolumeProperty;
+
+namespace vtkSegmentQueryConversion
+{
+
+/// The result of converting a grid's cells.
+struct GridConversion
+{
+  sq::Mesh mesh;
+  /// sourceCells[i] is the id, in the converted grid, of mesh cell i (for cell data).
+  std::vector<vtkIdType> sourceCells;
+  /// Number of cells of the converted grid (the length cell data must have).
+  vtkIdType sourceCellCount = 0;
+  /// 0D, 1D and 2D cells among the grid's cells: a volume mapper skips them.
+  vtkIdType skippedLowerDimensionalCells = 0;
+  /// Non-empty when the grid cannot be rendered: names the problem.
+  std::string error;
+};
+
+/// True when every 3D cell of `grid` is a linear tetrahedron, voxel, hexahedron, wedge or
+/// pyramid. Otherwise `firstOther` receives the name and count of the other 3D cells (quadratic
+/// cells, polyhedra, pentagonal and hexagonal prisms...).
+SQSEGMENTQUERYVOLUMEMAPPER_EXPORT bool HasOnlyNativeCells(
+  vtkUnstructuredGrid* grid, std::string* others = nullptr);
+
+/// Splits every 3D cell into linear tetrahedra with VTK's vtkDataSetTriangleFilter (as
+/// ParaView does before its unstructured volume mappers); point and cell data are carried over.
+/// Returns nullptr and sets `error` when VTK cannot tessellate a cell type.
+SQSEGMENTQUERYVOLUMEMAPPER_EXPORT vtkSmartPointer<vtkUnstructuredGrid> Tessellate(
+  vtkUnstructuredGrid* grid, std::string& error);
+
+/// Converts the grid's linear 3D cells (voxels reordered into hexahedra) and points. Other 3D
+/// cells give an error naming their type; lower-dimensional cells are skipped and counted.
+SQSEGMENTQUERYVOLUMEMAPPER_EXPORT GridConversion ConvertGrid(vtkUnstructuredGrid* grid);
+
+/// How a multi-component array becomes one scalar (vtkSmartVolumeMapper's VectorMode values).
+enum VectorMode
+{
+  MAGNITUDE = 0,
+  COMPONENT = 1,
+};
+
+/// Converts `array` (point data when cellData is false) for the converted grid. Returns false
+/// and sets `error` when the array does not fit the grid.
+SQSEGMENTQUERYVOLUMEMAPPER_EXPORT bool ConvertScalars(vtkDataArray* array, bool cellData,
+  const GridConversion& grid, int vectorMode, int vectorComponent, sq::ScalarField& field,
+  std::string& error);
+
+/// Samples the property's color (RGB or gray) and scalar-opacity functions over
+/// [range[0], range[1]] into a table of `tableSize` entries, with its unit distance.
+SQSEGMENTQUERYVOLUMEMAPPER_EXPORT sq::TransferFunction ConvertTransferFunction(
+  vtkVolumeProperty* property, const double range[2], int tableSize = 1024);
+
+/// vtkMatrix4x4 (row-major, column vectors) to GLM (column-major).
+SQSEGMENTQUERYVOLUMEMAPPER_EXPORT glm::dmat4 ToGlm(vtkMatrix4x4* matrix);
+
+} // namespace vtkSegmentQueryConversion
+
+#endif

@@ -1,0 +1,206 @@
+/**
+ * @class vtkSegmentQueryVolumeMapper
+ * @brief Volume mapper for unstructured grids with ray-guided segment query.
+ *
+ * Renders tetrahedral and mixed-cell grids (tetrahedra, hexahedra, voxels, wedges, pyramids;
+ * other 3D cells are tessellated into tetrahedra with vtkDataSetTriangleFilter) by ray casting.
+ * The grid's unique faces go into a ray-tracing acceleration structure. With segment query
+ * (Rajendiran, Sarton, Dischler, "Volume visualization with ray-guided segment query"), a short
+ * ray traced from a sample along the view direction finds the closest face, which names the
+ * cell holding the sample and the distance at which the ray leaves it: every sample in that
+ * cell is taken with one query. Point query (Wald et al. 2019), one query per sample, is
+ * available as the baseline.
+ *
+ * It reads the vtkVolumeProperty's color and scalar-opacity transfer functions and its
+ * ScalarOpacityUnitDistance (opacity / unit distance is the attenuation per unit length, as in
+ * vtkUnstructuredGridVolumeRayCastMapper), point or cell scalars chosen as for any
+ * vtkAbstractVolumeMapper (ScalarMode, SelectScalarArray), and opaque geometry in the scene
+ * through the depth buffer. The face structure is rebuilt only when the grid's points or cells
+ * change; new scalars or transfer functions alone do not rebuild it.
+ *
+ * @sa vtkUnstructuredGridVolumeRayCastMapper vtkUnstructuredGridVolumeZSweepMapper
+ * vtkProjectedTetrahedraMapper
+ */
+#ifndef vtkSegmentQueryVolumeMapper_h
+#define vtkSegmentQueryVolumeMapper_h
+
+#include "sqSegmentQueryVolumeMapperModule.h" // for export macro
+#include "vtkUnstructuredGridVolumeMapper.h"
+
+#include <memory> // for std::unique_ptr
+#include <string> // for std::string
+
+class vtkImageData;
+class vtkRayCastImageDisplayHelper;
+
+namespace sq
+{
+struct RenderStats;
+}
+
+class SQSEGMENTQUERYVOLUMEMAPPER_EXPORT vtkSegmentQueryVolumeMapper
+  : public vtkUnstructuredGridVolumeMapper
+{
+public:
+  static vtkSegmentQueryVolumeMapper* New();
+  vtkTypeMacro(vtkSegmentQueryVolumeMapper, vtkUnstructuredGridVolumeMapper);
+  void PrintSelf(ostream& os, vtkIndent indent) override;
+
+  enum TraversalMethods
+  {
+    SEGMENT_QUERY = 0, ///< the paper's method (default)
+    POINT_QUERY = 1, ///< one query per sample, the baseline
+  };
+
+  ///@{
+  /// How the cell holding each sample is found.
+  vtkSetClampMacro(TraversalMethod, int, SEGMENT_QUERY, POINT_QUERY);
+  vtkGetMacro(TraversalMethod, int);
+  void SetTraversalMethodToSegmentQuery() { this->SetTraversalMethod(SEGMENT_QUERY); }
+  void SetTraversalMethodToPointQuery() { this->SetTraversalMethod(POINT_QUERY); }
+  ///@}
+
+  enum Backends
+  {
+    BACKEND_AUTO = 0, ///< the best core available (Embree in this version)
+    BACKEND_EMBREE = 1, ///< Embree on the CPU
+  };
+
+  ///@{
+  /// Which ray-tracing core renders.
+  vtkSetClampMacro(Backend, int, BACKEND_AUTO, BACKEND_EMBREE);
+  vtkGetMacro(Backend, int);
+  ///@}
+
+  ///@{
+  /// Distance between samples along a ray, in the grid's units. 0 (the default) derives it
+  /// from the grid: AutomaticSampleDistanceFactor times the mean cell size (the cube root of
+  /// the grid's volume per cell).
+  vtkSetClampMacro(SampleDistance, double, 0.0, VTK_DOUBLE_MAX);
+  vtkGetMacro(SampleDistance, double);
+  vtkSetClampMacro(AutomaticSampleDistanceFactor, double, 1e-4, 1e4);
+  vtkGetMacro(AutomaticSampleDistanceFactor, double);
+  ///@}
+
+  /// The sample distance of the last render (SampleDistance, or the automatic one).
+  vtkGetMacro(LastSampleDistance, double);
+
+  /// Mean cell size of the current grid (0 before the first render): the cube root of the
+  /// rendered cells' total volume divided by their number.
+  double GetMeanCellSize();
+
+  ///@{
+  /// Pixels of the viewport per ray in x and y (as in vtkUnstructuredGridVolumeRayCastMapper).
+  /// With AutoAdjustSampleDistances on, it adapts between the minimum and maximum to meet the
+  /// volume's allocated render time (interactive renders).
+  vtkSetClampMacro(ImageSampleDistance, float, 0.1f, 100.0f);
+  vtkGetMacro(ImageSampleDistance, float);
+  vtkSetClampMacro(MinimumImageSampleDistance, float, 0.1f, 100.0f);
+  vtkGetMacro(MinimumImageSampleDistance, float);
+  vtkSetClampMacro(MaximumImageSampleDistance, float, 0.1f, 100.0f);
+  vtkGetMacro(MaximumImageSampleDistance, float);
+  vtkSetClampMacro(AutoAdjustSampleDistances, vtkTypeBool, 0, 1);
+  vtkGetMacro(AutoAdjustSampleDistances, vtkTypeBool);
+  vtkBooleanMacro(AutoAdjustSampleDistances, vtkTypeBool);
+  ///@}
+
+  ///@{
+  /// Let opaque geometry in the scene hide the volume behind it (on by default). The depth
+  /// buffer is read only when the renderer has rendered other props before the volume.
+  vtkSetClampMacro(IntermixIntersectingGeometry, vtkTypeBool, 0, 1);
+  vtkGetMacro(IntermixIntersectingGeometry, vtkTypeBool);
+  vtkBooleanMacro(IntermixIntersectingGeometry, vtkTypeBool);
+  ///@}
+
+  ///@{
+  /// A ray stops once its opacity reaches this (0.99, as VTK's ray cast mapper).
+  vtkSetClampMacro(EarlyRayTerminationOpacity, double, 0.01, 1.0);
+  vtkGetMacro(EarlyRayTerminationOpacity, double);
+  ///@}
+
+  enum VectorModes
+  {
+    MAGNITUDE = 0, ///< multi-component arrays by their magnitude (ParaView's default)
+    COMPONENT = 1, ///< one component, VectorComponent
+  };
+
+  ///@{
+  /// How a multi-component scalar array becomes one value (vtkSmartVolumeMapper's names).
+  vtkSetClampMacro(VectorMode, int, MAGNITUDE, COMPONENT);
+  vtkGetMacro(VectorMode, int);
+  vtkSetClampMacro(VectorComponent, int, 0, 3);
+  vtkGetMacro(VectorComponent, int);
+  ///@}
+
+  ///@{
+  /// Worker threads of the CPU core; 0 uses every hardware thread.
+  vtkSetClampMacro(NumberOfThreads, int, 0, 1024);
+  vtkGetMacro(NumberOfThreads, int);
+  ///@}
+
+  ///@{
+  /// Also produce an image of the number of queries made by each pixel's ray, colored blue (0)
+  /// to red (the frame's maximum), as in the paper's Figure 3.
+  vtkSetMacro(GenerateQueryCountImage, vtkTypeBool);
+  vtkGetMacro(GenerateQueryCountImage, vtkTypeBool);
+  vtkBooleanMacro(GenerateQueryCountImage, vtkTypeBool);
+  ///@}
+
+  /// The last query-count image (RGB, unsigned char, one pixel per ray), or nullptr.
+  vtkImageData* GetQueryCountImage();
+
+  /// The last frame's statistics as JSON (keys of sq-render's stats file).
+  std::string GetLastRenderStatisticsJSON();
+
+  /// The last frame's statistics (core type, see RenderTypes.h).
+  const sq::RenderStats& GetLastRenderStatistics() const;
+
+  ///@{
+  /// Figures of the last frame, one by one.
+  double GetLastRenderSeconds() const;
+  double GetLastBuildSeconds() const;
+  double GetLastQueriesPerRay() const;
+  vtkIdType GetLastLostRays() const;
+  vtkIdType GetLastNaNPixels() const;
+  ///@}
+
+  /// Number of times the face structure was built (tests use it to check that scalar or
+  /// transfer-function changes do not rebuild it).
+  vtkGetMacro(GeometryBuildCount, int);
+
+  /// The last error message, empty when the last render succeeded.
+  const char* GetLastErrorMessage();
+
+  void Render(vtkRenderer* ren, vtkVolume* vol) override;
+  void ReleaseGraphicsResources(vtkWindow* window) override;
+
+protected:
+  vtkSegmentQueryVolumeMapper();
+  ~vtkSegmentQueryVolumeMapper() override;
+
+  int TraversalMethod = SEGMENT_QUERY;
+  int Backend = BACKEND_AUTO;
+  double SampleDistance = 0.0;
+  double AutomaticSampleDistanceFactor = 0.5;
+  double LastSampleDistance = 0.0;
+  float ImageSampleDistance = 1.0f;
+  float MinimumImageSampleDistance = 1.0f;
+  float MaximumImageSampleDistance = 10.0f;
+  vtkTypeBool AutoAdjustSampleDistances = 0;
+  vtkTypeBool IntermixIntersectingGeometry = 1;
+  double EarlyRayTerminationOpacity = 0.99;
+  int VectorMode = MAGNITUDE;
+  int VectorComponent = 0;
+  int NumberOfThreads = 0;
+  vtkTypeBool GenerateQueryCountImage = 0;
+  int GeometryBuildCount = 0;
+
+private:
+  vtkSegmentQueryVolumeMapper(const vtkSegmentQueryVolumeMapper&) = delete;
+  void operator=(const vtkSegmentQueryVolumeMapper&) = delete;
+
+  class vtkInternals;
+  std::unique_ptr<vtkInternals> Internals;
+};
+
+#endif
