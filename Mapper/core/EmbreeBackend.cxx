@@ -155,6 +155,17 @@ void EmbreeBackend::setGeometry(std::shared_ptr<const MeshGeometry> geometry)
   buildSeconds_ = geometry_->faceSetSeconds + std::chrono::duration<double>(stop - start).count();
 }
 
+std::int32_t EmbreeBackend::findCell(const glm::dvec3& localPoint) const
+{
+  if (!scene_)
+  {
+    return -1;
+  }
+  const glm::vec3 direction = pointQueryDirection();
+  const QueryHit hit = EmbreeClosestHit{ scene_ }(localPoint, direction);
+  return hit.hit ? geometry_->faces.crossing(hit.triangle, direction).cellBefore : -1;
+}
+
 void EmbreeBackend::setScalars(std::shared_ptr<const ScalarField> field)
 {
   field_ = std::move(field);
@@ -259,6 +270,7 @@ void EmbreeBackend::renderTiles(const RenderRequest& request, RenderResult& resu
   context.table = &table;
   context.step = request.step;
   context.earlyTerminationOpacity = request.earlyTerminationOpacity;
+  context.faceTolerance = 1e-6 * glm::length(geometry_->boundsUpper - geometry_->boundsLower);
   const EmbreeClosestHit query{ scene_ };
 
   int threadCount = request.threads > 0 ? request.threads

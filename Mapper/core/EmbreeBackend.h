@@ -26,6 +26,10 @@ public:
   RenderResult render(const RenderRequest& request) override;
   void release() override;
 
+  /// Point query for one point of the mesh's local frame: the cell holding it, or -1 when it
+  /// is outside the mesh (or no geometry is set).
+  std::int32_t findCell(const glm::dvec3& localPoint) const;
+
   /// Bytes Embree allocated for the BVH (from its memory monitor), last build.
   std::size_t bvhBytes() const { return bvhBytes_; }
 

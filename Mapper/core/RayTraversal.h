@@ -40,6 +40,10 @@ struct TraversalContext
   const StepTable* table = nullptr;
   double step = 0.0;
   float earlyTerminationOpacity = 0.99f;
+  /// A query hit closer than this is a sample lying on the face it hit: float positions of the
+  /// mesh's local frame are good to ~1e-7 of its size, so 1e-6 of the bounding-box diagonal
+  /// (about 16 float ulps) separates "on the face" from "before the face".
+  double faceTolerance = 0.0;
 };
 
 struct RayOutcome
@@ -210,6 +214,15 @@ RayOutcome traceRay(const TraversalContext& context, const Query& query, const R
         {
           crossing = faces.crossing(hit.triangle, queryDirection);
           hitDistance = t + hit.distance;
+        }
+        if (crossing.cellBefore < 0 && crossing.cellAfter >= 0 &&
+          hit.distance <= context.faceTolerance)
+        {
+          // The sample lies on a face where the ray enters the mesh: it belongs to the cell
+          // behind the face, whose exit the cell's own faces give.
+          const CellExit exit = exitCell(geometry, crossing.cellAfter, ray, t);
+          crossing = { crossing.cellAfter, exit.cellAfter };
+          hitDistance = exit.distance;
         }
         if (crossing.cellBefore < 0 && cellAfterSegment >= 0)
         {

@@ -1,0 +1,275 @@
+#include "TestMeshes.h"
+
+#include <array>
+#include <map>
+#include <vector>
+
+namespace sqtest
+{
+
+namespace
+{
+
+// Builds meshes on a lattice of points, created on first use (so shared points are shared).
+class LatticeBuilder
+{
+public:
+  explicit LatticeBuilder(double spacing)
+    : spacing_(spacing)
+  {
+  }
+
+  /// Id of the lattice point (i, j, k) / 2: half-integer indices allow cube centres.
+  std::int32_t point(int i2, int j2, int k2)
+  {
+    const auto key = std::make_tuple(i2, j2, k2);
+    auto it = ids_.find(key);
+    if (it != ids_.end())
+    {
+      return it->second;
+    }
+    const std::int32_t id = static_cast<std::int32_t>(world_.size());
+    world_.emplace_back(0.5 * spacing_ * i2, 0.5 * spacing_ * j2, 0.5 * spacing_ * k2);
+    ids_.emplace(key, id);
+    return id;
+  }
+
+  /// Corner c (0..7, VTK hexahedron order) of the cube with lower corner (i, j, k).
+  std::int32_t corner(int i, int j, int k, int c)
+  {
+    static const int offsets[8][3] = { { 0, 0, 0 }, { 1, 0, 0 }, { 1, 1, 0 }, { 0, 1, 0 },
+      { 0, 0, 1 }, { 1, 0, 1 }, { 1, 1, 1 }, { 0, 1, 1 } };
+    return point(2 * (i + offsets[c][0]), 2 * (j + offsets[c][1]), 2 * (k + offsets[c][2]));
+  }
+
+  void hexahedron(int i, int j, int k)
+  {
+    std::int32_t v[8];
+    for (int c = 0; c < 8; ++c)
+    {
+      v[c] = corner(i, j, k, c);
+    }
+    cells_.push_back({ sq::CellShape::Hexahedron, { v[0], v[1], v[2], v[3], v[4], v[5], v[6], v[7] } });
+  }
+
+  // Two wedges split along the diagonal 0-2 of the cube's bottom face (and 4-6 on top).
+  void wedges(int i, int j, int k)
+  {
+    std::int32_t v[8];
+    for (int c = 0; c < 8; ++c)
+    {
+      v[c] = corner(i, j, k, c);
+    }
+    // VTK's wedge: (0, 1, 2) has its normal pointing away from (3, 4, 5).
+    cells_.push_back({ sq::CellShape::Wedge, { v[0], v[2], v[1], v[4], v[6], v[5] } });
+    cells_.push_back({ sq::CellShape::Wedge, { v[0], v[3], v[2], v[4], v[7], v[6] } });
+  }
+
+  // Six pyramids, one per face of the cube, apex at the cube's centre.
+  void pyramids(int i, int j, int k)
+  {
+    std::int32_t v[8];
+    for (int c = 0; c < 8; ++c)
+    {
+      v[c] = corner(i, j, k, c);
+    }
+    const std::int32_t apex = point(2 * i + 1, 2 * j + 1, 2 * k + 1);
+    // Bases wound so that their normal points at the apex (VTK's convention).
+    const int bases[6][4] = { { 0, 1, 2, 3 }, { 4, 7, 6, 5 }, { 0, 4, 5, 1 }, { 3, 2, 6, 7 },
+      { 0, 3, 7, 4 }, { 1, 5, 6, 2 } };
+    for (const auto& b : bases)
+    {
+      cells_.push_back({ sq::CellShape::Pyramid, { v[b[0]], v[b[1]], v[b[2]], v[b[3]], apex } });
+    }
+  }
+
+  // Kuhn's six tetrahedra around the diagonal 0-6: one per path 0 -> 6 along the axes.
+  void tetrahedra(int i, int j, int k)
+  {
+    std::int32_t v[8];
+    for (int c = 0; c < 8; ++c)
+    {
+      v[c] = corner(i, j, k, c);
+    }
+    const int paths[6][4] = { { 0, 1, 2, 6 }, { 0, 1, 5, 6 }, { 0, 3, 2, 6 }, { 0, 3, 7, 6 },
+      { 0, 4, 5, 6 }, { 0, 4, 7, 6 } };
+    static const int offsets[8][3] = { { 0, 0, 0 }, { 1, 0, 0 }, { 1, 1, 0 }, { 0, 1, 0 },
+      { 0, 0, 1 }, { 1, 0, 1 }, { 1, 1, 1 }, { 0, 1, 1 } };
+    for (const auto& p : paths)
+    {
+      // Keep VTK's positive orientation: det(x1 - x0, x2 - x0, x3 - x0) > 0.
+      auto at = [&](int c) { return glm::dvec3(offsets[c][0], offsets[c][1], offsets[c][2]); };
+      const glm::dvec3 a = at(p[1]) - at(p[0]), b = at(p[2]) - at(p[0]), c = at(p[3]) - at(p[0]);
+      const double det = a.x * (b.y * c.z - b.z * c.y) - a.y * (b.x * c.z - b.z * c.x) +
+        a.z * (b.x * c.y - b.y * c.x);
+      if (det > 0)
+        cells_.push_back({ sq::CellShape::Tetrahedron, { v[p[0]], v[p[1]], v[p[2]], v[p[3]] } });
+      else
+        cells_.push_back({ sq::CellShape::Tetrahedron, { v[p[0]], v[p[2]], v[p[1]], v[p[3]] } });
+    }
+  }
+
+  sq::Mesh finish(const glm::dvec3& lower = glm::dvec3(0.0))
+  {
+    sq::Mesh mesh;
+    std::vector<glm::dvec3> world = world_;
+    for (glm::dvec3& p : world)
+    {
+      p += lower;
+    }
+    mesh.setWorldPoints(world);
+    for (const Cell& c : cells_)
+    {
+      mesh.addCell(c.shape, c.ids.data());
+    }
+    return mesh;
+  }
+
+  void scaleAxes(const glm::dvec3& scale)
+  {
+    for (glm::dvec3& p : world_)
+    {
+      p *= scale;
+    }
+  }
+
+private:
+  struct Cell
+  {
+    sq::CellShape shape;
+    std::array<std::int32_t, 8> ids;
+  };
+  double spacing_;
+  std::map<std::tuple<int, int, int>, std::int32_t> ids_;
+  std::vector<glm::dvec3> world_;
+  std::vector<Cell> cells_;
+};
+
+} // namespace
+
+sq::Mesh singleCell(sq::CellShape shape, double size)
+{
+  std::vector<glm::dvec3> points;
+  switch (shape)
+  {
+    case sq::CellShape::Tetrahedron:
+      points = { { 0, 0, 0 }, { 1, 0, 0 }, { 0, 1, 0 }, { 0, 0, 1 } };
+      break;
+    case sq::CellShape::Hexahedron:
+      points = { { 0, 0, 0 }, { 1, 0, 0 }, { 1, 1, 0 }, { 0, 1, 0 }, { 0, 0, 1 }, { 1, 0, 1 },
+        { 1, 1, 1 }, { 0, 1, 1 } };
+      break;
+    case sq::CellShape::Wedge:
+      points = { { 0, 0, 0 }, { 0, 1, 0 }, { 1, 0, 0 }, { 0, 0, 1 }, { 0, 1, 1 }, { 1, 0, 1 } };
+      break;
+    case sq::CellShape::Pyramid:
+      points = { { 0, 0, 0 }, { 1, 0, 0 }, { 1, 1, 0 }, { 0, 1, 0 }, { 0.5, 0.5, 1 } };
+      break;
+  }
+  for (glm::dvec3& p : points)
+  {
+    p *= size;
+  }
+  sq::Mesh mesh;
+  mesh.setWorldPoints(points);
+  std::int32_t ids[8] = { 0, 1, 2, 3, 4, 5, 6, 7 };
+  mesh.addCell(shape, ids);
+  return mesh;
+}
+
+sq::Mesh twoTetrahedra()
+{
+  sq::Mesh mesh;
+  mesh.setWorldPoints({ { 0, 0, 0 }, { 1, 0, 0 }, { 0, 1, 0 }, { 0, 0, 1 }, { 1, 1, 1 } });
+  const std::int32_t a[4] = { 0, 1, 2, 3 };
+  // b shares face (1, 2, 3) with a, on the other side; both positively oriented.
+  const std::int32_t b[4] = { 1, 2, 3, 4 };
+  mesh.addCell(sq::CellShape::Tetrahedron, a);
+  mesh.addCell(sq::CellShape::Tetrahedron, b);
+  return mesh;
+}
+
+sq::Mesh boxOfHexahedra(int n, const glm::dvec3& lower, const glm::dvec3& upper)
+{
+  LatticeBuilder lattice(1.0);
+  for (int k = 0; k < n; ++k)
+    for (int j = 0; j < n; ++j)
+      for (int i = 0; i < n; ++i)
+        lattice.hexahedron(i, j, k);
+  lattice.scaleAxes((upper - lower) / static_cast<double>(n));
+  return lattice.finish(lower);
+}
+
+sq::Mesh boxOfTetrahedra(int n, const glm::dvec3& lower, const glm::dvec3& upper)
+{
+  LatticeBuilder lattice(1.0);
+  for (int k = 0; k < n; ++k)
+    for (int j = 0; j < n; ++j)
+      for (int i = 0; i < n; ++i)
+        lattice.tetrahedra(i, j, k);
+  lattice.scaleAxes((upper - lower) / static_cast<double>(n));
+  return lattice.finish(lower);
+}
+
+sq::Mesh mixedCells(int n)
+{
+  LatticeBuilder lattice(1.0 / n);
+  for (int k = 0; k < n; ++k)
+    for (int j = 0; j < n; ++j)
+      for (int i = 0; i < 3 * n; ++i)
+      {
+        if (i < n)
+          lattice.hexahedron(i, j, k);
+        else if (i < 2 * n)
+          lattice.wedges(i, j, k);
+        else
+          lattice.pyramids(i, j, k);
+      }
+  for (int k = n; k < 2 * n; ++k)
+    for (int j = 0; j < n; ++j)
+      for (int i = n; i < 2 * n; ++i)
+        lattice.tetrahedra(i, j, k);
+  return lattice.finish();
+}
+
+sq::Mesh uShape(int n)
+{
+  LatticeBuilder lattice(1.0 / n);
+  for (int k = 0; k < n; ++k)
+    for (int j = 0; j < 3 * n; ++j)
+      for (int i = 0; i < 3 * n; ++i)
+      {
+        const bool notch = i >= n && i < 2 * n && j >= n;
+        if (!notch)
+          lattice.hexahedron(i, j, k);
+      }
+  return lattice.finish();
+}
+
+std::vector<float> pointField(const sq::Mesh& mesh, const std::function<double(const glm::dvec3&)>& f)
+{
+  std::vector<float> values(mesh.pointCount());
+  for (std::size_t i = 0; i < values.size(); ++i)
+  {
+    values[i] = static_cast<float>(f(mesh.points[i] + mesh.origin));
+  }
+  return values;
+}
+
+std::vector<float> cellField(const sq::Mesh& mesh, const std::function<double(const glm::dvec3&)>& f)
+{
+  std::vector<float> values(mesh.cellCount());
+  for (std::size_t c = 0; c < values.size(); ++c)
+  {
+    glm::dvec3 centroid(0.0);
+    const int n = sq::vertexCount(mesh.cellShapes[c]);
+    for (int k = 0; k < n; ++k)
+    {
+      centroid += mesh.points[mesh.cellVertices(c)[k]];
+    }
+    values[c] = static_cast<float>(f(centroid / static_cast<double>(n) + mesh.origin));
+  }
+  return values;
+}
+
+} // namespace sqtest

@@ -1,0 +1,8 @@
+# Unit tests of the VTK-free core (GoogleTest).
+add_executable(sq_core_tests
+  TestAnalyticImages.cxx
+  TestCellInterpolation.cxx
+  TestFaceSet.cxx
+  TestTraversal.cxx)
+target_link_libraries(sq_core_tests PRIVATE sq_core sq_test_meshes GTest::gtest_main)
+gtest_discover_tests(sq_core_tests TEST_PREFIX "core." DISCOVERY_TIMEOUT 60)

@@ -1,0 +1,201 @@
+// Point location and the two traversal methods on meshes with known answers.
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "CellGeometry.h"
+#include "EmbreeBackend.h"
+#include "MeshGeometry.h"
+#include "TestMeshes.h"
+
+namespace
+{
+
+// Points drawn inside known cells are found in them; points outside are found in none.
+TEST(PointQuery, FindsTheCellHoldingAPointAndNothingOutside)
+{
+  const sq::Mesh source = sqtest::mixedCells(2);
+  auto geometry = sq::MeshGeometry::build(sq::Mesh(source));
+  sq::EmbreeBackend backend;
+  backend.setGeometry(geometry);
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> unit(0.1, 0.9);
+  for (std::size_t c = 0; c < source.cellCount(); ++c)
+  {
+    const sq::CellShape shape = source.cellShapes[c];
+    double w[8];
+    glm::dvec3 pc = sq::clampToParametricDomain(shape, glm::dvec3(unit(rng), unit(rng), unit(rng)));
+    if (shape != sq::CellShape::Hexahedron)
+      pc = 0.6 * pc + 0.4 * sq::parametricCenter(shape); // keep away from the faces of simplices
+    sq::shapeFunctions(shape, pc, w);
+    glm::dvec3 p(0.0);
+    for (int k = 0; k < sq::vertexCount(shape); ++k)
+      p += w[k] * source.points[source.cellVertices(c)[k]];
+    EXPECT_EQ(backend.findCell(p), static_cast<std::int32_t>(c)) << sq::cellShapeName(shape);
+  }
+  // Outside: beyond every side of the domain, and in the empty space beside the upper block.
+  for (const glm::dvec3& world : { glm::dvec3(-0.5, 0.5, 0.5), glm::dvec3(3.5, 0.5, 0.5),
+         glm::dvec3(1.5, -0.5, 0.5), glm::dvec3(0.5, 0.5, 1.5), glm::dvec3(2.5, 0.5, 1.5),
+         glm::dvec3(1.5, 0.5, 2.5) })
+  {
+    EXPECT_EQ(backend.findCell(world - source.origin), -1);
+  }
+}
+
+struct Scene
+{
+  std::shared_ptr<const sq::MeshGeometry> geometry;
+  sq::EmbreeBackend backend;
+  sq::RenderRequest request;
+};
+
+void setUp(Scene& scene, sq::Mesh mesh, double stepFraction)
+{
+  auto field = std::make_shared<sq::ScalarField>();
+  field->setValues(sq::ScalarCentering::Point, sqtest::pointField(mesh, [](const glm::dvec3& p) {
+    return std::sin(3.0 * p.x) + p.y * p.z;
+  }));
+  scene.geometry = sq::MeshGeometry::build(std::move(mesh));
+  scene.backend.setGeometry(scene.geometry);
+  scene.backend.setScalars(field);
+  sq::TransferFunction tf = sq::TransferFunction::ramp(field->rangeMin, field->rangeMax,
+    glm::vec3(0.1, 0.2, 0.9), glm::vec3(0.9, 0.3, 0.1), 0.05f, 0.9f);
+  tf.unitDistance = 0.5;
+  scene.backend.setTransferFunction(tf);
+  const glm::dvec3 lower = scene.geometry->boundsLower, upper = scene.geometry->boundsUpper;
+  const glm::dvec3 centre = 0.5 * (lower + upper);
+  const double radius = 0.5 * glm::length(upper - lower);
+  scene.request.camera = sq::Camera::lookAt(centre + radius * glm::dvec3(1.2, -2.1, 1.4), centre,
+    glm::dvec3(0, 0, 1), 30.0, 0.0, 0.1 * radius, 10.0 * radius, 48, 48);
+  scene.request.step = stepFraction * scene.geometry->meanCellSize;
+}
+
+// Segment and point query sample the same positions in the same cells: their images agree up
+// to float rounding of positions right at faces, where a sample may be given to either of the
+// two cells (same value for point data, to 1e-6). The largest difference allowed, 1e-4, is two
+// orders above what that rounding can change in an opacity-weighted sum of ~100 samples.
+TEST(Traversal, SegmentAndPointQueryGiveTheSameImage)
+{
+  for (int which = 0; which < 3; ++which)
+  {
+    Scene segment, point;
+    auto make = [&]() {
+      return which == 0 ? sqtest::mixedCells(3) : which == 1 ? sqtest::uShape(3)
+                                                            : sqtest::boxOfTetrahedra(5, glm::dvec3(0), glm::dvec3(1));
+    };
+    setUp(segment, make(), 0.25);
+    setUp(point, make(), 0.25);
+    segment.request.method = sq::TraversalMethod::Segment;
+    point.request.method = sq::TraversalMethod::Point;
+    const sq::RenderResult a = segment.backend.render(segment.request);
+    const sq::RenderResult b = point.backend.render(point.request);
+    double largest = 0.0;
+    for (std::size_t i = 0; i < a.rgba.size(); ++i)
+      for (int k = 0; k < 4; ++k)
+        largest = std::max(largest, double(std::abs(a.rgba[i][k] - b.rgba[i][k])));
+    EXPECT_LT(largest, 1e-4) << "mesh " << which;
+    EXPECT_EQ(a.stats.samplesTotal, b.stats.samplesTotal) << "mesh " << which;
+    EXPECT_EQ(a.stats.lostRays, 0u);
+    // One query per cell crossed (plus re-entries) instead of one per sample.
+    EXPECT_LT(a.stats.queriesTotal, b.stats.queriesTotal);
+  }
+}
+
+// The U shape's notch: rays that leave the mesh and come back in see both arms. A ray through
+// both arms at the notch's height crosses 2 units of mesh; its opacity must match that.
+TEST(Traversal, RaysReEnterNonConvexMeshes)
+{
+  sq::Mesh mesh = sqtest::uShape(2);
+  auto field = std::make_shared<sq::ScalarField>();
+  field->setValues(sq::ScalarCentering::Point, std::vector<float>(mesh.pointCount(), 1.0f));
+  const glm::dvec3 origin = mesh.origin;
+  auto geometry = sq::MeshGeometry::build(std::move(mesh));
+  sq::EmbreeBackend backend;
+  backend.setGeometry(geometry);
+  backend.setScalars(field);
+  const double tau = 1.0;
+  sq::TransferFunction tf = sq::TransferFunction::ramp(0, 1, glm::vec3(1), glm::vec3(1), 1.0f, 1.0f);
+  tf.unitDistance = 1.0 / tau;
+  backend.setTransferFunction(tf);
+  for (const sq::TraversalMethod method : { sq::TraversalMethod::Segment, sq::TraversalMethod::Point })
+  {
+    sq::RenderRequest request;
+    // Look along +x through y = 2.1 (the notch spans 1 < x < 2 there), z = 0.3: off the
+    // cells' face planes (rays lying in face planes are a case of their own).
+    const glm::dvec3 eye = glm::dvec3(-1.0, 2.1, 0.3) - origin;
+    request.camera = sq::Camera::lookAt(eye, eye + glm::dvec3(1, 0, 0), glm::dvec3(0, 0, 1), 0.0, 0.02,
+      0.5, 10.0, 1, 1);
+    request.method = method;
+    request.step = 1.0 / 256.0;
+    request.earlyTerminationOpacity = 1.0f;
+    const sq::RenderResult result = backend.render(request);
+    // Sampled length within one step per arm of the exact 2 (see the constant-block test).
+    EXPECT_NEAR(result.rgba[0].a, 1.0 - std::exp(-2.0 * tau), 2.0 * tau * request.step);
+    if (method == sq::TraversalMethod::Segment)
+    {
+      EXPECT_EQ(result.stats.cellsCrossed, 4u); // 2 cells per arm
+      EXPECT_EQ(result.stats.lostRays, 0u);
+    }
+  }
+}
+
+TEST(Traversal, CameraInsideTheMesh)
+{
+  sq::Mesh mesh = sqtest::boxOfTetrahedra(4, glm::dvec3(0), glm::dvec3(1));
+  auto field = std::make_shared<sq::ScalarField>();
+  field->setValues(sq::ScalarCentering::Point, std::vector<float>(mesh.pointCount(), 1.0f));
+  const glm::dvec3 origin = mesh.origin;
+  auto geometry = sq::MeshGeometry::build(std::move(mesh));
+  sq::EmbreeBackend backend;
+  backend.setGeometry(geometry);
+  backend.setScalars(field);
+  sq::TransferFunction tf = sq::TransferFunction::ramp(0, 1, glm::vec3(1), glm::vec3(1), 1.0f, 1.0f);
+  backend.setTransferFunction(tf);
+  sq::RenderRequest request;
+  // Eye at the box centre looking at +x with a tiny near plane: every ray starts inside a cell
+  // and runs to the face x = 1 at distance 0.5 / cos(angle to the axis).
+  const glm::dvec3 eye = glm::dvec3(0.5, 0.5, 0.5) - origin;
+  request.camera = sq::Camera::lookAt(eye, eye + glm::dvec3(1, 0, 0), glm::dvec3(0, 0, 1), 40.0, 0.0,
+    1e-3, 10.0, 16, 16);
+  request.step = 1.0 / 256.0;
+  request.earlyTerminationOpacity = 1.0f;
+  for (const sq::TraversalMethod method : { sq::TraversalMethod::Segment, sq::TraversalMethod::Point })
+  {
+    request.method = method;
+    const sq::RenderResult result = backend.render(request);
+    for (int y = 0; y < 16; ++y)
+      for (int x = 0; x < 16; ++x)
+      {
+        const sq::Ray ray = request.camera.pixelRay(x, y);
+        // Path from the ray origin (on the near plane) to the plane x = 1 - origin.x.
+        const double length = ((1.0 - origin.x) - ray.origin.x) / ray.direction.x;
+        EXPECT_NEAR(result.rgba[y * 16 + x].a, 1.0 - std::exp(-length), request.step);
+      }
+    EXPECT_EQ(result.stats.lostRays, 0u);
+  }
+}
+
+TEST(Backend, RejectsUnusableRequestsWithAMessage)
+{
+  Scene scene;
+  setUp(scene, sqtest::boxOfHexahedra(2, glm::dvec3(0), glm::dvec3(1)), 0.5);
+  sq::RenderRequest bad = scene.request;
+  bad.step = 0.0;
+  EXPECT_THROW(scene.backend.render(bad), std::invalid_argument);
+  bad = scene.request;
+  bad.camera.width = 0;
+  EXPECT_THROW(scene.backend.render(bad), std::invalid_argument);
+  bad = scene.request;
+  bad.step = 1e-12;
+  try
+  {
+    scene.backend.render(bad);
+    ADD_FAILURE() << "a step of 1e-12 on a unit box was accepted";
+  }
+  catch (const std::invalid_argument& e)
+  {
+    EXPECT_NE(std::string(e.what()).find("too small"), std::string::npos) << e.what();
+  }
+}
+
+} // namespace
