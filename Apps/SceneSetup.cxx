@@ -9,6 +9,7 @@
 #include "vtkDataSetReader.h"
 #include "vtkDataSetTriangleFilter.h"
 #include "vtkExodusIIReader.h"
+#include "vtkFloatArray.h"
 #include "vtkNew.h"
 #include "vtkPiecewiseFunction.h"
 #include "vtkPointData.h"
@@ -226,6 +227,24 @@ bool ChooseScalars(vtkUnstructuredGrid* grid, std::string& name, std::string& as
   error = "the mesh has no named " + (association.empty() ? std::string() : association + " ") +
     "data array to render";
   return false;
+}
+
+void AddDistanceToCenterArray(vtkUnstructuredGrid* grid)
+{
+  double b[6];
+  grid->GetBounds(b);
+  const double c[3] = { 0.5 * (b[0] + b[1]), 0.5 * (b[2] + b[3]), 0.5 * (b[4] + b[5]) };
+  vtkNew<vtkFloatArray> distance;
+  distance->SetName("DistanceToCenter");
+  distance->SetNumberOfTuples(grid->GetNumberOfPoints());
+  for (vtkIdType i = 0; i < grid->GetNumberOfPoints(); ++i)
+  {
+    double p[3];
+    grid->GetPoint(i, p);
+    distance->SetValue(i, static_cast<float>(std::sqrt((p[0] - c[0]) * (p[0] - c[0]) +
+      (p[1] - c[1]) * (p[1] - c[1]) + (p[2] - c[2]) * (p[2] - c[2]))));
+  }
+  grid->GetPointData()->AddArray(distance);
 }
 
 void ScalarRange(vtkUnstructuredGrid* grid, const std::string& name,

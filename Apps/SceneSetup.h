@@ -24,6 +24,10 @@ vtkSmartPointer<vtkUnstructuredGrid> ReadUnstructuredGrid(const std::string& pat
 bool ChooseScalars(vtkUnstructuredGrid* grid, std::string& name, std::string& association,
   std::string& error);
 
+/// Adds a point array "DistanceToCenter" (distance of each point from the centre of the grid's
+/// bounding box) for grids that carry no data, so their geometry can still be volume rendered.
+void AddDistanceToCenterArray(vtkUnstructuredGrid* grid);
+
 /// Range of the chosen array (magnitude for vectors, as the mapper reads it).
 void ScalarRange(vtkUnstructuredGrid* grid, const std::string& name,
   const std::string& association, double range[2]);

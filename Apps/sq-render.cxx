@@ -39,7 +39,8 @@ Renders INPUT (.vtu, legacy .vtk, ExodusII .ex2/.exo/.e) as a volume and writes 
 the frame's statistics.
 
   --array NAME               array to render (default: active point scalars, else the first
-                             point array, else the first cell array); vectors by magnitude
+                             point array, else the first cell array; a mesh with no arrays
+                             gets a generated DistanceToCenter point array); vectors by magnitude
   --association point|cell   where --array lives (default: either, point first)
   --method segment|point     segment query (default) or point query
   --backend embree           ray-tracing core (default embree)
@@ -210,8 +211,17 @@ int main(int argc, char* argv[])
   std::string arrayName = o.array, association = o.association;
   if (!sqapp::ChooseScalars(grid, arrayName, association, error))
   {
-    std::cerr << "sq-render: " << o.input << ": " << error << "\n";
-    return 2;
+    if (!o.array.empty())
+    {
+      std::cerr << "sq-render: " << o.input << ": " << error << "\n";
+      return 2;
+    }
+    // A mesh without data: render its shape with a generated field rather than refuse.
+    sqapp::AddDistanceToCenterArray(grid);
+    arrayName = "DistanceToCenter";
+    association = "point";
+    std::cerr << "sq-render: " << o.input
+              << " has no data arrays; rendering the generated point array DistanceToCenter\n";
   }
   double range[2];
   sqapp::ScalarRange(grid, arrayName, association, range);

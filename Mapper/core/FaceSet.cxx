@@ -48,6 +48,17 @@ int outwardVertices(const Mesh& mesh, const FaceRecord& record, std::int32_t* ou
   return size;
 }
 
+// True when `b` lists the same polygon as `a` in the same cyclic direction.
+bool sameCyclicOrder(const std::int32_t* a, const std::int32_t* b, int n)
+{
+  int start = 0;
+  while (start < n && a[start] != b[0])
+  {
+    ++start;
+  }
+  return start < n && a[(start + 1) % n] == b[1];
+}
+
 } // namespace
 
 FaceSet FaceSet::build(const Mesh& mesh)
@@ -102,7 +113,13 @@ FaceSet FaceSet::build(const Mesh& mesh)
   // 2. Match the records of each face.
   std::sort(records.begin(), records.end());
   std::vector<std::uint32_t> facesPerCell(cellCount, 0);
-  std::vector<std::pair<std::uint32_t, std::uint32_t>> cellFacePairs; // (cell, face)
+  struct CellFace
+  {
+    std::uint32_t cell;
+    std::uint32_t face;
+    std::int8_t outward;
+  };
+  std::vector<CellFace> cellFacePairs;
   cellFacePairs.reserve(records.size());
   for (std::size_t begin = 0; begin < records.size();)
   {
@@ -121,10 +138,19 @@ FaceSet FaceSet::build(const Mesh& mesh)
       set.statistics.nonManifoldFaces += 1;
     }
     const std::uint32_t faceIndex = static_cast<std::uint32_t>(set.faces.size());
-    for (std::size_t r = begin; r < std::min(end, begin + 2); ++r)
+    cellFacePairs.push_back({ static_cast<std::uint32_t>(records[begin].cell), faceIndex, 1 });
+    ++facesPerCell[records[begin].cell];
+    if (face.outerCell >= 0)
     {
-      cellFacePairs.emplace_back(static_cast<std::uint32_t>(records[r].cell), faceIndex);
-      ++facesPerCell[records[r].cell];
+      // The outer cell normally winds the face the other way round; the same way means the two
+      // cells lie on the same side of it.
+      std::int32_t other[4];
+      outwardVertices(mesh, records[begin + 1], other);
+      const bool sameWinding = sameCyclicOrder(face.vertices, other, face.vertexCount);
+      set.statistics.foldedFaces += sameWinding ? 1 : 0;
+      cellFacePairs.push_back(
+        { static_cast<std::uint32_t>(face.outerCell), faceIndex, std::int8_t(sameWinding ? 1 : -1) });
+      ++facesPerCell[face.outerCell];
     }
     (face.outerCell < 0 ? set.statistics.boundaryFaces : set.statistics.interiorFaces) += 1;
     set.faces.push_back(face);
@@ -178,16 +204,18 @@ FaceSet FaceSet::build(const Mesh& mesh)
     set.cellFaceOffsets[c + 1] = set.cellFaceOffsets[c] + facesPerCell[c];
   }
   set.cellFaces.resize(set.cellFaceOffsets.back());
+  set.cellFaceOutward.resize(set.cellFaceOffsets.back());
   std::vector<std::uint32_t> fill(set.cellFaceOffsets.begin(), set.cellFaceOffsets.end() - 1);
-  for (const auto& [cell, face] : cellFacePairs)
+  for (const CellFace& entry : cellFacePairs)
   {
-    set.cellFaces[fill[cell]++] = face;
+    set.cellFaceOutward[fill[entry.cell]] = entry.outward;
+    set.cellFaces[fill[entry.cell]++] = entry.face;
   }
 
   set.statistics.bytes = set.faces.size() * sizeof(Face) +
     set.triangles.size() * (sizeof(glm::u32vec3) + sizeof(std::uint32_t) + sizeof(glm::vec3)) +
     set.cellFaceOffsets.size() * sizeof(std::uint32_t) +
-    set.cellFaces.size() * sizeof(std::uint32_t) + set.cellRendered.size();
+    set.cellFaces.size() * (sizeof(std::uint32_t) + 1) + set.cellRendered.size();
   return set;
 }
 

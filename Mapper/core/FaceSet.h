@@ -37,6 +37,9 @@ struct FaceSetStatistics
   std::size_t boundaryFaces = 0;
   std::size_t interiorFaces = 0;
   std::size_t nonManifoldFaces = 0; ///< a third or later cell on one face; ignored
+  /// Interior faces whose two cells lie on the same side (an inverted cell folded over its
+  /// neighbour); the outer cell's own orientation is kept in cellFaceOutward.
+  std::size_t foldedFaces = 0;
   double renderedVolume = 0.0; ///< sum of |volume| of the rendered cells
   std::size_t bytes = 0; ///< memory held by the FaceSet's arrays
 };
@@ -67,6 +70,9 @@ public:
   /// dropped cells.
   std::vector<std::uint32_t> cellFaceOffsets;
   std::vector<std::uint32_t> cellFaces;
+  /// cellFaceOutward[k] is +1 where the normal of face cellFaces[k] points out of the cell, -1
+  /// where it points in (each cell's own winding decides, also across folded faces).
+  std::vector<std::int8_t> cellFaceOutward;
   /// false for cells dropped as degenerate.
   std::vector<std::uint8_t> cellRendered;
 

@@ -111,7 +111,7 @@ inline CellExit exitCell(
   for (std::uint32_t k = faces.cellFaceOffsets[cell]; k < faces.cellFaceOffsets[cell + 1]; ++k)
   {
     const Face& face = faces.faces[faces.cellFaces[k]];
-    const double sign = face.innerCell == cell ? 1.0 : -1.0;
+    const double sign = faces.cellFaceOutward[k];
     for (std::uint32_t t = face.firstTriangle; t < face.firstTriangle + face.triangleCount; ++t)
     {
       const glm::dvec3 normal = sign * glm::dvec3(faces.triangleNormals[t]);
@@ -133,6 +133,28 @@ inline CellExit exitCell(
   return exit;
 }
 
+/// True when `p` lies inside `cell` or within `tolerance` of it: on the inner side of the plane
+/// of each of the cell's face triangles (exact for convex cells with planar faces).
+inline bool cellContains(
+  const MeshGeometry& geometry, std::int32_t cell, const glm::dvec3& p, double tolerance)
+{
+  const FaceSet& faces = geometry.faces;
+  for (std::uint32_t k = faces.cellFaceOffsets[cell]; k < faces.cellFaceOffsets[cell + 1]; ++k)
+  {
+    const Face& face = faces.faces[faces.cellFaces[k]];
+    const double sign = faces.cellFaceOutward[k];
+    for (std::uint32_t t = face.firstTriangle; t < face.firstTriangle + face.triangleCount; ++t)
+    {
+      const glm::dvec3 normal = sign * glm::dvec3(faces.triangleNormals[t]);
+      if (glm::dot(normal, p - geometry.mesh.points[faces.triangles[t].x]) > tolerance)
+      {
+        return false;
+      }
+    }
+  }
+  return true;
+}
+
 /// Walks from `cell`, entered at `entry`, cell by cell along the ray until the cell holding
 /// distance `target` is found (returns it, with its exit) or the ray leaves the mesh (returns
 /// cell -1). Used only to check a query that claimed the ray is outside the mesh.
@@ -142,8 +164,8 @@ struct WalkResult
   CellExit exit;
 };
 
-inline WalkResult walkToDistance(
-  const MeshGeometry& geometry, std::int32_t cell, double entry, const Ray& ray, double target)
+inline WalkResult walkToDistance(const MeshGeometry& geometry, std::int32_t cell, double entry,
+  const Ray& ray, double target, double tolerance)
 {
   // A walk is a check, not a traversal: bound it so a pathological mesh cannot stall a ray.
   constexpr int MaxCells = 4096;
@@ -152,6 +174,12 @@ inline WalkResult walkToDistance(
     const CellExit exit = exitCell(geometry, cell, ray, entry);
     if (target < exit.distance)
     {
+      // The faces' labels led here; the cell's own planes must agree. They do not where an
+      // inverted neighbour folds over this cell: then the query's answer stands.
+      if (!cellContains(geometry, cell, ray.origin + target * ray.direction, tolerance))
+      {
+        return {};
+      }
       return { cell, exit };
     }
     entry = exit.distance;
@@ -229,10 +257,16 @@ RayOutcome traceRay(const TraversalContext& context, const Query& query, const R
           // The query says "outside", but the last face crossed led into a cell. Either the
           // ray left the mesh between samples (the walk reaches the boundary), or the query
           // slipped through a crack between triangles: a lost ray, recovered by the walk.
-          const WalkResult walk = walkToDistance(geometry, cellAfterSegment, segmentExit, ray, t);
+          const WalkResult walk = walkToDistance(geometry, cellAfterSegment, segmentExit, ray, t, context.faceTolerance);
           if (walk.cell >= 0)
           {
-            outcome.lost = true;
+            // A query that hit a face at or before the walked cell's exit reported the nearest
+            // face correctly: that face belongs to an unconnected cell touching or overlapping
+            // this one (a non-conforming interface, e.g. two parts in contact). Only a query
+            // that found nothing at all from inside a cell missed a face: a lost ray, unless the
+            // sample lies on the cell's exit face (float rounding put that hit behind it).
+            const bool onExitFace = walk.exit.distance - t <= context.faceTolerance;
+            outcome.lost = outcome.lost || (!hit.hit && !onExitFace);
             crossing = { walk.cell, walk.exit.cellAfter };
             hitDistance = walk.exit.distance;
           }
