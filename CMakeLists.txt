@@ -34,6 +34,7 @@ find_package(glm REQUIRED)
 find_package(embree 3.13 REQUIRED)
 find_package(VTK 9.1 REQUIRED COMPONENTS
   CommonCore CommonDataModel CommonExecutionModel CommonSystem FiltersCore FiltersGeneral FiltersExtraction
+  FiltersSources
   IOLegacy IOXML IOExodus IOImage RenderingCore RenderingVolume RenderingVolumeOpenGL2
   RenderingOpenGL2 InteractionStyle TestingRendering)
 

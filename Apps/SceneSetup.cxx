@@ -280,6 +280,11 @@ vtkSmartPointer<vtkVolumeProperty> DefaultProperty(
   return property;
 }
 
+double DefaultUnitDistance(vtkUnstructuredGrid* grid)
+{
+  return grid->GetLength() / 8.0; // GetLength: the bounding-box diagonal
+}
+
 double BoundingBoxCellSize(vtkUnstructuredGrid* grid)
 {
   double b[6];

@@ -40,6 +40,10 @@ void ScalarRange(vtkUnstructuredGrid* grid, const std::string& name,
 vtkSmartPointer<vtkVolumeProperty> DefaultProperty(
   const double range[2], double maxOpacity, double unitDistance);
 
+/// The default opacity unit distance: an eighth of the bounding-box diagonal, relative to the
+/// mesh's size (as ParaView's default is) so that a scaled mesh renders the same image.
+double DefaultUnitDistance(vtkUnstructuredGrid* grid);
+
 /// Mean cell size of a grid's 3D cells: cube root of (bounding box volume / 3D cell count).
 /// (The mapper's own figure uses the cells' volume; this one needs no face structure.)
 double BoundingBoxCellSize(vtkUnstructuredGrid* grid);

@@ -225,12 +225,8 @@ int main(int argc, char* argv[])
   }
   double range[2];
   sqapp::ScalarRange(grid, arrayName, association, range);
-  double bounds[6];
-  grid->GetBounds(bounds);
-  const double diagonal = std::sqrt((bounds[1] - bounds[0]) * (bounds[1] - bounds[0]) +
-    (bounds[3] - bounds[2]) * (bounds[3] - bounds[2]) + (bounds[5] - bounds[4]) * (bounds[5] - bounds[4]));
-  // Relative to the mesh's size, so that a scaled mesh renders the same image.
-  const double unitDistance = o.unitDistance > 0.0 ? o.unitDistance : diagonal / 8.0;
+  const double unitDistance =
+    o.unitDistance > 0.0 ? o.unitDistance : sqapp::DefaultUnitDistance(grid);
   vtkSmartPointer<vtkVolumeProperty> property = sqapp::DefaultProperty(range, o.opacity, unitDistance);
 
   vtkSmartPointer<vtkAbstractVolumeMapper> mapper;

@@ -6,3 +6,5 @@ target_include_directories(sq_test_meshes PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/Com
 target_link_libraries(sq_test_meshes PUBLIC sq_core)
 
 add_subdirectory(Core)
+add_subdirectory(Cxx)
+add_subdirectory(CLI)

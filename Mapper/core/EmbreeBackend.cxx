@@ -32,14 +32,59 @@ bool trackEmbreeMemory(void* userPtr, ssize_t bytes, bool /*post*/)
   return true;
 }
 
+// The query of both traversal methods: the closest face hit along a ray, with one rule for
+// ties. Where two unconnected cells touch (a crack of duplicated points, a non-conforming
+// interface), the exit face of the cell holding the query point and the entry face of its
+// neighbour coincide; the nearest of the two is a matter of float rounding, and taking the
+// entry face would call a point inside a cell "outside the mesh". So an exit face (a cell
+// before it) wins over an entry face (none before it) that is not closer by more than
+// `tieTolerance`. Entry faces are held back in the filter and compared after the traversal,
+// which then runs on at most to the exit face of the cell behind the entry face.
+struct ClosestHitContext
+{
+  RTCIntersectContext embree; // first member: Embree hands the filter a pointer to it
+  const FaceSet* faces = nullptr;
+  bool entryHit = false;
+  float entryDistance = 0.0f;
+  std::uint32_t entryTriangle = 0;
+};
+
+void holdBackEntryFaces(const RTCFilterFunctionNArguments* args)
+{
+  // rtcIntersect1 calls the filter with one ray (N == 1).
+  if (!args->valid[0])
+  {
+    return;
+  }
+  auto* context = reinterpret_cast<ClosestHitContext*>(args->context);
+  const std::uint32_t triangle = RTCHitN_primID(args->hit, args->N, 0);
+  const glm::vec3 direction(RTCRayN_dir_x(args->ray, args->N, 0),
+    RTCRayN_dir_y(args->ray, args->N, 0), RTCRayN_dir_z(args->ray, args->N, 0));
+  if (context->faces->crossing(triangle, direction).cellBefore >= 0)
+  {
+    return; // an exit face: Embree keeps it as the closest hit so far
+  }
+  const float distance = RTCRayN_tfar(args->ray, args->N, 0); // the candidate's distance
+  if (!context->entryHit || distance < context->entryDistance)
+  {
+    context->entryHit = true;
+    context->entryDistance = distance;
+    context->entryTriangle = triangle;
+  }
+  args->valid[0] = 0;
+}
+
 struct EmbreeClosestHit
 {
   RTCScene scene;
+  const FaceSet* faces;
+  float tieTolerance;
 
   QueryHit operator()(const glm::dvec3& origin, const glm::vec3& direction) const
   {
-    RTCIntersectContext context;
-    rtcInitIntersectContext(&context);
+    ClosestHitContext context;
+    rtcInitIntersectContext(&context.embree);
+    context.faces = faces;
     RTCRayHit rayHit;
     rayHit.ray.org_x = static_cast<float>(origin.x);
     rayHit.ray.org_y = static_cast<float>(origin.y);
@@ -56,11 +101,17 @@ struct EmbreeClosestHit
     rayHit.hit.geomID = RTC_INVALID_GEOMETRY_ID;
     rayHit.hit.primID = RTC_INVALID_GEOMETRY_ID;
     rayHit.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
-    rtcIntersect1(scene, &context, &rayHit);
+    rtcIntersect1(scene, &context.embree, &rayHit);
     QueryHit hit;
     hit.hit = rayHit.hit.geomID != RTC_INVALID_GEOMETRY_ID;
     hit.distance = rayHit.ray.tfar;
     hit.triangle = rayHit.hit.primID;
+    if (context.entryHit && (!hit.hit || context.entryDistance < hit.distance - tieTolerance))
+    {
+      hit.hit = true;
+      hit.distance = context.entryDistance;
+      hit.triangle = context.entryTriangle;
+    }
     return hit;
   }
 };
@@ -139,6 +190,7 @@ void EmbreeBackend::setGeometry(std::shared_ptr<const MeshGeometry> geometry)
     vertices[3 * i + 2] = static_cast<float>(mesh.points[i].z);
   }
   std::memcpy(indices, faces.triangles.data(), faces.triangles.size() * sizeof(glm::u32vec3));
+  rtcSetGeometryIntersectFilterFunction(triangles, holdBackEntryFaces);
   rtcCommitGeometry(triangles);
   rtcAttachGeometry(scene, triangles);
   rtcReleaseGeometry(triangles);
@@ -162,7 +214,7 @@ std::int32_t EmbreeBackend::findCell(const glm::dvec3& localPoint) const
     return -1;
   }
   const glm::vec3 direction = pointQueryDirection();
-  const QueryHit hit = EmbreeClosestHit{ scene_ }(localPoint, direction);
+  const QueryHit hit = EmbreeClosestHit{ scene_, &geometry_->faces, static_cast<float>(geometry_->faceTolerance()) }(localPoint, direction);
   return hit.hit ? geometry_->faces.crossing(hit.triangle, direction).cellBefore : -1;
 }
 
@@ -270,8 +322,8 @@ void EmbreeBackend::renderTiles(const RenderRequest& request, RenderResult& resu
   context.table = &table;
   context.step = request.step;
   context.earlyTerminationOpacity = request.earlyTerminationOpacity;
-  context.faceTolerance = 1e-6 * glm::length(geometry_->boundsUpper - geometry_->boundsLower);
-  const EmbreeClosestHit query{ scene_ };
+  context.faceTolerance = geometry_->faceTolerance();
+  const EmbreeClosestHit query{ scene_, &geometry_->faces, static_cast<float>(context.faceTolerance) };
 
   int threadCount = request.threads > 0 ? request.threads
                                         : static_cast<int>(std::thread::hardware_concurrency());

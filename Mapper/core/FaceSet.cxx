@@ -102,7 +102,8 @@ FaceSet FaceSet::build(const Mesh& mesh)
       {
         record.key[k] = static_cast<std::uint32_t>(ids[table.faces[f][k]]);
       }
-      std::sort(record.key.begin(), record.key.begin() + table.faceSize[f]);
+      // Unused slots hold NoVertex, the largest id, so they stay last.
+      std::sort(record.key.begin(), record.key.end());
       record.cell = static_cast<std::int32_t>(c);
       record.localFace = static_cast<std::uint8_t>(f);
       record.reversed = inverted ? 1 : 0;

@@ -4,6 +4,8 @@
 
 #include <memory>
 
+#include <glm/geometric.hpp>
+
 #include "FaceSet.h"
 #include "Mesh.h"
 
@@ -20,6 +22,12 @@ struct MeshGeometry
   /// The default sampling step is relative to it.
   double meanCellSize = 0.0;
   double faceSetSeconds = 0.0;
+
+  /// A query hit closer than this is a sample lying on the face it hit, and two hits closer
+  /// than this to each other are one place: float positions of the local frame are good to
+  /// ~1e-7 of the mesh's size, so 1e-6 of the bounding-box diagonal (about 16 float ulps)
+  /// separates "on the face" from "before the face".
+  double faceTolerance() const { return 1e-6 * glm::length(boundsUpper - boundsLower); }
 
   /// Validates `mesh` and builds its faces. Throws std::invalid_argument naming the problem
   /// when the mesh is invalid or has no renderable cell.

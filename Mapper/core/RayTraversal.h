@@ -40,9 +40,7 @@ struct TraversalContext
   const StepTable* table = nullptr;
   double step = 0.0;
   float earlyTerminationOpacity = 0.99f;
-  /// A query hit closer than this is a sample lying on the face it hit: float positions of the
-  /// mesh's local frame are good to ~1e-7 of its size, so 1e-6 of the bounding-box diagonal
-  /// (about 16 float ulps) separates "on the face" from "before the face".
+  /// MeshGeometry::faceTolerance(): a query hit closer than this is on the face it hit.
   double faceTolerance = 0.0;
 };
 

@@ -272,4 +272,28 @@ std::vector<float> cellField(const sq::Mesh& mesh, const std::function<double(co
   return values;
 }
 
+sq::Mesh detachCells(const sq::Mesh& mesh, const std::function<bool(std::size_t cell)>& detach)
+{
+  sq::Mesh out = mesh;
+  std::vector<std::int32_t> copyOf(mesh.points.size(), -1);
+  for (std::size_t c = 0; c < mesh.cellCount(); ++c)
+  {
+    if (!detach(c))
+    {
+      continue;
+    }
+    for (std::int64_t k = mesh.cellOffsets[c]; k < mesh.cellOffsets[c + 1]; ++k)
+    {
+      std::int32_t& id = out.connectivity[k];
+      if (copyOf[id] < 0)
+      {
+        copyOf[id] = static_cast<std::int32_t>(out.points.size());
+        out.points.push_back(mesh.points[id]);
+      }
+      id = copyOf[id];
+    }
+  }
+  return out;
+}
+
 } // namespace sqtest

@@ -33,6 +33,11 @@ sq::Mesh mixedCells(int n);
 /// [0,3]x[0,1], [0,1]x[1,3] and [2,3]x[1,3] (the notch [1,2]x[1,3] is empty).
 sq::Mesh uShape(int n);
 
+/// `mesh` with the points of the cells for which `detach(cell)` is true duplicated, so those
+/// cells touch the others without sharing their faces: a crack of coincident faces, as in
+/// meshes written without merging points.
+sq::Mesh detachCells(const sq::Mesh& mesh, const std::function<bool(std::size_t cell)>& detach);
+
 /// Point scalars f(p) for every point (world coordinates: local + origin).
 std::vector<float> pointField(const sq::Mesh& mesh, const std::function<double(const glm::dvec3&)>& f);
 

@@ -101,6 +101,39 @@ TEST(Traversal, SegmentAndPointQueryGiveTheSameImage)
   }
 }
 
+// Cells that touch without sharing points (a crack): the exit face of one and the entry face
+// of the other coincide, and a query from inside the first must not take the entry face and
+// call the sample outside. The cracked box renders as the connected one, by both methods.
+TEST(Traversal, CracksBetweenUnconnectedCellsAreNotHoles)
+{
+  for (int shape = 0; shape < 2; ++shape)
+  {
+    const sq::Mesh connected = shape == 0
+      ? sqtest::boxOfHexahedra(4, glm::dvec3(0), glm::dvec3(1))
+      : sqtest::boxOfTetrahedra(4, glm::dvec3(0), glm::dvec3(1));
+    // Detach every other cell: cracks everywhere, in all three axis directions.
+    const sq::Mesh cracked = sqtest::detachCells(connected, [](std::size_t c) { return c % 2 == 1; });
+    for (sq::TraversalMethod method : { sq::TraversalMethod::Segment, sq::TraversalMethod::Point })
+    {
+      Scene reference, scene;
+      setUp(reference, connected, 0.25);
+      setUp(scene, cracked, 0.25);
+      reference.request.method = scene.request.method = method;
+      const sq::RenderResult a = reference.backend.render(reference.request);
+      const sq::RenderResult b = scene.backend.render(scene.request);
+      double largest = 0.0;
+      for (std::size_t i = 0; i < a.rgba.size(); ++i)
+        for (int k = 0; k < 4; ++k)
+          largest = std::max(largest, double(std::abs(a.rgba[i][k] - b.rgba[i][k])));
+      // The same tolerance as SegmentAndPointQueryGiveTheSameImage: only samples right at the
+      // coincident faces may go to the other cell, with the same (continuous) value.
+      EXPECT_LT(largest, 1e-4) << "shape " << shape << " method " << int(method);
+      EXPECT_EQ(a.stats.samplesTotal, b.stats.samplesTotal) << "shape " << shape;
+      EXPECT_EQ(b.stats.lostRays, 0u);
+    }
+  }
+}
+
 // The U shape's notch: rays that leave the mesh and come back in see both arms. A ray through
 // both arms at the notch's height crosses 2 units of mesh; its opacity must match that.
 TEST(Traversal, RaysReEnterNonConvexMeshes)

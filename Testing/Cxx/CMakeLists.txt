@@ -1,0 +1,39 @@
+# Tests of vtkSegmentQueryVolumeMapper in real VTK pipelines and render windows.
+add_library(sq_vtk_test_scenes STATIC VtkTestScenes.cxx RegressionScene.cxx)
+target_include_directories(sq_vtk_test_scenes PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(sq_vtk_test_scenes PUBLIC sq_app_support sq_test_meshes GTest::gtest
+  VTK::TestingRendering VTK::FiltersSources)
+target_compile_definitions(sq_vtk_test_scenes PUBLIC SQ_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/Data")
+
+# GoogleTest: behaviour of the mapper (methods agree, VTK agreement, rebuilds, errors).
+add_executable(sq_mapper_tests TestMapperBehaviour.cxx)
+target_link_libraries(sq_mapper_tests PRIVATE sq_vtk_test_scenes GTest::gtest_main)
+vtk_module_autoinit(TARGETS sq_mapper_tests sq_vtk_test_scenes MODULES
+  VTK::RenderingOpenGL2 VTK::RenderingVolumeOpenGL2 VTK::InteractionStyle)
+gtest_discover_tests(sq_mapper_tests TEST_PREFIX "mapper." DISCOVERY_TIMEOUT 60)
+
+# VTK-style regression-image tests: one function per image, one driver (create_test_sourcelist),
+# each compared with Testing/Data/Baseline/<Test>.png by vtkRegressionTestImage. A failing or
+# new test writes its image to ${SQ_TEST_OUTPUT_DIR}; copy it into the baseline folder after
+# checking it by eye.
+set(sq_image_tests
+  TestTetMeshImage.cxx
+  TestHexMeshImage.cxx
+  TestMixedMeshImage.cxx
+  TestCellDataImage.cxx
+  TestNonConvexMeshImage.cxx
+  TestIntermixedGeometryImage.cxx)
+create_test_sourcelist(sq_image_driver_sources sq_image_tests_driver.cxx ${sq_image_tests})
+add_executable(sq_image_tests ${sq_image_driver_sources})
+target_link_libraries(sq_image_tests PRIVATE sq_vtk_test_scenes)
+vtk_module_autoinit(TARGETS sq_image_tests MODULES
+  VTK::RenderingOpenGL2 VTK::RenderingVolumeOpenGL2 VTK::InteractionStyle)
+set(SQ_TEST_OUTPUT_DIR "${CMAKE_BINARY_DIR}/Testing/Temporary")
+file(MAKE_DIRECTORY "${SQ_TEST_OUTPUT_DIR}")
+foreach(source IN LISTS sq_image_tests)
+  get_filename_component(name ${source} NAME_WE)
+  add_test(NAME image.${name}
+    COMMAND sq_image_tests ${name}
+      -V "${PROJECT_SOURCE_DIR}/Testing/Data/Baseline/${name}.png"
+      -T "${SQ_TEST_OUTPUT_DIR}")
+endforeach()

@@ -1,0 +1,356 @@
+// vtkSegmentQueryVolumeMapper in real VTK pipelines and render windows: traversal methods on
+// every bundled mesh, agreement with VTK's own ray cast mapper, what is rebuilt when, errors.
+#include <gtest/gtest.h>
+
+#include "SceneSetup.h"
+#include "VtkTestScenes.h"
+#include "vtkSegmentQueryConversion.h"
+#include "vtkSegmentQueryVolumeMapper.h"
+
+#include "EmbreeBackend.h"
+#include "MeshGeometry.h"
+#include "RenderTypes.h"
+#include "TestMeshes.h"
+
+#include "vtkActor.h"
+#include "vtkCamera.h"
+#include "vtkCellArray.h"
+#include "vtkCellData.h"
+#include "vtkCubeSource.h"
+#include "vtkDataArray.h"
+#include "vtkFloatArray.h"
+#include "vtkImageData.h"
+#include "vtkPiecewiseFunction.h"
+#include "vtkPointData.h"
+#include "vtkPoints.h"
+#include "vtkPolyDataMapper.h"
+#include "vtkProperty.h"
+#include "vtkRenderWindow.h"
+#include "vtkRenderer.h"
+#include "vtkUnstructuredGrid.h"
+#include "vtkUnstructuredGridVolumeRayCastMapper.h"
+#include "vtkVolume.h"
+#include "vtkVolumeProperty.h"
+
+#include <glm/geometric.hpp>
+
+#include <cmath>
+#include <limits>
+
+namespace
+{
+
+// Every mesh file of Data/ with 3D cells.
+const char* BundledMeshes[] = { "PentaHexa.vtk", "Quadratic_CylinderLinear.vtk",
+  "Quadratic_CylinderQuadratic.vtk", "VTKCellTypes.vtk", "a_grid.vtk", "hexa.vtk", "post.vtk",
+  "tetraMesh.vtk", "uGridEx.vtk", "ugrid.vtk", "Tetrahedron.vtu", "Wedge.vtu", "bluntfin_tet.vtu",
+  "can.vtu", "comb_tet.vtu", "polyhedron2pieces.vtu", "box-noglom.ex2", "disk_out_ref.ex2",
+  "biplane_rms_pressure_bs.exo", "mesh_fs8.exo" };
+
+struct CoreScene
+{
+  std::shared_ptr<const sq::MeshGeometry> geometry;
+  std::shared_ptr<sq::ScalarField> field = std::make_shared<sq::ScalarField>();
+  sq::EmbreeBackend backend;
+  sq::RenderRequest request;
+};
+
+// Converts a data file as the mapper does (tessellating cells the cores do not take) and
+// frames it with a perspective camera from an oblique direction.
+bool loadCoreScene(const std::string& name, CoreScene& scene, int size)
+{
+  vtkSmartPointer<vtkUnstructuredGrid> grid = sqtest::readData(name);
+  if (!grid)
+    return false;
+  std::string others, error;
+  if (!vtkSegmentQueryConversion::HasOnlyNativeCells(grid, &others))
+  {
+    grid = vtkSegmentQueryConversion::Tessellate(grid, error);
+    EXPECT_TRUE(grid) << name << ": " << error;
+    if (!grid)
+      return false;
+  }
+  std::string array, association;
+  if (!sqapp::ChooseScalars(grid, array, association, error))
+  {
+    sqapp::AddDistanceToCenterArray(grid);
+    array = "DistanceToCenter";
+    association = "point";
+  }
+  vtkSegmentQueryConversion::GridConversion conversion = vtkSegmentQueryConversion::ConvertGrid(grid);
+  EXPECT_TRUE(conversion.error.empty()) << name << ": " << conversion.error;
+  if (!conversion.error.empty())
+    return false;
+  const bool cellData = association == "cell";
+  vtkDataArray* scalars = cellData ? grid->GetCellData()->GetArray(array.c_str())
+                                   : grid->GetPointData()->GetArray(array.c_str());
+  EXPECT_TRUE(vtkSegmentQueryConversion::ConvertScalars(
+    scalars, cellData, conversion, vtkSegmentQueryConversion::MAGNITUDE, 0, *scene.field, error))
+    << name << ": " << error;
+  scene.geometry = sq::MeshGeometry::build(std::move(conversion.mesh));
+  scene.backend.setGeometry(scene.geometry);
+  scene.backend.setScalars(scene.field);
+  const glm::dvec3 lower = scene.geometry->boundsLower, upper = scene.geometry->boundsUpper;
+  const double diagonal = glm::length(upper - lower);
+  sq::TransferFunction tf = sq::TransferFunction::ramp(scene.field->rangeMin, scene.field->rangeMax,
+    glm::vec3(0.23f, 0.30f, 0.75f), glm::vec3(0.71f, 0.02f, 0.15f), 0.0f, 1.0f);
+  tf.unitDistance = diagonal / 8.0; // sq-render's default
+  scene.backend.setTransferFunction(tf);
+  const glm::dvec3 centre = 0.5 * (lower + upper);
+  scene.request.camera = sq::Camera::lookAt(centre + diagonal * glm::dvec3(0.9, -1.3, 0.8), centre,
+    glm::dvec3(0, 0, 1), 30.0, 0.0, 0.05 * diagonal, 5.0 * diagonal, size, size);
+  return true;
+}
+
+// Segment and point query take the same samples; a sample can only land in a different cell
+// where two cells meet, and there point data is continuous. Differences come from samples on
+// coincident faces of unconnected cells (cracks, non-conforming interfaces), which point query
+// may count as outside: they are bounded here by 2/255 in the mean and 1% of pixels over 8/255.
+TEST(BundledMeshes, SegmentAndPointQueryAgreeAndSegmentQueriesLess)
+{
+  for (const char* name : BundledMeshes)
+  {
+    CoreScene scene;
+    ASSERT_TRUE(loadCoreScene(name, scene, 64)) << name;
+    // A fine step: 8 samples per mean cell size, where segment query pays off (the paper's
+    // Tables 1 and 2 show the gain growing as the step shrinks).
+    scene.request.step = scene.geometry->meanCellSize / 8.0;
+    scene.request.method = sq::TraversalMethod::Segment;
+    const sq::RenderResult segment = scene.backend.render(scene.request);
+    scene.request.method = sq::TraversalMethod::Point;
+    const sq::RenderResult point = scene.backend.render(scene.request);
+
+    double sum = 0.0;
+    std::size_t over = 0;
+    for (std::size_t i = 0; i < segment.rgba.size(); ++i)
+    {
+      double largest = 0.0;
+      for (int k = 0; k < 4; ++k)
+        largest = std::max(largest, double(std::abs(segment.rgba[i][k] - point.rgba[i][k])));
+      sum += largest;
+      over += largest > 8.0 / 255.0 ? 1 : 0;
+    }
+    const double mean = sum / segment.rgba.size();
+    EXPECT_LT(mean, 2.0 / 255.0) << name;
+    EXPECT_LE(over, segment.rgba.size() / 100) << name;
+    EXPECT_EQ(segment.stats.lostRays, 0u) << name;
+    EXPECT_EQ(segment.stats.nanPixels, 0u) << name;
+    EXPECT_EQ(point.stats.nanPixels, 0u) << name;
+    EXPECT_EQ(segment.stats.samplesTotal >= point.stats.samplesTotal * 99 / 100, true) << name;
+    // With 8 samples per mean cell, one query per cell crossed is about 1/8 of one per sample;
+    // 1/3 leaves room for re-entries of non-convex meshes and for cells smaller than the mean.
+    const double ratio = double(segment.stats.queriesTotal) / double(point.stats.queriesTotal);
+    EXPECT_LT(ratio, 1.0 / 3.0) << name << ": segment " << segment.stats.queriesTotal
+                                << " vs point " << point.stats.queriesTotal;
+    std::cout << name << ": mean diff " << mean * 255.0 << "/255, query ratio " << ratio << "\n";
+  }
+}
+
+// The same tetrahedral mesh, camera and transfer function through VTK's
+// vtkUnstructuredGridVolumeRayCastMapper. It integrates each cell exactly (partial
+// pre-integration); we sample at 1/4 of the mean cell size, whose error bound is
+// tau * step per unit opacity (TestAnalyticImages) ~ 0.03 here, and both images are quantized
+// to 8 bits (1/255 each). Hence a mean difference under 2/255 and at most 2% of the pixels
+// over 12/255 (the silhouette, where VTK's and our ray origins differ by sub-pixel amounts).
+TEST(AgainstVtk, MatchesVtkUnstructuredGridVolumeRayCastMapper)
+{
+  vtkSmartPointer<vtkUnstructuredGrid> grid = sqtest::readData("bluntfin_tet.vtu");
+  ASSERT_TRUE(grid);
+  grid->GetPointData()->SetActiveScalars("Density");
+  double range[2];
+  grid->GetPointData()->GetArray("Density")->GetRange(range);
+  const double unitDistance = 0.5 * sqapp::BoundingBoxCellSize(grid) * 20.0;
+
+  vtkNew<vtkSegmentQueryVolumeMapper> ours;
+  ours->SetInputData(grid);
+  ours->SetAutomaticSampleDistanceFactor(0.25);
+  sqtest::VolumeScene a;
+  a.setUp(ours, range, unitDistance, 160, 160, 30.0, 20.0);
+  const std::vector<unsigned char> oursPixels = a.renderPixels();
+  EXPECT_STREQ(ours->GetLastErrorMessage(), "");
+
+  vtkNew<vtkUnstructuredGridVolumeRayCastMapper> theirs;
+  theirs->SetInputData(grid);
+  sqtest::VolumeScene b;
+  b.setUp(theirs, range, unitDistance, 160, 160, 30.0, 20.0);
+  const std::vector<unsigned char> theirPixels = b.renderPixels();
+
+  const sqtest::ImageDifference d = sqtest::compareImages(oursPixels, theirPixels, 12);
+  std::cout << "vs vtkUnstructuredGridVolumeRayCastMapper: mean " << d.mean << "/255, max "
+            << d.maximum << "/255, over 12/255: " << 100.0 * d.fractionOver << "%\n";
+  EXPECT_LT(d.mean, 2.0);
+  EXPECT_LT(d.fractionOver, 0.02);
+  // Not trivially equal because both are black: the volume covers a good part of the image.
+  std::size_t lit = 0;
+  for (std::size_t i = 0; i < theirPixels.size(); i += 3)
+    lit += (theirPixels[i] + theirPixels[i + 1] + theirPixels[i + 2]) > 30 ? 1 : 0;
+  EXPECT_GT(lit, theirPixels.size() / 3 / 5);
+}
+
+vtkSmartPointer<vtkUnstructuredGrid> smallGrid()
+{
+  return sqtest::toVtkGrid(sqtest::mixedCells(2), [](const glm::dvec3& p) { return p.x + p.z; });
+}
+
+TEST(Mapper, RebuildsTheFaceStructureOnlyWhenPointsOrCellsChange)
+{
+  vtkSmartPointer<vtkUnstructuredGrid> grid = smallGrid();
+  vtkNew<vtkSegmentQueryVolumeMapper> mapper;
+  mapper->SetInputData(grid);
+  sqtest::VolumeScene scene;
+  const double range[2] = { 0.0, 5.0 };
+  scene.setUp(mapper, range, 1.0, 64, 64, 20.0, 10.0);
+  const std::vector<unsigned char> first = scene.renderPixels();
+  EXPECT_EQ(mapper->GetGeometryBuildCount(), 1);
+
+  // New scalar values (a time step): no rebuild, but a different image.
+  vtkDataArray* field = grid->GetPointData()->GetArray("field");
+  for (vtkIdType i = 0; i < field->GetNumberOfTuples(); ++i)
+    field->SetTuple1(i, 5.0 - field->GetTuple1(i));
+  field->Modified();
+  const std::vector<unsigned char> second = scene.renderPixels();
+  EXPECT_EQ(mapper->GetGeometryBuildCount(), 1);
+  EXPECT_GT(sqtest::compareImages(first, second, 0).mean, 0.1);
+
+  // A new transfer function: no rebuild.
+  scene.property->GetScalarOpacity()->AddPoint(2.5, 0.9);
+  scene.renderPixels();
+  EXPECT_EQ(mapper->GetGeometryBuildCount(), 1);
+
+  // Moved points: rebuild.
+  double p[3];
+  grid->GetPoints()->GetPoint(0, p);
+  grid->GetPoints()->SetPoint(0, p[0] - 0.1, p[1], p[2]);
+  grid->GetPoints()->Modified();
+  scene.renderPixels();
+  EXPECT_EQ(mapper->GetGeometryBuildCount(), 2);
+
+  // After releasing graphics resources the mapper builds again on the next render.
+  mapper->ReleaseGraphicsResources(scene.window);
+  scene.renderPixels();
+  EXPECT_EQ(mapper->GetGeometryBuildCount(), 3);
+  EXPECT_STREQ(mapper->GetLastErrorMessage(), "");
+}
+
+TEST(Mapper, ImageSampleDistanceRendersFewerRays)
+{
+  vtkNew<vtkSegmentQueryVolumeMapper> mapper;
+  mapper->SetInputData(smallGrid());
+  mapper->GenerateQueryCountImageOn();
+  sqtest::VolumeScene scene;
+  const double range[2] = { 0.0, 5.0 };
+  scene.setUp(mapper, range, 1.0, 80, 60, 0.0, 0.0);
+  scene.renderPixels();
+  ASSERT_TRUE(mapper->GetQueryCountImage());
+  EXPECT_EQ(mapper->GetQueryCountImage()->GetDimensions()[0], 80);
+  mapper->SetImageSampleDistance(2.0f);
+  scene.renderPixels();
+  EXPECT_EQ(mapper->GetQueryCountImage()->GetDimensions()[0], 40);
+  EXPECT_EQ(mapper->GetQueryCountImage()->GetDimensions()[1], 30);
+  EXPECT_EQ(mapper->GetLastRenderStatistics().width, 40);
+}
+
+// An opaque box in front of part of the volume: where it is in front, the pixel is exactly
+// the box's (the volume behind it is cut by the depth buffer); elsewhere the volume shows.
+TEST(Mapper, OpaqueGeometryHidesTheVolumeBehindIt)
+{
+  vtkNew<vtkSegmentQueryVolumeMapper> mapper;
+  mapper->SetInputData(smallGrid());
+  sqtest::VolumeScene scene;
+  const double range[2] = { 0.0, 5.0 };
+  scene.setUp(mapper, range, 0.5, 96, 96, 0.0, 0.0);
+  // The camera looks down -z at the slab [0,3]x[0,1]x[0,2]; the box covers x in [0, 1.2]
+  // above the volume (z in [2.5, 3]).
+  vtkNew<vtkCubeSource> cube;
+  cube->SetBounds(-0.5, 1.2, -0.5, 1.5, 2.5, 3.0);
+  vtkNew<vtkPolyDataMapper> cubeMapper;
+  cubeMapper->SetInputConnection(cube->GetOutputPort());
+  vtkNew<vtkActor> box;
+  box->SetMapper(cubeMapper);
+  box->GetProperty()->SetColor(0.0, 1.0, 0.0);
+  box->GetProperty()->LightingOff();
+  scene.renderer->AddActor(box);
+  scene.renderer->ResetCamera();
+  scene.renderer->ResetCameraClippingRange();
+  const std::vector<unsigned char> withBox = scene.renderPixels();
+  box->VisibilityOff();
+  const std::vector<unsigned char> withoutBox = scene.renderPixels();
+  std::size_t hidden = 0, beside = 0, changedBeside = 0;
+  for (std::size_t i = 0; i < withBox.size(); i += 3)
+  {
+    const bool green = withBox[i] == 0 && withBox[i + 1] == 255 && withBox[i + 2] == 0;
+    const bool volumeThere = withoutBox[i] + withoutBox[i + 1] + withoutBox[i + 2] > 20;
+    if (green)
+    {
+      hidden += volumeThere ? 1 : 0;
+      continue;
+    }
+    beside += volumeThere ? 1 : 0;
+    // Beside the box the volume is composited exactly as without it (8-bit rounding: 1/255).
+    for (int k = 0; k < 3; ++k)
+      changedBeside += std::abs(int(withBox[i + k]) - int(withoutBox[i + k])) > 1 ? 1 : 0;
+  }
+  EXPECT_GT(hidden, 200u); // the box shows unblended where the volume lies behind it
+  EXPECT_GT(beside, 200u); // and the volume shows beside it,
+  EXPECT_EQ(changedBeside, 0u); // unchanged
+  EXPECT_EQ(mapper->GetLastRenderStatistics().nanPixels, 0u);
+}
+
+// Bad input: a clear message naming the problem, no crash, nothing drawn.
+TEST(Mapper, BadInputGivesAClearError)
+{
+  struct Case
+  {
+    const char* what;
+    vtkSmartPointer<vtkUnstructuredGrid> grid;
+    const char* expected;
+  };
+  std::vector<Case> cases;
+
+  cases.push_back({ "empty grid", vtkSmartPointer<vtkUnstructuredGrid>::New(), "empty" });
+
+  auto flat = vtkSmartPointer<vtkUnstructuredGrid>::New();
+  vtkNew<vtkPoints> pts;
+  pts->InsertNextPoint(0, 0, 0);
+  pts->InsertNextPoint(1, 0, 0);
+  pts->InsertNextPoint(0, 1, 0);
+  flat->SetPoints(pts);
+  vtkIdType tri[3] = { 0, 1, 2 };
+  flat->InsertNextCell(VTK_TRIANGLE, 3, tri);
+  vtkNew<vtkFloatArray> s;
+  s->SetName("s");
+  s->SetNumberOfTuples(3);
+  s->FillValue(1.0f);
+  flat->GetPointData()->SetScalars(s);
+  cases.push_back({ "no 3D cells", flat, "no 3D cells" });
+
+  auto noScalars = smallGrid();
+  noScalars->GetPointData()->Initialize();
+  noScalars->GetCellData()->Initialize();
+  cases.push_back({ "no scalars", noScalars, "no scalars" });
+
+  auto badIds = smallGrid();
+  vtkIdType outOfRange[4] = { 0, 1, 2, 100000 };
+  badIds->InsertNextCell(VTK_TETRA, 4, outOfRange);
+  cases.push_back({ "connectivity out of range", badIds, "refers to point 100000" });
+
+  auto nanPoint = smallGrid();
+  nanPoint->GetPoints()->SetPoint(3, std::numeric_limits<double>::quiet_NaN(), 0, 0);
+  cases.push_back({ "NaN coordinate", nanPoint, "non-finite" });
+
+  for (const Case& c : cases)
+  {
+    vtkNew<vtkSegmentQueryVolumeMapper> mapper;
+    mapper->SetInputData(c.grid);
+    sqtest::VolumeScene scene;
+    const double range[2] = { 0.0, 1.0 };
+    scene.setUp(mapper, range, 1.0, 32, 32, 0.0, 0.0);
+    const std::vector<unsigned char> pixels = scene.renderPixels();
+    const std::string message = mapper->GetLastErrorMessage();
+    EXPECT_NE(message.find(c.expected), std::string::npos) << c.what << ": '" << message << "'";
+    for (unsigned char v : pixels)
+      ASSERT_EQ(v, 0) << c.what << ": something was drawn";
+  }
+}
+
+} // namespace
