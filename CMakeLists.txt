@@ -3,15 +3,12 @@ project(SegmentQueryVolumeMapper VERSION 0.1.0 LANGUAGES C CXX
   DESCRIPTION "Ray-guided segment query volume mapper for unstructured grids (VTK, ParaView)")
 
 option(SQ_ENABLE_EMBREE "Build the Embree (CPU) core" ON)
-option(SQ_ENABLE_VULKAN "Build the Vulkan ray-query core" OFF)
+option(SQ_ENABLE_VULKAN "Build the Vulkan ray-query core (needs libvulkan-dev and glslang-tools)" ON)
 option(SQ_BUILD_PARAVIEW_PLUGIN "Build the ParaView plugin" OFF)
 option(SQ_BUILD_TESTING "Build the tests" ON)
 
 if(NOT SQ_ENABLE_EMBREE)
   message(FATAL_ERROR "SQ_ENABLE_EMBREE=OFF: the Embree core is the only core so far; enable it.")
-endif()
-if(SQ_ENABLE_VULKAN)
-  message(FATAL_ERROR "SQ_ENABLE_VULKAN: the Vulkan core is not part of this version yet.")
 endif()
 if(SQ_BUILD_PARAVIEW_PLUGIN)
   message(FATAL_ERROR "SQ_BUILD_PARAVIEW_PLUGIN: the ParaView plugin is not part of this version yet.")
@@ -32,6 +29,10 @@ set(CMAKE_ARCHIVE_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/${CMAKE_INSTALL_LIBDIR}"
 find_package(Threads REQUIRED)
 find_package(glm REQUIRED)
 find_package(embree 3.13 REQUIRED)
+if(SQ_ENABLE_VULKAN)
+  find_package(Vulkan REQUIRED)
+  find_program(SQ_GLSLANG_VALIDATOR glslangValidator REQUIRED)
+endif()
 find_package(VTK 9.1 REQUIRED COMPONENTS
   CommonCore CommonDataModel CommonExecutionModel CommonSystem FiltersCore FiltersGeneral FiltersExtraction
   FiltersSources

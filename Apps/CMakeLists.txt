@@ -13,3 +13,8 @@ target_link_libraries(sq-render PRIVATE sq_app_support)
 vtk_module_autoinit(TARGETS sq-render sq_app_support MODULES
   VTK::RenderingOpenGL2 VTK::RenderingVolumeOpenGL2 VTK::InteractionStyle)
 install(TARGETS sq-render RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+
+# The core's benchmark: no VTK, so it runs where only the core's libraries are.
+add_executable(sq-core-bench sq-core-bench.cxx)
+target_link_libraries(sq-core-bench PRIVATE sq_core)
+install(TARGETS sq-core-bench RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

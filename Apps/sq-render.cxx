@@ -7,6 +7,8 @@
 // Exit status: 0 rendered; 1 the renderer refused or failed; 2 bad arguments or unreadable input.
 
 #include "SceneSetup.h"
+#include "CoreMeshFile.h"
+#include "vtkSegmentQueryConversion.h"
 #include "vtkSegmentQueryVolumeMapper.h"
 
 #include "vtkAbstractVolumeMapper.h"
@@ -43,7 +45,11 @@ the frame's statistics.
                              gets a generated DistanceToCenter point array); vectors by magnitude
   --association point|cell   where --array lives (default: either, point first)
   --method segment|point     segment query (default) or point query
-  --backend embree           ray-tracing core (default embree)
+  --backend embree|vulkan|auto
+                             ray-tracing core (default embree); auto: Vulkan on a GPU with
+                             ray tracing, else Embree
+  --vulkan-device D          Vulkan device: index or part of its name (default: the first GPU
+                             with ray tracing, else lavapipe; also $SQ_VULKAN_DEVICE)
   --mapper ours|vtk-raycast|vtk-zsweep|vtk-projected
                              our mapper (default) or one of VTK's, same scene and camera
   --size WxH                 image size (default 512x512)
@@ -57,6 +63,8 @@ the frame's statistics.
   --out image.png            rendered image (default sq-render.png)
   --stats stats.json         statistics file (default: none; they are printed anyway)
   --query-image q.png        queries-per-pixel image (blue 0 to red max; ours only)
+  --export-core-mesh F       also write the mesh and array as the core sees them (the input
+                             of sq-core-bench, which runs without VTK)
 )";
 
 struct Options
@@ -66,6 +74,8 @@ struct Options
   std::string association;
   std::string method = "segment";
   std::string backend = "embree";
+  std::string vulkanDevice;
+  std::string exportCoreMesh;
   std::string mapper = "ours";
   int width = 512;
   int height = 512;
@@ -121,6 +131,8 @@ Options parseArguments(int argc, char* argv[])
     else if (arg == "--association") o.association = value();
     else if (arg == "--method") o.method = value();
     else if (arg == "--backend") o.backend = value();
+    else if (arg == "--vulkan-device") o.vulkanDevice = value();
+    else if (arg == "--export-core-mesh") o.exportCoreMesh = value();
     else if (arg == "--mapper") o.mapper = value();
     else if (arg == "--size")
     {
@@ -156,8 +168,8 @@ Options parseArguments(int argc, char* argv[])
   if (o.input.empty()) badArguments("no input file");
   if (o.method != "segment" && o.method != "point")
     badArguments("--method must be segment or point, got '" + o.method + "'");
-  if (o.backend != "embree")
-    badArguments("--backend must be embree (the only core of this version), got '" + o.backend + "'");
+  if (o.backend != "embree" && o.backend != "vulkan" && o.backend != "auto")
+    badArguments("--backend must be embree, vulkan or auto, got '" + o.backend + "'");
   if (o.mapper != "ours" && o.mapper != "vtk-raycast" && o.mapper != "vtk-zsweep" &&
     o.mapper != "vtk-projected")
     badArguments("--mapper must be ours, vtk-raycast, vtk-zsweep or vtk-projected, got '" + o.mapper + "'");
@@ -223,6 +235,18 @@ int main(int argc, char* argv[])
     std::cerr << "sq-render: " << o.input
               << " has no data arrays; rendering the generated point array DistanceToCenter\n";
   }
+  if (!o.exportCoreMesh.empty())
+  {
+    sq::Mesh coreMesh;
+    sq::ScalarField coreField;
+    if (!vtkSegmentQueryConversion::ConvertForCore(grid, arrayName, association == "cell", coreMesh,
+          coreField, error) ||
+      !sq::writeCoreMesh(o.exportCoreMesh, coreMesh, coreField, error))
+    {
+      std::cerr << "sq-render: --export-core-mesh: " << error << "\n";
+      return 2;
+    }
+  }
   double range[2];
   sqapp::ScalarRange(grid, arrayName, association, range);
   const double unitDistance =
@@ -236,7 +260,11 @@ int main(int argc, char* argv[])
     ours->SetInputData(grid);
     ours->SetTraversalMethod(o.method == "point" ? vtkSegmentQueryVolumeMapper::POINT_QUERY
                                                  : vtkSegmentQueryVolumeMapper::SEGMENT_QUERY);
-    ours->SetBackend(vtkSegmentQueryVolumeMapper::BACKEND_EMBREE);
+    ours->SetBackend(o.backend == "vulkan" ? vtkSegmentQueryVolumeMapper::BACKEND_VULKAN
+        : o.backend == "auto"              ? vtkSegmentQueryVolumeMapper::BACKEND_AUTO
+                                           : vtkSegmentQueryVolumeMapper::BACKEND_EMBREE);
+    if (!o.vulkanDevice.empty())
+      ours->SetVulkanDevice(o.vulkanDevice.c_str());
     ours->SetSampleDistance(o.step);
     ours->SetGenerateQueryCountImage(!o.queryImage.empty());
     mapper = ours;
@@ -280,7 +308,7 @@ int main(int argc, char* argv[])
     if (o.mapper == "ours" && ours->GetLastErrorMessage()[0] != '\0')
     {
       std::cerr << "sq-render: " << o.input << ": " << ours->GetLastErrorMessage() << "\n";
-      return 1;
+      return 2;
     }
   }
 

@@ -2,6 +2,7 @@
 
 #include "vtkCellArray.h"
 #include "vtkCellData.h"
+#include "vtkPointData.h"
 #include "vtkCellType.h"
 #include "vtkColorTransferFunction.h"
 #include "vtkDataArray.h"
@@ -327,6 +328,39 @@ glm::dmat4 ToGlm(vtkMatrix4x4* matrix)
     }
   }
   return m;
+}
+
+bool ConvertForCore(vtkUnstructuredGrid* grid, const std::string& arrayName, bool cellData,
+  sq::Mesh& mesh, sq::ScalarField& field, std::string& error)
+{
+  vtkSmartPointer<vtkUnstructuredGrid> converted = grid;
+  if (!HasOnlyNativeCells(grid))
+  {
+    converted = Tessellate(grid, error);
+    if (!converted)
+    {
+      return false;
+    }
+  }
+  GridConversion conversion = ConvertGrid(converted);
+  if (!conversion.error.empty())
+  {
+    error = conversion.error;
+    return false;
+  }
+  vtkDataArray* array = cellData ? converted->GetCellData()->GetArray(arrayName.c_str())
+                                 : converted->GetPointData()->GetArray(arrayName.c_str());
+  if (!array)
+  {
+    error = "no " + std::string(cellData ? "cell" : "point") + " array '" + arrayName + "'";
+    return false;
+  }
+  if (!ConvertScalars(array, cellData, conversion, MAGNITUDE, 0, field, error))
+  {
+    return false;
+  }
+  mesh = std::move(conversion.mesh);
+  return true;
 }
 
 } // namespace vtkSegmentQueryConversion

@@ -73,6 +73,13 @@ SQSEGMENTQUERYVOLUMEMAPPER_EXPORT bool ConvertScalars(vtkDataArray* array, bool 
   const GridConversion& grid, int vectorMode, int vectorComponent, sq::ScalarField& field,
   std::string& error);
 
+/// The whole conversion as the mapper does it, for tools and tests: tessellates when the grid
+/// has cells the core does not take, converts the cells and the named point or cell array
+/// (vectors by magnitude). False and `error` naming the problem when it cannot.
+SQSEGMENTQUERYVOLUMEMAPPER_EXPORT bool ConvertForCore(vtkUnstructuredGrid* grid,
+  const std::string& arrayName, bool cellData, sq::Mesh& mesh, sq::ScalarField& field,
+  std::string& error);
+
 /// Samples the property's color (RGB or gray) and scalar-opacity functions over
 /// [range[0], range[1]] into a table of `tableSize` entries, with its unit distance.
 SQSEGMENTQUERYVOLUMEMAPPER_EXPORT sq::TransferFunction ConvertTransferFunction(

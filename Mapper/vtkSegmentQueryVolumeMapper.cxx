@@ -4,6 +4,7 @@
 #include "vtkCellArray.h"
 #include "vtkDataArray.h"
 #include "vtkImageData.h"
+#include "vtkLogger.h"
 #include "vtkMatrix4x4.h"
 #include "vtkObjectFactory.h"
 #include "vtkPointData.h"
@@ -36,6 +37,8 @@ class vtkSegmentQueryVolumeMapper::vtkInternals
 {
 public:
   std::unique_ptr<sq::Backend> Backend;
+  int BackendRequest = -1; // the mapper's Backend setting the core was created for
+  std::string BackendDevice;
 
   // The face structure and what it was built from. The BVH is rebuilt only when the grid
   // object, its points or its cells change (DESIGN.md, layer 1).
@@ -83,7 +86,10 @@ vtkSegmentQueryVolumeMapper::vtkSegmentQueryVolumeMapper()
     vtkSmartPointer<vtkRayCastImageDisplayHelper>::Take(vtkRayCastImageDisplayHelper::New());
 }
 
-vtkSegmentQueryVolumeMapper::~vtkSegmentQueryVolumeMapper() = default;
+vtkSegmentQueryVolumeMapper::~vtkSegmentQueryVolumeMapper()
+{
+  this->SetVulkanDevice(nullptr);
+}
 
 double vtkSegmentQueryVolumeMapper::GetMeanCellSize()
 {
@@ -213,11 +219,29 @@ void vtkSegmentQueryVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
     const vtkMTimeType cellsTime =
       std::max(input->GetCells() ? input->GetCells()->GetMTime() : 0,
         input->GetCellTypesArray() ? input->GetCellTypesArray()->GetMTime() : 0);
-    const sq::BackendKind kind = sq::BackendKind::Embree; // the only core so far
-    if (!in.Backend || in.Backend->kind() != kind)
+    const std::string device = this->VulkanDevice ? this->VulkanDevice : "";
+    if (!in.Backend || in.BackendRequest != this->Backend || in.BackendDevice != device)
     {
-      in.Backend = sq::createBackend(kind);
+      in.Backend.reset();
       in.Geometry.reset();
+      in.Field.reset();
+      in.Property = nullptr;
+      if (this->Backend == BACKEND_AUTO)
+      {
+        std::string why;
+        in.Backend = sq::createAutomaticBackend(device, why);
+        if (!why.empty())
+        {
+          vtkLog(INFO, "vtkSegmentQueryVolumeMapper: rendering with Embree on the CPU (" << why << ")");
+        }
+      }
+      else
+      {
+        in.Backend = sq::createBackend(
+          this->Backend == BACKEND_VULKAN ? sq::BackendKind::Vulkan : sq::BackendKind::Embree, device);
+      }
+      in.BackendRequest = this->Backend;
+      in.BackendDevice = device;
     }
     if (!in.Geometry || in.GeometryGrid != input || in.GeometryPointsTime != pointsTime ||
       in.GeometryCellsTime != cellsTime)
@@ -430,7 +454,10 @@ void vtkSegmentQueryVolumeMapper::PrintSelf(ostream& os, vtkIndent indent)
   this->Superclass::PrintSelf(os, indent);
   os << indent << "TraversalMethod: "
      << (this->TraversalMethod == POINT_QUERY ? "point query" : "segment query") << "\n";
-  os << indent << "Backend: " << (this->Backend == BACKEND_EMBREE ? "embree" : "auto") << "\n";
+  os << indent << "Backend: "
+     << (this->Backend == BACKEND_EMBREE ? "embree" : this->Backend == BACKEND_VULKAN ? "vulkan" : "auto")
+     << "\n";
+  os << indent << "VulkanDevice: " << (this->VulkanDevice ? this->VulkanDevice : "(default)") << "\n";
   os << indent << "SampleDistance: " << this->SampleDistance << "\n";
   os << indent << "AutomaticSampleDistanceFactor: " << this->AutomaticSampleDistanceFactor << "\n";
   os << indent << "ImageSampleDistance: " << this->ImageSampleDistance << "\n";

@@ -62,14 +62,26 @@ public:
 
   enum Backends
   {
-    BACKEND_AUTO = 0, ///< the best core available (Embree in this version)
+    BACKEND_AUTO = 0, ///< Vulkan on a GPU with ray tracing, else Embree (the choice is logged)
     BACKEND_EMBREE = 1, ///< Embree on the CPU
+    BACKEND_VULKAN = 2, ///< Vulkan ray tracing: a GPU, or Mesa's lavapipe on the CPU
   };
 
   ///@{
-  /// Which ray-tracing core renders.
-  vtkSetClampMacro(Backend, int, BACKEND_AUTO, BACKEND_EMBREE);
+  /// Which ray-tracing core renders. BACKEND_VULKAN without a usable Vulkan device is an
+  /// error (nothing is drawn, GetLastErrorMessage says why); BACKEND_AUTO falls back to Embree.
+  vtkSetClampMacro(Backend, int, BACKEND_AUTO, BACKEND_VULKAN);
   vtkGetMacro(Backend, int);
+  void SetBackendToAuto() { this->SetBackend(BACKEND_AUTO); }
+  void SetBackendToEmbree() { this->SetBackend(BACKEND_EMBREE); }
+  void SetBackendToVulkan() { this->SetBackend(BACKEND_VULKAN); }
+  ///@}
+
+  ///@{
+  /// The Vulkan device: its index or part of its name; empty (default): $SQ_VULKAN_DEVICE,
+  /// else the first GPU with ray tracing, else lavapipe.
+  vtkSetStringMacro(VulkanDevice);
+  vtkGetStringMacro(VulkanDevice);
   ///@}
 
   ///@{
@@ -192,6 +204,7 @@ protected:
   int VectorMode = MAGNITUDE;
   int VectorComponent = 0;
   int NumberOfThreads = 0;
+  char* VulkanDevice = nullptr;
   vtkTypeBool GenerateQueryCountImage = 0;
   int GeometryBuildCount = 0;
 

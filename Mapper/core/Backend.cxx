@@ -1,8 +1,12 @@
 #include "Backend.h"
 
 #include <stdexcept>
+#include <vector>
 
 #include "EmbreeBackend.h"
+#ifdef SQ_HAVE_VULKAN
+#include "VulkanBackend.h"
+#endif
 
 namespace sq
 {
@@ -12,6 +16,7 @@ const char* backendKindName(BackendKind kind)
   switch (kind)
   {
     case BackendKind::Embree: return "embree";
+    case BackendKind::Vulkan: return "vulkan";
   }
   return "unknown";
 }
@@ -23,16 +28,87 @@ bool parseBackendKind(const std::string& text, BackendKind& kind)
     kind = BackendKind::Embree;
     return true;
   }
+  if (text == "vulkan")
+  {
+    kind = BackendKind::Vulkan;
+    return true;
+  }
   return false;
 }
 
-std::unique_ptr<Backend> createBackend(BackendKind kind)
+bool vulkanBuiltIn()
+{
+#ifdef SQ_HAVE_VULKAN
+  return true;
+#else
+  return false;
+#endif
+}
+
+std::unique_ptr<Backend> createBackend(BackendKind kind, const std::string& vulkanDevice)
 {
   switch (kind)
   {
     case BackendKind::Embree: return std::make_unique<EmbreeBackend>();
+    case BackendKind::Vulkan:
+#ifdef SQ_HAVE_VULKAN
+    {
+      VulkanOptions options;
+      options.device = vulkanDevice;
+      return std::make_unique<VulkanBackend>(options);
+    }
+#else
+      (void)vulkanDevice;
+      throw std::runtime_error("this build has no Vulkan core (configure with -DSQ_ENABLE_VULKAN=ON)");
+#endif
   }
   throw std::runtime_error("unknown backend");
+}
+
+std::unique_ptr<Backend> createAutomaticBackend(const std::string& vulkanDevice, std::string& why)
+{
+  why.clear();
+#ifdef SQ_HAVE_VULKAN
+  // Whether this machine has a GPU with ray tracing is asked once per process: every probe
+  // loads all the Vulkan drivers installed, which a mapper created per frame or per test
+  // should not pay for again.
+  static const std::string noGpu = []() -> std::string {
+    std::string error;
+    const std::vector<VulkanDeviceInfo> devices = VulkanBackend::listDevices(&error);
+    for (const VulkanDeviceInfo& d : devices)
+    {
+      if (d.usable() && d.isGpu())
+      {
+        return "";
+      }
+    }
+    if (!error.empty())
+    {
+      return error;
+    }
+    return devices.empty() ? "no Vulkan device" : "no GPU with Vulkan ray tracing (only CPU devices such as '" + devices.front().name + "')";
+  }();
+  if (!noGpu.empty() && vulkanDevice.empty())
+  {
+    why = noGpu;
+    return std::make_unique<EmbreeBackend>();
+  }
+  try
+  {
+    VulkanOptions options;
+    options.device = vulkanDevice;
+    options.requireGpu = true; // lavapipe works, but on a CPU Embree is the faster core
+    return std::make_unique<VulkanBackend>(options);
+  }
+  catch (const std::exception& e)
+  {
+    why = e.what();
+  }
+#else
+  (void)vulkanDevice;
+  why = "this build has no Vulkan core";
+#endif
+  return std::make_unique<EmbreeBackend>();
 }
 
 } // namespace sq

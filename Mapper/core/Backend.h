@@ -14,11 +14,12 @@ namespace sq
 
 enum class BackendKind
 {
-  Embree,
+  Embree, ///< Embree on the CPU
+  Vulkan, ///< Vulkan ray tracing on a GPU or on lavapipe
 };
 
 const char* backendKindName(BackendKind kind);
-/// Parses "embree"; false for anything else.
+/// Parses "embree" or "vulkan"; false for anything else.
 bool parseBackendKind(const std::string& text, BackendKind& kind);
 
 class Backend
@@ -42,7 +43,15 @@ public:
   virtual void release() = 0;
 };
 
-/// Creates a backend; throws std::runtime_error with the reason when it is not available.
-std::unique_ptr<Backend> createBackend(BackendKind kind);
+/// Creates a backend; throws std::runtime_error with the reason when it is not available
+/// (Vulkan: not built in, no driver, no ray-tracing device; `vulkanDevice` as VulkanOptions).
+std::unique_ptr<Backend> createBackend(BackendKind kind, const std::string& vulkanDevice = "");
+
+/// The backend "auto" stands for: Vulkan on a GPU with ray tracing, else Embree. `why` says
+/// why Vulkan was not taken (empty when it was).
+std::unique_ptr<Backend> createAutomaticBackend(const std::string& vulkanDevice, std::string& why);
+
+/// True when this build has the Vulkan core.
+bool vulkanBuiltIn();
 
 } // namespace sq

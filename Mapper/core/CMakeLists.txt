@@ -3,6 +3,7 @@
 add_library(sq_core STATIC
   Backend.cxx
   Camera.cxx
+  CoreMeshFile.cxx
   CellGeometry.cxx
   FaceSet.cxx
   Mesh.cxx
@@ -18,6 +19,32 @@ target_include_directories(sq_core PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/SegmentQueryVolumeMapper/core>)
 target_link_libraries(sq_core PUBLIC glm::glm embree Threads::Threads)
+
+if(SQ_ENABLE_VULKAN)
+  # The shaders of Shaders/ compiled to SPIR-V and embedded as uint32_t arrays (glslangValidator
+  # --vn writes a C header), so the library needs no shader files at run time.
+  set(sq_shader_dir "${PROJECT_SOURCE_DIR}/Shaders")
+  set(sq_shader_out "${CMAKE_CURRENT_BINARY_DIR}/shaders")
+  file(MAKE_DIRECTORY "${sq_shader_out}")
+  file(GLOB sq_shader_includes CONFIGURE_DEPENDS "${sq_shader_dir}/*.glsl" "${sq_shader_dir}/*.h")
+  set(sq_shader_headers)
+  foreach(shader TraverseRayQuery.comp TraversePipeline.rgen TraversePipeline.rahit
+      TraversePipeline.rchit TraversePipeline.rmiss)
+    string(REPLACE "." "_" symbol "${shader}")
+    set(header "${sq_shader_out}/${shader}.h")
+    add_custom_command(OUTPUT "${header}"
+      COMMAND "${SQ_GLSLANG_VALIDATOR}" -V --target-env vulkan1.2 -I${sq_shader_dir}
+        --vn ${symbol} -o "${header}" "${sq_shader_dir}/${shader}"
+      DEPENDS "${sq_shader_dir}/${shader}" ${sq_shader_includes}
+      COMMENT "Compiling ${shader} to SPIR-V"
+      VERBATIM)
+    list(APPEND sq_shader_headers "${header}")
+  endforeach()
+  target_sources(sq_core PRIVATE VulkanBackend.cxx ${sq_shader_headers})
+  target_include_directories(sq_core PRIVATE "${sq_shader_out}" "${sq_shader_dir}")
+  target_compile_definitions(sq_core PUBLIC SQ_HAVE_VULKAN)
+  target_link_libraries(sq_core PUBLIC Vulkan::Vulkan)
+endif()
 if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
   target_compile_options(sq_core PRIVATE -Wall -Wextra)
 endif()

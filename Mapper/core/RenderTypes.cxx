@@ -53,6 +53,7 @@ std::string RenderStats::toJson(const std::string& mapperName) const
   json.precision(9);
   json << "{\n"
        << "  \"backend\": \"" << backend << "\",\n"
+       << "  \"device\": \"" << (device.empty() ? "cpu" : device) << "\",\n"
        << "  \"method\": \"" << method << "\",\n"
        << "  \"mapper\": \"" << mapperName << "\",\n"
        << "  \"width\": " << width << ",\n"

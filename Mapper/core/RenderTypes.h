@@ -53,6 +53,7 @@ struct RenderStats
 {
   std::string backend;
   std::string method;
+  std::string device; ///< the Vulkan device's name (empty for Embree)
   int width = 0;
   int height = 0;
   double buildSeconds = 0.0; ///< faces + acceleration structure, last build

@@ -55,6 +55,11 @@ public:
     return entries_[i] + f * (entries_[j] - entries_[i]);
   }
 
+  /// The entries, the scalar at entry 0 and entries per scalar unit (for the GPU's copy).
+  const std::vector<glm::vec4>& entries() const { return entries_; }
+  double rangeMin() const { return rangeMin_; }
+  double scale() const { return scale_; }
+
   /// True where every entry of the table has zero opacity.
   bool fullyTransparent() const { return fullyTransparent_; }
 

@@ -7,15 +7,37 @@ set(sq_cli_script "${CMAKE_CURRENT_SOURCE_DIR}/RunSqRender.cmake")
 file(GLOB sq_bundled_meshes RELATIVE "${PROJECT_SOURCE_DIR}/Data"
   "${PROJECT_SOURCE_DIR}/Data/*.vtu" "${PROJECT_SOURCE_DIR}/Data/*.vtk"
   "${PROJECT_SOURCE_DIR}/Data/*.ex2" "${PROJECT_SOURCE_DIR}/Data/*.exo")
-foreach(mesh IN LISTS sq_bundled_meshes)
+set(sq_cli_backends embree)
+if(SQ_ENABLE_VULKAN)
+  list(APPEND sq_cli_backends vulkan)
+endif()
+foreach(backend IN LISTS sq_cli_backends)
   foreach(method segment point)
-    add_test(NAME cli.render.${method}.${mesh}
-      COMMAND ${CMAKE_COMMAND} -D SQ_RENDER=$<TARGET_FILE:sq-render>
-        -D INPUT=${PROJECT_SOURCE_DIR}/Data/${mesh} -D OUTPUT_DIR=${sq_cli_out}/${method}
-        -D EXPECT_EXIT=0 "-D EXTRA_ARGS=--method ${method}" -P ${sq_cli_script})
+    file(MAKE_DIRECTORY "${sq_cli_out}/${backend}_${method}")
+    foreach(mesh IN LISTS sq_bundled_meshes)
+      add_test(NAME cli.render.${backend}.${method}.${mesh}
+        COMMAND ${CMAKE_COMMAND} -D SQ_RENDER=$<TARGET_FILE:sq-render>
+          -D INPUT=${PROJECT_SOURCE_DIR}/Data/${mesh} -D OUTPUT_DIR=${sq_cli_out}/${backend}_${method}
+          -D EXPECT_EXIT=0 -D EXPECT_BACKEND=${backend}
+          "-D EXTRA_ARGS=--method ${method} --backend ${backend}" -P ${sq_cli_script})
+    endforeach()
   endforeach()
 endforeach()
-file(MAKE_DIRECTORY "${sq_cli_out}/segment" "${sq_cli_out}/point")
+
+if(SQ_ENABLE_VULKAN)
+  # No Vulkan driver at all (the loader is pointed at a driver file that does not exist):
+  # --backend vulkan is an error that says so, --backend auto falls back to Embree.
+  add_test(NAME cli.vulkan.no_driver_is_an_error
+    COMMAND ${CMAKE_COMMAND} -D SQ_RENDER=$<TARGET_FILE:sq-render>
+      -D INPUT=${PROJECT_SOURCE_DIR}/Data/tetraMesh.vtk -D OUTPUT_DIR=${sq_cli_out} -D EXPECT_EXIT=2
+      "-D EXTRA_ARGS=--backend vulkan" -D EXPECT_MESSAGE=Vulkan -P ${sq_cli_script})
+  add_test(NAME cli.vulkan.no_driver_auto_falls_back
+    COMMAND ${CMAKE_COMMAND} -D SQ_RENDER=$<TARGET_FILE:sq-render>
+      -D INPUT=${PROJECT_SOURCE_DIR}/Data/tetraMesh.vtk -D OUTPUT_DIR=${sq_cli_out} -D EXPECT_EXIT=0
+      -D EXPECT_BACKEND=embree "-D EXTRA_ARGS=--backend auto" -P ${sq_cli_script})
+  set_tests_properties(cli.vulkan.no_driver_is_an_error cli.vulkan.no_driver_auto_falls_back
+    PROPERTIES ENVIRONMENT "VK_DRIVER_FILES=${CMAKE_CURRENT_BINARY_DIR}/no_such_icd.json;VK_ICD_FILENAMES=${CMAKE_CURRENT_BINARY_DIR}/no_such_icd.json")
+endif()
 
 add_test(NAME cli.error.missing_file
   COMMAND ${CMAKE_COMMAND} -D SQ_RENDER=$<TARGET_FILE:sq-render>

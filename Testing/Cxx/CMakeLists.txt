@@ -30,10 +30,18 @@ vtk_module_autoinit(TARGETS sq_image_tests MODULES
   VTK::RenderingOpenGL2 VTK::RenderingVolumeOpenGL2 VTK::InteractionStyle)
 set(SQ_TEST_OUTPUT_DIR "${CMAKE_BINARY_DIR}/Testing/Temporary")
 file(MAKE_DIRECTORY "${SQ_TEST_OUTPUT_DIR}")
+set(sq_image_backends embree)
+if(SQ_ENABLE_VULKAN)
+  list(APPEND sq_image_backends vulkan)
+endif()
 foreach(source IN LISTS sq_image_tests)
   get_filename_component(name ${source} NAME_WE)
-  add_test(NAME image.${name}
-    COMMAND sq_image_tests ${name}
-      -V "${PROJECT_SOURCE_DIR}/Testing/Data/Baseline/${name}.png"
-      -T "${SQ_TEST_OUTPUT_DIR}")
+  foreach(backend IN LISTS sq_image_backends)
+    file(MAKE_DIRECTORY "${SQ_TEST_OUTPUT_DIR}/${backend}")
+    add_test(NAME image.${backend}.${name}
+      COMMAND sq_image_tests ${name}
+        -V "${PROJECT_SOURCE_DIR}/Testing/Data/Baseline/${name}.png"
+        -T "${SQ_TEST_OUTPUT_DIR}/${backend}")
+    set_tests_properties(image.${backend}.${name} PROPERTIES ENVIRONMENT "SQ_TEST_BACKEND=${backend}")
+  endforeach()
 endforeach()

@@ -17,6 +17,7 @@
 #include "vtkVolume.h"
 #include "vtkVolumeProperty.h"
 
+#include <cstdlib>
 #include <iostream>
 
 namespace sqtest
@@ -49,6 +50,11 @@ int RenderAndCompare(int argc, char* argv[], const RegressionScene& scene)
 
   vtkNew<vtkSegmentQueryVolumeMapper> mapper;
   mapper->SetInputData(scene.grid);
+  // The same images and baselines serve both cores: ctest runs each test once per backend.
+  const char* backend = std::getenv("SQ_TEST_BACKEND");
+  mapper->SetBackend(backend && std::string(backend) == "vulkan"
+      ? vtkSegmentQueryVolumeMapper::BACKEND_VULKAN
+      : vtkSegmentQueryVolumeMapper::BACKEND_EMBREE);
   mapper->SetScalarMode(scene.cellData ? VTK_SCALAR_MODE_USE_CELL_FIELD_DATA
                                        : VTK_SCALAR_MODE_USE_POINT_FIELD_DATA);
   mapper->SelectScalarArray(scalars->GetName());

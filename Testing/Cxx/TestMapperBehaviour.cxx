@@ -8,6 +8,9 @@
 #include "vtkSegmentQueryVolumeMapper.h"
 
 #include "EmbreeBackend.h"
+#ifdef SQ_HAVE_VULKAN
+#include "VulkanBackend.h"
+#endif
 #include "MeshGeometry.h"
 #include "RenderTypes.h"
 #include "TestMeshes.h"
@@ -145,6 +148,121 @@ TEST(BundledMeshes, SegmentAndPointQueryAgreeAndSegmentQueriesLess)
     std::cout << name << ": mean diff " << mean * 255.0 << "/255, query ratio " << ratio << "\n";
   }
 }
+
+#ifdef SQ_HAVE_VULKAN
+// The Vulkan core against the Embree core on every bundled mesh, both methods, with the
+// validation layer on: same images, same query counts, and no validation message.
+// The GPU builds each ray from a float matrix where the CPU uses doubles, so a sample lying
+// within float rounding (~1e-7 of the mesh size) of a face or of the mesh boundary can fall on
+// the other side: allowed are a mean difference of 0.5/255, 1% of pixels over 8/255 and 0.5%
+// more or fewer rays and queries.
+TEST(VulkanBackend, MatchesEmbreeOnEveryBundledMesh)
+{
+  sq::VulkanOptions options;
+  options.validation = true;
+  std::unique_ptr<sq::VulkanBackend> vulkan;
+  try
+  {
+    vulkan = std::make_unique<sq::VulkanBackend>(options);
+  }
+  catch (const std::exception& e)
+  {
+    FAIL() << "no Vulkan ray-tracing device (lavapipe from mesa-vulkan-drivers >= 23): " << e.what();
+  }
+  std::cout << "Vulkan device: " << vulkan->device().name << " ("
+            << sq::vulkanQueryPathName(vulkan->queryPath()) << ")\n";
+  for (const char* name : BundledMeshes)
+  {
+    CoreScene scene;
+    ASSERT_TRUE(loadCoreScene(name, scene, 64)) << name;
+    vulkan->setGeometry(scene.geometry);
+    vulkan->setScalars(scene.field);
+    sq::TransferFunction tf = sq::TransferFunction::ramp(scene.field->rangeMin,
+      scene.field->rangeMax, glm::vec3(0.23f, 0.30f, 0.75f), glm::vec3(0.71f, 0.02f, 0.15f), 0.0f, 1.0f);
+    tf.unitDistance = glm::length(scene.geometry->boundsUpper - scene.geometry->boundsLower) / 8.0;
+    vulkan->setTransferFunction(tf);
+    scene.request.step = scene.geometry->meanCellSize / 2.0;
+    for (sq::TraversalMethod method : { sq::TraversalMethod::Segment, sq::TraversalMethod::Point })
+    {
+      scene.request.method = method;
+      const sq::RenderResult cpu = scene.backend.render(scene.request);
+      const sq::RenderResult gpu = vulkan->render(scene.request);
+      double sum = 0.0;
+      std::size_t over = 0;
+      for (std::size_t i = 0; i < cpu.rgba.size(); ++i)
+      {
+        double largest = 0.0;
+        for (int k = 0; k < 4; ++k)
+          largest = std::max(largest, double(std::abs(cpu.rgba[i][k] - gpu.rgba[i][k])));
+        sum += largest;
+        over += largest > 8.0 / 255.0 ? 1 : 0;
+      }
+      const std::string what = std::string(name) + " " + sq::traversalMethodName(method);
+      EXPECT_LT(sum / cpu.rgba.size(), 0.5 / 255.0) << what;
+      EXPECT_LE(over, cpu.rgba.size() / 100) << what;
+      EXPECT_EQ(gpu.stats.backend, "vulkan");
+      // Rays grazing the bounding box may count on one side only (float rounding, as above).
+      EXPECT_NEAR(double(gpu.stats.rays), double(cpu.stats.rays), 0.005 * double(cpu.stats.rays) + 2) << what;
+      EXPECT_NEAR(double(gpu.stats.queriesTotal), double(cpu.stats.queriesTotal),
+        0.005 * double(cpu.stats.queriesTotal)) << what;
+      EXPECT_EQ(gpu.stats.lostRays, 0u) << what;
+      EXPECT_EQ(gpu.stats.nanPixels, 0u) << what;
+    }
+  }
+  EXPECT_EQ(vulkan->validationMessages(), 0u) << vulkan->lastValidationMessage();
+}
+
+// New scalars or a new transfer function go up alone; the acceleration structure stays.
+TEST(VulkanBackend, UploadsOnlyWhatChanged)
+{
+  CoreScene scene;
+  ASSERT_TRUE(loadCoreScene("tetraMesh.vtk", scene, 32));
+  sq::VulkanBackend vulkan;
+  vulkan.setGeometry(scene.geometry);
+  vulkan.setScalars(scene.field);
+  vulkan.setTransferFunction(sq::TransferFunction::ramp(scene.field->rangeMin,
+    scene.field->rangeMax, glm::vec3(0.0f), glm::vec3(1.0f), 0.0f, 1.0f));
+  scene.request.step = scene.geometry->meanCellSize / 2.0;
+  vulkan.render(scene.request);
+  EXPECT_EQ(vulkan.accelerationStructureBuilds(), 1);
+  const int uploads = vulkan.scalarUploads();
+  vulkan.render(scene.request); // nothing changed: nothing goes up
+  EXPECT_EQ(vulkan.scalarUploads(), uploads);
+  vulkan.setScalars(scene.field); // a time step
+  vulkan.render(scene.request);
+  EXPECT_EQ(vulkan.scalarUploads(), uploads + 1);
+  EXPECT_EQ(vulkan.accelerationStructureBuilds(), 1);
+}
+
+// A device that does not exist: a message naming it and listing what there is.
+TEST(VulkanBackend, UnknownDeviceIsAClearError)
+{
+  sq::VulkanOptions options;
+  options.device = "NoSuchGpu";
+  try
+  {
+    sq::VulkanBackend vulkan(options);
+    FAIL() << "a device named NoSuchGpu was found";
+  }
+  catch (const std::runtime_error& e)
+  {
+    EXPECT_NE(std::string(e.what()).find("NoSuchGpu"), std::string::npos) << e.what();
+  }
+}
+
+// BACKEND_AUTO on a machine whose only Vulkan device is a CPU (lavapipe) takes Embree and
+// says why; on a GPU it takes Vulkan.
+TEST(VulkanBackend, AutoTakesVulkanOnlyOnAGpu)
+{
+  bool gpu = false;
+  for (const sq::VulkanDeviceInfo& d : sq::VulkanBackend::listDevices())
+    gpu = gpu || (d.usable() && d.isGpu());
+  std::string why;
+  const std::unique_ptr<sq::Backend> backend = sq::createAutomaticBackend("", why);
+  EXPECT_EQ(backend->kind(), gpu ? sq::BackendKind::Vulkan : sq::BackendKind::Embree);
+  EXPECT_EQ(why.empty(), gpu) << why;
+}
+#endif
 
 // The same tetrahedral mesh, camera and transfer function through VTK's
 // vtkUnstructuredGridVolumeRayCastMapper. It integrates each cell exactly (partial

@@ -1,0 +1,202 @@
+// sq-core-bench: frames per second of the core's backends and traversal methods on meshes
+// exported by `sq-render --export-core-mesh`, without VTK (so it runs on GPU hosts that have
+// no VTK). Both methods and every backend run in one process, so their ratios hold.
+//
+//   sq-core-bench MESH.sqmesh... [--size WxH] [--frames N] [--backends embree,vulkan]
+//                 [--step-factors 0.5,0.125] [--vulkan-device D]
+//   sq-core-bench --list-devices     (the Vulkan devices and their ray-tracing extensions)
+//
+// The camera looks at the mesh's centre from the direction (0.9, -1.3, 0.8), 30 degree view
+// angle, the whole mesh in view; the transfer function is sq-render's default ramp; the step
+// is a factor times the mesh's mean cell size. Markdown table to stdout.
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <iostream>
+#include <memory>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <glm/geometric.hpp>
+
+#include "Backend.h"
+#include "CoreMeshFile.h"
+#include "MeshGeometry.h"
+#ifdef SQ_HAVE_VULKAN
+#include "VulkanBackend.h"
+#endif
+
+namespace
+{
+
+std::vector<std::string> split(const std::string& text)
+{
+  std::vector<std::string> parts;
+  std::stringstream stream(text);
+  std::string part;
+  while (std::getline(stream, part, ','))
+    parts.push_back(part);
+  return parts;
+}
+
+int usage(const std::string& why)
+{
+  std::cerr << "sq-core-bench: " << why
+            << "\nusage: sq-core-bench MESH.sqmesh... [--size WxH] [--frames N] "
+               "[--backends embree,vulkan] [--step-factors 0.5,0.125] [--vulkan-device D]\n";
+  return 1;
+}
+
+} // namespace
+
+int main(int argc, char* argv[])
+{
+  std::vector<std::string> meshes;
+  int width = 1024, height = 1024, frames = 10;
+  std::vector<std::string> backends = { "embree" };
+#ifdef SQ_HAVE_VULKAN
+  backends.push_back("vulkan");
+#endif
+  std::vector<double> stepFactors = { 0.5, 0.125 };
+  std::string vulkanDevice;
+  for (int i = 1; i < argc; ++i)
+  {
+    const std::string arg = argv[i];
+    auto value = [&]() -> std::string { return i + 1 < argc ? argv[++i] : ""; };
+    if (arg == "--size")
+    {
+      if (std::sscanf(value().c_str(), "%dx%d", &width, &height) != 2 || width < 1 || height < 1)
+        return usage("--size takes WxH");
+    }
+    else if (arg == "--frames")
+      frames = std::max(1, std::atoi(value().c_str()));
+    else if (arg == "--backends")
+      backends = split(value());
+    else if (arg == "--step-factors")
+    {
+      stepFactors.clear();
+      for (const std::string& f : split(value()))
+        stepFactors.push_back(std::atof(f.c_str()));
+    }
+    else if (arg == "--vulkan-device")
+      vulkanDevice = value();
+    else if (arg == "--list-devices")
+    {
+#ifdef SQ_HAVE_VULKAN
+      std::string error;
+      const std::vector<sq::VulkanDeviceInfo> devices = sq::VulkanBackend::listDevices(&error);
+      if (devices.empty())
+        std::cout << "no Vulkan device" << (error.empty() ? "" : ": " + error) << "\n";
+      for (const sq::VulkanDeviceInfo& d : devices)
+        std::cout << d.index << ": " << d.name << " (" << d.type << ", " << d.driver
+                  << "): VK_KHR_acceleration_structure " << d.accelerationStructure
+                  << ", VK_KHR_ray_query " << d.rayQuery << ", VK_KHR_ray_tracing_pipeline "
+                  << d.rayTracingPipeline << "\n";
+#else
+      std::cout << "this build has no Vulkan core\n";
+#endif
+      return 0;
+    }
+    else if (!arg.empty() && arg[0] == '-')
+      return usage("unknown option " + arg);
+    else
+      meshes.push_back(arg);
+  }
+  if (meshes.empty())
+    return usage("no mesh given");
+
+  std::cout << "| mesh | cells | backend | device | method | step / mean cell | image | build s | fps "
+               "| queries/ray | samples/ray | speed-up of segment |\n"
+               "|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+  for (const std::string& path : meshes)
+  {
+    sq::Mesh mesh;
+    auto field = std::make_shared<sq::ScalarField>();
+    std::string error;
+    if (!sq::readCoreMesh(path, mesh, *field, error))
+    {
+      std::cerr << "sq-core-bench: " << error << "\n";
+      return 2;
+    }
+    const std::size_t cells = mesh.cellCount();
+    std::shared_ptr<const sq::MeshGeometry> geometry;
+    try
+    {
+      geometry = sq::MeshGeometry::build(std::move(mesh));
+    }
+    catch (const std::exception& e)
+    {
+      std::cerr << "sq-core-bench: " << path << ": " << e.what() << "\n";
+      return 2;
+    }
+    const glm::dvec3 lower = geometry->boundsLower, upper = geometry->boundsUpper;
+    const glm::dvec3 centre = 0.5 * (lower + upper);
+    const double diagonal = glm::length(upper - lower);
+    sq::TransferFunction tf = sq::TransferFunction::ramp(field->rangeMin, field->rangeMax,
+      glm::vec3(0.23f, 0.30f, 0.75f), glm::vec3(0.71f, 0.02f, 0.15f), 0.0f, 1.0f);
+    tf.unitDistance = diagonal / 8.0;
+    sq::RenderRequest request;
+    // Distance 1.3 diagonals along (0.9, -1.3, 0.8)/|.|: the whole mesh fits a 30 degree view.
+    const glm::dvec3 eye = centre + 1.3 * diagonal * glm::normalize(glm::dvec3(0.9, -1.3, 0.8));
+    request.camera = sq::Camera::lookAt(
+      eye, centre, glm::dvec3(0, 0, 1), 30.0, 0.0, 0.05 * diagonal, 5.0 * diagonal, width, height);
+
+    for (const std::string& name : backends)
+    {
+      sq::BackendKind kind;
+      if (!sq::parseBackendKind(name, kind))
+        return usage("unknown backend " + name);
+      std::unique_ptr<sq::Backend> backend;
+      std::string device = "cpu";
+      try
+      {
+        backend = sq::createBackend(kind, vulkanDevice);
+#ifdef SQ_HAVE_VULKAN
+        if (auto* vulkan = dynamic_cast<sq::VulkanBackend*>(backend.get()))
+          device = vulkan->device().name + " (" + sq::vulkanQueryPathName(vulkan->queryPath()) + ", " +
+            vulkan->device().driver + ")";
+#endif
+        backend->setGeometry(geometry);
+        backend->setScalars(field);
+        backend->setTransferFunction(tf);
+      }
+      catch (const std::exception& e)
+      {
+        std::cerr << "sq-core-bench: " << name << ": " << e.what() << "\n";
+        continue;
+      }
+      for (double factor : stepFactors)
+      {
+        request.step = factor * geometry->meanCellSize;
+        double fps[2] = { 0.0, 0.0 };
+        for (sq::TraversalMethod method : { sq::TraversalMethod::Point, sq::TraversalMethod::Segment })
+        {
+          request.method = method;
+          backend->render(request); // warm-up: pipelines, buffers
+          std::vector<double> seconds;
+          sq::RenderStats stats;
+          for (int f = 0; f < frames; ++f)
+          {
+            const sq::RenderResult result = backend->render(request);
+            seconds.push_back(result.stats.renderSeconds);
+            stats = result.stats;
+          }
+          std::sort(seconds.begin(), seconds.end());
+          const double median = seconds[seconds.size() / 2];
+          const int m = method == sq::TraversalMethod::Segment ? 1 : 0;
+          fps[m] = median > 0.0 ? 1.0 / median : 0.0;
+          std::cout << "| " << path.substr(path.find_last_of('/') + 1) << " | " << cells << " | " << name
+                    << " | " << device << " | " << sq::traversalMethodName(method) << " | " << factor
+                    << " | " << width << "x" << height << " | " << stats.buildSeconds << " | " << fps[m]
+                    << " | " << stats.queriesPerRayMean << " | "
+                    << (stats.rays ? double(stats.samplesTotal) / stats.rays : 0.0) << " | "
+                    << (m == 1 && fps[0] > 0.0 ? std::to_string(fps[1] / fps[0]) : std::string("")) << " |\n";
+          std::cout.flush();
+        }
+      }
+    }
+  }
+  return 0;
+}

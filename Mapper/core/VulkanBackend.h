@@ -1,0 +1,89 @@
+// The GPU core: the face triangles in a Vulkan acceleration structure (one BLAS, one TLAS
+// instance) and the traversal of Shaders/Traversal.glsl, run as a compute shader with ray
+// queries (VK_KHR_ray_query) or, on drivers that offer ray-tracing pipelines but no ray
+// queries, as a ray-generation shader (VK_KHR_ray_tracing_pipeline). Runs on GPUs and on Mesa's
+// lavapipe (CPU). Same semantics and statistics as EmbreeBackend.
+#pragma once
+
+#include <cstdint>
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "Backend.h"
+
+namespace sq
+{
+
+/// How a query ray is traced on the device.
+enum class VulkanQueryPath
+{
+  Auto, ///< ray queries where the device has them, else a ray-tracing pipeline
+  RayQuery, ///< compute shader with rayQueryEXT
+  Pipeline, ///< ray-generation shader with traceRayEXT
+};
+const char* vulkanQueryPathName(VulkanQueryPath path);
+
+/// A Vulkan device and what it offers for this renderer.
+struct VulkanDeviceInfo
+{
+  int index = 0;
+  std::string name;
+  std::string type; ///< "discrete GPU", "integrated GPU", "virtual GPU", "CPU", "other"
+  std::string driver; ///< driver name and version
+  bool accelerationStructure = false;
+  bool rayQuery = false;
+  bool rayTracingPipeline = false;
+  bool usable() const { return accelerationStructure && (rayQuery || rayTracingPipeline); }
+  bool isGpu() const { return type != "CPU"; }
+};
+
+struct VulkanOptions
+{
+  /// Device to use: its index, or part of its name; empty: $SQ_VULKAN_DEVICE, else the first
+  /// usable GPU, else the first usable device (lavapipe).
+  std::string device;
+  /// Query path; Auto: $SQ_VULKAN_QUERY_PATH ("ray-query" or "pipeline") if set.
+  VulkanQueryPath path = VulkanQueryPath::Auto;
+  /// Enable the Khronos validation layer and count its messages (also $SQ_VULKAN_VALIDATION=1).
+  bool validation = false;
+  /// Only a GPU will do (BackendKind::Auto's test): throw when the chosen device is a CPU.
+  bool requireGpu = false;
+};
+
+class VulkanBackend final : public Backend
+{
+public:
+  /// Creates the instance and device; throws std::runtime_error saying why when there is no
+  /// Vulkan, no device with ray tracing, or the named device does not exist.
+  explicit VulkanBackend(const VulkanOptions& options = {});
+  ~VulkanBackend() override;
+  VulkanBackend(const VulkanBackend&) = delete;
+  VulkanBackend& operator=(const VulkanBackend&) = delete;
+
+  BackendKind kind() const override { return BackendKind::Vulkan; }
+  void setGeometry(std::shared_ptr<const MeshGeometry> geometry) override;
+  void setScalars(std::shared_ptr<const ScalarField> field) override;
+  void setTransferFunction(const TransferFunction& transferFunction) override;
+  RenderResult render(const RenderRequest& request) override;
+  void release() override;
+
+  /// Every Vulkan device of this machine; empty when there is no Vulkan loader or driver.
+  static std::vector<VulkanDeviceInfo> listDevices(std::string* error = nullptr);
+
+  const VulkanDeviceInfo& device() const;
+  VulkanQueryPath queryPath() const;
+  /// Messages the validation layer reported (warnings and errors) since creation.
+  std::uint64_t validationMessages() const;
+  std::string lastValidationMessage() const;
+  /// Times the scalars and the step table were uploaded (to test that only they are).
+  int scalarUploads() const;
+  int accelerationStructureBuilds() const;
+
+private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+} // namespace sq

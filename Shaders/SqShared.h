@@ -1,0 +1,82 @@
+// The data that crosses the CPU/GPU boundary, compiled both as C++ (VulkanBackend.cxx) and as
+// GLSL (the traversal shaders): one definition of every struct, binding and specialization
+// constant. Layouts are std430 (storage buffers) and std140 (the frame's uniform block); the
+// static_asserts below keep the C++ side in step (DESIGN.md, "One source of truth").
+#ifndef SQ_SHARED_H
+#define SQ_SHARED_H
+
+#ifdef __cplusplus
+#include <cstdint>
+#include <glm/mat4x4.hpp>
+#include <glm/vec4.hpp>
+namespace sq::gpu
+{
+using mat4 = glm::mat4;
+using vec4 = glm::vec4;
+using ivec4 = glm::ivec4;
+using uvec4 = glm::uvec4;
+using uint = std::uint32_t;
+#endif
+
+// Descriptor bindings of set 0.
+#define SQ_BINDING_TLAS 0
+#define SQ_BINDING_FRAME 1
+#define SQ_BINDING_POINTS 2          // vec4 per point: local-frame position
+#define SQ_BINDING_TRIANGLES 3       // TriangleRecord per triangle
+#define SQ_BINDING_FACES 4           // FaceRecord per face
+#define SQ_BINDING_CELLS 5           // uvec4 per cell: first vertex, shape, first face, face count
+#define SQ_BINDING_CONNECTIVITY 6    // int vertex ids of the cells
+#define SQ_BINDING_CELL_FACES 7      // int per (cell, face): face id, negated-minus-one if inward
+#define SQ_BINDING_SCALARS 8         // float per point or per cell
+#define SQ_BINDING_STEP_TABLE 9      // vec4 per entry: rgb, opacity of one step
+#define SQ_BINDING_DEPTH 10          // float NDC depth per pixel (only with opaque geometry)
+#define SQ_BINDING_COLOR 11          // vec4 per pixel: premultiplied RGBA
+#define SQ_BINDING_COUNTS 12         // PixelCounts per pixel
+
+// Specialization constants: the kernel compiles to only the work the scene needs.
+#define SQ_SPEC_METHOD 0        // 0 segment query, 1 point query
+#define SQ_SPEC_CELL_DATA 1     // 1: cell-centred scalars (no interpolation)
+#define SQ_SPEC_DEPTH 2         // 1: opaque geometry clips rays (depth buffer read)
+#define SQ_SPEC_SHAPES 3        // bit mask of the cell shapes present: 1 tet, 2 hex, 4 wedge, 8 pyramid
+
+#define SQ_WORKGROUP_SIZE 8     // 8 x 8 pixels per workgroup (compute path)
+
+// One triangle of the face set: the unit normal of its face (the inner cell's outward
+// direction) and the face it belongs to.
+struct TriangleRecord
+{
+  vec4 normal;      // xyz: unit normal; w: 0
+  ivec4 face;       // x: face index, y: first vertex id (a point on the triangle's plane), zw: 0
+};
+
+// One unique face: the cells on its two sides (-1: outside the mesh) and its triangles.
+struct FaceRecord
+{
+  ivec4 cells;      // x: inner cell, y: outer cell, z: first triangle, w: triangle count
+};
+
+struct PixelCounts
+{
+  uvec4 counts;     // x: queries, y: samples, z: cells crossed, w: bit 0 reached the mesh, bit 1 lost
+};
+
+// Per-frame parameters (std140 uniform block).
+struct FrameParams
+{
+  mat4 ndcToLocal;          // normalized device coordinates to the mesh's local frame
+  vec4 boundsLower;         // xyz: local-frame bounds of the rendered cells
+  vec4 boundsUpper;
+  vec4 pointQueryDirection; // xyz: fixed direction of point-query rays
+  vec4 scalars;             // x: step table range minimum, y: its scale (entries per unit), z: last index, w: step
+  vec4 limits;              // x: face tolerance, y: early termination opacity, z: width, w: height
+};
+
+#ifdef __cplusplus
+static_assert(sizeof(TriangleRecord) == 32, "std430 layout of TriangleRecord");
+static_assert(sizeof(FaceRecord) == 16, "std430 layout of FaceRecord");
+static_assert(sizeof(PixelCounts) == 16, "std430 layout of PixelCounts");
+static_assert(sizeof(FrameParams) == 64 + 5 * 16, "std140 layout of FrameParams");
+} // namespace sq::gpu
+#endif
+
+#endif // SQ_SHARED_H

@@ -1,0 +1,421 @@
+// One primary ray through the mesh with point query or segment query: the GLSL twin of
+// Mapper/core/RayTraversal.h (same sample positions, same tie and re-entry rules, same
+// statistics), written against `QueryHit closestFace(vec3 origin, vec3 direction)`, which the
+// including shader defines with a ray query or a ray-tracing pipeline.
+
+struct QueryHit
+{
+  bool hit;
+  float distance;
+  uint triangle;
+};
+
+QueryHit closestFace(vec3 origin, vec3 direction);
+
+// ---- cell geometry (CellGeometry.cxx) ----
+
+const int ShapeTet = 0, ShapeHex = 1, ShapeWedge = 2, ShapePyramid = 3;
+
+int vertexCount(int shape)
+{
+  return shape == ShapeTet ? 4 : shape == ShapeHex ? 8 : shape == ShapeWedge ? 6 : 5;
+}
+
+void shapeFunctions(int shape, vec3 pc, out float w[8])
+{
+  const float r = pc.x, s = pc.y, t = pc.z, rm = 1.0 - r, sm = 1.0 - s, tm = 1.0 - t;
+  for (int i = 0; i < 8; ++i) w[i] = 0.0;
+  if (shape == ShapeHex)
+  {
+    w[0] = rm * sm * tm; w[1] = r * sm * tm; w[2] = r * s * tm; w[3] = rm * s * tm;
+    w[4] = rm * sm * t;  w[5] = r * sm * t;  w[6] = r * s * t;  w[7] = rm * s * t;
+  }
+  else if (shape == ShapeWedge)
+  {
+    w[0] = (1.0 - r - s) * tm; w[1] = r * tm; w[2] = s * tm;
+    w[3] = (1.0 - r - s) * t;  w[4] = r * t;  w[5] = s * t;
+  }
+  else // pyramid
+  {
+    w[0] = rm * sm * tm; w[1] = r * sm * tm; w[2] = r * s * tm; w[3] = rm * s * tm; w[4] = t;
+  }
+}
+
+void shapeDerivatives(int shape, vec3 pc, out vec3 d[8])
+{
+  const float r = pc.x, s = pc.y, t = pc.z, rm = 1.0 - r, sm = 1.0 - s, tm = 1.0 - t;
+  for (int i = 0; i < 8; ++i) d[i] = vec3(0.0);
+  if (shape == ShapeHex)
+  {
+    d[0] = vec3(-sm * tm, -rm * tm, -rm * sm); d[1] = vec3(sm * tm, -r * tm, -r * sm);
+    d[2] = vec3(s * tm, r * tm, -r * s);       d[3] = vec3(-s * tm, rm * tm, -rm * s);
+    d[4] = vec3(-sm * t, -rm * t, rm * sm);    d[5] = vec3(sm * t, -r * t, r * sm);
+    d[6] = vec3(s * t, r * t, r * s);          d[7] = vec3(-s * t, rm * t, rm * s);
+  }
+  else if (shape == ShapeWedge)
+  {
+    d[0] = vec3(-tm, -tm, -(1.0 - r - s)); d[1] = vec3(tm, 0.0, -r); d[2] = vec3(0.0, tm, -s);
+    d[3] = vec3(-t, -t, 1.0 - r - s);      d[4] = vec3(t, 0.0, r);   d[5] = vec3(0.0, t, s);
+  }
+  else
+  {
+    d[0] = vec3(-sm * tm, -rm * tm, -rm * sm); d[1] = vec3(sm * tm, -r * tm, -r * sm);
+    d[2] = vec3(s * tm, r * tm, -r * s);       d[3] = vec3(-s * tm, rm * tm, -rm * s);
+    d[4] = vec3(0.0, 0.0, 1.0);
+  }
+}
+
+vec3 parametricCenter(int shape)
+{
+  return shape == ShapeHex ? vec3(0.5) : shape == ShapeWedge ? vec3(1.0 / 3.0, 1.0 / 3.0, 0.5)
+                                                             : vec3(0.5, 0.5, 0.2);
+}
+
+vec3 clampToParametricDomain(int shape, vec3 pc)
+{
+  vec3 c = clamp(pc, vec3(0.0), vec3(1.0));
+  if (shape == ShapeWedge && c.x + c.y > 1.0)
+    c.xy /= c.x + c.y;
+  return c;
+}
+
+// ---- the sampler of one cell (CellSampler.h) ----
+
+int sampleShape;
+vec3 sampleVertices[8];
+float sampleValues[8];
+float sampleLow, sampleHigh, sampleConstant;
+bool sampleFinite;
+vec3 sampleGradient;
+vec3 samplePcoords;
+
+void prepareCell(int cell)
+{
+  if (CellData != 0)
+  {
+    sampleConstant = scalars[cell];
+    return;
+  }
+  const uvec4 c = cells[cell];
+  sampleShape = (Shapes == 1) ? ShapeTet : int(c.y);
+  const int n = vertexCount(sampleShape);
+  sampleLow = 1e38;
+  sampleHigh = -1e38;
+  sampleFinite = true;
+  for (int i = 0; i < n; ++i)
+  {
+    const int id = connectivity[c.x + i];
+    sampleVertices[i] = points[id].xyz;
+    sampleValues[i] = scalars[id];
+    sampleLow = min(sampleLow, sampleValues[i]);
+    sampleHigh = max(sampleHigh, sampleValues[i]);
+    sampleFinite = sampleFinite && !isnan(sampleValues[i]) && !isinf(sampleValues[i]);
+  }
+  if (sampleShape == ShapeTet)
+  {
+    const mat3 edges = mat3(sampleVertices[1] - sampleVertices[0],
+      sampleVertices[2] - sampleVertices[0], sampleVertices[3] - sampleVertices[0]);
+    const vec3 differences = vec3(sampleValues[1] - sampleValues[0],
+      sampleValues[2] - sampleValues[0], sampleValues[3] - sampleValues[0]);
+    sampleGradient = inverse(transpose(edges)) * differences;
+  }
+  else
+  {
+    samplePcoords = parametricCenter(sampleShape);
+  }
+}
+
+// Newton's iteration for the inverse trilinear map, warm-started from the previous sample.
+// Float precision: the update tolerance is 1e-5 parametric units (the float counterpart of the
+// CPU's 1e-10 in double; relative to the cell size), at most 12 iterations.
+vec3 parametricCoordinates(vec3 p)
+{
+  vec3 pc = samplePcoords;
+  const int n = vertexCount(sampleShape);
+  for (int it = 0; it < 12; ++it)
+  {
+    float w[8];
+    vec3 d[8];
+    shapeFunctions(sampleShape, pc, w);
+    shapeDerivatives(sampleShape, pc, d);
+    vec3 x = vec3(0.0);
+    mat3 jacobian = mat3(0.0);
+    for (int i = 0; i < n; ++i)
+    {
+      x += w[i] * sampleVertices[i];
+      jacobian[0] += d[i].x * sampleVertices[i];
+      jacobian[1] += d[i].y * sampleVertices[i];
+      jacobian[2] += d[i].z * sampleVertices[i];
+    }
+    const float det = determinant(jacobian);
+    const float scale = length(jacobian[0]) * length(jacobian[1]) * length(jacobian[2]);
+    if (!(abs(det) > 1e-7 * scale))
+      break; // singular (a pyramid's apex): keep the clamped estimate
+    const vec3 update = inverse(jacobian) * (p - x);
+    pc = clamp(pc + update, vec3(-0.5), vec3(1.5));
+    if (max(abs(update.x), max(abs(update.y), abs(update.z))) < 1e-5)
+      break;
+  }
+  return clampToParametricDomain(sampleShape, pc);
+}
+
+float sampleValue(vec3 p)
+{
+  if (CellData != 0)
+    return sampleConstant;
+  if (!sampleFinite)
+    return uintBitsToFloat(0x7fc00000u); // NaN: a non-finite vertex value, skipped
+  float v;
+  if (sampleShape == ShapeTet)
+  {
+    v = sampleValues[0] + dot(sampleGradient, p - sampleVertices[0]);
+  }
+  else
+  {
+    samplePcoords = parametricCoordinates(p);
+    float w[8];
+    shapeFunctions(sampleShape, samplePcoords, w);
+    v = 0.0;
+    for (int i = 0; i < vertexCount(sampleShape); ++i)
+      v += w[i] * sampleValues[i];
+  }
+  return clamp(v, sampleLow, sampleHigh);
+}
+
+vec4 lookupStep(float value)
+{
+  float x = clamp((value - frame.scalars.x) * frame.scalars.y, 0.0, frame.scalars.z);
+  const int i = int(x);
+  const int j = min(i + 1, int(frame.scalars.z));
+  return mix(stepTable[i], stepTable[j], x - float(i));
+}
+
+// ---- walking from cell to cell, to check a query that says "outside" (RayTraversal.h) ----
+
+struct CellExit
+{
+  float distance;
+  int cellAfter;
+};
+
+CellExit exitCell(int cell, vec3 origin, vec3 direction, float entry)
+{
+  CellExit exit = CellExit(3.0e38, -1);
+  const uvec4 c = cells[cell];
+  for (uint k = c.z; k < c.z + c.w; ++k)
+  {
+    const int code = cellFaces[k];
+    const int faceId = code >= 0 ? code : -code - 1;
+    const float sign = code >= 0 ? 1.0 : -1.0;
+    const ivec4 face = faces[faceId].cells;
+    for (int t = face.z; t < face.z + face.w; ++t)
+    {
+      const vec3 normal = sign * triangles[t].normal.xyz;
+      const float along = dot(normal, direction);
+      if (!(along > 0.0))
+        continue;
+      const vec3 onPlane = points[triangles[t].face.y].xyz;
+      const float distance = dot(normal, onPlane - origin) / along;
+      if (distance < exit.distance)
+      {
+        exit.distance = distance;
+        exit.cellAfter = face.x == cell ? face.y : face.x;
+      }
+    }
+  }
+  exit.distance = max(exit.distance, entry);
+  return exit;
+}
+
+bool cellContains(int cell, vec3 p, float tolerance)
+{
+  const uvec4 c = cells[cell];
+  for (uint k = c.z; k < c.z + c.w; ++k)
+  {
+    const int code = cellFaces[k];
+    const int faceId = code >= 0 ? code : -code - 1;
+    const float sign = code >= 0 ? 1.0 : -1.0;
+    const ivec4 face = faces[faceId].cells;
+    for (int t = face.z; t < face.z + face.w; ++t)
+    {
+      if (dot(sign * triangles[t].normal.xyz, p - points[triangles[t].face.y].xyz) > tolerance)
+        return false;
+    }
+  }
+  return true;
+}
+
+// Returns the cell holding distance `target` (with its exit in `exit`), or -1.
+int walkToDistance(int cell, float entry, vec3 origin, vec3 direction, float target,
+  float tolerance, out CellExit exit)
+{
+  for (int i = 0; i < 4096 && cell >= 0; ++i)
+  {
+    exit = exitCell(cell, origin, direction, entry);
+    if (target < exit.distance)
+      return cellContains(cell, origin + target * direction, tolerance) ? cell : -1;
+    entry = exit.distance;
+    cell = exit.cellAfter;
+  }
+  return -1;
+}
+
+// ---- the ray ----
+
+bool clipRayToBox(vec3 origin, vec3 direction, out float tEnter, out float tExit)
+{
+  tEnter = 0.0;
+  tExit = 3.0e38;
+  for (int axis = 0; axis < 3; ++axis)
+  {
+    const float o = origin[axis], d = direction[axis];
+    const float lower = frame.boundsLower[axis], upper = frame.boundsUpper[axis];
+    if (d == 0.0)
+    {
+      if (o < lower || o > upper)
+        return false;
+      continue;
+    }
+    float t0 = (lower - o) / d, t1 = (upper - o) / d;
+    if (t0 > t1)
+    {
+      const float swap = t0;
+      t0 = t1;
+      t1 = swap;
+    }
+    tEnter = max(tEnter, t0);
+    tExit = min(tExit, t1);
+  }
+  return tEnter <= tExit;
+}
+
+vec3 unproject(vec2 ndc, float z)
+{
+  const vec4 p = frame.ndcToLocal * vec4(ndc, z, 1.0);
+  return p.xyz / p.w;
+}
+
+void tracePixel(uvec2 pixelXY)
+{
+  const uint width = uint(frame.limits.z), height = uint(frame.limits.w);
+  if (pixelXY.x >= width || pixelXY.y >= height)
+    return;
+  const uint pixel = pixelXY.y * width + pixelXY.x;
+  const vec2 ndc = 2.0 * (vec2(pixelXY) + 0.5) / vec2(width, height) - 1.0;
+  const vec3 origin = unproject(ndc, -1.0);
+  const vec3 span = unproject(ndc, 1.0) - origin;
+  const float farDistance = length(span);
+  const vec3 direction = farDistance > 0.0 ? span / farDistance : vec3(0.0, 0.0, -1.0);
+  float maxDistance = farDistance;
+  if (HasDepth != 0)
+    maxDistance = min(maxDistance, dot(unproject(ndc, depthNdc[pixel]) - origin, direction));
+
+  uvec4 counts = uvec4(0u);
+  vec4 result = vec4(0.0);
+  float tEnter, tExit;
+  if (clipRayToBox(origin, direction, tEnter, tExit) && tEnter <= min(tExit, maxDistance))
+  {
+    tExit = min(tExit, maxDistance);
+    counts.w |= 1u;
+    const float step = frame.scalars.w;
+    const float faceTolerance = frame.limits.x;
+    const vec3 queryDirection = Method == 0 ? direction : frame.pointQueryDirection.xyz;
+    int k = int(ceil(tEnter / step));
+    int cell = -1;
+    float segmentEnd = -3.0e38;
+    int cellAfterSegment = -1;
+    float segmentExit = 0.0;
+    for (;; ++k)
+    {
+      const float t = float(k) * step;
+      if (t > tExit)
+        break;
+      const vec3 p = origin + t * direction;
+      if (Method == 0)
+      {
+        if (cell < 0 || t >= segmentEnd)
+        {
+          const QueryHit hit = closestFace(p, queryDirection);
+          ++counts.x;
+          ivec2 cross = ivec2(-1, -1);
+          float hitDistance = 0.0;
+          if (hit.hit)
+          {
+            cross = crossing(hit.triangle, queryDirection);
+            hitDistance = t + hit.distance;
+          }
+          if (cross.x < 0 && cross.y >= 0 && hit.distance <= faceTolerance)
+          {
+            // On a face where the ray enters the mesh: the sample belongs to the cell behind.
+            const CellExit exit = exitCell(cross.y, origin, direction, t);
+            cross = ivec2(cross.y, exit.cellAfter);
+            hitDistance = exit.distance;
+          }
+          if (cross.x < 0 && cellAfterSegment >= 0)
+          {
+            // "Outside", though the last face crossed led into a cell: walk to check.
+            CellExit exit;
+            const int walked = walkToDistance(cellAfterSegment, segmentExit, origin, direction, t,
+              faceTolerance, exit);
+            if (walked >= 0)
+            {
+              const bool onExitFace = exit.distance - t <= faceTolerance;
+              if (!hit.hit && !onExitFace)
+                counts.w |= 2u;
+              cross = ivec2(walked, exit.cellAfter);
+              hitDistance = exit.distance;
+            }
+          }
+          if (cross.x < 0)
+          {
+            cell = -1;
+            if (!hit.hit)
+              break; // nothing of the mesh lies ahead
+            cellAfterSegment = cross.y;
+            segmentExit = hitDistance;
+            k = max(k, int(ceil(hitDistance / step)) - 1);
+            continue;
+          }
+          if (cross.x != cell)
+          {
+            ++counts.z;
+            prepareCell(cross.x);
+          }
+          cell = cross.x;
+          segmentEnd = hitDistance;
+          cellAfterSegment = cross.y;
+          segmentExit = hitDistance;
+        }
+      }
+      else
+      {
+        const QueryHit hit = closestFace(p, queryDirection);
+        ++counts.x;
+        if (!hit.hit)
+          continue;
+        const int sampleCell = crossing(hit.triangle, queryDirection).x;
+        if (sampleCell < 0)
+          continue;
+        if (sampleCell != cell)
+        {
+          ++counts.z;
+          prepareCell(sampleCell);
+          cell = sampleCell;
+        }
+      }
+      ++counts.y;
+      const float value = sampleValue(p);
+      if (isnan(value) || isinf(value))
+        continue;
+      const vec4 entry = lookupStep(value);
+      if (!(entry.a > 0.0))
+        continue;
+      const float weight = (1.0 - result.a) * entry.a;
+      result += vec4(weight * entry.rgb, weight);
+      if (result.a >= frame.limits.y)
+        break;
+    }
+  }
+  color[pixel] = result;
+  pixelCounts[pixel].counts = counts;
+}

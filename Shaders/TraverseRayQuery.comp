@@ -1,0 +1,53 @@
+#version 460
+// The traversal as a compute shader with ray queries (VK_KHR_ray_query): one invocation per
+// pixel, 8 x 8 pixels per workgroup.
+#extension GL_EXT_ray_query : require
+#extension GL_GOOGLE_include_directive : require
+
+#include "Bindings.glsl"
+#include "Traversal.glsl"
+
+layout(local_size_x = SQ_WORKGROUP_SIZE, local_size_y = SQ_WORKGROUP_SIZE) in;
+
+// The closest face, with the tie rule of the Embree backend (EmbreeBackend.cxx,
+// holdBackEntryFaces): the geometry is non-opaque so every candidate comes here; exit faces
+// are committed at once, entry faces are held back and win only when closer than the nearest
+// exit face by more than the face tolerance.
+QueryHit closestFace(vec3 origin, vec3 direction)
+{
+  rayQueryEXT query;
+  rayQueryInitializeEXT(query, faceStructure, gl_RayFlagsNoOpaqueEXT, 0xFF, origin, 0.0,
+    direction, 3.0e38);
+  bool entryHit = false;
+  float entryDistance = 0.0;
+  uint entryTriangle = 0u;
+  while (rayQueryProceedEXT(query))
+  {
+    const uint t = rayQueryGetIntersectionPrimitiveIndexEXT(query, false);
+    const float distance = rayQueryGetIntersectionTEXT(query, false);
+    if (crossing(t, direction).x >= 0)
+    {
+      rayQueryConfirmIntersectionEXT(query);
+    }
+    else if (!entryHit || distance < entryDistance)
+    {
+      entryHit = true;
+      entryDistance = distance;
+      entryTriangle = t;
+    }
+  }
+  QueryHit hit = QueryHit(false, 0.0, 0u);
+  if (rayQueryGetIntersectionTypeEXT(query, true) == gl_RayQueryCommittedIntersectionTriangleEXT)
+  {
+    hit = QueryHit(true, rayQueryGetIntersectionTEXT(query, true),
+      rayQueryGetIntersectionPrimitiveIndexEXT(query, true));
+  }
+  if (entryHit && (!hit.hit || entryDistance < hit.distance - frame.limits.x))
+    hit = QueryHit(true, entryDistance, entryTriangle);
+  return hit;
+}
+
+void main()
+{
+  tracePixel(gl_GlobalInvocationID.xy);
+}
