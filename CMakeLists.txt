@@ -49,8 +49,11 @@ vtk_module_scan(
   PROVIDES_MODULES sq_modules
   ENABLE_TESTS OFF)
 # Debian's VTK 9.1 refuses absolute destinations here: name them relative (DESIGN.md, "Facts").
+# No wrapping hierarchy: VTK's header parser spends minutes in vtkSegmentQueryConversion.h
+# (it includes GLM), and nothing is wrapped for Python yet.
 vtk_module_build(
   MODULES ${sq_modules}
+  ENABLE_WRAPPING OFF
   INSTALL_EXPORT SegmentQueryVolumeMapper
   CMAKE_DESTINATION "${CMAKE_INSTALL_LIBDIR}/cmake/SegmentQueryVolumeMapper"
   HEADERS_DESTINATION "${CMAKE_INSTALL_INCLUDEDIR}/SegmentQueryVolumeMapper"
