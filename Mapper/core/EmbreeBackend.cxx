@@ -33,7 +33,7 @@ bool trackEmbreeMemory(void* userPtr, ssize_t bytes, bool /*post*/)
 }
 
 // The query of both traversal methods: the closest face hit along a ray, with one rule for
-// ties. Where two unconnected cells touch (a crack of duplicated points, a non-conforming
+// ties (the Vulkan shaders apply the same rule). Where two unconnected cells touch (a crack of duplicated points, a non-conforming
 // interface), the exit face of the cell holding the query point and the entry face of its
 // neighbour coincide; the nearest of the two is a matter of float rounding, and taking the
 // entry face would call a point inside a cell "outside the mesh". So an exit face (a cell
@@ -82,8 +82,29 @@ struct EmbreeClosestHit
 
   QueryHit operator()(const glm::dvec3& origin, const glm::vec3& direction) const
   {
-    ClosestHitContext context;
+    // First the plain closest hit. From inside a cell it is normally that cell's exit face,
+    // and the query is done; only an entry face (an answer "outside the mesh") is checked
+    // again with the filter that holds entry faces back, so the tie rule costs a second query
+    // only where the ray is outside the mesh or at a crack.
+    QueryHit hit = trace(origin, direction, nullptr);
+    if (hit.hit && faces->crossing(hit.triangle, direction).cellBefore < 0)
+    {
+      ClosestHitContext filtered;
+      const QueryHit exit = trace(origin, direction, &filtered);
+      if (exit.hit && !(filtered.entryHit && filtered.entryDistance < exit.distance - tieTolerance))
+      {
+        hit = exit;
+      }
+    }
+    return hit;
+  }
+
+  QueryHit trace(const glm::dvec3& origin, const glm::vec3& direction, ClosestHitContext* filtered) const
+  {
+    ClosestHitContext plain;
+    ClosestHitContext& context = filtered ? *filtered : plain;
     rtcInitIntersectContext(&context.embree);
+    context.embree.filter = filtered ? holdBackEntryFaces : nullptr;
     context.faces = faces;
     RTCRayHit rayHit;
     rayHit.ray.org_x = static_cast<float>(origin.x);
@@ -106,12 +127,6 @@ struct EmbreeClosestHit
     hit.hit = rayHit.hit.geomID != RTC_INVALID_GEOMETRY_ID;
     hit.distance = rayHit.ray.tfar;
     hit.triangle = rayHit.hit.primID;
-    if (context.entryHit && (!hit.hit || context.entryDistance < hit.distance - tieTolerance))
-    {
-      hit.hit = true;
-      hit.distance = context.entryDistance;
-      hit.triangle = context.entryTriangle;
-    }
     return hit;
   }
 };
@@ -170,7 +185,8 @@ void EmbreeBackend::setGeometry(std::shared_ptr<const MeshGeometry> geometry)
   RTCScene scene = rtcNewScene(device_);
   // Robust mode: watertight triangle tests, so rays through shared edges and vertices of the
   // face triangulation cannot slip between triangles (Embree's RTC_SCENE_FLAG_ROBUST).
-  rtcSetSceneFlags(scene, RTC_SCENE_FLAG_ROBUST);
+  // Context filter functions: the tie rule's second query passes one (EmbreeClosestHit).
+  rtcSetSceneFlags(scene, RTC_SCENE_FLAG_ROBUST | RTC_SCENE_FLAG_CONTEXT_FILTER_FUNCTION);
   rtcSetSceneBuildQuality(scene, RTC_BUILD_QUALITY_MEDIUM);
   RTCGeometry triangles = rtcNewGeometry(device_, RTC_GEOMETRY_TYPE_TRIANGLE);
   auto* vertices = static_cast<float*>(rtcSetNewGeometryBuffer(triangles, RTC_BUFFER_TYPE_VERTEX,
@@ -190,7 +206,6 @@ void EmbreeBackend::setGeometry(std::shared_ptr<const MeshGeometry> geometry)
     vertices[3 * i + 2] = static_cast<float>(mesh.points[i].z);
   }
   std::memcpy(indices, faces.triangles.data(), faces.triangles.size() * sizeof(glm::u32vec3));
-  rtcSetGeometryIntersectFilterFunction(triangles, holdBackEntryFaces);
   rtcCommitGeometry(triangles);
   rtcAttachGeometry(scene, triangles);
   rtcReleaseGeometry(triangles);

@@ -456,13 +456,19 @@ TEST(Mapper, BadInputGivesAClearError)
   nanPoint->GetPoints()->SetPoint(3, std::numeric_limits<double>::quiet_NaN(), 0, 0);
   cases.push_back({ "NaN coordinate", nanPoint, "non-finite" });
 
+  // One window for all cases (each case gets a new mapper): creating X windows in quick
+  // succession under Xvfb is what VTK 9.1's window code occasionally aborts on.
+  sqtest::VolumeScene scene;
   for (const Case& c : cases)
   {
     vtkNew<vtkSegmentQueryVolumeMapper> mapper;
     mapper->SetInputData(c.grid);
-    sqtest::VolumeScene scene;
-    const double range[2] = { 0.0, 1.0 };
-    scene.setUp(mapper, range, 1.0, 32, 32, 0.0, 0.0);
+    if (&c == &cases.front())
+    {
+      const double range[2] = { 0.0, 1.0 };
+      scene.setUp(mapper, range, 1.0, 32, 32, 0.0, 0.0);
+    }
+    scene.volume->SetMapper(mapper);
     const std::vector<unsigned char> pixels = scene.renderPixels();
     const std::string message = mapper->GetLastErrorMessage();
     EXPECT_NE(message.find(c.expected), std::string::npos) << c.what << ": '" << message << "'";
