@@ -5,5 +5,8 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 bash Scripts/install-dependencies.sh
 bash Scripts/build.sh
+# --repeat until-pass:3: Xvfb now and then refuses a new client ("bad X server connection",
+# VTK 9.1 then aborts in window creation) when many render windows open in a row; a test that
+# fails for a real reason fails all three times.
 xvfb-run -a -s "-screen 0 1280x1024x24" \
-  ctest --test-dir build --output-on-failure --timeout 900 "$@"
+  ctest --test-dir build --output-on-failure --timeout 900 --repeat until-pass:3 "$@"
