@@ -1,6 +1,8 @@
 #include "Backend.h"
 
 #include <stdexcept>
+
+#include <glm/geometric.hpp>
 #include <vector>
 
 #include "EmbreeBackend.h"
@@ -34,6 +36,63 @@ bool parseBackendKind(const std::string& text, BackendKind& kind)
     return true;
   }
   return false;
+}
+
+void checkRenderInputs(const RenderRequest& request, const MeshGeometry* geometry,
+  const ScalarField* field, const TransferFunction* transferFunction)
+{
+  if (!geometry)
+  {
+    throw std::invalid_argument("no mesh was given to the renderer");
+  }
+  if (!field)
+  {
+    throw std::invalid_argument("no scalars were given to the renderer");
+  }
+  if (!transferFunction)
+  {
+    throw std::invalid_argument("no transfer function was given to the renderer");
+  }
+  std::string problem = request.validate();
+  if (problem.empty())
+  {
+    problem = field->validate(geometry->mesh);
+  }
+  if (problem.empty())
+  {
+    problem = transferFunction->validate();
+  }
+  // More than 1e7 samples along the mesh's diagonal is a mistake (a step in the wrong units),
+  // not a render anybody waits for.
+  const double diagonal = glm::length(geometry->boundsUpper - geometry->boundsLower);
+  if (problem.empty() && diagonal / request.step > 1e7)
+  {
+    problem = "the sampling step " + std::to_string(request.step) +
+      " is too small for a mesh of diagonal " + std::to_string(diagonal) +
+      " (more than 1e7 samples per ray)";
+  }
+  if (!problem.empty())
+  {
+    throw std::invalid_argument(problem);
+  }
+}
+
+void finishRenderStats(RenderStats& stats, BackendKind kind, const RenderRequest& request,
+  const MeshGeometry& geometry, double renderSeconds, double buildSeconds,
+  std::uint64_t accelerationStructureBytes)
+{
+  stats.backend = backendKindName(kind);
+  stats.method = traversalMethodName(request.method);
+  stats.width = request.camera.width;
+  stats.height = request.camera.height;
+  stats.renderSeconds = renderSeconds;
+  stats.buildSeconds = buildSeconds;
+  stats.queriesPerRayMean = stats.rays ? static_cast<double>(stats.queriesTotal) / stats.rays : 0.0;
+  stats.accelerationStructureBytes = accelerationStructureBytes;
+  const FaceSetStatistics& faceStats = geometry.faces.statistics;
+  stats.renderedCells = faceStats.inputCells - faceStats.degenerateCellsDropped;
+  stats.degenerateCellsDropped = faceStats.degenerateCellsDropped;
+  stats.invertedCellsReoriented = faceStats.invertedCellsReoriented;
 }
 
 bool vulkanBuiltIn()

@@ -2,6 +2,7 @@
 // of the request, not a separate backend.
 #pragma once
 
+#include <cstdint>
 #include <memory>
 #include <string>
 
@@ -42,6 +43,19 @@ public:
   /// Releases the acceleration structure and buffers; setGeometry must be called again.
   virtual void release() = 0;
 };
+
+/// What every backend checks before a frame: geometry, scalars and a transfer function were
+/// given, and the request, the scalars and the transfer function are usable (a step giving more
+/// than 1e7 samples along the mesh's diagonal is refused as a mistake of units). Throws
+/// std::invalid_argument naming the first problem. A null pointer means "not given".
+void checkRenderInputs(const RenderRequest& request, const MeshGeometry* geometry,
+  const ScalarField* field, const TransferFunction* transferFunction);
+
+/// Fills the statistics every backend reports alike from the per-ray sums already in `stats`:
+/// backend and method names, size, timings, mean queries per ray, structure bytes, cell counts.
+void finishRenderStats(RenderStats& stats, BackendKind kind, const RenderRequest& request,
+  const MeshGeometry& geometry, double renderSeconds, double buildSeconds,
+  std::uint64_t accelerationStructureBytes);
 
 /// Creates a backend; throws std::runtime_error with the reason when it is not available
 /// (Vulkan: not built in, no driver, no ray-tracing device; `vulkanDevice` as VulkanOptions).

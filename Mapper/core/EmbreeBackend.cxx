@@ -246,40 +246,8 @@ void EmbreeBackend::setTransferFunction(const TransferFunction& transferFunction
 
 RenderResult EmbreeBackend::render(const RenderRequest& request)
 {
-  if (!scene_ || !geometry_)
-  {
-    throw std::invalid_argument("no mesh was given to the renderer");
-  }
-  if (!field_)
-  {
-    throw std::invalid_argument("no scalars were given to the renderer");
-  }
-  if (!hasTransferFunction_)
-  {
-    throw std::invalid_argument("no transfer function was given to the renderer");
-  }
-  std::string problem = request.validate();
-  if (problem.empty())
-  {
-    problem = field_->validate(geometry_->mesh);
-  }
-  if (problem.empty())
-  {
-    problem = transferFunction_.validate();
-  }
-  // More than 1e7 samples along the mesh's diagonal is a mistake (a step in the wrong units),
-  // not a render anybody waits for.
-  const double diagonal = glm::length(geometry_->boundsUpper - geometry_->boundsLower);
-  if (problem.empty() && diagonal / request.step > 1e7)
-  {
-    problem = "the sampling step " + std::to_string(request.step) +
-      " is too small for a mesh of diagonal " + std::to_string(diagonal) +
-      " (more than 1e7 samples per ray)";
-  }
-  if (!problem.empty())
-  {
-    throw std::invalid_argument(problem);
-  }
+  checkRenderInputs(request, scene_ ? geometry_.get() : nullptr, field_.get(),
+    hasTransferFunction_ ? &transferFunction_ : nullptr);
 
   RenderResult result;
   result.width = request.camera.width;
@@ -305,19 +273,9 @@ RenderResult EmbreeBackend::render(const RenderRequest& request)
   }
   const auto stop = std::chrono::steady_clock::now();
 
-  RenderStats& stats = result.stats;
-  stats.backend = backendKindName(kind());
-  stats.method = traversalMethodName(request.method);
-  stats.width = result.width;
-  stats.height = result.height;
-  stats.renderSeconds = std::chrono::duration<double>(stop - start).count();
-  stats.buildSeconds = buildSeconds_;
-  stats.queriesPerRayMean = stats.rays ? static_cast<double>(stats.queriesTotal) / stats.rays : 0.0;
-  stats.accelerationStructureBytes = bvhBytes_ + geometry_->faces.statistics.bytes;
-  const FaceSetStatistics& faceStats = geometry_->faces.statistics;
-  stats.renderedCells = faceStats.inputCells - faceStats.degenerateCellsDropped;
-  stats.degenerateCellsDropped = faceStats.degenerateCellsDropped;
-  stats.invertedCellsReoriented = faceStats.invertedCellsReoriented;
+  finishRenderStats(result.stats, kind(), request, *geometry_,
+    std::chrono::duration<double>(stop - start).count(), buildSeconds_,
+    bvhBytes_ + geometry_->faces.statistics.bytes);
   return result;
 }
 

@@ -1027,37 +1027,7 @@ struct VulkanBackend::Impl
 
 RenderResult VulkanBackend::Impl::render(const RenderRequest& request)
 {
-  if (!geometry)
-  {
-    throw std::invalid_argument("no mesh was given to the renderer");
-  }
-  if (!field)
-  {
-    throw std::invalid_argument("no scalars were given to the renderer");
-  }
-  if (!hasTransferFunction)
-  {
-    throw std::invalid_argument("no transfer function was given to the renderer");
-  }
-  std::string problem = request.validate();
-  if (problem.empty())
-  {
-    problem = field->validate(geometry->mesh);
-  }
-  if (problem.empty())
-  {
-    problem = transferFunction.validate();
-  }
-  const double diagonal = glm::length(geometry->boundsUpper - geometry->boundsLower);
-  if (problem.empty() && diagonal / request.step > 1e7)
-  {
-    problem = "the sampling step " + std::to_string(request.step) + " is too small for a mesh of diagonal " +
-      std::to_string(diagonal) + " (more than 1e7 samples per ray)";
-  }
-  if (!problem.empty())
-  {
-    throw std::invalid_argument(problem);
-  }
+  checkRenderInputs(request, geometry.get(), field.get(), hasTransferFunction ? &transferFunction : nullptr);
 
   // Scalars and the step table go up only when they changed.
   if (scalarsDirty)
@@ -1171,18 +1141,8 @@ RenderResult VulkanBackend::Impl::render(const RenderRequest& request)
       px = glm::vec4(0.0f);
     }
   }
-  stats.backend = backendKindName(BackendKind::Vulkan);
-  stats.method = traversalMethodName(request.method);
-  stats.width = width;
-  stats.height = height;
-  stats.renderSeconds = std::chrono::duration<double>(stop - start).count();
-  stats.buildSeconds = buildSeconds;
-  stats.queriesPerRayMean = stats.rays ? static_cast<double>(stats.queriesTotal) / stats.rays : 0.0;
-  stats.accelerationStructureBytes = structureBytes;
-  const FaceSetStatistics& faceStats = geometry->faces.statistics;
-  stats.renderedCells = faceStats.inputCells - faceStats.degenerateCellsDropped;
-  stats.degenerateCellsDropped = faceStats.degenerateCellsDropped;
-  stats.invertedCellsReoriented = faceStats.invertedCellsReoriented;
+  finishRenderStats(stats, BackendKind::Vulkan, request, *geometry,
+    std::chrono::duration<double>(stop - start).count(), buildSeconds, structureBytes);
   stats.device = info.name;
   return result;
 }

@@ -55,8 +55,31 @@ struct CoreScene
   std::shared_ptr<const sq::MeshGeometry> geometry;
   std::shared_ptr<sq::ScalarField> field = std::make_shared<sq::ScalarField>();
   sq::EmbreeBackend backend;
+  sq::TransferFunction transferFunction;
   sq::RenderRequest request;
 };
+
+// Per pixel, the largest difference over RGBA of two renders of one size: its mean, and how
+// many pixels exceed `threshold`.
+struct ResultDifference
+{
+  double mean = 0.0;
+  std::size_t over = 0;
+};
+ResultDifference compareResults(const sq::RenderResult& a, const sq::RenderResult& b, double threshold)
+{
+  ResultDifference d;
+  for (std::size_t i = 0; i < a.rgba.size(); ++i)
+  {
+    double largest = 0.0;
+    for (int k = 0; k < 4; ++k)
+      largest = std::max(largest, double(std::abs(a.rgba[i][k] - b.rgba[i][k])));
+    d.mean += largest;
+    d.over += largest > threshold ? 1 : 0;
+  }
+  d.mean /= double(std::max<std::size_t>(1, a.rgba.size()));
+  return d;
+}
 
 // Converts a data file as the mapper does (tessellating cells the cores do not take) and
 // frames it with a perspective camera from an oblique direction.
@@ -65,40 +88,28 @@ bool loadCoreScene(const std::string& name, CoreScene& scene, int size)
   vtkSmartPointer<vtkUnstructuredGrid> grid = sqtest::readData(name);
   if (!grid)
     return false;
-  std::string others, error;
-  if (!vtkSegmentQueryConversion::HasOnlyNativeCells(grid, &others))
-  {
-    grid = vtkSegmentQueryConversion::Tessellate(grid, error);
-    EXPECT_TRUE(grid) << name << ": " << error;
-    if (!grid)
-      return false;
-  }
-  std::string array, association;
+  std::string array, association, error;
   if (!sqapp::ChooseScalars(grid, array, association, error))
   {
     sqapp::AddDistanceToCenterArray(grid);
     array = "DistanceToCenter";
     association = "point";
   }
-  vtkSegmentQueryConversion::GridConversion conversion = vtkSegmentQueryConversion::ConvertGrid(grid);
-  EXPECT_TRUE(conversion.error.empty()) << name << ": " << conversion.error;
-  if (!conversion.error.empty())
+  sq::Mesh mesh;
+  const bool converted = vtkSegmentQueryConversion::ConvertForCore(
+    grid, array, association == "cell", mesh, *scene.field, error);
+  EXPECT_TRUE(converted) << name << ": " << error;
+  if (!converted)
     return false;
-  const bool cellData = association == "cell";
-  vtkDataArray* scalars = cellData ? grid->GetCellData()->GetArray(array.c_str())
-                                   : grid->GetPointData()->GetArray(array.c_str());
-  EXPECT_TRUE(vtkSegmentQueryConversion::ConvertScalars(
-    scalars, cellData, conversion, vtkSegmentQueryConversion::MAGNITUDE, 0, *scene.field, error))
-    << name << ": " << error;
-  scene.geometry = sq::MeshGeometry::build(std::move(conversion.mesh));
+  scene.geometry = sq::MeshGeometry::build(std::move(mesh));
   scene.backend.setGeometry(scene.geometry);
   scene.backend.setScalars(scene.field);
   const glm::dvec3 lower = scene.geometry->boundsLower, upper = scene.geometry->boundsUpper;
   const double diagonal = glm::length(upper - lower);
-  sq::TransferFunction tf = sq::TransferFunction::ramp(scene.field->rangeMin, scene.field->rangeMax,
-    glm::vec3(0.23f, 0.30f, 0.75f), glm::vec3(0.71f, 0.02f, 0.15f), 0.0f, 1.0f);
-  tf.unitDistance = diagonal / 8.0; // sq-render's default
-  scene.backend.setTransferFunction(tf);
+  scene.transferFunction = sq::TransferFunction::ramp(scene.field->rangeMin,
+    scene.field->rangeMax, glm::vec3(0.23f, 0.30f, 0.75f), glm::vec3(0.71f, 0.02f, 0.15f), 0.0f, 1.0f);
+  scene.transferFunction.unitDistance = diagonal / 8.0; // sq-render's default
+  scene.backend.setTransferFunction(scene.transferFunction);
   const glm::dvec3 centre = 0.5 * (lower + upper);
   scene.request.camera = sq::Camera::lookAt(centre + diagonal * glm::dvec3(0.9, -1.3, 0.8), centre,
     glm::dvec3(0, 0, 1), 30.0, 0.0, 0.05 * diagonal, 5.0 * diagonal, size, size);
@@ -123,19 +134,10 @@ TEST(BundledMeshes, SegmentAndPointQueryAgreeAndSegmentQueriesLess)
     scene.request.method = sq::TraversalMethod::Point;
     const sq::RenderResult point = scene.backend.render(scene.request);
 
-    double sum = 0.0;
-    std::size_t over = 0;
-    for (std::size_t i = 0; i < segment.rgba.size(); ++i)
-    {
-      double largest = 0.0;
-      for (int k = 0; k < 4; ++k)
-        largest = std::max(largest, double(std::abs(segment.rgba[i][k] - point.rgba[i][k])));
-      sum += largest;
-      over += largest > 8.0 / 255.0 ? 1 : 0;
-    }
-    const double mean = sum / segment.rgba.size();
+    const ResultDifference d = compareResults(segment, point, 8.0 / 255.0);
+    const double mean = d.mean;
     EXPECT_LT(mean, 2.0 / 255.0) << name;
-    EXPECT_LE(over, segment.rgba.size() / 100) << name;
+    EXPECT_LE(d.over, segment.rgba.size() / 100) << name;
     EXPECT_EQ(segment.stats.lostRays, 0u) << name;
     EXPECT_EQ(segment.stats.nanPixels, 0u) << name;
     EXPECT_EQ(point.stats.nanPixels, 0u) << name;
@@ -177,29 +179,17 @@ TEST(VulkanBackend, MatchesEmbreeOnEveryBundledMesh)
     ASSERT_TRUE(loadCoreScene(name, scene, 64)) << name;
     vulkan->setGeometry(scene.geometry);
     vulkan->setScalars(scene.field);
-    sq::TransferFunction tf = sq::TransferFunction::ramp(scene.field->rangeMin,
-      scene.field->rangeMax, glm::vec3(0.23f, 0.30f, 0.75f), glm::vec3(0.71f, 0.02f, 0.15f), 0.0f, 1.0f);
-    tf.unitDistance = glm::length(scene.geometry->boundsUpper - scene.geometry->boundsLower) / 8.0;
-    vulkan->setTransferFunction(tf);
+    vulkan->setTransferFunction(scene.transferFunction);
     scene.request.step = scene.geometry->meanCellSize / 2.0;
     for (sq::TraversalMethod method : { sq::TraversalMethod::Segment, sq::TraversalMethod::Point })
     {
       scene.request.method = method;
       const sq::RenderResult cpu = scene.backend.render(scene.request);
       const sq::RenderResult gpu = vulkan->render(scene.request);
-      double sum = 0.0;
-      std::size_t over = 0;
-      for (std::size_t i = 0; i < cpu.rgba.size(); ++i)
-      {
-        double largest = 0.0;
-        for (int k = 0; k < 4; ++k)
-          largest = std::max(largest, double(std::abs(cpu.rgba[i][k] - gpu.rgba[i][k])));
-        sum += largest;
-        over += largest > 8.0 / 255.0 ? 1 : 0;
-      }
+      const ResultDifference d = compareResults(cpu, gpu, 8.0 / 255.0);
       const std::string what = std::string(name) + " " + sq::traversalMethodName(method);
-      EXPECT_LT(sum / cpu.rgba.size(), 0.5 / 255.0) << what;
-      EXPECT_LE(over, cpu.rgba.size() / 100) << what;
+      EXPECT_LT(d.mean, 0.5 / 255.0) << what;
+      EXPECT_LE(d.over, cpu.rgba.size() / 100) << what;
       EXPECT_EQ(gpu.stats.backend, "vulkan");
       // Rays grazing the bounding box may count on one side only (float rounding, as above).
       EXPECT_NEAR(double(gpu.stats.rays), double(cpu.stats.rays), 0.005 * double(cpu.stats.rays) + 2) << what;
