@@ -24,7 +24,7 @@ using uint = std::uint32_t;
 #define SQ_BINDING_POINTS 2          // vec4 per point: local-frame position
 #define SQ_BINDING_TRIANGLES 3       // TriangleRecord per triangle
 #define SQ_BINDING_FACES 4           // FaceRecord per face
-#define SQ_BINDING_CELLS 5           // uvec4 per cell: first vertex, shape, first face, face count
+#define SQ_BINDING_CELLS 5           // uvec4 per cell: first vertex, shape | convex << 8, first face, face count
 #define SQ_BINDING_CONNECTIVITY 6    // int vertex ids of the cells
 #define SQ_BINDING_CELL_FACES 7      // int per (cell, face): face id, negated-minus-one if inward
 #define SQ_BINDING_SCALARS 8         // float per point or per cell
@@ -69,13 +69,22 @@ struct FrameParams
   vec4 pointQueryDirection; // xyz: fixed direction of point-query rays
   vec4 scalars;             // x: step table range minimum, y: its scale (entries per unit), z: last index, w: step
   vec4 limits;              // x: face tolerance, y: early termination opacity, z: width, w: height
+  // The pixel rays' end points on the near and far planes, affine in the pixel centre (x, y):
+  // corner + x * dx + y * dy, computed on the host in double. A float unprojection through
+  // ndcToLocal loses the near point when far / near is large (a camera inside the mesh).
+  vec4 nearCorner;
+  vec4 nearDx;
+  vec4 nearDy;
+  vec4 farCorner;
+  vec4 farDx;
+  vec4 farDy;
 };
 
 #ifdef __cplusplus
 static_assert(sizeof(TriangleRecord) == 32, "std430 layout of TriangleRecord");
 static_assert(sizeof(FaceRecord) == 16, "std430 layout of FaceRecord");
 static_assert(sizeof(PixelCounts) == 16, "std430 layout of PixelCounts");
-static_assert(sizeof(FrameParams) == 64 + 5 * 16, "std140 layout of FrameParams");
+static_assert(sizeof(FrameParams) == 64 + 11 * 16, "std140 layout of FrameParams");
 } // namespace sq::gpu
 #endif
 

@@ -97,7 +97,7 @@ void prepareCell(int cell)
     return;
   }
   const uvec4 c = cells[cell];
-  sampleShape = (Shapes == 1) ? ShapeTet : int(c.y);
+  sampleShape = (Shapes == 1) ? ShapeTet : int(c.y & 0xFFu);
   const int n = vertexCount(sampleShape);
   sampleLow = 1e38;
   sampleHigh = -1e38;
@@ -245,6 +245,64 @@ bool cellContains(int cell, vec3 p, float tolerance)
   return true;
 }
 
+bool cellConvex(int cell)
+{
+  return (cells[cell].y & 0x100u) != 0u;
+}
+
+// stepBackToPoint of RayTraversal.h.
+int stepBackToPoint(int cell, vec3 p, vec3 direction, float tolerance)
+{
+  for (int i = 0; i < 4 && cell >= 0 && cellConvex(cell); ++i)
+  {
+    if (cellContains(cell, p, tolerance))
+      return cell;
+    float entry = -3.0e38;
+    int before = -1;
+    const uvec4 c = cells[cell];
+    for (uint k = c.z; k < c.z + c.w; ++k)
+    {
+      const int code = cellFaces[k];
+      const int faceId = code >= 0 ? code : -code - 1;
+      const float sign = code >= 0 ? 1.0 : -1.0;
+      const ivec4 face = faces[faceId].cells;
+      for (int t = face.z; t < face.z + face.w; ++t)
+      {
+        const vec3 normal = sign * triangles[t].normal.xyz;
+        const float along = dot(normal, direction);
+        if (!(along < 0.0))
+          continue;
+        const float distance = dot(normal, points[triangles[t].face.y].xyz - p) / along;
+        if (distance > entry)
+        {
+          entry = distance;
+          before = face.x == cell ? face.y : face.x;
+        }
+      }
+    }
+    cell = before;
+  }
+  return -1;
+}
+
+// recoverCell of RayTraversal.h: the cell holding p when the query named a convex cell that
+// does not hold it (a tie at a junction, or a sliver's two faces in the wrong order).
+int recoverCell(vec3 p, vec3 direction, int claimed, float faceTolerance, inout uint queries)
+{
+  int cell = stepBackToPoint(claimed, p, direction, faceTolerance);
+  if (cell >= 0)
+    return cell;
+  const vec3 axis = abs(direction.x) < 0.6 ? vec3(1.0, 0.0, 0.0) : vec3(0.0, 1.0, 0.0);
+  const vec3 turned = normalize(direction + 1e-3 * normalize(cross(direction, axis)));
+  const QueryHit hit = closestFace(p, turned);
+  ++queries;
+  if (!hit.hit)
+    return -1;
+  const ivec2 cross = crossing(hit.triangle, turned);
+  cell = cross.x >= 0 || hit.distance > faceTolerance ? cross.x : cross.y;
+  return stepBackToPoint(cell, p, turned, faceTolerance);
+}
+
 // Returns the cell holding distance `target` (with its exit in `exit`), or -1.
 int walkToDistance(int cell, float entry, vec3 origin, vec3 direction, float target,
   float tolerance, out CellExit exit)
@@ -302,8 +360,9 @@ void tracePixel(uvec2 pixelXY)
     return;
   const uint pixel = pixelXY.y * width + pixelXY.x;
   const vec2 ndc = 2.0 * (vec2(pixelXY) + 0.5) / vec2(width, height) - 1.0;
-  const vec3 origin = unproject(ndc, -1.0);
-  const vec3 span = unproject(ndc, 1.0) - origin;
+  const vec2 centre = vec2(pixelXY) + 0.5;
+  const vec3 origin = frame.nearCorner.xyz + centre.x * frame.nearDx.xyz + centre.y * frame.nearDy.xyz;
+  const vec3 span = frame.farCorner.xyz + centre.x * frame.farDx.xyz + centre.y * frame.farDy.xyz - origin;
   const float farDistance = length(span);
   const vec3 direction = farDistance > 0.0 ? span / farDistance : vec3(0.0, 0.0, -1.0);
   float maxDistance = farDistance;
@@ -320,7 +379,8 @@ void tracePixel(uvec2 pixelXY)
     const float step = frame.scalars.w;
     const float faceTolerance = frame.limits.x;
     const vec3 queryDirection = Method == 0 ? direction : frame.pointQueryDirection.xyz;
-    int k = int(ceil(tEnter / step));
+    // BoundarySlack of RayTraversal.h: samples within 1e-3 steps outside the box are tried.
+    int k = int(ceil(tEnter / step - 1e-3));
     int cell = -1;
     float segmentEnd = -3.0e38;
     int cellAfterSegment = -1;
@@ -328,7 +388,7 @@ void tracePixel(uvec2 pixelXY)
     for (;; ++k)
     {
       const float t = float(k) * step;
-      if (t > tExit)
+      if (t > tExit + 1e-3 * step)
         break;
       const vec3 p = origin + t * direction;
       if (Method == 0)
@@ -350,6 +410,18 @@ void tracePixel(uvec2 pixelXY)
             const CellExit exit = exitCell(cross.y, origin, direction, t);
             cross = ivec2(cross.y, exit.cellAfter);
             hitDistance = exit.distance;
+          }
+          if (cross.x >= 0 && cellConvex(cross.x) && !cellContains(cross.x, p, faceTolerance))
+          {
+            // The claimed cell does not hold the sample (recoverCell); else the walk below.
+            const int found = recoverCell(p, queryDirection, cross.x, faceTolerance, counts.x);
+            cross = ivec2(-1, -1);
+            if (found >= 0)
+            {
+              const CellExit exit = exitCell(found, origin, direction, t);
+              cross = ivec2(found, exit.cellAfter);
+              hitDistance = exit.distance;
+            }
           }
           if (cross.x < 0 && cellAfterSegment >= 0)
           {
@@ -373,7 +445,7 @@ void tracePixel(uvec2 pixelXY)
               break; // nothing of the mesh lies ahead
             cellAfterSegment = cross.y;
             segmentExit = hitDistance;
-            k = max(k, int(ceil(hitDistance / step)) - 1);
+            k = max(k, int(ceil(hitDistance / step - 1e-3)) - 1);
             continue;
           }
           if (cross.x != cell)
@@ -393,7 +465,13 @@ void tracePixel(uvec2 pixelXY)
         ++counts.x;
         if (!hit.hit)
           continue;
-        const int sampleCell = crossing(hit.triangle, queryDirection).x;
+        const ivec2 cross = crossing(hit.triangle, queryDirection);
+        // On a boundary face: the sample belongs to the cell behind it (closed cells).
+        int sampleCell = cross.x >= 0 || hit.distance > faceTolerance ? cross.x : cross.y;
+        if (sampleCell >= 0 && cellConvex(sampleCell) && !cellContains(sampleCell, p, faceTolerance))
+        {
+          sampleCell = recoverCell(p, queryDirection, sampleCell, faceTolerance, counts.x);
+        }
         if (sampleCell < 0)
           continue;
         if (sampleCell != cell)

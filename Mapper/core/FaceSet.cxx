@@ -213,10 +213,45 @@ FaceSet FaceSet::build(const Mesh& mesh)
     set.cellFaces[fill[entry.cell]++] = entry.face;
   }
 
+  // 5. Convexity, against the triangles' planes in double precision; 1e-9 of the cell's size
+  // forgives the rounding of planar faces, not a warp.
+  set.cellConvex.assign(cellCount, 0);
+  for (std::size_t c = 0; c < cellCount; ++c)
+  {
+    if (!set.cellRendered[c])
+    {
+      continue;
+    }
+    const std::int32_t* ids = mesh.cellVertices(c);
+    const int n = vertexCount(mesh.cellShapes[c]);
+    for (int i = 0; i < n; ++i)
+    {
+      vertices[i] = mesh.points[ids[i]];
+    }
+    const double tolerance = 1e-9 * cellLengthScale(mesh.cellShapes[c], vertices);
+    bool convex = true;
+    for (std::uint32_t k = set.cellFaceOffsets[c]; k < set.cellFaceOffsets[c + 1] && convex; ++k)
+    {
+      const Face& face = set.faces[set.cellFaces[k]];
+      for (std::uint32_t t = face.firstTriangle; t < face.firstTriangle + face.triangleCount && convex; ++t)
+      {
+        const glm::dvec3& a = mesh.points[set.triangles[t].x];
+        const glm::dvec3 normal = static_cast<double>(set.cellFaceOutward[k]) *
+          glm::normalize(glm::cross(mesh.points[set.triangles[t].y] - a, mesh.points[set.triangles[t].z] - a));
+        for (int i = 0; i < n && convex; ++i)
+        {
+          convex = glm::dot(normal, vertices[i] - a) <= tolerance;
+        }
+      }
+    }
+    set.cellConvex[c] = convex ? 1 : 0;
+  }
+
   set.statistics.bytes = set.faces.size() * sizeof(Face) +
     set.triangles.size() * (sizeof(glm::u32vec3) + sizeof(std::uint32_t) + sizeof(glm::vec3)) +
     set.cellFaceOffsets.size() * sizeof(std::uint32_t) +
-    set.cellFaces.size() * (sizeof(std::uint32_t) + 1) + set.cellRendered.size();
+    set.cellFaces.size() * (sizeof(std::uint32_t) + 1) + set.cellRendered.size() +
+    set.cellConvex.size();
   return set;
 }
 

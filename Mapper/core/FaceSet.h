@@ -75,6 +75,10 @@ public:
   std::vector<std::int8_t> cellFaceOutward;
   /// false for cells dropped as degenerate.
   std::vector<std::uint8_t> cellRendered;
+  /// true for rendered cells that are convex: every vertex lies on the inner side of the plane
+  /// of each of the cell's face triangles (tetrahedra always; hexahedra with warped faces or
+  /// folded corners not). For these alone does the plane test of cellContains decide.
+  std::vector<std::uint8_t> cellConvex;
 
   FaceSetStatistics statistics;
 

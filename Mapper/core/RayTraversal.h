@@ -186,6 +186,75 @@ inline WalkResult walkToDistance(const MeshGeometry& geometry, std::int32_t cell
   return {};
 }
 
+/// From a convex `cell` that lies ahead of `p` along `direction`, back across the face where the
+/// line p + s direction enters it, at most four times, to the cell holding `p` (-1 if none).
+inline std::int32_t stepBackToPoint(
+  const MeshGeometry& geometry, std::int32_t cell, const glm::dvec3& p, const glm::dvec3& direction, double tolerance)
+{
+  const FaceSet& faces = geometry.faces;
+  for (int i = 0; i < 4 && cell >= 0 && faces.cellConvex[cell]; ++i)
+  {
+    if (cellContains(geometry, cell, p, tolerance))
+    {
+      return cell;
+    }
+    double entry = -std::numeric_limits<double>::max();
+    std::int32_t before = -1;
+    for (std::uint32_t k = faces.cellFaceOffsets[cell]; k < faces.cellFaceOffsets[cell + 1]; ++k)
+    {
+      const Face& face = faces.faces[faces.cellFaces[k]];
+      for (std::uint32_t t = face.firstTriangle; t < face.firstTriangle + face.triangleCount; ++t)
+      {
+        const glm::dvec3 normal = double(faces.cellFaceOutward[k]) * glm::dvec3(faces.triangleNormals[t]);
+        const double along = glm::dot(normal, direction);
+        if (!(along < 0.0))
+        {
+          continue;
+        }
+        const double distance = glm::dot(normal, geometry.mesh.points[faces.triangles[t].x] - p) / along;
+        if (distance > entry)
+        {
+          entry = distance;
+          before = face.innerCell == cell ? face.outerCell : face.innerCell;
+        }
+      }
+    }
+    cell = before;
+  }
+  return -1;
+}
+
+/// The cell holding `p` when the closest face a query reported bounds a convex `claimed` cell
+/// that does not hold `p`. Two ways this happens: the query ray passed exactly through an edge
+/// or vertex where faces of several cells are equally close (a ray in a face's plane crossing an
+/// edge) and the face reported bounds a cell the ray only touches there; or two faces closer
+/// together than float resolves (a sliver's) came out in the wrong order. Either way the claimed
+/// cell lies just ahead along the query ray: step back from it; failing that, ask again along a
+/// direction turned by 1e-3 radians, which misses the junction. -1 when neither tells.
+template <class Query>
+std::int32_t recoverCell(const TraversalContext& context, const Query& query, const glm::dvec3& p,
+  const glm::vec3& direction, std::int32_t claimed, std::uint32_t& queries)
+{
+  const MeshGeometry& geometry = *context.geometry;
+  std::int32_t cell = stepBackToPoint(geometry, claimed, p, glm::dvec3(direction), context.faceTolerance);
+  if (cell >= 0)
+  {
+    return cell;
+  }
+  const glm::vec3 axis = std::abs(direction.x) < 0.6f ? glm::vec3(1, 0, 0) : glm::vec3(0, 1, 0);
+  const glm::vec3 turned = glm::normalize(direction + 1e-3f * glm::normalize(glm::cross(direction, axis)));
+  const QueryHit hit = query(p, turned);
+  ++queries;
+  if (!hit.hit)
+  {
+    return -1;
+  }
+  const FaceCrossing crossing = geometry.faces.crossing(hit.triangle, turned);
+  cell = crossing.cellBefore >= 0 || hit.distance > context.faceTolerance ? crossing.cellBefore
+                                                                         : crossing.cellAfter;
+  return stepBackToPoint(geometry, cell, p, glm::dvec3(turned), context.faceTolerance);
+}
+
 template <ScalarCentering Centering, TraversalMethod Method, class Query>
 RayOutcome traceRay(const TraversalContext& context, const Query& query, const Ray& ray,
   double maxDistance, CellSampler<Centering>& sampler)
@@ -210,8 +279,12 @@ RayOutcome traceRay(const TraversalContext& context, const Query& query, const R
   const glm::vec3 queryDirection =
     Method == TraversalMethod::Segment ? direction : pointQueryDirection();
   // Samples sit at whole multiples of the step from the ray origin, so that the sample
-  // positions do not depend on where the ray meets the bounding box.
-  std::int64_t k = static_cast<std::int64_t>(std::ceil(tEnter / step));
+  // positions do not depend on where the ray meets the bounding box. A sample up to
+  // BoundarySlack steps outside the box is still taken to the query: a sample on a boundary face
+  // must not fall off where the ray setup rounds (the GPU's is float); the face tolerance then
+  // decides whether it lies on the mesh.
+  constexpr double BoundarySlack = 1e-3;
+  std::int64_t k = static_cast<std::int64_t>(std::ceil(tEnter / step - BoundarySlack));
   std::int32_t cell = -1;
   double segmentEnd = -std::numeric_limits<double>::max();
   // Segment query: the cell beyond the current segment's exit face, and where that face is.
@@ -222,7 +295,7 @@ RayOutcome traceRay(const TraversalContext& context, const Query& query, const R
   for (;; ++k)
   {
     const double t = static_cast<double>(k) * step;
-    if (t > tExit)
+    if (t > tExit + BoundarySlack * step)
     {
       break;
     }
@@ -249,6 +322,21 @@ RayOutcome traceRay(const TraversalContext& context, const Query& query, const R
           const CellExit exit = exitCell(geometry, crossing.cellAfter, ray, t);
           crossing = { crossing.cellAfter, exit.cellAfter };
           hitDistance = exit.distance;
+        }
+        if (crossing.cellBefore >= 0 && faces.cellConvex[crossing.cellBefore] &&
+          !cellContains(geometry, crossing.cellBefore, p, context.faceTolerance))
+        {
+          // The claimed cell does not hold the sample (recoverCell); else the walk below
+          // from the previous segment's exit face.
+          const std::int32_t found =
+            recoverCell(context, query, p, queryDirection, crossing.cellBefore, outcome.queries);
+          crossing = { -1, -1 };
+          if (found >= 0)
+          {
+            const CellExit exit = exitCell(geometry, found, ray, t);
+            crossing = { found, exit.cellAfter };
+            hitDistance = exit.distance;
+          }
         }
         if (crossing.cellBefore < 0 && cellAfterSegment >= 0)
         {
@@ -280,7 +368,7 @@ RayOutcome traceRay(const TraversalContext& context, const Query& query, const R
           // sample at or beyond it.
           cellAfterSegment = crossing.cellAfter;
           segmentExit = hitDistance;
-          const std::int64_t next = static_cast<std::int64_t>(std::ceil(hitDistance / step));
+          const std::int64_t next = static_cast<std::int64_t>(std::ceil(hitDistance / step - BoundarySlack));
           k = std::max(k, next - 1);
           continue;
         }
@@ -304,7 +392,17 @@ RayOutcome traceRay(const TraversalContext& context, const Query& query, const R
       {
         continue;
       }
-      sampleCell = faces.crossing(hit.triangle, queryDirection).cellBefore;
+      const FaceCrossing crossing = faces.crossing(hit.triangle, queryDirection);
+      // A sample on a boundary face belongs to the mesh (closed cells, as in segment query):
+      // the face it lies on is where the query ray enters the mesh.
+      sampleCell = crossing.cellBefore >= 0 || hit.distance > context.faceTolerance
+        ? crossing.cellBefore
+        : crossing.cellAfter;
+      if (sampleCell >= 0 && faces.cellConvex[sampleCell] &&
+        !cellContains(geometry, sampleCell, p, context.faceTolerance))
+      {
+        sampleCell = recoverCell(context, query, p, queryDirection, sampleCell, outcome.queries);
+      }
       if (sampleCell < 0)
       {
         continue;

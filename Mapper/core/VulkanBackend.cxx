@@ -861,8 +861,9 @@ struct VulkanBackend::Impl
     for (std::size_t c = 0; c < mesh.cellCount(); ++c)
     {
       const auto shape = static_cast<std::uint32_t>(mesh.cellShapes[c]);
-      cellData[c] = glm::uvec4(static_cast<std::uint32_t>(mesh.cellOffsets[c]), shape,
-        fs.cellFaceOffsets[c], fs.cellFaceOffsets[c + 1] - fs.cellFaceOffsets[c]);
+      cellData[c] = glm::uvec4(static_cast<std::uint32_t>(mesh.cellOffsets[c]),
+        shape | (fs.cellConvex[c] ? 0x100u : 0u), fs.cellFaceOffsets[c],
+        fs.cellFaceOffsets[c + 1] - fs.cellFaceOffsets[c]);
       if (fs.cellFaceOffsets[c + 1] > fs.cellFaceOffsets[c])
       {
         shapeMask |= 1u << shape;
@@ -1075,6 +1076,21 @@ RenderResult VulkanBackend::Impl::render(const RenderRequest& request)
   params.scalars = glm::vec4(tableRangeMin, tableScale, tableLast, static_cast<float>(request.step));
   params.limits = glm::vec4(static_cast<float>(geometry->faceTolerance()), request.earlyTerminationOpacity,
     static_cast<float>(width), static_cast<float>(height));
+  {
+    // Near and far points of the pixel rays, affine in the pixel centre (the unprojection's w
+    // does not depend on x, y for perspective and parallel projections).
+    const Ray r00 = request.camera.pixelRay(0, 0), r10 = request.camera.pixelRay(1, 0),
+              r01 = request.camera.pixelRay(0, 1);
+    auto farPoint = [](const Ray& r) { return r.origin + r.farDistance * r.direction; };
+    const glm::dvec3 nearDx = r10.origin - r00.origin, nearDy = r01.origin - r00.origin;
+    const glm::dvec3 farDx = farPoint(r10) - farPoint(r00), farDy = farPoint(r01) - farPoint(r00);
+    params.nearCorner = glm::vec4(glm::vec3(r00.origin - 0.5 * (nearDx + nearDy)), 0.0f);
+    params.nearDx = glm::vec4(glm::vec3(nearDx), 0.0f);
+    params.nearDy = glm::vec4(glm::vec3(nearDy), 0.0f);
+    params.farCorner = glm::vec4(glm::vec3(farPoint(r00) - 0.5 * (farDx + farDy)), 0.0f);
+    params.farDx = glm::vec4(glm::vec3(farDx), 0.0f);
+    params.farDy = glm::vec4(glm::vec3(farDy), 0.0f);
+  }
   std::memcpy(frame.mapped, &params, sizeof(params));
   writeDescriptors();
 

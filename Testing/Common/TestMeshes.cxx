@@ -1,7 +1,11 @@
 #include "TestMeshes.h"
 
+#include <glm/geometric.hpp>
+
 #include <array>
+#include <cmath>
 #include <map>
+#include <random>
 #include <vector>
 
 namespace sqtest
@@ -244,6 +248,173 @@ sq::Mesh uShape(int n)
           lattice.hexahedron(i, j, k);
       }
   return lattice.finish();
+}
+
+sq::Mesh boxWithHole(int n)
+{
+  LatticeBuilder lattice(1.0 / n);
+  for (int k = 0; k < n; ++k)
+    for (int j = 0; j < n; ++j)
+      for (int i = 0; i < n; ++i)
+      {
+        const bool hole = 3 * i >= n && 3 * i < 2 * n && 3 * j >= n && 3 * j < 2 * n;
+        if (!hole)
+          lattice.hexahedron(i, j, k);
+      }
+  return lattice.finish();
+}
+
+sq::Mesh twoPieces(int n)
+{
+  LatticeBuilder lattice(1.0 / n);
+  // The second box starts at x = 1.5: lattice index 1.5 n (n even keeps it on the lattice).
+  const int gap = (3 * n) / 2;
+  for (int k = 0; k < n; ++k)
+    for (int j = 0; j < n; ++j)
+      for (int i = 0; i < n; ++i)
+      {
+        lattice.hexahedron(i, j, k);
+        lattice.hexahedron(gap + i, j, k);
+      }
+  return lattice.finish();
+}
+
+namespace
+{
+double signedTetVolume(const glm::dvec3& a, const glm::dvec3& b, const glm::dvec3& c, const glm::dvec3& d)
+{
+  return glm::dot(b - a, glm::cross(c - a, d - a)) / 6.0;
+}
+
+void addPositiveTet(sq::Mesh& mesh, std::int32_t a, std::int32_t b, std::int32_t c, std::int32_t d)
+{
+  const auto& p = mesh.points;
+  const std::int32_t ids[4] = { a, b, c, d };
+  const std::int32_t swapped[4] = { a, c, b, d };
+  mesh.addCell(sq::CellShape::Tetrahedron,
+    signedTetVolume(p[a], p[b], p[c], p[d]) > 0.0 ? ids : swapped);
+}
+} // namespace
+
+sq::Mesh sliverDoublePyramid(double lift)
+{
+  sq::Mesh mesh;
+  // 0, 1: one diagonal of the unit square at z = 0; 2, 3: the other one, lifted. 4, 5: apexes.
+  mesh.setWorldPoints({ { 0, 0, 0 }, { 1, 1, 0 }, { 1, 0, lift }, { 0, 1, lift },
+    { 0.5, 0.5, 1.0 }, { 0.5, 0.5, -1.0 } });
+  addPositiveTet(mesh, 0, 1, 2, 3); // the sliver
+  // Above the sliver's upper faces (the two holding the lifted edge 2-3), and below its lower
+  // faces (the two holding edge 0-1).
+  addPositiveTet(mesh, 2, 3, 0, 4);
+  addPositiveTet(mesh, 2, 3, 1, 4);
+  addPositiveTet(mesh, 0, 1, 2, 5);
+  addPositiveTet(mesh, 0, 1, 3, 5);
+  return mesh;
+}
+
+double smallestDihedralDegrees(const sq::Mesh& mesh, std::size_t cell)
+{
+  const std::int32_t* ids = mesh.cellVertices(cell);
+  double smallest = 180.0;
+  const int edges[6][4] = { { 0, 1, 2, 3 }, { 0, 2, 1, 3 }, { 0, 3, 1, 2 }, { 1, 2, 0, 3 },
+    { 1, 3, 0, 2 }, { 2, 3, 0, 1 } };
+  for (const auto& e : edges)
+  {
+    const glm::dvec3 a = mesh.points[ids[e[0]]], b = mesh.points[ids[e[1]]];
+    const glm::dvec3 axis = glm::normalize(b - a);
+    glm::dvec3 u = mesh.points[ids[e[2]]] - a, v = mesh.points[ids[e[3]]] - a;
+    u -= glm::dot(u, axis) * axis;
+    v -= glm::dot(v, axis) * axis;
+    // atan2 of |u x v| and u . v keeps the precision of tiny angles (acos does not).
+    const double angle = std::atan2(glm::length(glm::cross(u, v)), glm::dot(u, v));
+    smallest = std::min(smallest, angle * 180.0 / 3.14159265358979323846);
+  }
+  return smallest;
+}
+
+sq::Mesh withZeroVolumeCells(const sq::Mesh& mesh, int every)
+{
+  sq::Mesh out = mesh;
+  for (std::size_t c = 0; c < mesh.cellCount(); c += every)
+  {
+    const std::int32_t* v = mesh.cellVertices(c);
+    const std::int32_t repeated[4] = { v[0], v[1], v[2], v[0] };
+    out.addCell(sq::CellShape::Tetrahedron, repeated);
+    if (mesh.cellShapes[c] == sq::CellShape::Hexahedron)
+    {
+      const std::int32_t flat[4] = { v[0], v[1], v[2], v[3] };
+      out.addCell(sq::CellShape::Tetrahedron, flat);
+      const std::int32_t collapsed[8] = { v[0], v[1], v[2], v[3], v[0], v[1], v[2], v[3] };
+      out.addCell(sq::CellShape::Hexahedron, collapsed);
+    }
+  }
+  return out;
+}
+
+sq::Mesh invertCells(const sq::Mesh& mesh, const std::function<bool(std::size_t cell)>& invert)
+{
+  sq::Mesh out = mesh;
+  for (std::size_t c = 0; c < mesh.cellCount(); ++c)
+  {
+    if (!invert(c))
+      continue;
+    const std::int32_t* v = mesh.cellVertices(c);
+    std::int32_t* w = out.connectivity.data() + out.cellOffsets[c];
+    switch (mesh.cellShapes[c])
+    {
+      case sq::CellShape::Tetrahedron: // swap two vertices
+        w[1] = v[2];
+        w[2] = v[1];
+        break;
+      case sq::CellShape::Hexahedron: // top face first, then the bottom one
+      case sq::CellShape::Wedge:
+      {
+        const int half = sq::vertexCount(mesh.cellShapes[c]) / 2;
+        for (int k = 0; k < half; ++k)
+        {
+          w[k] = v[k + half];
+          w[k + half] = v[k];
+        }
+        break;
+      }
+      case sq::CellShape::Pyramid: // the base wound the other way
+        w[1] = v[3];
+        w[3] = v[1];
+        break;
+    }
+  }
+  return out;
+}
+
+sq::Mesh jitterPoints(const sq::Mesh& mesh, double spacing, double fraction, unsigned seed)
+{
+  sq::Mesh out = mesh;
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  glm::dvec3 lower, upper;
+  mesh.bounds(lower, upper);
+  for (glm::dvec3& p : out.points)
+  {
+    if (glm::any(glm::equal(p, lower)) || glm::any(glm::equal(p, upper)))
+      continue;
+    glm::dvec3 d;
+    do
+    {
+      d = glm::dvec3(unit(rng), unit(rng), unit(rng));
+    } while (glm::dot(d, d) > 1.0);
+    p += fraction * spacing * d;
+  }
+  return out;
+}
+
+sq::Mesh transformed(const sq::Mesh& mesh, double scale, const glm::dvec3& translation)
+{
+  std::vector<glm::dvec3> world(mesh.points.size());
+  for (std::size_t i = 0; i < world.size(); ++i)
+    world[i] = scale * (mesh.points[i] + mesh.origin) + translation;
+  sq::Mesh out = mesh;
+  out.setWorldPoints(world);
+  return out;
 }
 
 std::vector<float> pointField(const sq::Mesh& mesh, const std::function<double(const glm::dvec3&)>& f)

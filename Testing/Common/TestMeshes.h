@@ -38,6 +38,42 @@ sq::Mesh uShape(int n);
 /// meshes written without merging points.
 sq::Mesh detachCells(const sq::Mesh& mesh, const std::function<bool(std::size_t cell)>& detach);
 
+// Hard cases (Testing/HARD_CASES.md).
+
+/// A box [0,1]^3 of n^3 hexahedra with the column [1/3, 2/3]^2 x [0, 1] removed (n a multiple
+/// of 3): a hole through the middle along z.
+sq::Mesh boxWithHole(int n);
+
+/// Two boxes of n^3 hexahedra, [0,1]^3 and [1.5,2.5] x [0,1]^2: two disconnected pieces.
+sq::Mesh twoPieces(int n);
+
+/// A double pyramid around a sliver tetrahedron: the sliver's four points sit near the corners of
+/// the unit square, alternately lifted by `lift`; two tetrahedra above it (apex (0.5, 0.5, 1))
+/// and two below (apex (0.5, 0.5, -1)) fill the rest of a convex double pyramid. Cell 0 is the
+/// sliver; its smallest dihedral angle shrinks in proportion to `lift`.
+sq::Mesh sliverDoublePyramid(double lift);
+
+/// The smallest dihedral angle of tetrahedron `cell`, in degrees.
+double smallestDihedralDegrees(const sq::Mesh& mesh, std::size_t cell);
+
+/// `mesh` with zero-volume cells appended, made of its own points: for every `every`-th cell a
+/// tetrahedron that repeats one of the cell's vertices and, for hexahedra, a flat tetrahedron
+/// of the four (coplanar) vertices of the bottom face and a hexahedron collapsed onto that
+/// face. Their faces coincide with faces of real cells; the rendered cells stay the same.
+sq::Mesh withZeroVolumeCells(const sq::Mesh& mesh, int every);
+
+/// `mesh` with the cells for which `invert(cell)` is true given in mirrored vertex order
+/// (negative volume), as meshes written with the other handedness have them.
+sq::Mesh invertCells(const sq::Mesh& mesh, const std::function<bool(std::size_t cell)>& invert);
+
+/// `mesh` with every point off its bounding box's surface moved by up to `fraction` of `spacing`
+/// in a random direction (seeded): hexahedra get non-planar inner faces, while the boundary of a
+/// box stays flat.
+sq::Mesh jitterPoints(const sq::Mesh& mesh, double spacing, double fraction, unsigned seed);
+
+/// `mesh` with world coordinates p -> scale * p + translation.
+sq::Mesh transformed(const sq::Mesh& mesh, double scale, const glm::dvec3& translation);
+
 /// Point scalars f(p) for every point (world coordinates: local + origin).
 std::vector<float> pointField(const sq::Mesh& mesh, const std::function<double(const glm::dvec3&)>& f);
 

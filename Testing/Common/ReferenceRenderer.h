@@ -1,0 +1,65 @@
+// A slow, double-precision reference for the backends' images, independent of what it checks:
+// no face set, no ray-tracing structure, no traversal. Every sample is located by testing the
+// cells near it (a uniform bin grid over the cells' bounding boxes) with the cell's own
+// geometry: barycentric coordinates for tetrahedra, the inverse of the trilinear (or wedge,
+// pyramid) map for the other shapes.
+//
+// The samples are the backends' samples: whole multiples of the step from each pixel ray's
+// origin, front-to-back emission-absorption with the same per-step opacity definition
+// (TransferFunction.h) and early termination. Two images of one scene differ therefore only
+// where the backends put a sample in a different cell or compute a value in float.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include <glm/vec4.hpp>
+
+#include "Mesh.h"
+#include "RenderTypes.h"
+#include "TransferFunction.h"
+
+namespace sqtest
+{
+
+struct ReferenceImage
+{
+  int width = 0;
+  int height = 0;
+  std::vector<glm::dvec4> rgba; ///< premultiplied, row-major, y = 0 at the bottom
+  /// Per pixel, the summed step opacity of the ray's ambiguous samples: samples within the face
+  /// tolerance of a place where the image may jump (the mesh's boundary; for cell data, any
+  /// face between cells of different value). A backend may count such a sample on either side;
+  /// each one changes every channel by at most its opacity.
+  std::vector<double> ambiguity;
+  std::uint64_t samples = 0; ///< samples that fell inside a cell
+  std::uint64_t ambiguousSamples = 0;
+};
+
+/// Renders `mesh` (local frame, as MeshGeometry holds it) for `request`'s camera, step and
+/// early termination. Cells whose volume is zero to double precision are skipped, as the
+/// backends drop them. Depth buffers and query counts are ignored.
+/// Tolerance of a point query: 1e-6 of the cells' bounding-box diagonal, the backends'
+/// MeshGeometry::faceTolerance().
+ReferenceImage renderReference(const sq::Mesh& mesh, const sq::ScalarField& field,
+  const sq::TransferFunction& transferFunction, const sq::RenderRequest& request);
+
+/// Differences between a backend's image and another image over all RGBA channels.
+struct RgbaDifference
+{
+  double maxAbs = 0.0;
+  double rmse = 0.0;
+  std::size_t pixelsOver = 0; ///< pixels with a channel differing by more than the threshold
+  std::size_t nonFinite = 0; ///< pixels of the first image with a NaN or Inf channel
+};
+
+RgbaDifference compareRgba(const std::vector<glm::vec4>& image, const std::vector<glm::dvec4>& reference,
+  double threshold);
+/// Against a reference image: a pixel counts as over when it differs by more than `threshold`
+/// plus the pixel's ambiguity.
+RgbaDifference compareToReference(const std::vector<glm::vec4>& image, const ReferenceImage& reference,
+  double threshold);
+RgbaDifference compareRgba(const std::vector<glm::vec4>& image, const std::vector<glm::vec4>& other,
+  double threshold);
+
+} // namespace sqtest
