@@ -175,7 +175,9 @@ Options parseArguments(int argc, char* argv[])
     badArguments("--mapper must be ours, vtk-raycast, vtk-zsweep or vtk-projected, got '" + o.mapper + "'");
   if (o.step < 0.0) badArguments("--step must be positive");
   if (!(o.zoom > 0.0)) badArguments("--zoom must be positive");
-  if (o.opacity < 0.0 || o.opacity > 1.0) badArguments("--opacity must be in [0, 1]");
+  if (!(o.opacity >= 0.0 && o.opacity <= 1.0)) badArguments("--opacity must be in [0, 1]");
+  if (o.opacity == 0.0)
+    badArguments("--opacity 0 makes the transfer function transparent everywhere: nothing would be visible");
   if (o.unitDistance < 0.0) badArguments("--unit-distance must be positive");
   if (o.frames < 1) badArguments("--frames must be at least 1");
   if (!o.queryImage.empty() && o.mapper != "ours")

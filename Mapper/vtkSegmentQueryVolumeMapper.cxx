@@ -63,14 +63,17 @@ public:
   int FieldComponent = -1;
   bool FieldCellData = false;
   vtkMTimeType FieldGeometryStamp = 0;
+  std::string FieldWarning; // about the current scalars, empty when none
 
   // Transfer function and what it was sampled from.
   vtkVolumeProperty* Property = nullptr;
   vtkMTimeType PropertyTime = 0;
   double PropertyRange[2] = { 0.0, 0.0 };
+  std::string PropertyWarning; // about the current transfer function, empty when none
 
   sq::RenderStats Stats;
   std::string LastError;
+  std::string LastWarning;
   double LastRenderSeconds = 0.0; // whole Render(), for AutoAdjustSampleDistances
   vtkMTimeType GeometryStamp = 0; // bumped on every geometry rebuild
 
@@ -139,6 +142,14 @@ vtkIdType vtkSegmentQueryVolumeMapper::GetLastNaNPixels() const
 const char* vtkSegmentQueryVolumeMapper::GetLastErrorMessage()
 {
   return this->Internals->LastError.c_str();
+}
+
+const char* vtkSegmentQueryVolumeMapper::GetLastWarningMessage()
+{
+  const vtkInternals& in = *this->Internals;
+  this->Internals->LastWarning = in.FieldWarning +
+    (in.FieldWarning.empty() || in.PropertyWarning.empty() ? "" : "; ") + in.PropertyWarning;
+  return this->Internals->LastWarning.c_str();
 }
 
 void vtkSegmentQueryVolumeMapper::ReleaseGraphicsResources(vtkWindow* window)
@@ -293,6 +304,22 @@ void vtkSegmentQueryVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
         fail("cannot use the scalars: " + error);
         return;
       }
+      const std::string arrayName = scalars->GetName() ? scalars->GetName() : "(unnamed)";
+      if (!field->values.empty() && field->nonFiniteCount == field->values.size())
+      {
+        in.Field.reset();
+        fail("cannot use the scalars: every value of array '" + arrayName +
+          "' is NaN or infinite (" + std::to_string(field->values.size()) + " values)");
+        return;
+      }
+      in.FieldWarning.clear();
+      if (field->nonFiniteCount > 0)
+      {
+        in.FieldWarning = "array '" + arrayName + "' has " +
+          std::to_string(field->nonFiniteCount) + " NaN or infinite values of " +
+          std::to_string(field->values.size()) + "; they render transparent";
+        vtkWarningMacro(<< in.FieldWarning);
+      }
       in.Field = field;
       in.FieldArray = scalars;
       in.FieldTime = scalars->GetMTime();
@@ -316,6 +343,13 @@ void vtkSegmentQueryVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
       {
         fail("cannot use the volume property: " + problem);
         return;
+      }
+      in.PropertyWarning.clear();
+      if (std::all_of(tf.table.begin(), tf.table.end(), [](const glm::vec4& e) { return !(e.a > 0.0f); }))
+      {
+        in.PropertyWarning = "the scalar opacity is zero over the whole scalar range [" +
+          std::to_string(range[0]) + ", " + std::to_string(range[1]) + "]: the volume is invisible";
+        vtkWarningMacro(<< in.PropertyWarning);
       }
       in.Backend->setTransferFunction(tf);
       in.Property = property;

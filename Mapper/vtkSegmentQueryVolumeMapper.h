@@ -182,6 +182,10 @@ public:
 
   /// The last error message, empty when the last render succeeded.
   const char* GetLastErrorMessage();
+  /// What the last render warned about (also sent to vtkWarningMacro when first found): NaN or
+  /// infinite scalars (rendered transparent), a scalar opacity that is zero over the whole
+  /// range (nothing visible). Empty when there was nothing to say.
+  const char* GetLastWarningMessage();
 
   void Render(vtkRenderer* ren, vtkVolume* vol) override;
   void ReleaseGraphicsResources(vtkWindow* window) override;

@@ -73,6 +73,13 @@ std::string Mesh::validate() const
   }
   for (std::size_t c = 0; c < cellShapes.size(); ++c)
   {
+    if (cellOffsets[c] < 0 || cellOffsets[c + 1] < cellOffsets[c] ||
+      cellOffsets[c + 1] > static_cast<std::int64_t>(connectivity.size()))
+    {
+      why << "cell " << c << " has offsets " << cellOffsets[c] << ".." << cellOffsets[c + 1]
+          << " outside its connectivity of " << connectivity.size() << " ids";
+      return why.str();
+    }
     const std::int64_t count = cellOffsets[c + 1] - cellOffsets[c];
     if (count != vertexCount(cellShapes[c]))
     {
@@ -120,12 +127,17 @@ void ScalarField::setValues(ScalarCentering c, std::vector<float> v)
   values = std::move(v);
   double lo = std::numeric_limits<double>::max();
   double hi = -std::numeric_limits<double>::max();
+  nonFiniteCount = 0;
   for (float x : values)
   {
     if (std::isfinite(x))
     {
       lo = std::min(lo, static_cast<double>(x));
       hi = std::max(hi, static_cast<double>(x));
+    }
+    else
+    {
+      ++nonFiniteCount;
     }
   }
   if (lo > hi)

@@ -90,8 +90,10 @@ struct ScalarField
   /// Range used to index the transfer function (VTK's volume mappers use the array's range).
   double rangeMin = 0.0;
   double rangeMax = 1.0;
+  /// Values that are NaN or infinite (rendered transparent).
+  std::size_t nonFiniteCount = 0;
 
-  /// Sets values and computes the range from the finite values.
+  /// Sets values and computes the range and nonFiniteCount from them.
   void setValues(ScalarCentering c, std::vector<float> v);
 
   /// Empty string when the field fits `mesh`, else a message naming the problem.

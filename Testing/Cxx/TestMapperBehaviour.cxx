@@ -19,6 +19,7 @@
 #include "vtkCamera.h"
 #include "vtkCellArray.h"
 #include "vtkCellData.h"
+#include "vtkColorTransferFunction.h"
 #include "vtkCubeSource.h"
 #include "vtkDataArray.h"
 #include "vtkFloatArray.h"
@@ -446,6 +447,18 @@ TEST(Mapper, BadInputGivesAClearError)
   nanPoint->GetPoints()->SetPoint(3, std::numeric_limits<double>::quiet_NaN(), 0, 0);
   cases.push_back({ "NaN coordinate", nanPoint, "non-finite" });
 
+  auto infPoint = smallGrid();
+  infPoint->GetPoints()->SetPoint(5, 0, std::numeric_limits<double>::infinity(), 0);
+  cases.push_back({ "infinite coordinate", infPoint, "non-finite" });
+
+  auto shortScalars = smallGrid();
+  shortScalars->GetPointData()->GetArray("field")->SetNumberOfTuples(3);
+  cases.push_back({ "wrong-length scalars", shortScalars, "has 3 values, the grid needs" });
+
+  auto nanScalars = smallGrid();
+  nanScalars->GetPointData()->GetArray("field")->Fill(std::numeric_limits<double>::quiet_NaN());
+  cases.push_back({ "NaN scalars", nanScalars, "is NaN or infinite" });
+
   // One window for all cases (each case gets a new mapper): creating X windows in quick
   // succession under Xvfb is what VTK 9.1's window code occasionally aborts on.
   sqtest::VolumeScene scene;
@@ -465,6 +478,85 @@ TEST(Mapper, BadInputGivesAClearError)
     for (unsigned char v : pixels)
       ASSERT_EQ(v, 0) << c.what << ": something was drawn";
   }
+}
+
+// Valid but degenerate input renders what it means, with a warning where nothing useful shows:
+// some NaN scalars (transparent), zero opacity everywhere (invisible), full opacity everywhere
+// and a constant field (one colour).
+TEST(Mapper, DegenerateFieldsAndTransferFunctionsRenderWhatTheyMean)
+{
+  const double range[2] = { 0.0, 3.0 };
+  auto grid = smallGrid();
+  vtkNew<vtkSegmentQueryVolumeMapper> mapper;
+  mapper->SetInputData(grid);
+  sqtest::VolumeScene scene;
+  scene.setUp(mapper, range, 1.0, 48, 48, 30.0, 20.0);
+  auto drawn = [](const std::vector<unsigned char>& pixels) {
+    std::size_t n = 0;
+    for (std::size_t i = 0; i < pixels.size(); i += 3)
+      n += (pixels[i] | pixels[i + 1] | pixels[i + 2]) != 0;
+    return n;
+  };
+  const std::size_t normal = drawn(scene.renderPixels());
+  ASSERT_GT(normal, 200u);
+  EXPECT_STREQ(mapper->GetLastWarningMessage(), "");
+
+  // A third of the values NaN: a warning that counts them, fewer pixels lit, no NaN pixel.
+  vtkDataArray* field = grid->GetPointData()->GetArray("field");
+  for (vtkIdType i = 0; i < field->GetNumberOfTuples(); i += 3)
+    field->SetComponent(i, 0, std::numeric_limits<double>::quiet_NaN());
+  field->Modified();
+  const std::size_t withNaN = drawn(scene.renderPixels());
+  EXPECT_NE(std::string(mapper->GetLastWarningMessage()).find("NaN or infinite values"), std::string::npos)
+    << mapper->GetLastWarningMessage();
+  EXPECT_STREQ(mapper->GetLastErrorMessage(), "");
+  EXPECT_EQ(mapper->GetLastNaNPixels(), 0);
+  EXPECT_GT(withNaN, 0u);
+
+  // Zero opacity everywhere: a warning, nothing drawn.
+  auto fresh = smallGrid();
+  mapper->SetInputData(fresh);
+  vtkNew<vtkPiecewiseFunction> transparent;
+  transparent->AddPoint(range[0], 0.0);
+  transparent->AddPoint(range[1], 0.0);
+  scene.property->SetScalarOpacity(transparent);
+  EXPECT_EQ(drawn(scene.renderPixels()), 0u);
+  EXPECT_NE(std::string(mapper->GetLastWarningMessage()).find("invisible"), std::string::npos)
+    << mapper->GetLastWarningMessage();
+
+  // Opacity 1 everywhere: the first samples hide the rest; the same pixels as before are lit.
+  vtkNew<vtkPiecewiseFunction> opaque;
+  opaque->AddPoint(range[0], 1.0);
+  opaque->AddPoint(range[1], 1.0);
+  scene.property->SetScalarOpacity(opaque);
+  const std::size_t opaqueDrawn = drawn(scene.renderPixels());
+  EXPECT_STREQ(mapper->GetLastWarningMessage(), "");
+  EXPECT_EQ(mapper->GetLastNaNPixels(), 0);
+  EXPECT_GE(opaqueDrawn, normal);
+
+  // A constant field (zero scalar range): every lit pixel is the transfer function's colour
+  // at that value times the pixel's opacity, so the channel ratios are those of that colour.
+  vtkDataArray* constant = fresh->GetPointData()->GetArray("field");
+  constant->Fill(0.6);
+  constant->Modified();
+  scene.property->SetScalarOpacity(sqapp::DefaultProperty(range, 1.0, 1.0)->GetScalarOpacity());
+  const std::vector<unsigned char> pixels = scene.renderPixels();
+  EXPECT_STREQ(mapper->GetLastErrorMessage(), "");
+  EXPECT_EQ(mapper->GetLastNaNPixels(), 0);
+  double rgb[3];
+  scene.property->GetRGBTransferFunction()->GetColor(0.6, rgb);
+  std::size_t lit = 0;
+  for (std::size_t i = 0; i < pixels.size(); i += 3)
+  {
+    const int brightest = std::max({ pixels[i], pixels[i + 1], pixels[i + 2] });
+    if (brightest < 64)
+      continue; // 8-bit rounding dominates the ratios of dark pixels
+    ++lit;
+    const double scale = brightest / std::max({ rgb[0], rgb[1], rgb[2] });
+    for (int k = 0; k < 3; ++k)
+      EXPECT_NEAR(pixels[i + k], scale * rgb[k], 2.0) << "pixel " << i / 3; // 8-bit rounding, twice
+  }
+  EXPECT_GT(lit, 50u);
 }
 
 } // namespace
