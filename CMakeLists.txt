@@ -6,6 +6,9 @@ option(SQ_ENABLE_EMBREE "Build the Embree (CPU) core" ON)
 option(SQ_ENABLE_VULKAN "Build the Vulkan ray-query core (needs libvulkan-dev and glslang-tools)" ON)
 option(SQ_BUILD_PARAVIEW_PLUGIN "Build the ParaView plugin" OFF)
 option(SQ_BUILD_TESTING "Build the tests" ON)
+option(SQ_BUILD_VTK_MODULE "Build the VTK module, sq-render and the VTK-level tests (OFF: the VTK-free core, its tests and sq-core-bench only)" ON)
+option(SQ_BUILD_FUZZERS "Build the libFuzzer targets (needs clang)" OFF)
+set(SQ_SANITIZE "" CACHE STRING "Sanitizers for every target, e.g. address,undefined (a separate build tree)")
 
 if(NOT SQ_ENABLE_EMBREE)
   message(FATAL_ERROR "SQ_ENABLE_EMBREE=OFF: the Embree core is the only core so far; enable it.")
@@ -21,6 +24,20 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
 
+if(SQ_SANITIZE)
+  # -fno-sanitize-recover: undefined behaviour fails the test instead of printing and going on.
+  add_compile_options(-fsanitize=${SQ_SANITIZE} -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=${SQ_SANITIZE})
+endif()
+if(SQ_BUILD_FUZZERS)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "SQ_BUILD_FUZZERS needs clang (libFuzzer): configure with CXX=clang++")
+  endif()
+  # Coverage instrumentation for everything; the fuzz targets link libFuzzer itself.
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
 include(GNUInstallDirs)
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/${CMAKE_INSTALL_BINDIR}")
 set(CMAKE_LIBRARY_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/${CMAKE_INSTALL_LIBDIR}")
@@ -33,14 +50,27 @@ if(SQ_ENABLE_VULKAN)
   find_package(Vulkan REQUIRED)
   find_program(SQ_GLSLANG_VALIDATOR glslangValidator REQUIRED)
 endif()
-find_package(VTK 9.1 REQUIRED COMPONENTS
-  CommonCore CommonDataModel CommonExecutionModel CommonSystem FiltersCore FiltersGeneral FiltersExtraction
-  FiltersSources
-  IOLegacy IOXML IOExodus IOImage RenderingCore RenderingVolume RenderingVolumeOpenGL2
-  RenderingOpenGL2 InteractionStyle TestingRendering)
+if(SQ_BUILD_VTK_MODULE)
+  find_package(VTK 9.1 REQUIRED COMPONENTS
+    CommonCore CommonDataModel CommonExecutionModel CommonSystem FiltersCore FiltersGeneral FiltersExtraction
+    FiltersSources
+    IOLegacy IOXML IOExodus IOImage RenderingCore RenderingVolume RenderingVolumeOpenGL2
+    RenderingOpenGL2 InteractionStyle TestingRendering)
+endif()
 
 # The VTK-free core, then the VTK module around it.
 add_subdirectory(Mapper/core)
+
+if(NOT SQ_BUILD_VTK_MODULE)
+  # The core alone: its tests, the hard cases, the fuzz targets and sq-core-bench.
+  add_executable(sq-core-bench Apps/sq-core-bench.cxx)
+  target_link_libraries(sq-core-bench PRIVATE sq_core)
+  if(SQ_BUILD_TESTING)
+    enable_testing()
+    add_subdirectory(Testing)
+  endif()
+  return()
+endif()
 
 set(BUILD_SHARED_LIBS ON)
 vtk_module_scan(

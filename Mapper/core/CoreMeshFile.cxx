@@ -20,7 +20,7 @@ void put(std::ofstream& out, const T* data, std::size_t n)
 }
 
 template <class T>
-bool get(std::ifstream& in, T* data, std::size_t n)
+bool get(std::istream& in, T* data, std::size_t n)
 {
   in.read(reinterpret_cast<char*>(data), static_cast<std::streamsize>(n * sizeof(T)));
   return static_cast<bool>(in);
@@ -64,16 +64,27 @@ bool readCoreMesh(const std::string& path, Mesh& mesh, ScalarField& field, std::
     error = "cannot open '" + path + "'";
     return false;
   }
+  return readCoreMesh(in, "'" + path + "'", mesh, field, error);
+}
+
+bool readCoreMesh(std::istream& in, const std::string& name, Mesh& mesh, ScalarField& field, std::string& error)
+{
+  // What is left to read bounds every count before anything is allocated.
+  const std::istream::pos_type start = in.tellg();
+  in.seekg(0, std::ios::end);
+  const std::uint64_t bytes = in.tellg() >= start ? static_cast<std::uint64_t>(in.tellg() - start) : 0;
+  in.seekg(start);
   char magic[8];
   std::uint64_t counts[3];
   if (!get(in, magic, 8) || std::memcmp(magic, Magic, 8) != 0 || !get(in, counts, 3))
   {
-    error = "'" + path + "' is not a core mesh file (sq-render --export-core-mesh writes them)";
+    error = name + " is not a core mesh file (sq-render --export-core-mesh writes them)";
     return false;
   }
-  if (counts[0] > MaxCount || counts[1] > MaxCount || counts[2] > MaxCount)
+  if (counts[0] > MaxCount || counts[1] > MaxCount || counts[2] > MaxCount ||
+    24 * counts[0] + 9 * counts[1] + 4 * counts[2] > bytes)
   {
-    error = "'" + path + "' has impossible counts (a corrupt file)";
+    error = name + " has counts that do not fit its size (a truncated or corrupt file)";
     return false;
   }
   mesh = Mesh{};
@@ -86,13 +97,22 @@ bool readCoreMesh(const std::string& path, Mesh& mesh, ScalarField& field, std::
   bool ok = get(in, &mesh.origin.x, 3) && get(in, reinterpret_cast<double*>(mesh.points.data()), 3 * counts[0]) &&
     get(in, mesh.cellShapes.data(), counts[1]) && get(in, mesh.cellOffsets.data(), counts[1] + 1) &&
     get(in, mesh.connectivity.data(), counts[2]) && get(in, &centering, 1) && get(in, &valueCount, 1);
-  ok = ok && valueCount <= MaxCount;
+  ok = ok && valueCount <= MaxCount && 4 * valueCount <= bytes;
   std::vector<float> values(ok ? valueCount : 0);
   ok = ok && get(in, values.data(), values.size());
   if (!ok)
   {
-    error = "'" + path + "' is truncated or corrupt";
+    error = name + " is truncated or corrupt";
     return false;
+  }
+  for (std::size_t c = 0; c < mesh.cellShapes.size(); ++c)
+  {
+    if (static_cast<int>(mesh.cellShapes[c]) >= CellShapeCount)
+    {
+      error = name + ": cell " + std::to_string(c) + " has an unknown shape code " +
+        std::to_string(static_cast<int>(mesh.cellShapes[c]));
+      return false;
+    }
   }
   field.setValues(centering ? ScalarCentering::Cell : ScalarCentering::Point, std::move(values));
   return true;

@@ -8,6 +8,7 @@
 // float values[count].
 #pragma once
 
+#include <istream>
 #include <string>
 
 #include "Mesh.h"
@@ -20,5 +21,8 @@ bool writeCoreMesh(const std::string& path, const Mesh& mesh, const ScalarField&
 
 /// Reads a file written by writeCoreMesh; false and `error` naming what is wrong.
 bool readCoreMesh(const std::string& path, Mesh& mesh, ScalarField& field, std::string& error);
+/// The same from a seekable stream; `name` names it in messages. Counts are checked against the
+/// stream's size before anything is allocated; Mesh::validate() is left to the caller.
+bool readCoreMesh(std::istream& in, const std::string& name, Mesh& mesh, ScalarField& field, std::string& error);
 
 } // namespace sq
