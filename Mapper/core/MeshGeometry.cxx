@@ -3,6 +3,7 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <sstream>
 #include <stdexcept>
 
 #include <glm/common.hpp>
@@ -20,6 +21,18 @@ std::shared_ptr<const MeshGeometry> MeshGeometry::build(Mesh mesh)
   if (mesh.cellCount() == 0)
   {
     throw std::invalid_argument("invalid mesh: it has no 3D cells to render");
+  }
+  // The cores trace rays in single precision in the local frame: coordinates beyond 1e18 would
+  // overflow float products (1e36 of 3.4e38), and below 1e-18 they lose their bits to float's
+  // subnormals. A mesh outside that range must be rescaled.
+  constexpr double LargestExtent = 1e18, SmallestExtent = 1e-18;
+  const double extent = mesh.diagonal();
+  if (!(extent <= LargestExtent))
+  {
+    std::ostringstream why;
+    why << "invalid mesh: its points span " << extent << " (bounding-box diagonal), more than the "
+        << LargestExtent << " single-precision ray tracing can hold; rescale it";
+    throw std::invalid_argument(why.str());
   }
   const auto start = std::chrono::steady_clock::now();
   auto geometry = std::make_shared<MeshGeometry>();
@@ -43,6 +56,14 @@ std::shared_ptr<const MeshGeometry> MeshGeometry::build(Mesh mesh)
       lower = glm::min(lower, mesh.points[t[k]]);
       upper = glm::max(upper, mesh.points[t[k]]);
     }
+  }
+  if (!(glm::length(upper - lower) >= SmallestExtent))
+  {
+    std::ostringstream why;
+    why << "invalid mesh: its cells span " << glm::length(upper - lower)
+        << " (bounding-box diagonal), less than the " << SmallestExtent
+        << " single-precision ray tracing resolves; rescale it";
+    throw std::invalid_argument(why.str());
   }
   geometry->boundsLower = lower;
   geometry->boundsUpper = upper;

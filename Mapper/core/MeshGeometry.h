@@ -30,7 +30,8 @@ struct MeshGeometry
   double faceTolerance() const { return 1e-6 * glm::length(boundsUpper - boundsLower); }
 
   /// Validates `mesh` and builds its faces. Throws std::invalid_argument naming the problem
-  /// when the mesh is invalid or has no renderable cell.
+  /// when the mesh is invalid, has no renderable cell, or spans more than 1e18 or less than
+  /// 1e-18 (what single-precision ray tracing holds).
   static std::shared_ptr<const MeshGeometry> build(Mesh mesh);
 };
 

@@ -1,6 +1,7 @@
 # Unit tests of the VTK-free core (GoogleTest).
 add_executable(sq_core_tests
   TestAnalyticImages.cxx
+  TestBadInput.cxx
   TestCellInterpolation.cxx
   TestFaceSet.cxx
   TestTraversal.cxx)
