@@ -95,7 +95,7 @@ struct Options
 [[noreturn]] void badArguments(const std::string& message)
 {
   std::cerr << "sq-render: " << message << "\n(sq-render --help lists the options)\n";
-  std::exit(2);
+  std::exit(1); // README: exit code 1 is a bad command line
 }
 
 double parseNumber(const std::string& flag, const std::string& text)

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Installs what the project needs on Debian 12 (bookworm): compiler, CMake, VTK 9.1, Embree 3.13,
-# GLM, GoogleTest, Xvfb for offscreen rendering, and for the Vulkan core the Vulkan loader and
+# GLM, GoogleTest, Xvfb for offscreen rendering, clang with libFuzzer, and for the Vulkan core the Vulkan loader and
 # headers, glslang and the Khronos validation layer. Mesa's lavapipe (the CPU Vulkan driver)
 # must be Mesa 23 or newer for ray queries: bookworm has 22.3, so it comes from
 # bookworm-backports (Mesa 25). Safe to run again; does nothing when all is there.
@@ -17,6 +17,7 @@ packages=(
   libvulkan-dev          # Vulkan loader and headers: the GPU core
   glslang-tools          # glslangValidator: GLSL to SPIR-V at build time
   vulkan-validationlayers # the Khronos validation layer, used by the tests
+  clang libclang-rt-14-dev # clang and libFuzzer: the mesh-ingest fuzzer (Scripts/fuzz.sh)
 )
 
 SUDO=""

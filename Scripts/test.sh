@@ -1,6 +1,9 @@
 #!/usr/bin/env bash
-# Every test on a fresh Debian 12 machine: installs the dependencies, builds, runs ctest
-# (unit tests of the core, mapper tests in VTK render windows, regression images, sq-render).
+# Every test on a fresh Debian 12 machine: installs the dependencies, builds, runs ctest (unit
+# tests of the core, hard cases, mapper tests in VTK render windows, regression images,
+# sq-render), then the core's tests again under AddressSanitizer and UndefinedBehaviorSanitizer
+# (Scripts/sanitize.sh) and a bounded fuzzing run of the mesh ingest (Scripts/fuzz.sh,
+# $SQ_FUZZ_SECONDS, default 60). Extra arguments go to the first ctest.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash Scripts/install-dependencies.sh
@@ -10,3 +13,5 @@ bash Scripts/build.sh
 # fails for a real reason fails all three times.
 xvfb-run -a -s "-screen 0 1280x1024x24" \
   ctest --test-dir build --output-on-failure --timeout 900 --repeat until-pass:3 "$@"
+bash Scripts/sanitize.sh
+bash Scripts/fuzz.sh "${SQ_FUZZ_SECONDS:-60}"

@@ -285,11 +285,40 @@ int stepBackToPoint(int cell, vec3 p, vec3 direction, float tolerance)
   return -1;
 }
 
+// searchAround of RayTraversal.h: breadth first over face neighbours, at most 32 cells.
+int searchAround(int start, vec3 p, float tolerance)
+{
+  int queue[32];
+  int size = 1;
+  queue[0] = start;
+  for (int head = 0; head < size; ++head)
+  {
+    const int cell = queue[head];
+    if (cellConvex(cell) && cellContains(cell, p, tolerance))
+      return cell;
+    const uvec4 c = cells[cell];
+    for (uint k = c.z; k < c.z + c.w && size < 32; ++k)
+    {
+      const int code = cellFaces[k];
+      const ivec4 face = faces[code >= 0 ? code : -code - 1].cells;
+      const int next = face.x == cell ? face.y : face.x;
+      bool seen = next < 0;
+      for (int i = 0; i < size && !seen; ++i)
+        seen = queue[i] == next;
+      if (!seen)
+        queue[size++] = next;
+    }
+  }
+  return -1;
+}
+
 // recoverCell of RayTraversal.h: the cell holding p when the query named a convex cell that
 // does not hold it (a tie at a junction, or a sliver's two faces in the wrong order).
 int recoverCell(vec3 p, vec3 direction, int claimed, float faceTolerance, inout uint queries)
 {
   int cell = stepBackToPoint(claimed, p, direction, faceTolerance);
+  if (cell < 0)
+    cell = searchAround(claimed, p, faceTolerance);
   if (cell >= 0)
     return cell;
   const vec3 axis = abs(direction.x) < 0.6 ? vec3(1.0, 0.0, 0.0) : vec3(0.0, 1.0, 0.0);

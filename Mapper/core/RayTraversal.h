@@ -224,19 +224,60 @@ inline std::int32_t stepBackToPoint(
   return -1;
 }
 
+/// The cells around `start` (across faces, breadth first, at most 32 cells): the first convex
+/// one that holds `p`, or -1. For where an inverted cell folds over its neighbours and the
+/// faces' labels no longer say which side is which.
+inline std::int32_t searchAround(
+  const MeshGeometry& geometry, std::int32_t start, const glm::dvec3& p, double tolerance)
+{
+  constexpr int MaxCells = 32;
+  const FaceSet& faces = geometry.faces;
+  std::int32_t queue[MaxCells];
+  int size = 0;
+  queue[size++] = start;
+  for (int head = 0; head < size; ++head)
+  {
+    const std::int32_t cell = queue[head];
+    if (faces.cellConvex[cell] && cellContains(geometry, cell, p, tolerance))
+    {
+      return cell;
+    }
+    for (std::uint32_t k = faces.cellFaceOffsets[cell]; k < faces.cellFaceOffsets[cell + 1] && size < MaxCells; ++k)
+    {
+      const Face& face = faces.faces[faces.cellFaces[k]];
+      const std::int32_t next = face.innerCell == cell ? face.outerCell : face.innerCell;
+      bool seen = next < 0;
+      for (int i = 0; i < size && !seen; ++i)
+      {
+        seen = queue[i] == next;
+      }
+      if (!seen)
+      {
+        queue[size++] = next;
+      }
+    }
+  }
+  return -1;
+}
+
 /// The cell holding `p` when the closest face a query reported bounds a convex `claimed` cell
 /// that does not hold `p`. Two ways this happens: the query ray passed exactly through an edge
 /// or vertex where faces of several cells are equally close (a ray in a face's plane crossing an
 /// edge) and the face reported bounds a cell the ray only touches there; or two faces closer
-/// together than float resolves (a sliver's) came out in the wrong order. Either way the claimed
-/// cell lies just ahead along the query ray: step back from it; failing that, ask again along a
-/// direction turned by 1e-3 radians, which misses the junction. -1 when neither tells.
+/// together than float resolves (a sliver's) came out in the wrong order; or an inverted cell
+/// folds over its neighbours. The claimed cell lies just ahead along the query ray: step back
+/// from it; failing that, search the cells around it; failing that, ask again along a
+/// direction turned by 1e-3 radians, which misses the junction. -1 when none tells.
 template <class Query>
 std::int32_t recoverCell(const TraversalContext& context, const Query& query, const glm::dvec3& p,
   const glm::vec3& direction, std::int32_t claimed, std::uint32_t& queries)
 {
   const MeshGeometry& geometry = *context.geometry;
   std::int32_t cell = stepBackToPoint(geometry, claimed, p, glm::dvec3(direction), context.faceTolerance);
+  if (cell < 0)
+  {
+    cell = searchAround(geometry, claimed, p, context.faceTolerance);
+  }
   if (cell >= 0)
   {
     return cell;

@@ -53,3 +53,16 @@ add_test(NAME cli.error.unknown_array
   COMMAND ${CMAKE_COMMAND} -D SQ_RENDER=$<TARGET_FILE:sq-render>
     -D INPUT=${PROJECT_SOURCE_DIR}/Data/hexa.vtk -D OUTPUT_DIR=${sq_cli_out} -D EXPECT_EXIT=2
     "-D EXTRA_ARGS=--array NoSuchArray" -D EXPECT_MESSAGE=NoSuchArray -P ${sq_cli_script})
+# Bad command lines: exit code 1 and a message naming the problem.
+add_test(NAME cli.error.zero_opacity
+  COMMAND ${CMAKE_COMMAND} -D SQ_RENDER=$<TARGET_FILE:sq-render>
+    -D INPUT=${PROJECT_SOURCE_DIR}/Data/tetraMesh.vtk -D OUTPUT_DIR=${sq_cli_out} -D EXPECT_EXIT=1
+    "-D EXTRA_ARGS=--opacity 0" -D EXPECT_MESSAGE=transparent -P ${sq_cli_script})
+add_test(NAME cli.error.huge_image
+  COMMAND ${CMAKE_COMMAND} -D SQ_RENDER=$<TARGET_FILE:sq-render>
+    -D INPUT=${PROJECT_SOURCE_DIR}/Data/tetraMesh.vtk -D OUTPUT_DIR=${sq_cli_out} -D EXPECT_EXIT=1
+    "-D EXTRA_ARGS=--size 100000x100000" -D EXPECT_MESSAGE=16384 -P ${sq_cli_script})
+add_test(NAME cli.error.empty_image
+  COMMAND ${CMAKE_COMMAND} -D SQ_RENDER=$<TARGET_FILE:sq-render>
+    -D INPUT=${PROJECT_SOURCE_DIR}/Data/tetraMesh.vtk -D OUTPUT_DIR=${sq_cli_out} -D EXPECT_EXIT=1
+    "-D EXTRA_ARGS=--size 0x64" -D EXPECT_MESSAGE=--size -P ${sq_cli_script})

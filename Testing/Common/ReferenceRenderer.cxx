@@ -233,7 +233,10 @@ RgbaDifference difference(const std::vector<A>& image, const std::vector<B>& ref
       const double e = std::abs(a - static_cast<double>(reference[i][k]));
       d.maxAbs = std::max(d.maxAbs, std::isfinite(e) ? e : std::numeric_limits<double>::infinity());
       sumSquares += std::isfinite(e) ? e * e : 1.0;
-      over = over || !(e <= threshold + (ambiguity ? (*ambiguity)[i] : 0.0));
+      const double allowance = ambiguity ? (*ambiguity)[i] : 0.0;
+      over = over || !(e <= threshold + allowance);
+      d.maxBeyondAmbiguity = std::max(d.maxBeyondAmbiguity,
+        std::isfinite(e) ? std::max(0.0, e - allowance) : std::numeric_limits<double>::infinity());
     }
     d.pixelsOver += over;
     d.nonFinite += !finite;

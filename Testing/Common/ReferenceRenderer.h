@@ -48,6 +48,9 @@ ReferenceImage renderReference(const sq::Mesh& mesh, const sq::ScalarField& fiel
 struct RgbaDifference
 {
   double maxAbs = 0.0;
+  /// Against a reference: the largest difference beyond the pixel's ambiguity (what the
+  /// tolerance bounds).
+  double maxBeyondAmbiguity = 0.0;
   double rmse = 0.0;
   std::size_t pixelsOver = 0; ///< pixels with a channel differing by more than the threshold
   std::size_t nonFinite = 0; ///< pixels of the first image with a NaN or Inf channel

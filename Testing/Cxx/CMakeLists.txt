@@ -45,3 +45,10 @@ foreach(source IN LISTS sq_image_tests)
     set_tests_properties(image.${backend}.${name} PROPERTIES ENVIRONMENT "SQ_TEST_BACKEND=${backend}")
   endforeach()
 endforeach()
+
+# Hard cases of the bundled meshes (Testing/HARD_CASES.md), both backends.
+add_executable(sq_hard_case_data_tests TestHardCaseData.cxx)
+target_link_libraries(sq_hard_case_data_tests PRIVATE sq_vtk_test_scenes sq_hard_case_check GTest::gtest_main)
+vtk_module_autoinit(TARGETS sq_hard_case_data_tests MODULES
+  VTK::RenderingOpenGL2 VTK::RenderingVolumeOpenGL2 VTK::InteractionStyle)
+gtest_discover_tests(sq_hard_case_data_tests TEST_PREFIX "hard." DISCOVERY_TIMEOUT 60)

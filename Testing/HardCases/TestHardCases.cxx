@@ -4,126 +4,12 @@
 // speckles when the camera moves by 1e-6 of the scene's size.
 #include <gtest/gtest.h>
 
-#include <cstring>
-#include <iomanip>
-#include <iostream>
-#include <map>
-#include <memory>
-#include <random>
-#include <sstream>
-
-#include <glm/geometric.hpp>
-
-#include "Backend.h"
-#include "HardCaseScenes.h"
+#include "HardCaseCheck.h"
 #include "MeshGeometry.h"
-#include "ReferenceRenderer.h"
 #include "TestMeshes.h"
 
 namespace
 {
-
-std::vector<sq::BackendKind> backendsOfThisBuild()
-{
-  std::vector<sq::BackendKind> kinds{ sq::BackendKind::Embree };
-  if (sq::vulkanBuiltIn())
-    kinds.push_back(sq::BackendKind::Vulkan);
-  return kinds;
-}
-
-// One backend of each kind for the whole run: creating a Vulkan device is the slow part.
-sq::Backend& backendOf(sq::BackendKind kind)
-{
-  static std::map<sq::BackendKind, std::unique_ptr<sq::Backend>> backends;
-  std::unique_ptr<sq::Backend>& backend = backends[kind];
-  if (!backend)
-    backend = sq::createBackend(kind);
-  return *backend;
-}
-
-// What the tests render: a backend set up with one mesh, its scalars and the default transfer
-// function, and the request for one camera.
-struct Prepared
-{
-  std::shared_ptr<const sq::MeshGeometry> geometry;
-  sq::TransferFunction transferFunction;
-};
-
-Prepared prepare(sq::Backend& backend, const sq::Mesh& mesh, const sq::ScalarField& field)
-{
-  Prepared p;
-  p.geometry = sq::MeshGeometry::build(sq::Mesh(mesh));
-  backend.setGeometry(p.geometry);
-  backend.setScalars(std::make_shared<sq::ScalarField>(field));
-  // A ramp with colour and opacity changing over the whole range, and sq-render's default unit
-  // distance (an eighth of the diagonal), so every sample shows in the image.
-  p.transferFunction = sq::TransferFunction::ramp(field.rangeMin, field.rangeMax,
-    glm::vec3(0.1f, 0.2f, 0.9f), glm::vec3(0.9f, 0.3f, 0.1f), 0.1f, 1.0f);
-  p.transferFunction.unitDistance = mesh.diagonal() / 8.0;
-  backend.setTransferFunction(p.transferFunction);
-  return p;
-}
-
-sq::RenderRequest requestFor(const sqtest::CameraSpec& camera, double step, sq::TraversalMethod method,
-  const glm::dvec3& shift = glm::dvec3(0.0))
-{
-  sq::RenderRequest request;
-  request.camera = camera.build(shift);
-  request.step = step;
-  request.method = method;
-  // No early termination: where a ray stops is a threshold decision that float and double
-  // may take one sample apart; the hard cases are about where samples land.
-  request.earlyTerminationOpacity = 1.0f;
-  return request;
-}
-
-bool sameBits(const std::vector<glm::vec4>& a, const std::vector<glm::vec4>& b)
-{
-  return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(glm::vec4)) == 0;
-}
-
-// The reference image of a case (camera moved by `shift`), computed once and shared by both
-// backends and methods.
-const sqtest::ReferenceImage& referenceOf(const sqtest::HardCase& c, const glm::dvec3& shift)
-{
-  static std::map<std::string, sqtest::ReferenceImage> cache;
-  const std::string key = c.name + (shift == glm::dvec3(0.0) ? "" : " jittered");
-  auto it = cache.find(key);
-  if (it == cache.end())
-  {
-    const sq::TransferFunction tf = [&] {
-      sq::TransferFunction t = sq::TransferFunction::ramp(c.field.rangeMin, c.field.rangeMax,
-        glm::vec3(0.1f, 0.2f, 0.9f), glm::vec3(0.9f, 0.3f, 0.1f), 0.1f, 1.0f);
-      t.unitDistance = c.mesh.diagonal() / 8.0;
-      return t;
-    }();
-    it = cache.emplace(key, sqtest::renderReference(c.mesh, c.field, tf,
-      requestFor(c.camera, c.step, sq::TraversalMethod::Segment, shift))).first;
-  }
-  return it->second;
-}
-
-// The pixels that exceed the tolerance, for the failure message (at most five).
-std::string worstPixels(const std::vector<glm::vec4>& image, const sqtest::ReferenceImage& reference,
-  double tolerance)
-{
-  std::ostringstream out;
-  int shown = 0;
-  for (std::size_t i = 0; i < image.size() && shown < 5; ++i)
-  {
-    double largest = 0.0;
-    for (int k = 0; k < 4; ++k)
-      largest = std::max(largest, std::abs(double(image[i][k]) - reference.rgba[i][k]));
-    if (largest > tolerance + reference.ambiguity[i])
-    {
-      out << "\n  pixel (" << i % reference.width << ", " << i / reference.width << "): alpha "
-          << image[i].a << ", reference " << reference.rgba[i].a << ", ambiguity "
-          << reference.ambiguity[i];
-      ++shown;
-    }
-  }
-  return out.str();
-}
 
 class HardCase : public ::testing::TestWithParam<std::tuple<std::string, sq::BackendKind>>
 {
@@ -131,81 +17,11 @@ class HardCase : public ::testing::TestWithParam<std::tuple<std::string, sq::Bac
 
 TEST_P(HardCase, StableAndEqualToTheReference)
 {
-  const std::string name = std::get<0>(GetParam());
-  const sq::BackendKind kind = std::get<1>(GetParam());
-  const sqtest::HardCase c = sqtest::makeHardCase(name);
-  sq::Backend* backend = nullptr;
-  try
-  {
-    backend = &backendOf(kind);
-  }
-  catch (const std::exception& e)
-  {
-    FAIL() << "no " << sq::backendKindName(kind) << " backend: " << e.what();
-  }
-  // The camera jitter: 1e-6 of the scene's size in a seeded random direction.
-  std::mt19937 rng(static_cast<unsigned>(std::hash<std::string>()(name)));
-  std::normal_distribution<double> normal;
-  const glm::dvec3 shift =
-    1e-6 * c.mesh.diagonal() * glm::normalize(glm::dvec3(normal(rng), normal(rng), normal(rng)));
-  const sqtest::ReferenceImage& reference = referenceOf(c, glm::dvec3(0.0));
-  const sqtest::ReferenceImage& jitteredReference = referenceOf(c, shift);
-  ASSERT_GT(reference.samples, 0u) << "the camera sees nothing of the mesh";
-
-  for (const sq::TraversalMethod method : { sq::TraversalMethod::Segment, sq::TraversalMethod::Point })
-  {
-    SCOPED_TRACE(std::string(sq::traversalMethodName(method)) + " query");
-    std::vector<glm::vec4> cleanImage;
-    if (c.clean)
-    {
-      prepare(*backend, *c.clean, *c.cleanField);
-      cleanImage = backend->render(requestFor(c.cleanCamera, c.cleanStep, method)).rgba;
-    }
-    prepare(*backend, c.mesh, c.field);
-    const sq::RenderRequest request = requestFor(c.camera, c.step, method);
-    const sq::RenderResult first = backend->render(request);
-    const sq::RenderResult second = backend->render(request);
-    const sq::RenderResult jittered = backend->render(requestFor(c.camera, c.step, method, shift));
-
-    const sqtest::RgbaDifference toReference =
-      sqtest::compareToReference(first.rgba, reference, c.referenceTolerance);
-    // The moved camera's image against the moved reference: a sample that a 1e-6 move puts
-    // into another cell, or off the mesh, shows as a speckle here. (The images themselves may
-    // change by one sample where a ray lies in a boundary face or a sample on one: the
-    // reference changes alike.)
-    const sqtest::RgbaDifference jitteredToReference =
-      sqtest::compareToReference(jittered.rgba, jitteredReference, c.referenceTolerance);
-    const sqtest::RgbaDifference change = sqtest::compareRgba(first.rgba, jittered.rgba, 0.0);
-
-    EXPECT_EQ(toReference.nonFinite + jitteredToReference.nonFinite, 0u);
-    EXPECT_EQ(first.stats.nanPixels, 0u);
-    // A lost ray is recovered by the walk (the image matches the reference) and counted.
-    EXPECT_LE(first.stats.lostRays, c.lostRaysAllowed);
-    EXPECT_LE(jittered.stats.lostRays, c.lostRaysAllowed);
-    EXPECT_LE(toReference.pixelsOver, c.referencePixelsAllowed)
-      << "largest difference to the reference " << toReference.maxAbs << " (tolerance "
-      << c.referenceTolerance << ")" << worstPixels(first.rgba, reference, c.referenceTolerance);
-    EXPECT_LE(jitteredToReference.pixelsOver, c.referencePixelsAllowed)
-      << "moved by 1e-6: largest difference to the moved reference " << jitteredToReference.maxAbs;
-    EXPECT_TRUE(sameBits(first.rgba, second.rgba)) << "two renders of one frame differ";
-    double toClean = 0.0;
-    if (c.clean)
-    {
-      const sqtest::RgbaDifference d = sqtest::compareRgba(first.rgba, cleanImage, c.cleanTolerance);
-      toClean = d.maxAbs;
-      EXPECT_LE(d.maxAbs, c.cleanTolerance) << "differs from the same scene without the defect";
-    }
-    // One row per case, backend and method for HARD_CASES.md and the closing notes.
-    std::cout << std::setprecision(3) << "| " << name << " | " << sq::backendKindName(kind) << " | "
-              << sq::traversalMethodName(method) << " | " << toReference.maxAbs << " | "
-              << toReference.rmse << " | " << (c.clean ? std::to_string(toClean) : std::string("-"))
-              << " | " << jitteredToReference.maxAbs << " | " << change.maxAbs << " | "
-              << first.stats.lostRays << " | " << first.stats.queriesPerRayMean << " |\n";
-  }
+  sqtest::checkHardCase(sqtest::makeHardCase(std::get<0>(GetParam())), std::get<1>(GetParam()));
 }
 
 INSTANTIATE_TEST_SUITE_P(Generated, HardCase,
-  ::testing::Combine(::testing::ValuesIn(sqtest::hardCaseNames()), ::testing::ValuesIn(backendsOfThisBuild())),
+  ::testing::Combine(::testing::ValuesIn(sqtest::hardCaseNames()), ::testing::ValuesIn(sqtest::backendsOfThisBuild())),
   [](const ::testing::TestParamInfo<HardCase::ParamType>& info) {
     std::string name = std::get<0>(info.param) + "_" + sq::backendKindName(std::get<1>(info.param));
     for (char& ch : name)

@@ -1,0 +1,132 @@
+// Hard cases from real data (Testing/HARD_CASES.md): the bundled meshes with their own defects
+// go through the generated cases' checks on both backends; and a mesh translated by 1e6 or
+// scaled by 1e-6 or 1e6 renders the same image through the VTK pipeline with sq-render's
+// defaults (step and unit distance relative to the mesh's size, camera reset to the bounds).
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "HardCaseCheck.h"
+#include "MeshGeometry.h"
+#include "SceneSetup.h"
+#include "VtkTestScenes.h"
+#include "vtkSegmentQueryConversion.h"
+#include "vtkSegmentQueryVolumeMapper.h"
+
+#include "vtkRenderWindow.h"
+#include "vtkRenderer.h"
+#include "vtkTransform.h"
+#include "vtkTransformFilter.h"
+#include "vtkUnstructuredGrid.h"
+#include "vtkVolume.h"
+#include "vtkVolumeProperty.h"
+
+namespace
+{
+
+// A bundled mesh as a hard case: its array, seen from an oblique direction, sampled at
+// sq-render's default step (half the mean cell size).
+sqtest::HardCase dataCase(const std::string& file, const std::string& array)
+{
+  sqtest::HardCase c;
+  c.name = file;
+  vtkSmartPointer<vtkUnstructuredGrid> grid = sqtest::readData(file);
+  std::string error;
+  EXPECT_TRUE(vtkSegmentQueryConversion::ConvertForCore(grid, array, false, c.mesh, c.field, error)) << error;
+  c.camera = sqtest::orbitCamera(c.mesh, glm::dvec3(1.2, -2.1, 1.4), 40);
+  c.step = 0.5 * sq::MeshGeometry::build(sq::Mesh(c.mesh))->meanCellSize;
+  return c;
+}
+
+class DataHardCase : public ::testing::TestWithParam<sq::BackendKind>
+{
+};
+
+// 77 zero-volume tetrahedra, 7487 with a dihedral angle under 1 degree, 39 duplicated points.
+TEST_P(DataHardCase, BluntFinSliversAndZeroVolumeTetrahedra)
+{
+  sqtest::checkHardCase(dataCase("bluntfin_tet.vtu", "Density"), GetParam());
+}
+
+// 88 duplicated points, 157 open or non-manifold boundary edges: cracks.
+TEST_P(DataHardCase, PostCracks)
+{
+  sqtest::checkHardCase(dataCase("post.vtk", "Pressure"), GetParam());
+}
+
+// 2 inverted tetrahedra.
+TEST_P(DataHardCase, CombInvertedTetrahedra)
+{
+  sqtest::checkHardCase(dataCase("comb_tet.vtu", "Density"), GetParam());
+}
+
+// Deformed hexahedra with warped faces, 51 with a negative scaled Jacobian (folded): the
+// reference's hexahedron is the trilinear map's image (Newton's inverse), the backends' is
+// bounded by the face triangles, and in a folded or strongly warped cell the two disagree about
+// whole samples. A pixel may differ by the opacity of two samples at the most opaque end of the
+// transfer function, 1 - exp(-step / unitDistance) each (measured: one sample, HARD_CASES.md).
+TEST_P(DataHardCase, CanFoldedHexahedra)
+{
+  sqtest::HardCase c = dataCase("can.vtu", "DISPL");
+  const double unitDistance = c.mesh.diagonal() / 8.0; // HardCaseCheck's transfer function
+  c.referenceTolerance = 2.0 * (1.0 - std::exp(-c.step / unitDistance));
+  std::cout << "| can.vtu tolerance | " << c.referenceTolerance << " |\n";
+  sqtest::checkHardCase(c, GetParam());
+}
+
+INSTANTIATE_TEST_SUITE_P(Data, DataHardCase, ::testing::ValuesIn(sqtest::backendsOfThisBuild()),
+  [](const ::testing::TestParamInfo<sq::BackendKind>& info) { return std::string(sq::backendKindName(info.param)); });
+
+// The same mesh translated by 1e6 and scaled by 1e-6 and 1e6 (double-precision points), through
+// the mapper with sq-render's defaults: the images agree to 8-bit rounding. (Translation is
+// removed by the local frame; scale by the relative step and unit distance.)
+TEST(DataHardCase, TranslatedAndScaledMeshesRenderTheSameWithTheDefaults)
+{
+  vtkSmartPointer<vtkUnstructuredGrid> original = sqtest::readData("Tetrahedron.vtu");
+  ASSERT_TRUE(original);
+  struct Variant
+  {
+    const char* what;
+    double scale;
+    double translation;
+  };
+  std::vector<unsigned char> reference;
+  for (const Variant& v : { Variant{ "original", 1.0, 0.0 }, Variant{ "translated by 1e6", 1.0, 1e6 },
+         Variant{ "scaled by 1e-6", 1e-6, 0.0 }, Variant{ "scaled by 1e6", 1e6, 0.0 } })
+  {
+    vtkNew<vtkTransform> transform;
+    transform->Translate(v.translation, -2.0 * v.translation, 0.5 * v.translation);
+    transform->Scale(v.scale, v.scale, v.scale);
+    vtkNew<vtkTransformFilter> filter;
+    filter->SetInputData(original);
+    filter->SetTransform(transform);
+    filter->SetOutputPointsPrecision(vtkAlgorithm::DOUBLE_PRECISION); // float would round 1e6 + x
+    filter->Update();
+    auto grid = vtkUnstructuredGrid::SafeDownCast(filter->GetOutput());
+    ASSERT_TRUE(grid);
+    std::string array, association, error;
+    ASSERT_TRUE(sqapp::ChooseScalars(grid, array, association, error)) << error;
+    double range[2];
+    sqapp::ScalarRange(grid, array, association, range);
+    vtkNew<vtkSegmentQueryVolumeMapper> mapper;
+    mapper->SetInputData(grid);
+    mapper->SelectScalarArray(array.c_str());
+    mapper->SetScalarModeToUsePointFieldData();
+    sqtest::VolumeScene scene;
+    scene.setUp(mapper, range, sqapp::DefaultUnitDistance(grid), 64, 64, 30.0, 20.0);
+    const std::vector<unsigned char> pixels = scene.renderPixels();
+    EXPECT_STREQ(mapper->GetLastErrorMessage(), "") << v.what;
+    EXPECT_EQ(mapper->GetLastLostRays(), 0) << v.what;
+    if (reference.empty())
+    {
+      reference = pixels;
+      continue;
+    }
+    // 8-bit output: a difference of 1 is rounding; more than 2/255 anywhere is not.
+    const sqtest::ImageDifference d = sqtest::compareImages(reference, pixels, 2);
+    EXPECT_EQ(d.fractionOver, 0.0) << v.what << ": largest difference " << d.maximum << "/255";
+    std::cout << "| " << v.what << " | mean " << d.mean << "/255 | max " << d.maximum << "/255 |\n";
+  }
+}
+
+} // namespace
