@@ -440,7 +440,9 @@ void tracePixel(uvec2 pixelXY)
             cross = ivec2(cross.y, exit.cellAfter);
             hitDistance = exit.distance;
           }
-          if (cross.x >= 0 && cellConvex(cross.x) && !cellContains(cross.x, p, faceTolerance))
+          // Checked only where the answer does not chain with the last exit (RayTraversal.h).
+          if (cross.x >= 0 && cross.x != cellAfterSegment && cellConvex(cross.x) &&
+            !cellContains(cross.x, p, faceTolerance))
           {
             // The claimed cell does not hold the sample (recoverCell); else the walk below.
             const int found = recoverCell(p, queryDirection, cross.x, faceTolerance, counts.x);
@@ -497,7 +499,8 @@ void tracePixel(uvec2 pixelXY)
         const ivec2 cross = crossing(hit.triangle, queryDirection);
         // On a boundary face: the sample belongs to the cell behind it (closed cells).
         int sampleCell = cross.x >= 0 || hit.distance > faceTolerance ? cross.x : cross.y;
-        if (sampleCell >= 0 && cellConvex(sampleCell) && !cellContains(sampleCell, p, faceTolerance))
+        if (sampleCell >= 0 && sampleCell != cell && cellConvex(sampleCell) &&
+          !cellContains(sampleCell, p, faceTolerance))
         {
           sampleCell = recoverCell(p, queryDirection, sampleCell, faceTolerance, counts.x);
         }

@@ -22,6 +22,16 @@
 #include "RenderTypes.h"
 #include "TransferFunction.h"
 
+// The traversal loop is inlined into the backend's pixel loop and the rare recovery paths are
+// kept out of it: with them inlined GCC stopped inlining the loop, 20% slower on bluntfin_tet.
+#if defined(__GNUC__)
+#define SQ_COLD_PATH __attribute__((noinline, cold))
+#define SQ_HOT_LOOP __attribute__((always_inline))
+#else
+#define SQ_COLD_PATH
+#define SQ_HOT_LOOP
+#endif
+
 namespace sq
 {
 
@@ -162,7 +172,7 @@ struct WalkResult
   CellExit exit;
 };
 
-inline WalkResult walkToDistance(const MeshGeometry& geometry, std::int32_t cell, double entry,
+SQ_COLD_PATH inline WalkResult walkToDistance(const MeshGeometry& geometry, std::int32_t cell, double entry,
   const Ray& ray, double target, double tolerance)
 {
   // A walk is a check, not a traversal: bound it so a pathological mesh cannot stall a ray.
@@ -188,7 +198,7 @@ inline WalkResult walkToDistance(const MeshGeometry& geometry, std::int32_t cell
 
 /// From a convex `cell` that lies ahead of `p` along `direction`, back across the face where the
 /// line p + s direction enters it, at most four times, to the cell holding `p` (-1 if none).
-inline std::int32_t stepBackToPoint(
+SQ_COLD_PATH inline std::int32_t stepBackToPoint(
   const MeshGeometry& geometry, std::int32_t cell, const glm::dvec3& p, const glm::dvec3& direction, double tolerance)
 {
   const FaceSet& faces = geometry.faces;
@@ -227,7 +237,7 @@ inline std::int32_t stepBackToPoint(
 /// The cells around `start` (across faces, breadth first, at most 32 cells): the first convex
 /// one that holds `p`, or -1. For where an inverted cell folds over its neighbours and the
 /// faces' labels no longer say which side is which.
-inline std::int32_t searchAround(
+SQ_COLD_PATH inline std::int32_t searchAround(
   const MeshGeometry& geometry, std::int32_t start, const glm::dvec3& p, double tolerance)
 {
   constexpr int MaxCells = 32;
@@ -269,7 +279,7 @@ inline std::int32_t searchAround(
 /// from it; failing that, search the cells around it; failing that, ask again along a
 /// direction turned by 1e-3 radians, which misses the junction. -1 when none tells.
 template <class Query>
-std::int32_t recoverCell(const TraversalContext& context, const Query& query, const glm::dvec3& p,
+SQ_COLD_PATH std::int32_t recoverCell(const TraversalContext& context, const Query& query, const glm::dvec3& p,
   const glm::vec3& direction, std::int32_t claimed, std::uint32_t& queries)
 {
   const MeshGeometry& geometry = *context.geometry;
@@ -297,7 +307,7 @@ std::int32_t recoverCell(const TraversalContext& context, const Query& query, co
 }
 
 template <ScalarCentering Centering, TraversalMethod Method, class Query>
-RayOutcome traceRay(const TraversalContext& context, const Query& query, const Ray& ray,
+SQ_HOT_LOOP inline RayOutcome traceRay(const TraversalContext& context, const Query& query, const Ray& ray,
   double maxDistance, CellSampler<Centering>& sampler)
 {
   RayOutcome outcome;
@@ -364,11 +374,14 @@ RayOutcome traceRay(const TraversalContext& context, const Query& query, const R
           crossing = { crossing.cellAfter, exit.cellAfter };
           hitDistance = exit.distance;
         }
-        if (crossing.cellBefore >= 0 && faces.cellConvex[crossing.cellBefore] &&
+        // The cell named must hold the sample. Checked only where the answer does not chain
+        // with the last exit face (a first query, a re-entry, cells crossed between two
+        // samples): a chained answer was checked by the face it shares with the last cell.
+        if (crossing.cellBefore >= 0 && crossing.cellBefore != cellAfterSegment &&
+          faces.cellConvex[crossing.cellBefore] &&
           !cellContains(geometry, crossing.cellBefore, p, context.faceTolerance))
         {
-          // The claimed cell does not hold the sample (recoverCell); else the walk below
-          // from the previous segment's exit face.
+          // It does not (recoverCell); else the walk below from the previous segment's exit.
           const std::int32_t found =
             recoverCell(context, query, p, queryDirection, crossing.cellBefore, outcome.queries);
           crossing = { -1, -1 };
@@ -439,7 +452,8 @@ RayOutcome traceRay(const TraversalContext& context, const Query& query, const R
       sampleCell = crossing.cellBefore >= 0 || hit.distance > context.faceTolerance
         ? crossing.cellBefore
         : crossing.cellAfter;
-      if (sampleCell >= 0 && faces.cellConvex[sampleCell] &&
+      // Checked where the cell changes from the previous sample's (see segment query above).
+      if (sampleCell >= 0 && sampleCell != cell && faces.cellConvex[sampleCell] &&
         !cellContains(geometry, sampleCell, p, context.faceTolerance))
       {
         sampleCell = recoverCell(context, query, p, queryDirection, sampleCell, outcome.queries);
