@@ -7,6 +7,7 @@
 #include <cmath>
 #include <chrono>
 #include <cstdlib>
+#include <cstdio>
 #include <cstring>
 #include <mutex>
 #include <sstream>
@@ -240,6 +241,8 @@ struct VulkanBackend::Impl
       std::lock_guard<std::mutex> lock(self->messageMutex);
       ++self->messages;
       self->lastMessage = data && data->pMessage ? data->pMessage : "";
+      // Validation is asked for by whoever wants to read its findings.
+      std::fprintf(stderr, "vulkan validation: %s\n", self->lastMessage.c_str());
     }
     return VK_FALSE;
   }

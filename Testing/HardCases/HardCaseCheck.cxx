@@ -31,10 +31,25 @@ namespace
 {
 
 // One backend of each kind for the whole run: creating a Vulkan device is the slow part.
+std::map<sq::BackendKind, std::unique_ptr<sq::Backend>>& backends()
+{
+  static std::map<sq::BackendKind, std::unique_ptr<sq::Backend>> all;
+  return all;
+}
+
+// Released when the tests end, not by static destruction at exit: the NVIDIA driver crashed
+// when the Vulkan device outlived main.
+class ReleaseBackends : public ::testing::Environment
+{
+public:
+  void TearDown() override { backends().clear(); }
+};
+const ::testing::Environment* const releaseBackends =
+  ::testing::AddGlobalTestEnvironment(new ReleaseBackends);
+
 sq::Backend& backendOf(sq::BackendKind kind)
 {
-  static std::map<sq::BackendKind, std::unique_ptr<sq::Backend>> backends;
-  std::unique_ptr<sq::Backend>& backend = backends[kind];
+  std::unique_ptr<sq::Backend>& backend = backends()[kind];
   if (!backend)
     backend = sq::createBackend(kind);
   return *backend;
