@@ -14,6 +14,14 @@ vtk_module_autoinit(TARGETS sq-render sq_app_support MODULES
   VTK::RenderingOpenGL2 VTK::RenderingVolumeOpenGL2 VTK::InteractionStyle)
 install(TARGETS sq-render RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
+# Benchmark meshes: the generator (VTK-free) and its command line.
+add_library(sq_mesh_generator STATIC MeshGenerator.cxx)
+target_include_directories(sq_mesh_generator PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(sq_mesh_generator PUBLIC sq_core)
+add_executable(sq-generate-mesh sq-generate-mesh.cxx)
+target_link_libraries(sq-generate-mesh PRIVATE sq_mesh_generator VTK::CommonCore VTK::CommonDataModel VTK::IOXML)
+install(TARGETS sq-generate-mesh RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+
 # The core's benchmark: no VTK, so it runs where only the core's libraries are.
 add_executable(sq-core-bench sq-core-bench.cxx)
 target_link_libraries(sq-core-bench PRIVATE sq_core)

@@ -52,3 +52,8 @@ target_link_libraries(sq_hard_case_data_tests PRIVATE sq_vtk_test_scenes sq_hard
 vtk_module_autoinit(TARGETS sq_hard_case_data_tests MODULES
   VTK::RenderingOpenGL2 VTK::RenderingVolumeOpenGL2 VTK::InteractionStyle)
 gtest_discover_tests(sq_hard_case_data_tests TEST_PREFIX "hard." DISCOVERY_TIMEOUT 60)
+
+# The benchmark mesh generator (Apps/MeshGenerator.h).
+add_executable(sq_generator_tests TestMeshGenerator.cxx)
+target_link_libraries(sq_generator_tests PRIVATE sq_mesh_generator GTest::gtest_main)
+gtest_discover_tests(sq_generator_tests TEST_PREFIX "generator." DISCOVERY_TIMEOUT 60)

@@ -91,6 +91,11 @@ TEST(DataHardCase, TranslatedAndScaledMeshesRenderTheSameWithTheDefaults)
     double translation;
   };
   std::vector<unsigned char> reference;
+  // One window for all variants: VTK 9.1's X window code aborts now and then when windows are
+  // created in quick succession under Xvfb.
+  sqtest::VolumeScene scene;
+  vtkNew<vtkSegmentQueryVolumeMapper> mapper;
+  bool first = true;
   for (const Variant& v : { Variant{ "original", 1.0, 0.0 }, Variant{ "translated by 1e6", 1.0, 1e6 },
          Variant{ "scaled by 1e-6", 1e-6, 0.0 }, Variant{ "scaled by 1e6", 1e6, 0.0 } })
   {
@@ -102,18 +107,27 @@ TEST(DataHardCase, TranslatedAndScaledMeshesRenderTheSameWithTheDefaults)
     filter->SetTransform(transform);
     filter->SetOutputPointsPrecision(vtkAlgorithm::DOUBLE_PRECISION); // float would round 1e6 + x
     filter->Update();
-    auto grid = vtkUnstructuredGrid::SafeDownCast(filter->GetOutput());
+    auto grid = vtkSmartPointer<vtkUnstructuredGrid>(vtkUnstructuredGrid::SafeDownCast(filter->GetOutput()));
     ASSERT_TRUE(grid);
     std::string array, association, error;
     ASSERT_TRUE(sqapp::ChooseScalars(grid, array, association, error)) << error;
     double range[2];
     sqapp::ScalarRange(grid, array, association, range);
-    vtkNew<vtkSegmentQueryVolumeMapper> mapper;
     mapper->SetInputData(grid);
     mapper->SelectScalarArray(array.c_str());
     mapper->SetScalarModeToUsePointFieldData();
-    sqtest::VolumeScene scene;
-    scene.setUp(mapper, range, sqapp::DefaultUnitDistance(grid), 64, 64, 30.0, 20.0);
+    if (first)
+    {
+      scene.setUp(mapper, range, sqapp::DefaultUnitDistance(grid), 64, 64, 30.0, 20.0);
+      first = false;
+    }
+    else
+    {
+      // sq-render's defaults for this mesh: its own property, the camera reset to its bounds.
+      scene.volume->SetProperty(sqapp::DefaultProperty(range, 1.0, sqapp::DefaultUnitDistance(grid)));
+      scene.renderer->ResetCamera(grid->GetBounds()); // keeps the view direction
+      scene.renderer->ResetCameraClippingRange();
+    }
     const std::vector<unsigned char> pixels = scene.renderPixels();
     EXPECT_STREQ(mapper->GetLastErrorMessage(), "") << v.what;
     EXPECT_EQ(mapper->GetLastLostRays(), 0) << v.what;
