@@ -1,7 +1,7 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
-add_library(sq_test_meshes STATIC Common/TestMeshes.cxx Common/ReferenceRenderer.cxx)
+add_library(sq_test_meshes STATIC Common/TestMeshes.cxx)
 target_include_directories(sq_test_meshes PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/Common)
 target_link_libraries(sq_test_meshes PUBLIC sq_core)
 

@@ -8,6 +8,7 @@ add_library(sq_core STATIC
   FaceSet.cxx
   Mesh.cxx
   MeshGeometry.cxx
+  ReferenceRenderer.cxx
   RenderTypes.cxx
   TransferFunction.cxx
   EmbreeBackend.cxx

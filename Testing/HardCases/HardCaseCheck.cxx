@@ -104,21 +104,21 @@ bool sameBits(const std::vector<glm::vec4>& a, const std::vector<glm::vec4>& b)
 
 // The reference image of a case (camera moved by `shift`), computed once and shared by both
 // backends and methods.
-const sqtest::ReferenceImage& referenceOf(const sqtest::HardCase& c, const glm::dvec3& shift)
+const sq::ReferenceImage& referenceOf(const sqtest::HardCase& c, const glm::dvec3& shift)
 {
-  static std::map<std::string, sqtest::ReferenceImage> cache;
+  static std::map<std::string, sq::ReferenceImage> cache;
   const std::string key = c.name + (shift == glm::dvec3(0.0) ? "" : " jittered");
   auto it = cache.find(key);
   if (it == cache.end())
   {
-    it = cache.emplace(key, sqtest::renderReference(c.mesh, c.field, caseTransferFunction(c.mesh, c.field),
+    it = cache.emplace(key, sq::renderReference(c.mesh, c.field, caseTransferFunction(c.mesh, c.field),
       requestFor(c.camera, c.step, sq::TraversalMethod::Segment, shift))).first;
   }
   return it->second;
 }
 
 // The pixels that exceed the tolerance, for the failure message (at most five).
-std::string worstPixels(const std::vector<glm::vec4>& image, const sqtest::ReferenceImage& reference,
+std::string worstPixels(const std::vector<glm::vec4>& image, const sq::ReferenceImage& reference,
   double tolerance)
 {
   std::ostringstream out;
@@ -158,8 +158,8 @@ void checkHardCase(const HardCase& c, sq::BackendKind kind)
   std::normal_distribution<double> normal;
   const glm::dvec3 shift =
     1e-6 * c.mesh.diagonal() * glm::normalize(glm::dvec3(normal(rng), normal(rng), normal(rng)));
-  const sqtest::ReferenceImage& reference = referenceOf(c, glm::dvec3(0.0));
-  const sqtest::ReferenceImage& jitteredReference = referenceOf(c, shift);
+  const sq::ReferenceImage& reference = referenceOf(c, glm::dvec3(0.0));
+  const sq::ReferenceImage& jitteredReference = referenceOf(c, shift);
   ASSERT_GT(reference.samples, 0u) << "the camera sees nothing of the mesh";
 
   for (const sq::TraversalMethod method : { sq::TraversalMethod::Segment, sq::TraversalMethod::Point })
@@ -177,15 +177,15 @@ void checkHardCase(const HardCase& c, sq::BackendKind kind)
     const sq::RenderResult second = backend->render(request);
     const sq::RenderResult jittered = backend->render(requestFor(c.camera, c.step, method, shift));
 
-    const sqtest::RgbaDifference toReference =
-      sqtest::compareToReference(first.rgba, reference, c.referenceTolerance);
+    const sq::RgbaDifference toReference =
+      sq::compareToReference(first.rgba, reference, c.referenceTolerance);
     // The moved camera's image against the moved reference: a sample that a 1e-6 move puts
     // into another cell, or off the mesh, shows as a speckle here. (The images themselves may
     // change by one sample where a ray lies in a boundary face or a sample on one: the
     // reference changes alike.)
-    const sqtest::RgbaDifference jitteredToReference =
-      sqtest::compareToReference(jittered.rgba, jitteredReference, c.referenceTolerance);
-    const sqtest::RgbaDifference change = sqtest::compareRgba(first.rgba, jittered.rgba, 0.0);
+    const sq::RgbaDifference jitteredToReference =
+      sq::compareToReference(jittered.rgba, jitteredReference, c.referenceTolerance);
+    const sq::RgbaDifference change = sq::compareRgba(first.rgba, jittered.rgba, 0.0);
 
     EXPECT_EQ(toReference.nonFinite + jitteredToReference.nonFinite, 0u);
     EXPECT_EQ(first.stats.nanPixels, 0u);
@@ -201,7 +201,7 @@ void checkHardCase(const HardCase& c, sq::BackendKind kind)
     double toClean = 0.0;
     if (c.clean)
     {
-      const sqtest::RgbaDifference d = sqtest::compareRgba(first.rgba, cleanImage, c.cleanTolerance);
+      const sq::RgbaDifference d = sq::compareRgba(first.rgba, cleanImage, c.cleanTolerance);
       toClean = d.maxAbs;
       EXPECT_LE(d.maxAbs, c.cleanTolerance) << "differs from the same scene without the defect";
     }

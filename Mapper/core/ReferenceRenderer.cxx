@@ -9,7 +9,7 @@
 
 #include "CellGeometry.h"
 
-namespace sqtest
+namespace sq
 {
 
 namespace
@@ -20,7 +20,7 @@ namespace
 class CellLocator
 {
 public:
-  explicit CellLocator(const sq::Mesh& mesh)
+  explicit CellLocator(const Mesh& mesh)
     : mesh_(mesh)
   {
     lower_ = glm::dvec3(std::numeric_limits<double>::max());
@@ -30,16 +30,16 @@ public:
     {
       glm::dvec3 v[8];
       vertices(c, v);
-      const sq::CellShape shape = mesh.cellShapes[c];
-      const double length = sq::cellLengthScale(shape, v);
+      const CellShape shape = mesh.cellShapes[c];
+      const double length = cellLengthScale(shape, v);
       // Zero volume to double precision (the backends' threshold is 1e-12 L^3, FaceSet.cxx):
       // such a cell holds no point of its own.
-      if (!(std::abs(sq::signedCellVolume(shape, v)) > 1e-12 * length * length * length))
+      if (!(std::abs(signedCellVolume(shape, v)) > 1e-12 * length * length * length))
       {
         continue;
       }
       kept.push_back(c);
-      for (int k = 0; k < sq::vertexCount(shape); ++k)
+      for (int k = 0; k < vertexCount(shape); ++k)
       {
         lower_ = glm::min(lower_, v[k]);
         upper_ = glm::max(upper_, v[k]);
@@ -67,7 +67,7 @@ public:
       glm::dvec3 v[8];
       vertices(c, v);
       glm::dvec3 lo(std::numeric_limits<double>::max()), hi(-std::numeric_limits<double>::max());
-      for (int k = 0; k < sq::vertexCount(mesh.cellShapes[c]); ++k)
+      for (int k = 0; k < vertexCount(mesh.cellShapes[c]); ++k)
       {
         lo = glm::min(lo, v[k]);
         hi = glm::max(hi, v[k]);
@@ -121,7 +121,7 @@ private:
   void vertices(std::size_t c, glm::dvec3* v) const
   {
     const std::int32_t* ids = mesh_.cellVertices(c);
-    for (int k = 0; k < sq::vertexCount(mesh_.cellShapes[c]); ++k)
+    for (int k = 0; k < vertexCount(mesh_.cellShapes[c]); ++k)
       v[k] = mesh_.points[ids[k]];
   }
 
@@ -143,8 +143,8 @@ private:
   {
     glm::dvec3 v[8];
     vertices(c, v);
-    const sq::CellShape shape = mesh_.cellShapes[c];
-    if (shape == sq::CellShape::Tetrahedron)
+    const CellShape shape = mesh_.cellShapes[c];
+    if (shape == CellShape::Tetrahedron)
     {
       // Barycentric coordinates in double; the orientation does not matter. Barycentric
       // coordinate i over the length of its gradient is the signed distance to face i.
@@ -163,11 +163,11 @@ private:
     }
     // Other shapes: invert the cell's map; the clamped parametric point maps back onto p only
     // when p is inside.
-    const sq::ParametricResult inverse =
-      sq::parametricCoordinates(shape, v, p, sq::parametricCenter(shape));
-    sq::shapeFunctions(shape, inverse.pcoords, w);
+    const ParametricResult inverse =
+      parametricCoordinates(shape, v, p, parametricCenter(shape));
+    shapeFunctions(shape, inverse.pcoords, w);
     glm::dvec3 mapped(0.0);
-    for (int k = 0; k < sq::vertexCount(shape); ++k)
+    for (int k = 0; k < vertexCount(shape); ++k)
       mapped += w[k] * v[k];
     if (glm::length(mapped - p) > tolerance_)
     {
@@ -175,12 +175,12 @@ private:
     }
     const glm::dvec3& r = inverse.pcoords;
     depth = std::min({ r.x, r.y, r.z, 1.0 - r.z });
-    depth = shape == sq::CellShape::Wedge ? std::min(depth, 1.0 - r.x - r.y)
+    depth = shape == CellShape::Wedge ? std::min(depth, 1.0 - r.x - r.y)
                                           : std::min({ depth, 1.0 - r.x, 1.0 - r.y });
     return true;
   }
 
-  const sq::Mesh& mesh_;
+  const Mesh& mesh_;
   glm::dvec3 lower_, upper_;
   double tolerance_ = 0.0;
   int bins_[3] = { 1, 1, 1 };
@@ -192,7 +192,7 @@ private:
 // of one step, 1 - exp(-a step / unitDistance), and entries are interpolated linearly.
 struct ReferenceTable
 {
-  ReferenceTable(const sq::TransferFunction& tf, double step)
+  ReferenceTable(const TransferFunction& tf, double step)
     : rangeMin(tf.rangeMin)
   {
     for (const glm::vec4& e : tf.table)
@@ -251,8 +251,8 @@ RgbaDifference difference(const std::vector<A>& image, const std::vector<B>& ref
 
 } // namespace
 
-ReferenceImage renderReference(const sq::Mesh& mesh, const sq::ScalarField& field,
-  const sq::TransferFunction& transferFunction, const sq::RenderRequest& request)
+ReferenceImage renderReference(const Mesh& mesh, const ScalarField& field,
+  const TransferFunction& transferFunction, const RenderRequest& request)
 {
   ReferenceImage image;
   image.width = request.camera.width;
@@ -261,7 +261,7 @@ ReferenceImage renderReference(const sq::Mesh& mesh, const sq::ScalarField& fiel
   image.ambiguity.assign(image.rgba.size(), 0.0);
   const CellLocator locator(mesh);
   const ReferenceTable table(transferFunction, request.step);
-  const bool pointData = field.centering == sq::ScalarCentering::Point;
+  const bool pointData = field.centering == ScalarCentering::Point;
   const double tolerance = locator.tolerance();
   // The scalar at p, NaN outside the mesh.
   auto valueAt = [&](const glm::dvec3& p, double* depth) {
@@ -273,7 +273,7 @@ ReferenceImage renderReference(const sq::Mesh& mesh, const sq::ScalarField& fiel
       return static_cast<double>(field.values[cell]);
     double value = 0.0;
     const std::int32_t* ids = mesh.cellVertices(cell);
-    for (int v = 0; v < sq::vertexCount(mesh.cellShapes[cell]); ++v)
+    for (int v = 0; v < vertexCount(mesh.cellShapes[cell]); ++v)
       value += w[v] * static_cast<double>(field.values[ids[v]]);
     return value;
   };
@@ -284,7 +284,7 @@ ReferenceImage renderReference(const sq::Mesh& mesh, const sq::ScalarField& fiel
   {
     for (int x = 0; x < image.width; ++x)
     {
-      const sq::Ray ray = request.camera.pixelRay(x, y);
+      const Ray ray = request.camera.pixelRay(x, y);
       // The ray's stretch inside the cells' bounding box grown by the tolerance (a slab test).
       const glm::dvec3 lower = locator.lower() - tolerance, upper = locator.upper() + tolerance;
       double tEnter = 0.0, tExit = ray.farDistance;
@@ -372,4 +372,4 @@ RgbaDifference compareToReference(
   return difference(image, reference.rgba, threshold, &reference.ambiguity);
 }
 
-} // namespace sqtest
+} // namespace sq

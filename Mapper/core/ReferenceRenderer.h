@@ -1,4 +1,5 @@
-// A slow, double-precision reference for the backends' images, independent of what it checks:
+// A slow, double-precision reference for the backends' images (the hard-case tests, sq-bench),
+// independent of what it checks:
 // no face set, no ray-tracing structure, no traversal. Every sample is located by testing the
 // cells near it (a uniform bin grid over the cells' bounding boxes) with the cell's own
 // geometry: barycentric coordinates for tetrahedra, the inverse of the trilinear (or wedge,
@@ -19,7 +20,7 @@
 #include "RenderTypes.h"
 #include "TransferFunction.h"
 
-namespace sqtest
+namespace sq
 {
 
 struct ReferenceImage
@@ -41,8 +42,8 @@ struct ReferenceImage
 /// backends drop them. Depth buffers and query counts are ignored.
 /// Tolerance of a point query: 1e-6 of the cells' bounding-box diagonal, the backends'
 /// MeshGeometry::faceTolerance().
-ReferenceImage renderReference(const sq::Mesh& mesh, const sq::ScalarField& field,
-  const sq::TransferFunction& transferFunction, const sq::RenderRequest& request);
+ReferenceImage renderReference(const Mesh& mesh, const ScalarField& field,
+  const TransferFunction& transferFunction, const RenderRequest& request);
 
 /// Differences between a backend's image and another image over all RGBA channels.
 struct RgbaDifference
@@ -65,4 +66,4 @@ RgbaDifference compareToReference(const std::vector<glm::vec4>& image, const Ref
 RgbaDifference compareRgba(const std::vector<glm::vec4>& image, const std::vector<glm::vec4>& other,
   double threshold);
 
-} // namespace sqtest
+} // namespace sq
