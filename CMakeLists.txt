@@ -55,7 +55,7 @@ if(SQ_BUILD_VTK_MODULE)
     CommonCore CommonDataModel CommonExecutionModel CommonSystem FiltersCore FiltersGeneral FiltersExtraction
     FiltersSources
     IOLegacy IOXML IOExodus IOImage RenderingCore RenderingVolume RenderingVolumeOpenGL2
-    RenderingOpenGL2 InteractionStyle TestingRendering)
+    RenderingOpenGL2 InteractionStyle TestingRendering ChartsCore ViewsContext2D RenderingContextOpenGL2)
 endif()
 
 # The VTK-free core, then the VTK module around it.

@@ -14,6 +14,13 @@ vtk_module_autoinit(TARGETS sq-render sq_app_support MODULES
   VTK::RenderingOpenGL2 VTK::RenderingVolumeOpenGL2 VTK::InteractionStyle)
 install(TARGETS sq-render RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
+# What accuracy costs in time: sq-bench (markdown, CSV and plots).
+add_executable(sq-bench sq-bench.cxx)
+target_link_libraries(sq-bench PRIVATE sq_app_support VTK::ChartsCore VTK::ViewsContext2D VTK::RenderingContextOpenGL2)
+vtk_module_autoinit(TARGETS sq-bench MODULES
+  VTK::RenderingOpenGL2 VTK::RenderingVolumeOpenGL2 VTK::InteractionStyle VTK::RenderingContextOpenGL2)
+install(TARGETS sq-bench RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+
 # Benchmark meshes: the generator (VTK-free) and its command line.
 add_library(sq_mesh_generator STATIC MeshGenerator.cxx)
 target_include_directories(sq_mesh_generator PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

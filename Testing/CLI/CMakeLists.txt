@@ -66,3 +66,9 @@ add_test(NAME cli.error.empty_image
   COMMAND ${CMAKE_COMMAND} -D SQ_RENDER=$<TARGET_FILE:sq-render>
     -D INPUT=${PROJECT_SOURCE_DIR}/Data/tetraMesh.vtk -D OUTPUT_DIR=${sq_cli_out} -D EXPECT_EXIT=1
     "-D EXTRA_ARGS=--size 0x64" -D EXPECT_MESSAGE=--size -P ${sq_cli_script})
+
+# sq-bench accuracy end to end on a small mesh (RunSqBench.cmake says what is checked).
+add_test(NAME cli.bench.accuracy
+  COMMAND ${CMAKE_COMMAND} -D SQ_BENCH=$<TARGET_FILE:sq-bench>
+    -D INPUT=${PROJECT_SOURCE_DIR}/Data/tetraMesh.vtk -D OUTPUT_DIR=${sq_cli_out}/bench
+    -P ${CMAKE_CURRENT_SOURCE_DIR}/RunSqBench.cmake)

@@ -1,0 +1,418 @@
+// sq-bench: what accuracy costs in time. Markdown tables on stdout, files into --out, progress
+// on stderr.
+//
+//   sq-bench accuracy MESH... : every traversal method and step of ours, and VTK's three
+//     unstructured-grid volume mappers, on one scene per mesh: render seconds and the error
+//     against a double-precision reference (RMSE, largest absolute error, PSNR), as CSV,
+//     markdown and a log-log PNG plot of error against time with the Pareto front marked.
+//
+// The reference is ReferenceRenderer.h (double precision, samples located by brute force), at a
+// step of 1/32 of the mean cell size: a converged sampled integral, not a closed form (exact
+// per-segment integration is a later addition). Errors are measured on the window's 8-bit RGB
+// over a black background, the only image all four mappers hand back alike; the alpha channel
+// is in it through the compositing.
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <glm/ext/matrix_transform.hpp>
+#include <glm/geometric.hpp>
+
+#include "MeshGeometry.h"
+#include "ReferenceRenderer.h"
+#include "SceneSetup.h"
+#include "vtkSegmentQueryConversion.h"
+#include "vtkSegmentQueryVolumeMapper.h"
+
+#include "vtkAxis.h"
+#include "vtkCamera.h"
+#include "vtkChartXY.h"
+#include "vtkContextScene.h"
+#include "vtkContextView.h"
+#include "vtkFloatArray.h"
+#include "vtkNew.h"
+#include "vtkPNGWriter.h"
+#include "vtkPen.h"
+#include "vtkPlot.h"
+#include "vtkRenderWindow.h"
+#include "vtkRenderer.h"
+#include "vtkStringArray.h"
+#include "vtkTable.h"
+#include "vtkUnsignedCharArray.h"
+#include "vtkUnstructuredGrid.h"
+#include "vtkUnstructuredGridVolumeMapper.h"
+#include "vtkVolume.h"
+#include "vtkVolumeProperty.h"
+#include "vtkWindowToImageFilter.h"
+
+#include <filesystem>
+
+namespace
+{
+
+const char* Usage = R"(usage: sq-bench accuracy MESH... [--out DIR] [--size WxH] [--frames N]
+                [--step-factors 1,0.5,0.25,0.125] [--azimuth DEG] [--elevation DEG]
+
+accuracy: for each mesh, one scene (its first point array, sq-render's default transfer
+function and camera), rendered by ours (Embree; segment and point query at each step factor x
+the mean cell size) and by vtk-raycast, vtk-zsweep and vtk-projected; each against a
+double-precision reference at 1/32 of the mean cell size. Writes DIR/accuracy.csv,
+DIR/accuracy.md and DIR/accuracy_<mesh>.png (error against time, log-log, Pareto front), and
+the markdown to stdout. Time: the median of N frames (default 3) after one warm-up frame.
+Exit 0 done, 1 bad arguments, 2 a mesh could not be read or rendered.
+)";
+
+struct Options
+{
+  std::vector<std::string> meshes;
+  std::string out = "sq-bench-out";
+  int width = 256;
+  int height = 256;
+  int frames = 3;
+  std::vector<double> stepFactors{ 1.0, 0.5, 0.25, 0.125 };
+  double azimuth = 30.0;
+  double elevation = 20.0;
+};
+
+[[noreturn]] void bad(const std::string& message)
+{
+  std::cerr << "sq-bench: " << message << "\n" << Usage;
+  std::exit(1);
+}
+
+Options parse(int argc, char** argv)
+{
+  if (argc < 2 || std::string(argv[1]) != "accuracy")
+    bad(argc < 2 ? "no command" : std::string("unknown command '") + argv[1] + "'");
+  Options o;
+  for (int i = 2; i < argc; ++i)
+  {
+    const std::string arg = argv[i];
+    auto value = [&]() -> std::string {
+      if (i + 1 >= argc)
+        bad(arg + " needs a value");
+      return argv[++i];
+    };
+    try
+    {
+      if (arg == "--out")
+        o.out = value();
+      else if (arg == "--size")
+      {
+        const std::string s = value();
+        if (std::sscanf(s.c_str(), "%dx%d", &o.width, &o.height) != 2 || o.width < 8 || o.height < 8 ||
+          o.width > 4096 || o.height > 4096)
+          bad("--size needs WxH with 8 <= W, H <= 4096, got '" + s + "'");
+      }
+      else if (arg == "--frames")
+        o.frames = std::max(1, std::stoi(value()));
+      else if (arg == "--azimuth")
+        o.azimuth = std::stod(value());
+      else if (arg == "--elevation")
+        o.elevation = std::stod(value());
+      else if (arg == "--step-factors")
+      {
+        o.stepFactors.clear();
+        std::stringstream list(value());
+        for (std::string item; std::getline(list, item, ',');)
+        {
+          const double f = std::stod(item);
+          if (!(f > 0.0))
+            bad("--step-factors must be positive");
+          o.stepFactors.push_back(f);
+        }
+      }
+      else if (!arg.empty() && arg[0] == '-')
+        bad("unknown option " + arg);
+      else
+        o.meshes.push_back(arg);
+    }
+    catch (const std::invalid_argument&)
+    {
+      bad(arg + " needs a number");
+    }
+  }
+  if (o.meshes.empty())
+    bad("no mesh given");
+  return o;
+}
+
+struct Row
+{
+  std::string mesh, mapper, method;
+  double stepFactor = 0.0; // 0: the mapper's own sampling
+  double seconds = 0.0;
+  double rmse = 0.0, maxAbs = 0.0, psnr = 0.0;
+};
+
+// The window's RGB as floats in [0, 1], bottom row first.
+std::vector<float> readRgb(vtkRenderWindow* window)
+{
+  const int* size = window->GetSize();
+  vtkNew<vtkUnsignedCharArray> pixels;
+  window->GetPixelData(0, 0, size[0] - 1, size[1] - 1, 0, pixels);
+  std::vector<float> rgb(static_cast<std::size_t>(size[0]) * size[1] * 3);
+  for (std::size_t i = 0; i < rgb.size(); ++i)
+    rgb[i] = pixels->GetValue(static_cast<vtkIdType>(i)) / 255.0f;
+  return rgb;
+}
+
+void measure(const std::vector<float>& rgb, const std::vector<double>& reference, Row& row)
+{
+  double sum = 0.0, largest = 0.0;
+  for (std::size_t i = 0; i < rgb.size(); ++i)
+  {
+    const double e = std::abs(double(rgb[i]) - reference[i]);
+    sum += e * e;
+    largest = std::max(largest, e);
+  }
+  row.rmse = std::sqrt(sum / double(rgb.size()));
+  row.maxAbs = largest;
+  row.psnr = row.rmse > 0.0 ? 20.0 * std::log10(1.0 / row.rmse) : 99.0;
+}
+
+double medianFrameSeconds(vtkRenderWindow* window, int frames)
+{
+  window->Render(); // warm-up: builds what is built once
+  std::vector<double> seconds;
+  for (int f = 0; f < frames; ++f)
+  {
+    const auto start = std::chrono::steady_clock::now();
+    window->Render();
+    seconds.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+  }
+  std::sort(seconds.begin(), seconds.end());
+  return seconds[seconds.size() / 2];
+}
+
+// Rows not beaten by another row in both time and error.
+std::vector<bool> paretoFront(const std::vector<Row>& rows)
+{
+  std::vector<bool> front(rows.size(), true);
+  for (std::size_t i = 0; i < rows.size(); ++i)
+    for (std::size_t j = 0; j < rows.size() && front[i]; ++j)
+      front[i] = !(j != i && rows[j].seconds <= rows[i].seconds && rows[j].rmse <= rows[i].rmse &&
+        (rows[j].seconds < rows[i].seconds || rows[j].rmse < rows[i].rmse));
+  return front;
+}
+
+void plot(const std::vector<Row>& rows, const std::string& title, const std::string& path)
+{
+  vtkNew<vtkContextView> view;
+  view->GetRenderWindow()->SetOffScreenRendering(1);
+  view->GetRenderWindow()->SetSize(800, 560);
+  view->GetRenderer()->SetBackground(1.0, 1.0, 1.0);
+  vtkNew<vtkChartXY> chart;
+  view->GetScene()->AddItem(chart);
+  chart->SetTitle(title);
+  chart->SetShowLegend(true);
+  chart->GetAxis(vtkAxis::BOTTOM)->SetTitle("render seconds per frame");
+  chart->GetAxis(vtkAxis::LEFT)->SetTitle("RMSE against the reference (RGB)");
+  chart->GetAxis(vtkAxis::BOTTOM)->SetLogScale(true);
+  chart->GetAxis(vtkAxis::LEFT)->SetLogScale(true);
+  const std::vector<bool> front = paretoFront(rows);
+  struct Series
+  {
+    std::string name;
+    unsigned char color[3];
+  };
+  const Series series[] = { { "ours, segment query", { 200, 40, 40 } }, { "ours, point query", { 40, 90, 200 } },
+    { "VTK mappers", { 40, 150, 40 } }, { "Pareto front", { 0, 0, 0 } } };
+  for (int s = 0; s < 4; ++s)
+  {
+    vtkNew<vtkTable> table;
+    vtkNew<vtkFloatArray> x, y;
+    x->SetName("seconds");
+    y->SetName(series[s].name.c_str());
+    table->AddColumn(x);
+    table->AddColumn(y);
+    std::vector<std::pair<double, double>> points;
+    for (std::size_t i = 0; i < rows.size(); ++i)
+    {
+      const bool in = s == 0 ? (rows[i].mapper == "ours" && rows[i].method == "segment")
+        : s == 1             ? (rows[i].mapper == "ours" && rows[i].method == "point")
+        : s == 2             ? rows[i].mapper != "ours"
+                             : static_cast<bool>(front[i]);
+      if (in && rows[i].rmse > 0.0)
+        points.emplace_back(rows[i].seconds, rows[i].rmse);
+    }
+    std::sort(points.begin(), points.end());
+    if (points.empty())
+      continue;
+    table->SetNumberOfRows(static_cast<vtkIdType>(points.size()));
+    for (std::size_t i = 0; i < points.size(); ++i)
+    {
+      table->SetValue(static_cast<vtkIdType>(i), 0, points[i].first);
+      table->SetValue(static_cast<vtkIdType>(i), 1, points[i].second);
+    }
+    vtkPlot* p = chart->AddPlot(s == 3 ? vtkChart::LINE : vtkChart::POINTS);
+    p->SetInputData(table, 0, 1);
+    p->SetColor(series[s].color[0], series[s].color[1], series[s].color[2], 255);
+    p->SetWidth(s == 3 ? 1.5f : 4.0f);
+  }
+  view->GetRenderWindow()->Render();
+  vtkNew<vtkWindowToImageFilter> capture;
+  capture->SetInput(view->GetRenderWindow());
+  capture->ReadFrontBufferOff();
+  capture->Update();
+  vtkNew<vtkPNGWriter> writer;
+  writer->SetFileName(path.c_str());
+  writer->SetInputConnection(capture->GetOutputPort());
+  writer->Write();
+}
+
+// One mesh: the scene, the reference, every mapper. False with a message when it cannot.
+bool accuracyOf(const Options& o, const std::string& path, std::vector<Row>& rows)
+{
+  std::string error;
+  vtkSmartPointer<vtkUnstructuredGrid> grid = sqapp::ReadUnstructuredGrid(path, error);
+  std::string array, association;
+  if (!grid || !sqapp::ChooseScalars(grid, array, association, error))
+  {
+    std::cerr << "sq-bench: " << path << ": " << error << "\n";
+    return false;
+  }
+  const std::string name = std::filesystem::path(path).stem().string();
+  double range[2];
+  sqapp::ScalarRange(grid, array, association, range);
+  vtkSmartPointer<vtkVolumeProperty> property =
+    sqapp::DefaultProperty(range, 1.0, sqapp::DefaultUnitDistance(grid));
+
+  vtkNew<vtkSegmentQueryVolumeMapper> ours;
+  ours->SetInputData(grid);
+  ours->SetBackendToEmbree();
+  ours->SetScalarMode(association == "cell" ? VTK_SCALAR_MODE_USE_CELL_FIELD_DATA : VTK_SCALAR_MODE_USE_POINT_FIELD_DATA);
+  ours->SelectScalarArray(array.c_str());
+  vtkNew<vtkVolume> volume;
+  volume->SetMapper(ours);
+  volume->SetProperty(property);
+  vtkNew<vtkRenderer> renderer;
+  renderer->AddVolume(volume);
+  renderer->SetBackground(0.0, 0.0, 0.0);
+  vtkNew<vtkRenderWindow> window;
+  window->SetOffScreenRendering(1);
+  window->SetMultiSamples(0);
+  window->SetSize(o.width, o.height);
+  window->AddRenderer(renderer);
+  renderer->ResetCamera();
+  renderer->GetActiveCamera()->Azimuth(o.azimuth);
+  renderer->GetActiveCamera()->Elevation(o.elevation);
+  renderer->GetActiveCamera()->OrthogonalizeViewUp();
+  renderer->ResetCameraClippingRange();
+  window->Render();
+  if (ours->GetLastErrorMessage()[0] != '\0')
+  {
+    std::cerr << "sq-bench: " << path << ": " << ours->GetLastErrorMessage() << "\n";
+    return false;
+  }
+
+  // The reference, through the camera and transfer function the mapper used.
+  std::cerr << "sq-bench: " << name << ": reference\n";
+  sq::Mesh mesh;
+  sq::ScalarField field;
+  if (!vtkSegmentQueryConversion::ConvertForCore(grid, array, association == "cell", mesh, field, error))
+  {
+    std::cerr << "sq-bench: " << path << ": " << error << "\n";
+    return false;
+  }
+  const auto geometry = sq::MeshGeometry::build(sq::Mesh(mesh));
+  vtkCamera* camera = renderer->GetActiveCamera();
+  const glm::dmat4 worldToNdc = vtkSegmentQueryConversion::ToGlm(
+    camera->GetCompositeProjectionTransformMatrix(renderer->GetTiledAspectRatio(), -1.0, 1.0));
+  sq::RenderRequest request;
+  request.camera = sq::Camera::fromLocalToNdc(worldToNdc * glm::translate(glm::dmat4(1.0), mesh.origin), o.width, o.height);
+  request.step = geometry->meanCellSize / 32.0;
+  request.earlyTerminationOpacity = 1.0f; // the whole integral
+  const double fieldRange[2] = { field.rangeMin, field.rangeMax };
+  const sq::ReferenceImage reference = sq::renderReference(mesh, field,
+    vtkSegmentQueryConversion::ConvertTransferFunction(property, fieldRange), request);
+  std::vector<double> referenceRgb(reference.rgba.size() * 3);
+  for (std::size_t i = 0; i < reference.rgba.size(); ++i)
+    for (int k = 0; k < 3; ++k)
+      referenceRgb[3 * i + k] = std::clamp(reference.rgba[i][k], 0.0, 1.0);
+
+  for (const double factor : o.stepFactors)
+  {
+    for (const char* method : { "segment", "point" })
+    {
+      std::cerr << "sq-bench: " << name << ": ours, " << method << " query, step " << factor << "\n";
+      ours->SetTraversalMethod(std::string(method) == "point" ? vtkSegmentQueryVolumeMapper::POINT_QUERY
+                                                              : vtkSegmentQueryVolumeMapper::SEGMENT_QUERY);
+      ours->SetAutomaticSampleDistanceFactor(factor);
+      Row row{ name, "ours", method, factor };
+      row.seconds = medianFrameSeconds(window, o.frames);
+      measure(readRgb(window), referenceRgb, row);
+      rows.push_back(row);
+    }
+  }
+  vtkSmartPointer<vtkUnstructuredGrid> tetrahedra = sqapp::Tetrahedralize(grid);
+  for (const char* vtkName : { "vtk-raycast", "vtk-zsweep", "vtk-projected" })
+  {
+    std::cerr << "sq-bench: " << name << ": " << vtkName << "\n";
+    vtkSmartPointer<vtkAbstractVolumeMapper> mapper = sqapp::CreateVtkMapper(vtkName);
+    vtkUnstructuredGridVolumeMapper::SafeDownCast(mapper)->SetInputData(tetrahedra);
+    mapper->SetScalarMode(ours->GetScalarMode());
+    mapper->SelectScalarArray(array.c_str());
+    volume->SetMapper(mapper);
+    Row row{ name, vtkName, "-", 0.0 };
+    row.seconds = medianFrameSeconds(window, o.frames);
+    measure(readRgb(window), referenceRgb, row);
+    rows.push_back(row);
+  }
+  return true;
+}
+
+} // namespace
+
+int main(int argc, char** argv)
+{
+  const Options o = parse(argc, argv);
+  std::filesystem::create_directories(o.out);
+  std::vector<Row> all;
+  int status = 0;
+  for (const std::string& path : o.meshes)
+  {
+    std::vector<Row> rows;
+    if (!accuracyOf(o, path, rows))
+    {
+      status = 2;
+      continue;
+    }
+    plot(rows, rows.front().mesh + ": error against time", o.out + "/accuracy_" + rows.front().mesh + ".png");
+    all.insert(all.end(), rows.begin(), rows.end());
+  }
+  std::ofstream csv(o.out + "/accuracy.csv");
+  csv << "mesh,mapper,method,step_factor,seconds,rmse,max_abs,psnr_db\n";
+  std::ostringstream md;
+  md << "| mesh | mapper | method | step / mean cell | seconds | RMSE | max abs | PSNR dB | Pareto |\n"
+     << "|---|---|---|---|---|---|---|---|---|\n";
+  for (const std::string& path : o.meshes)
+  {
+    std::vector<Row> rows;
+    const std::string name = std::filesystem::path(path).stem().string();
+    for (const Row& r : all)
+      if (r.mesh == name)
+        rows.push_back(r);
+    const std::vector<bool> front = paretoFront(rows);
+    for (std::size_t i = 0; i < rows.size(); ++i)
+    {
+      const Row& r = rows[i];
+      char line[512];
+      std::snprintf(line, sizeof line, "| %s | %s | %s | %s | %.4f | %.5f | %.4f | %.2f | %s |\n", r.mesh.c_str(),
+        r.mapper.c_str(), r.method.c_str(), r.stepFactor > 0.0 ? std::to_string(r.stepFactor).substr(0, 5).c_str() : "own",
+        r.seconds, r.rmse, r.maxAbs, r.psnr, front[i] ? "yes" : "");
+      md << line;
+      csv << r.mesh << "," << r.mapper << "," << r.method << "," << r.stepFactor << "," << r.seconds << ","
+          << r.rmse << "," << r.maxAbs << "," << r.psnr << "\n";
+    }
+  }
+  std::ofstream(o.out + "/accuracy.md") << md.str();
+  std::cout << md.str();
+  return status;
+}
