@@ -257,30 +257,8 @@ int stepBackToPoint(int cell, vec3 p, vec3 direction, float tolerance)
   {
     if (cellContains(cell, p, tolerance))
       return cell;
-    float entry = -3.0e38;
-    int before = -1;
-    const uvec4 c = cells[cell];
-    for (uint k = c.z; k < c.z + c.w; ++k)
-    {
-      const int code = cellFaces[k];
-      const int faceId = code >= 0 ? code : -code - 1;
-      const float sign = code >= 0 ? 1.0 : -1.0;
-      const ivec4 face = faces[faceId].cells;
-      for (int t = face.z; t < face.z + face.w; ++t)
-      {
-        const vec3 normal = sign * triangles[t].normal.xyz;
-        const float along = dot(normal, direction);
-        if (!(along < 0.0))
-          continue;
-        const float distance = dot(normal, points[triangles[t].face.y].xyz - p) / along;
-        if (distance > entry)
-        {
-          entry = distance;
-          before = face.x == cell ? face.y : face.x;
-        }
-      }
-    }
-    cell = before;
+    // Where the line enters the cell is where the reversed line leaves it.
+    cell = exitCell(cell, p, -direction, -3.0e38).cellAfter;
   }
   return -1;
 }

@@ -208,28 +208,11 @@ SQ_COLD_PATH inline std::int32_t stepBackToPoint(
     {
       return cell;
     }
-    double entry = -std::numeric_limits<double>::max();
-    std::int32_t before = -1;
-    for (std::uint32_t k = faces.cellFaceOffsets[cell]; k < faces.cellFaceOffsets[cell + 1]; ++k)
-    {
-      const Face& face = faces.faces[faces.cellFaces[k]];
-      for (std::uint32_t t = face.firstTriangle; t < face.firstTriangle + face.triangleCount; ++t)
-      {
-        const glm::dvec3 normal = double(faces.cellFaceOutward[k]) * glm::dvec3(faces.triangleNormals[t]);
-        const double along = glm::dot(normal, direction);
-        if (!(along < 0.0))
-        {
-          continue;
-        }
-        const double distance = glm::dot(normal, geometry.mesh.points[faces.triangles[t].x] - p) / along;
-        if (distance > entry)
-        {
-          entry = distance;
-          before = face.innerCell == cell ? face.outerCell : face.innerCell;
-        }
-      }
-    }
-    cell = before;
+    // Where the line enters the cell is where the reversed line leaves it.
+    Ray backwards;
+    backwards.origin = p;
+    backwards.direction = -direction;
+    cell = exitCell(geometry, cell, backwards, -std::numeric_limits<double>::max()).cellAfter;
   }
   return -1;
 }
