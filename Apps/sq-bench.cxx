@@ -58,6 +58,7 @@ namespace
 
 const char* Usage = R"(usage: sq-bench accuracy MESH... [--out DIR] [--size WxH] [--frames N]
                 [--step-factors 1,0.5,0.25,0.125] [--azimuth DEG] [--elevation DEG]
+                [--early-termination A]
 
 accuracy: for each mesh, one scene (its first point array, sq-render's default transfer
 function and camera), rendered by ours (Embree; segment and point query at each step factor x
@@ -65,6 +66,7 @@ the mean cell size) and by vtk-raycast, vtk-zsweep and vtk-projected; each again
 double-precision reference at 1/32 of the mean cell size. Writes DIR/accuracy.csv,
 DIR/accuracy.md and DIR/accuracy_<mesh>.png (error against time, log-log, Pareto front), and
 the markdown to stdout. Time: the median of N frames (default 3) after one warm-up frame.
+--early-termination: the opacity at which our rays stop (default 0.99, the mapper's; 1 never).
 Exit 0 done, 1 bad arguments, 2 a mesh could not be read or rendered.
 )";
 
@@ -78,6 +80,7 @@ struct Options
   std::vector<double> stepFactors{ 1.0, 0.5, 0.25, 0.125 };
   double azimuth = 30.0;
   double elevation = 20.0;
+  double earlyTermination = 0.99;
 };
 
 [[noreturn]] void bad(const std::string& message)
@@ -116,6 +119,12 @@ Options parse(int argc, char** argv)
         o.azimuth = std::stod(value());
       else if (arg == "--elevation")
         o.elevation = std::stod(value());
+      else if (arg == "--early-termination")
+      {
+        o.earlyTermination = std::stod(value());
+        if (!(o.earlyTermination > 0.0 && o.earlyTermination <= 1.0))
+          bad("--early-termination must lie in (0, 1]");
+      }
       else if (arg == "--step-factors")
       {
         o.stepFactors.clear();
@@ -287,6 +296,7 @@ bool accuracyOf(const Options& o, const std::string& path, std::vector<Row>& row
   vtkNew<vtkSegmentQueryVolumeMapper> ours;
   ours->SetInputData(grid);
   ours->SetBackendToEmbree();
+  ours->SetEarlyRayTerminationOpacity(o.earlyTermination);
   ours->SetScalarMode(association == "cell" ? VTK_SCALAR_MODE_USE_CELL_FIELD_DATA : VTK_SCALAR_MODE_USE_POINT_FIELD_DATA);
   ours->SelectScalarArray(array.c_str());
   vtkNew<vtkVolume> volume;
