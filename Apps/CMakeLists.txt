@@ -16,7 +16,8 @@ install(TARGETS sq-render RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
 # What accuracy costs in time: sq-bench (markdown, CSV and plots).
 add_executable(sq-bench sq-bench.cxx)
-target_link_libraries(sq-bench PRIVATE sq_app_support VTK::ChartsCore VTK::ViewsContext2D VTK::RenderingContextOpenGL2)
+target_link_libraries(sq-bench PRIVATE sq_app_support VTK::FiltersSources VTK::ChartsCore VTK::ViewsContext2D
+  VTK::RenderingContextOpenGL2)
 vtk_module_autoinit(TARGETS sq-bench MODULES
   VTK::RenderingOpenGL2 VTK::RenderingVolumeOpenGL2 VTK::InteractionStyle VTK::RenderingContextOpenGL2)
 install(TARGETS sq-bench RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

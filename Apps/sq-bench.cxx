@@ -1,6 +1,9 @@
 // sq-bench: what accuracy costs in time. Markdown tables on stdout, files into --out, progress
 // on stderr.
 //
+//   sq-bench effects MESH : each optional effect off and on (cell data, opaque geometry with and
+//     without the depth read), showing that an effect the scene does not call for costs nothing.
+//
 //   sq-bench accuracy MESH... : every traversal method and step of ours, and VTK's three
 //     unstructured-grid volume mappers, on one scene per mesh: render seconds and the error
 //     against a double-precision reference (RMSE, largest absolute error, PSNR), as CSV,
@@ -30,16 +33,20 @@
 #include "vtkSegmentQueryConversion.h"
 #include "vtkSegmentQueryVolumeMapper.h"
 
+#include "vtkActor.h"
 #include "vtkAxis.h"
 #include "vtkCamera.h"
 #include "vtkChartXY.h"
 #include "vtkContextScene.h"
+#include "vtkCubeSource.h"
 #include "vtkContextView.h"
 #include "vtkFloatArray.h"
 #include "vtkNew.h"
 #include "vtkPNGWriter.h"
 #include "vtkPen.h"
 #include "vtkPlot.h"
+#include "vtkPointDataToCellData.h"
+#include "vtkPolyDataMapper.h"
 #include "vtkRenderWindow.h"
 #include "vtkRenderer.h"
 #include "vtkStringArray.h"
@@ -59,6 +66,7 @@ namespace
 const char* Usage = R"(usage: sq-bench accuracy MESH... [--out DIR] [--size WxH] [--frames N]
                 [--step-factors 1,0.5,0.25,0.125] [--azimuth DEG] [--elevation DEG]
                 [--early-termination A]
+       sq-bench effects MESH [--out DIR] [--size WxH] [--frames N] [--azimuth DEG] [--elevation DEG]
 
 accuracy: for each mesh, one scene (its first point array, sq-render's default transfer
 function and camera), rendered by ours (Embree; segment and point query at each step factor x
@@ -67,11 +75,18 @@ double-precision reference at 1/32 of the mean cell size. Writes DIR/accuracy.cs
 DIR/accuracy.md and DIR/accuracy_<mesh>.png (error against time, log-log, Pareto front), and
 the markdown to stdout. Time: the median of N frames (default 3) after one warm-up frame.
 --early-termination: the opacity at which our rays stop (default 0.99, the mapper's; 1 never).
+
+effects: the time of each optional effect off and on, by both methods (ours, Embree, default
+step): cell data instead of point data (the point array averaged to cells); opaque geometry in
+the scene (a box through the volume: the depth buffer is read and rays stop at it); the same
+geometry with IntermixIntersectingGeometry off (no depth read: the volume's own cost must be
+that of the empty scene). Writes DIR/effects.md and the markdown to stdout.
 Exit 0 done, 1 bad arguments, 2 a mesh could not be read or rendered.
 )";
 
 struct Options
 {
+  std::string command;
   std::vector<std::string> meshes;
   std::string out = "sq-bench-out";
   int width = 256;
@@ -91,9 +106,10 @@ struct Options
 
 Options parse(int argc, char** argv)
 {
-  if (argc < 2 || std::string(argv[1]) != "accuracy")
+  if (argc < 2 || (std::string(argv[1]) != "accuracy" && std::string(argv[1]) != "effects"))
     bad(argc < 2 ? "no command" : std::string("unknown command '") + argv[1] + "'");
   Options o;
+  o.command = argv[1];
   for (int i = 2; i < argc; ++i)
   {
     const std::string arg = argv[i];
@@ -149,6 +165,8 @@ Options parse(int argc, char** argv)
   }
   if (o.meshes.empty())
     bad("no mesh given");
+  if (o.command == "effects" && o.meshes.size() != 1)
+    bad("effects takes one mesh");
   return o;
 }
 
@@ -378,12 +396,116 @@ bool accuracyOf(const Options& o, const std::string& path, std::vector<Row>& row
   return true;
 }
 
+// sq-bench effects: each optional effect off and on, same scene, same process.
+int effects(const Options& o)
+{
+  const std::string& path = o.meshes.front();
+  std::string error;
+  vtkSmartPointer<vtkUnstructuredGrid> grid = sqapp::ReadUnstructuredGrid(path, error);
+  std::string array, association = "point";
+  if (!grid || !sqapp::ChooseScalars(grid, array, association, error))
+  {
+    std::cerr << "sq-bench: " << path << ": " << error << "\n";
+    return 2;
+  }
+  // The cell-data twin of the point array.
+  vtkNew<vtkPointDataToCellData> toCells;
+  toCells->SetInputData(grid);
+  toCells->PassPointDataOn();
+  toCells->Update();
+  vtkSmartPointer<vtkUnstructuredGrid> both = vtkUnstructuredGrid::SafeDownCast(toCells->GetOutput());
+  double range[2];
+  sqapp::ScalarRange(grid, array, "point", range);
+
+  vtkNew<vtkSegmentQueryVolumeMapper> ours;
+  ours->SetInputData(both);
+  ours->SetBackendToEmbree();
+  ours->SelectScalarArray(array.c_str());
+  vtkNew<vtkVolume> volume;
+  volume->SetMapper(ours);
+  volume->SetProperty(sqapp::DefaultProperty(range, 1.0, sqapp::DefaultUnitDistance(grid)));
+  vtkNew<vtkRenderer> renderer;
+  renderer->AddVolume(volume);
+  vtkNew<vtkRenderWindow> window;
+  window->SetOffScreenRendering(1);
+  window->SetMultiSamples(0);
+  window->SetSize(o.width, o.height);
+  window->AddRenderer(renderer);
+  renderer->ResetCamera();
+  renderer->GetActiveCamera()->Azimuth(o.azimuth);
+  renderer->GetActiveCamera()->Elevation(o.elevation);
+  renderer->GetActiveCamera()->OrthogonalizeViewUp();
+  renderer->ResetCameraClippingRange();
+
+  // The opaque box: a third of the bounds' size around their centre.
+  double bounds[6];
+  grid->GetBounds(bounds);
+  vtkNew<vtkCubeSource> cube;
+  cube->SetCenter(0.5 * (bounds[0] + bounds[1]), 0.5 * (bounds[2] + bounds[3]), 0.5 * (bounds[4] + bounds[5]));
+  cube->SetXLength((bounds[1] - bounds[0]) / 3.0);
+  cube->SetYLength((bounds[3] - bounds[2]) / 3.0);
+  cube->SetZLength((bounds[5] - bounds[4]) / 3.0);
+  vtkNew<vtkPolyDataMapper> cubeMapper;
+  cubeMapper->SetInputConnection(cube->GetOutputPort());
+  vtkNew<vtkActor> box;
+  box->SetMapper(cubeMapper);
+
+  struct Setting
+  {
+    const char* effect;
+    const char* state;
+    bool cellData, geometry, intermix;
+  };
+  const Setting settings[] = { { "none (point data, no geometry)", "-", false, false, true },
+    { "cell data", "on", true, false, true },
+    { "opaque geometry, depth read", "on", false, true, true },
+    { "opaque geometry, IntermixIntersectingGeometry off", "on, depth not read", false, true, false } };
+  std::ostringstream md;
+  md << "| mesh | effect | state | method | mapper seconds (last frame) | frame seconds (median) | queries per ray | frame ratio to none |\n"
+     << "|---|---|---|---|---|---|---|---|\n";
+  const std::string name = std::filesystem::path(path).stem().string();
+  for (const char* method : { "segment", "point" })
+  {
+    ours->SetTraversalMethod(std::string(method) == "point" ? vtkSegmentQueryVolumeMapper::POINT_QUERY
+                                                            : vtkSegmentQueryVolumeMapper::SEGMENT_QUERY);
+    double baseline = 0.0;
+    for (const Setting& s : settings)
+    {
+      std::cerr << "sq-bench: " << name << ": " << method << " query, " << s.effect << "\n";
+      ours->SetScalarMode(s.cellData ? VTK_SCALAR_MODE_USE_CELL_FIELD_DATA : VTK_SCALAR_MODE_USE_POINT_FIELD_DATA);
+      ours->SetIntermixIntersectingGeometry(s.intermix);
+      renderer->RemoveActor(box);
+      if (s.geometry)
+        renderer->AddActor(box);
+      const double frame = medianFrameSeconds(window, o.frames);
+      if (ours->GetLastErrorMessage()[0] != '\0')
+      {
+        std::cerr << "sq-bench: " << path << ": " << ours->GetLastErrorMessage() << "\n";
+        return 2;
+      }
+      const sq::RenderStats& stats = ours->GetLastRenderStatistics();
+      if (baseline == 0.0)
+        baseline = frame; // medians: the last frame's own figure is too noisy to divide by
+      char line[512];
+      std::snprintf(line, sizeof line, "| %s | %s | %s | %s | %.4f | %.4f | %.1f | %.2f |\n", name.c_str(),
+        s.effect, s.state, method, stats.renderSeconds, frame, stats.queriesPerRayMean,
+        baseline > 0.0 ? frame / baseline : 0.0);
+      md << line;
+    }
+  }
+  std::ofstream(o.out + "/effects.md") << md.str();
+  std::cout << md.str();
+  return 0;
+}
+
 } // namespace
 
 int main(int argc, char** argv)
 {
   const Options o = parse(argc, argv);
   std::filesystem::create_directories(o.out);
+  if (o.command == "effects")
+    return effects(o);
   std::vector<Row> all;
   int status = 0;
   for (const std::string& path : o.meshes)

@@ -72,3 +72,7 @@ add_test(NAME cli.bench.accuracy
   COMMAND ${CMAKE_COMMAND} -D SQ_BENCH=$<TARGET_FILE:sq-bench>
     -D INPUT=${PROJECT_SOURCE_DIR}/Data/tetraMesh.vtk -D OUTPUT_DIR=${sq_cli_out}/bench
     -P ${CMAKE_CURRENT_SOURCE_DIR}/RunSqBench.cmake)
+add_test(NAME cli.bench.effects
+  COMMAND ${CMAKE_COMMAND} -D SQ_BENCH=$<TARGET_FILE:sq-bench>
+    -D INPUT=${PROJECT_SOURCE_DIR}/Data/Tetrahedron.vtu -D OUTPUT_DIR=${sq_cli_out}/bench_effects
+    -P ${CMAKE_CURRENT_SOURCE_DIR}/RunSqBenchEffects.cmake)

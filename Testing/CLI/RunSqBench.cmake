@@ -2,6 +2,7 @@
 # (2 methods x 2 steps) and each of VTK's three mappers, finite errors, ours converging towards
 # the reference as the step shrinks, the markdown and the plot.
 # -D SQ_BENCH=<exe> -D INPUT=<mesh> -D OUTPUT_DIR=<dir>
+cmake_minimum_required(VERSION 3.16) # lists keep empty elements (CMP0007)
 file(REMOVE_RECURSE "${OUTPUT_DIR}")
 execute_process(
   COMMAND "${SQ_BENCH}" accuracy "${INPUT}" --out "${OUTPUT_DIR}" --size 64x64 --frames 1
