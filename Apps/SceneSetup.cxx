@@ -1,6 +1,7 @@
 #include "SceneSetup.h"
 
 #include "vtkAppendFilter.h"
+#include "vtkCamera.h"
 #include "vtkCellData.h"
 #include "vtkColorTransferFunction.h"
 #include "vtkCompositeDataIterator.h"
@@ -14,6 +15,7 @@
 #include "vtkPiecewiseFunction.h"
 #include "vtkPointData.h"
 #include "vtkProjectedTetrahedraMapper.h"
+#include "vtkRenderer.h"
 #include "vtkUnstructuredGrid.h"
 #include "vtkUnstructuredGridVolumeRayCastMapper.h"
 #include "vtkUnstructuredGridVolumeZSweepMapper.h"
@@ -323,6 +325,17 @@ vtkSmartPointer<vtkUnstructuredGrid> Tetrahedralize(vtkUnstructuredGrid* grid)
   tetrahedralize->TetrahedraOnlyOn();
   tetrahedralize->Update();
   return tetrahedralize->GetOutput();
+}
+
+void FrameCamera(vtkRenderer* renderer, double azimuth, double elevation, double zoom)
+{
+  renderer->ResetCamera();
+  vtkCamera* camera = renderer->GetActiveCamera();
+  camera->Azimuth(azimuth);
+  camera->Elevation(elevation);
+  camera->OrthogonalizeViewUp();
+  camera->Zoom(zoom);
+  renderer->ResetCameraClippingRange();
 }
 
 } // namespace sqapp

@@ -7,6 +7,7 @@
 #include "vtkSmartPointer.h"
 
 class vtkAbstractVolumeMapper;
+class vtkRenderer;
 class vtkUnstructuredGrid;
 class vtkVolumeProperty;
 
@@ -52,6 +53,10 @@ double BoundingBoxCellSize(vtkUnstructuredGrid* grid);
 /// (vtkUnstructuredGridVolumeRayCastMapper), "vtk-zsweep" (vtkUnstructuredGridVolumeZSweepMapper)
 /// or "vtk-projected" (vtkProjectedTetrahedraMapper); nullptr for another name.
 vtkSmartPointer<vtkAbstractVolumeMapper> CreateVtkMapper(const std::string& name);
+
+/// sq-render's view: VTK's ResetCamera, then azimuth and elevation (degrees) about the focal
+/// point, the view-up made orthogonal, `zoom`, and the clipping range reset.
+void FrameCamera(vtkRenderer* renderer, double azimuth, double elevation, double zoom = 1.0);
 
 /// The grid split into tetrahedra (vtkDataSetTriangleFilter), as ParaView does for VTK's mappers.
 vtkSmartPointer<vtkUnstructuredGrid> Tetrahedralize(vtkUnstructuredGrid* grid);

@@ -170,6 +170,27 @@ Options parse(int argc, char** argv)
   return o;
 }
 
+// One volume in an offscreen window over black, with sq-render's view from the options.
+struct BenchScene
+{
+  vtkNew<vtkVolume> volume;
+  vtkNew<vtkRenderer> renderer;
+  vtkNew<vtkRenderWindow> window;
+
+  BenchScene(vtkAbstractVolumeMapper* mapper, vtkVolumeProperty* property, const Options& o)
+  {
+    volume->SetMapper(mapper);
+    volume->SetProperty(property);
+    renderer->AddVolume(volume);
+    renderer->SetBackground(0.0, 0.0, 0.0);
+    window->SetOffScreenRendering(1);
+    window->SetMultiSamples(0);
+    window->SetSize(o.width, o.height);
+    window->AddRenderer(renderer);
+    sqapp::FrameCamera(renderer, o.azimuth, o.elevation);
+  }
+};
+
 struct Row
 {
   std::string mesh, mapper, method;
@@ -317,22 +338,10 @@ bool accuracyOf(const Options& o, const std::string& path, std::vector<Row>& row
   ours->SetEarlyRayTerminationOpacity(o.earlyTermination);
   ours->SetScalarMode(association == "cell" ? VTK_SCALAR_MODE_USE_CELL_FIELD_DATA : VTK_SCALAR_MODE_USE_POINT_FIELD_DATA);
   ours->SelectScalarArray(array.c_str());
-  vtkNew<vtkVolume> volume;
-  volume->SetMapper(ours);
-  volume->SetProperty(property);
-  vtkNew<vtkRenderer> renderer;
-  renderer->AddVolume(volume);
-  renderer->SetBackground(0.0, 0.0, 0.0);
-  vtkNew<vtkRenderWindow> window;
-  window->SetOffScreenRendering(1);
-  window->SetMultiSamples(0);
-  window->SetSize(o.width, o.height);
-  window->AddRenderer(renderer);
-  renderer->ResetCamera();
-  renderer->GetActiveCamera()->Azimuth(o.azimuth);
-  renderer->GetActiveCamera()->Elevation(o.elevation);
-  renderer->GetActiveCamera()->OrthogonalizeViewUp();
-  renderer->ResetCameraClippingRange();
+  BenchScene scene(ours, property, o);
+  vtkVolume* volume = scene.volume;
+  vtkRenderer* renderer = scene.renderer;
+  vtkRenderWindow* window = scene.window;
   window->Render();
   if (ours->GetLastErrorMessage()[0] != '\0')
   {
@@ -421,21 +430,9 @@ int effects(const Options& o)
   ours->SetInputData(both);
   ours->SetBackendToEmbree();
   ours->SelectScalarArray(array.c_str());
-  vtkNew<vtkVolume> volume;
-  volume->SetMapper(ours);
-  volume->SetProperty(sqapp::DefaultProperty(range, 1.0, sqapp::DefaultUnitDistance(grid)));
-  vtkNew<vtkRenderer> renderer;
-  renderer->AddVolume(volume);
-  vtkNew<vtkRenderWindow> window;
-  window->SetOffScreenRendering(1);
-  window->SetMultiSamples(0);
-  window->SetSize(o.width, o.height);
-  window->AddRenderer(renderer);
-  renderer->ResetCamera();
-  renderer->GetActiveCamera()->Azimuth(o.azimuth);
-  renderer->GetActiveCamera()->Elevation(o.elevation);
-  renderer->GetActiveCamera()->OrthogonalizeViewUp();
-  renderer->ResetCameraClippingRange();
+  BenchScene scene(ours, sqapp::DefaultProperty(range, 1.0, sqapp::DefaultUnitDistance(grid)), o);
+  vtkRenderer* renderer = scene.renderer;
+  vtkRenderWindow* window = scene.window;
 
   // The opaque box: a third of the bounds' size around their centre.
   double bounds[6];

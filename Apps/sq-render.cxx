@@ -12,7 +12,6 @@
 #include "vtkSegmentQueryVolumeMapper.h"
 
 #include "vtkAbstractVolumeMapper.h"
-#include "vtkCamera.h"
 #include "vtkImageData.h"
 #include "vtkNew.h"
 #include "vtkPNGWriter.h"
@@ -291,13 +290,7 @@ int main(int argc, char* argv[])
   window->SetOffScreenRendering(1);
   window->SetSize(o.width, o.height);
   window->AddRenderer(renderer);
-  renderer->ResetCamera();
-  vtkCamera* camera = renderer->GetActiveCamera();
-  camera->Azimuth(o.azimuth);
-  camera->Elevation(o.elevation);
-  camera->OrthogonalizeViewUp();
-  camera->Zoom(o.zoom);
-  renderer->ResetCameraClippingRange();
+  sqapp::FrameCamera(renderer, o.azimuth, o.elevation, o.zoom);
 
   double frameSeconds = 0.0;
   for (int frame = 0; frame < o.frames; ++frame)

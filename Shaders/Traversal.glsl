@@ -198,16 +198,24 @@ struct CellExit
   int cellAfter;
 };
 
+// Entry k of the cell-face list (SQ_BINDING_CELL_FACES): the face's record (inner cell, outer
+// cell, first triangle, triangle count) and `outward`, the sign that turns its normal out of
+// the cell (FaceSet::cellFaceOutward).
+ivec4 cellFace(uint k, out float outward)
+{
+  const int code = cellFaces[k];
+  outward = code >= 0 ? 1.0 : -1.0;
+  return faces[code >= 0 ? code : -code - 1].cells;
+}
+
 CellExit exitCell(int cell, vec3 origin, vec3 direction, float entry)
 {
   CellExit exit = CellExit(3.0e38, -1);
   const uvec4 c = cells[cell];
   for (uint k = c.z; k < c.z + c.w; ++k)
   {
-    const int code = cellFaces[k];
-    const int faceId = code >= 0 ? code : -code - 1;
-    const float sign = code >= 0 ? 1.0 : -1.0;
-    const ivec4 face = faces[faceId].cells;
+    float sign;
+    const ivec4 face = cellFace(k, sign);
     for (int t = face.z; t < face.z + face.w; ++t)
     {
       const vec3 normal = sign * triangles[t].normal.xyz;
@@ -232,10 +240,8 @@ bool cellContains(int cell, vec3 p, float tolerance)
   const uvec4 c = cells[cell];
   for (uint k = c.z; k < c.z + c.w; ++k)
   {
-    const int code = cellFaces[k];
-    const int faceId = code >= 0 ? code : -code - 1;
-    const float sign = code >= 0 ? 1.0 : -1.0;
-    const ivec4 face = faces[faceId].cells;
+    float sign;
+    const ivec4 face = cellFace(k, sign);
     for (int t = face.z; t < face.z + face.w; ++t)
     {
       if (dot(sign * triangles[t].normal.xyz, p - points[triangles[t].face.y].xyz) > tolerance)
@@ -277,8 +283,8 @@ int searchAround(int start, vec3 p, float tolerance)
     const uvec4 c = cells[cell];
     for (uint k = c.z; k < c.z + c.w && size < 32; ++k)
     {
-      const int code = cellFaces[k];
-      const ivec4 face = faces[code >= 0 ? code : -code - 1].cells;
+      float sign;
+      const ivec4 face = cellFace(k, sign);
       const int next = face.x == cell ? face.y : face.x;
       bool seen = next < 0;
       for (int i = 0; i < size && !seen; ++i)

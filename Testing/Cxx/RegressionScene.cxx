@@ -4,7 +4,6 @@
 #include "RenderTypes.h"
 #include "vtkSegmentQueryVolumeMapper.h"
 
-#include "vtkCamera.h"
 #include "vtkCellData.h"
 #include "vtkDataArray.h"
 #include "vtkNew.h"
@@ -77,11 +76,7 @@ int RenderAndCompare(int argc, char* argv[], const RegressionScene& scene)
   window->SetMultiSamples(0);
   window->SetSize(scene.size, scene.size);
   window->AddRenderer(renderer);
-  renderer->ResetCamera();
-  renderer->GetActiveCamera()->Azimuth(scene.azimuth);
-  renderer->GetActiveCamera()->Elevation(scene.elevation);
-  renderer->GetActiveCamera()->OrthogonalizeViewUp();
-  renderer->ResetCameraClippingRange();
+  sqapp::FrameCamera(renderer, scene.azimuth, scene.elevation);
   window->Render();
 
   if (*mapper->GetLastErrorMessage())

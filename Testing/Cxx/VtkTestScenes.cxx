@@ -3,7 +3,6 @@
 #include "SceneSetup.h"
 
 #include "vtkAbstractVolumeMapper.h"
-#include "vtkCamera.h"
 #include "vtkCellData.h"
 #include "vtkCellType.h"
 #include "vtkFloatArray.h"
@@ -84,11 +83,7 @@ void VolumeScene::setUp(vtkAbstractVolumeMapper* mapper, const double range[2],
   window->SetSize(width, height);
   window->SetMultiSamples(0);
   window->AddRenderer(renderer);
-  renderer->ResetCamera();
-  renderer->GetActiveCamera()->Azimuth(azimuth);
-  renderer->GetActiveCamera()->Elevation(elevation);
-  renderer->GetActiveCamera()->OrthogonalizeViewUp();
-  renderer->ResetCameraClippingRange();
+  sqapp::FrameCamera(renderer, azimuth, elevation);
 }
 
 std::vector<unsigned char> VolumeScene::renderPixels()

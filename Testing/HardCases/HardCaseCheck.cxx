@@ -55,14 +55,6 @@ sq::Backend& backendOf(sq::BackendKind kind)
   return *backend;
 }
 
-// What the tests render: a backend set up with one mesh, its scalars and the default transfer
-// function, and the request for one camera.
-struct Prepared
-{
-  std::shared_ptr<const sq::MeshGeometry> geometry;
-  sq::TransferFunction transferFunction;
-};
-
 // A ramp with colour and opacity changing over the whole range, and sq-render's default unit
 // distance (an eighth of the diagonal), so every sample shows in the image.
 sq::TransferFunction caseTransferFunction(const sq::Mesh& mesh, const sq::ScalarField& field)
@@ -73,15 +65,12 @@ sq::TransferFunction caseTransferFunction(const sq::Mesh& mesh, const sq::Scalar
   return tf;
 }
 
-Prepared prepare(sq::Backend& backend, const sq::Mesh& mesh, const sq::ScalarField& field)
+// A backend set up with one mesh, its scalars and the case's transfer function.
+void prepare(sq::Backend& backend, const sq::Mesh& mesh, const sq::ScalarField& field)
 {
-  Prepared p;
-  p.geometry = sq::MeshGeometry::build(sq::Mesh(mesh));
-  backend.setGeometry(p.geometry);
+  backend.setGeometry(sq::MeshGeometry::build(sq::Mesh(mesh)));
   backend.setScalars(std::make_shared<sq::ScalarField>(field));
-  p.transferFunction = caseTransferFunction(mesh, field);
-  backend.setTransferFunction(p.transferFunction);
-  return p;
+  backend.setTransferFunction(caseTransferFunction(mesh, field));
 }
 
 sq::RenderRequest requestFor(const sqtest::CameraSpec& camera, double step, sq::TraversalMethod method,

@@ -95,27 +95,25 @@ CameraSpec alignedCamera()
   return camera;
 }
 
+// A 4^3 box seen by alignedCamera() with the step 1/16 that puts every 4th sample on a face.
+HardCase alignedCase(const std::string& name, sq::Mesh box)
+{
+  HardCase c = basicCase(name, std::move(box), { 0, 0, 1 });
+  c.camera = alignedCamera();
+  c.step = 1.0 / 16.0;
+  c.lostRaysAllowed = 4 * 16; // the rays in the four side faces x, y = +-0.5
+  return c;
+}
+
 using Factory = std::function<HardCase()>;
 
 const std::vector<std::pair<std::string, Factory>>& factories()
 {
   static const std::vector<std::pair<std::string, Factory>> all = {
     { "aligned_hexahedra",
-      [] {
-        HardCase c = basicCase("aligned_hexahedra", boxOfHexahedra(4, glm::dvec3(0), glm::dvec3(1)), { 0, 0, 1 });
-        c.camera = alignedCamera();
-        c.step = 1.0 / 16.0;
-        c.lostRaysAllowed = 4 * 16; // the rays in the four side faces x, y = +-0.5
-        return c;
-      } },
+      [] { return alignedCase("aligned_hexahedra", boxOfHexahedra(4, glm::dvec3(0), glm::dvec3(1))); } },
     { "aligned_tetrahedra",
-      [] {
-        HardCase c = basicCase("aligned_tetrahedra", boxOfTetrahedra(4, glm::dvec3(0), glm::dvec3(1)), { 0, 0, 1 });
-        c.camera = alignedCamera();
-        c.step = 1.0 / 16.0;
-        c.lostRaysAllowed = 4 * 16; // the rays in the four side faces x, y = +-0.5
-        return c;
-      } },
+      [] { return alignedCase("aligned_tetrahedra", boxOfTetrahedra(4, glm::dvec3(0), glm::dvec3(1))); } },
     { "diagonal_through_vertices",
       [] {
         // Kuhn tetrahedra share each cube's main diagonal: the central pixel's ray runs along
