@@ -6,6 +6,8 @@ layout(constant_id = SQ_SPEC_METHOD) const int Method = 0;
 layout(constant_id = SQ_SPEC_CELL_DATA) const int CellData = 0;
 layout(constant_id = SQ_SPEC_DEPTH) const int HasDepth = 0;
 layout(constant_id = SQ_SPEC_SHAPES) const int Shapes = 1;
+layout(constant_id = SQ_SPEC_SAMPLING) const int Adaptive = 0;
+layout(constant_id = SQ_SPEC_INTEGRATION) const int Exact = 0;
 
 layout(set = 0, binding = SQ_BINDING_TLAS) uniform accelerationStructureEXT faceStructure;
 layout(std140, set = 0, binding = SQ_BINDING_FRAME) uniform Frame { FrameParams frame; };
@@ -20,6 +22,10 @@ layout(std430, set = 0, binding = SQ_BINDING_STEP_TABLE) readonly buffer StepTab
 layout(std430, set = 0, binding = SQ_BINDING_DEPTH) readonly buffer Depth { float depthNdc[]; };
 layout(std430, set = 0, binding = SQ_BINDING_COLOR) writeonly buffer Color { vec4 color[]; };
 layout(std430, set = 0, binding = SQ_BINDING_COUNTS) writeonly buffer Counts { PixelCounts pixelCounts[]; };
+layout(std430, set = 0, binding = SQ_BINDING_MACROCELLS) readonly buffer Macrocells { uint macrocellStrides[]; };
+layout(std430, set = 0, binding = SQ_BINDING_PREINTEGRATION) readonly buffer PreIntegration { float preIntegration[]; };
+layout(std430, set = 0, binding = SQ_BINDING_TRANSFER_KNOTS) readonly buffer TransferKnots { TransferKnot transferKnots[]; };
+layout(std430, set = 0, binding = SQ_BINDING_TRANSFER_INTERVALS) readonly buffer TransferIntervals { int transferIntervals[]; };
 
 // How a ray of direction `d` crossing triangle `t` relates to the cells on its two sides
 // (FaceSet::crossing).

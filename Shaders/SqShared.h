@@ -32,12 +32,22 @@ using uint = std::uint32_t;
 #define SQ_BINDING_DEPTH 10          // float NDC depth per pixel (only with opaque geometry)
 #define SQ_BINDING_COLOR 11          // vec4 per pixel: premultiplied RGBA
 #define SQ_BINDING_COUNTS 12         // PixelCounts per pixel
+#define SQ_BINDING_MACROCELLS 13     // uint per macrocell: stride in minimum steps, 0 empty (adaptive sampling)
+#define SQ_BINDING_PREINTEGRATION 14 // float M(a, b) table, PreIntegration.h (exact integration)
+#define SQ_BINDING_TRANSFER_KNOTS 15 // TransferKnot per knot of the piecewise linear transfer function
+#define SQ_BINDING_TRANSFER_INTERVALS 16 // int per step table entry: the knot interval holding it
+#define SQ_BINDING_END 17            // one past the last binding
 
 // Specialization constants: the kernel compiles to only the work the scene needs.
 #define SQ_SPEC_METHOD 0        // 0 segment query, 1 point query
 #define SQ_SPEC_CELL_DATA 1     // 1: cell-centred scalars (no interpolation)
 #define SQ_SPEC_DEPTH 2         // 1: opaque geometry clips rays (depth buffer read)
 #define SQ_SPEC_SHAPES 3        // bit mask of the cell shapes present: 1 tet, 2 hex, 4 wedge, 8 pyramid
+#define SQ_SPEC_SAMPLING 4      // 0 fixed step, 1 adaptive (macrocells)
+#define SQ_SPEC_INTEGRATION 5   // 0 sampled, 1 exact (segment query, fixed sampling only)
+#define SQ_SPEC_COUNT 6
+
+#define SQ_PREINTEGRATION_SIZE 256 // PreIntegrationTable::Size
 
 #define SQ_WORKGROUP_SIZE 8     // 8 x 8 pixels per workgroup (compute path)
 
@@ -53,6 +63,13 @@ struct TriangleRecord
 struct FaceRecord
 {
   ivec4 cells;      // x: inner cell, y: outer cell, z: first triangle, w: triangle count
+};
+
+// One knot of the piecewise linear transfer function (PreIntegration.h).
+struct TransferKnot
+{
+  vec4 value;       // rgb, extinction tau per unit length
+  vec4 position;    // x: table coordinate; yzw: 0
 };
 
 struct PixelCounts
@@ -78,13 +95,21 @@ struct FrameParams
   vec4 farCorner;
   vec4 farDx;
   vec4 farDy;
+  // Adaptive sampling: the macrocell grid (Macrocells.h).
+  vec4 macrocellLower;      // xyz: local-frame corner
+  vec4 macrocellSize;       // xyz: one macrocell's size
+  vec4 macrocellDims;       // xyz: macrocells per axis (whole numbers)
+  // Exact integration: x: scalar at table coordinate 0, y: table entries per scalar unit,
+  // z: last table coordinate, w: the curved-cell scalar tolerance (1e-3 of the range).
+  vec4 transfer;
 };
 
 #ifdef __cplusplus
 static_assert(sizeof(TriangleRecord) == 32, "std430 layout of TriangleRecord");
 static_assert(sizeof(FaceRecord) == 16, "std430 layout of FaceRecord");
 static_assert(sizeof(PixelCounts) == 16, "std430 layout of PixelCounts");
-static_assert(sizeof(FrameParams) == 64 + 11 * 16, "std140 layout of FrameParams");
+static_assert(sizeof(TransferKnot) == 32, "std430 layout of TransferKnot");
+static_assert(sizeof(FrameParams) == 64 + 15 * 16, "std140 layout of FrameParams");
 } // namespace sq::gpu
 #endif
 

@@ -331,6 +331,249 @@ int walkToDistance(int cell, float entry, vec3 origin, vec3 direction, float tar
   return -1;
 }
 
+// ---- segment query from one sample (locateSegment of RayTraversal.h) ----
+
+const int FoundInCell = 0, FoundOutside = 1, FoundNothingAhead = 2;
+
+// Segment query's state along one ray (SegmentState of RayTraversal.h).
+int segmentCell = -1;
+float segmentEnd = -3.0e38;
+int segmentCellAfter = -1;
+float segmentExit = 0.0;
+
+int locateSegment(float t, vec3 p, vec3 origin, vec3 direction, float faceTolerance, inout uvec4 counts)
+{
+  const QueryHit hit = closestFace(p, direction);
+  ++counts.x;
+  ivec2 cross = ivec2(-1, -1);
+  float hitDistance = 0.0;
+  if (hit.hit)
+  {
+    cross = crossing(hit.triangle, direction);
+    hitDistance = t + hit.distance;
+  }
+  if (cross.x < 0 && cross.y >= 0 && hit.distance <= faceTolerance)
+  {
+    // On a face where the ray enters the mesh: the sample belongs to the cell behind.
+    const CellExit exit = exitCell(cross.y, origin, direction, t);
+    cross = ivec2(cross.y, exit.cellAfter);
+    hitDistance = exit.distance;
+  }
+  // Checked only where the answer does not chain with the last exit (RayTraversal.h).
+  if (cross.x >= 0 && cross.x != segmentCellAfter && cellConvex(cross.x) &&
+    !cellContains(cross.x, p, faceTolerance))
+  {
+    // The claimed cell does not hold the sample (recoverCell); else the walk below.
+    const int found = recoverCell(p, direction, cross.x, faceTolerance, counts.x);
+    cross = ivec2(-1, -1);
+    if (found >= 0)
+    {
+      const CellExit exit = exitCell(found, origin, direction, t);
+      cross = ivec2(found, exit.cellAfter);
+      hitDistance = exit.distance;
+    }
+  }
+  if (cross.x < 0 && segmentCellAfter >= 0)
+  {
+    // "Outside", though the last face crossed led into a cell: walk to check.
+    CellExit exit;
+    const int walked = walkToDistance(segmentCellAfter, segmentExit, origin, direction, t,
+      faceTolerance, exit);
+    if (walked >= 0)
+    {
+      const bool onExitFace = exit.distance - t <= faceTolerance;
+      if (!hit.hit && !onExitFace)
+        counts.w |= 2u;
+      cross = ivec2(walked, exit.cellAfter);
+      hitDistance = exit.distance;
+    }
+  }
+  if (cross.x < 0)
+  {
+    segmentCell = -1;
+    if (!hit.hit)
+      return FoundNothingAhead;
+    segmentCellAfter = cross.y;
+    segmentExit = hitDistance;
+    return FoundOutside;
+  }
+  if (cross.x != segmentCell)
+  {
+    ++counts.z;
+    prepareCell(cross.x);
+  }
+  segmentCell = cross.x;
+  segmentEnd = hitDistance;
+  segmentCellAfter = cross.y;
+  segmentExit = hitDistance;
+  return FoundInCell;
+}
+
+// ---- adaptive sampling (Macrocells.h) ----
+
+uint macrocellIndex = 0xFFFFFFFFu;
+float macrocellExit = 0.0;
+int macrocellStride = 1; // 0: empty
+
+void enterMacrocell(vec3 origin, vec3 direction, vec3 p, float t)
+{
+  const vec3 dims = frame.macrocellDims.xyz;
+  const vec3 c = clamp(floor((p - frame.macrocellLower.xyz) / frame.macrocellSize.xyz), vec3(0.0), dims - 1.0);
+  const uint index = uint((c.z * dims.y + c.y) * dims.x + c.x);
+  if (index == macrocellIndex)
+    return;
+  macrocellIndex = index;
+  macrocellStride = int(macrocellStrides[index]);
+  float exit = 3.0e38;
+  for (int axis = 0; axis < 3; ++axis)
+  {
+    const float d = direction[axis];
+    if (d != 0.0)
+    {
+      const float bound = frame.macrocellLower[axis] + (c[axis] + (d > 0.0 ? 1.0 : 0.0)) * frame.macrocellSize[axis];
+      exit = min(exit, (bound - origin[axis]) / d);
+    }
+  }
+  macrocellExit = max(exit, t);
+}
+
+// 1 - exp(-depth) without the cancellation of small depths (expm1 of RayTraversal.h).
+float opacityOfDepth(float depth)
+{
+  return depth < 1e-3 ? depth * (1.0 - depth * (0.5 - depth / 6.0)) : 1.0 - exp(-depth);
+}
+
+// ---- exact integration (PreIntegration.h) ----
+
+float lookupPreIntegral(float a, float b)
+{
+  const float last = float(SQ_PREINTEGRATION_SIZE - 1);
+  const float x = a / (a + 1.0) * last, y = b / (b + 1.0) * last;
+  const int i = min(int(x), SQ_PREINTEGRATION_SIZE - 2), j = min(int(y), SQ_PREINTEGRATION_SIZE - 2);
+  const float fx = x - float(i), fy = y - float(j);
+  const int row = j * SQ_PREINTEGRATION_SIZE + i;
+  return mix(mix(preIntegration[row], preIntegration[row + 1], fx),
+    mix(preIntegration[row + SQ_PREINTEGRATION_SIZE], preIntegration[row + SQ_PREINTEGRATION_SIZE + 1], fx), fy);
+}
+
+void compositeLinearPiece(vec4 v0, vec4 v1, float len, inout vec4 result)
+{
+  const float a = v0.w * len, b = v1.w * len;
+  const float transparency = exp(-0.5 * (a + b));
+  const float m = lookupPreIntegral(a, b);
+  const vec3 emission = v0.rgb - v1.rgb * transparency + (v1.rgb - v0.rgb) * m;
+  const float remaining = 1.0 - result.a;
+  result += vec4(remaining * emission, remaining * (1.0 - transparency));
+}
+
+vec4 transferValueAt(float x, int interval)
+{
+  const float x0 = transferKnots[interval].position.x, x1 = transferKnots[interval + 1].position.x;
+  const float f = x1 > x0 ? clamp((x - x0) / (x1 - x0), 0.0, 1.0) : 0.0;
+  return mix(transferKnots[interval].value, transferKnots[interval + 1].value, f);
+}
+
+// PiecewiseLinearTransfer::integrate: the segment of length `len` along which the scalar goes
+// linearly from s0 to s1, one linear piece per knot interval crossed.
+void integrateSegment(float s0, float s1, float len, inout vec4 result)
+{
+  const float last = frame.transfer.z;
+  const float x0 = clamp((s0 - frame.transfer.x) * frame.transfer.y, 0.0, last);
+  const float x1 = clamp((s1 - frame.transfer.x) * frame.transfer.y, 0.0, last);
+  int interval = transferIntervals[int(x0)];
+  if (x0 == x1)
+  {
+    const vec4 v = transferValueAt(x0, interval);
+    compositeLinearPiece(v, v, len, result);
+    return;
+  }
+  const int lastInterval = int(transferKnots.length()) - 2;
+  const bool rising = x1 > x0;
+  const float inverseSpan = 1.0 / (x1 - x0);
+  float xa = x0;
+  vec4 va = transferValueAt(x0, interval);
+  for (int guard = 0; guard < 4096 && result.a < 1.0; ++guard)
+  {
+    float xb;
+    if (rising)
+    {
+      xb = min(x1, transferKnots[interval + 1].position.x);
+    }
+    else
+    {
+      const float knot = transferKnots[interval].position.x;
+      const bool onKnot = knot == xa && interval > 0;
+      xb = max(x1, onKnot ? transferKnots[interval - 1].position.x : knot);
+      if (onKnot)
+        --interval;
+    }
+    const vec4 vb = transferValueAt(xb, interval);
+    compositeLinearPiece(va, vb, len * (xb - xa) * inverseSpan, result);
+    if (xb == x1)
+      return;
+    xa = xb;
+    va = vb;
+    if (rising)
+      interval = min(interval + 1, lastInterval);
+  }
+}
+
+// curvedSegmentPieces of RayTraversal.h.
+int curvedSegmentPieces(float v0, float vMid, float v1, float tolerance)
+{
+  const float d = abs(vMid - 0.5 * (v0 + v1));
+  return d > tolerance ? int(min(16.0, ceil(sqrt(d / tolerance)))) : 1;
+}
+
+// traceRayExact of RayTraversal.h: one query per cell crossed, each cell's whole segment
+// integrated in closed form.
+vec4 traceExact(vec3 origin, vec3 direction, float tEnter, float tExit, inout uvec4 counts)
+{
+  const float faceTolerance = frame.limits.x;
+  const float nudge = 2.0 * faceTolerance;
+  float t = max(0.0, tEnter - faceTolerance);
+  float from = t;
+  vec4 result = vec4(0.0);
+  for (int guard = 0; guard < 1000000 && t <= tExit; ++guard)
+  {
+    const vec3 p = origin + t * direction;
+    const int found = locateSegment(t, p, origin, direction, faceTolerance, counts);
+    if (found == FoundNothingAhead)
+      break;
+    if (found == FoundOutside)
+    {
+      t = from = segmentExit;
+      continue;
+    }
+    const float to = min(segmentEnd, tExit);
+    if (to > from)
+    {
+      ++counts.y;
+      const float v0 = sampleValue(origin + from * direction);
+      const float v1 = sampleValue(origin + to * direction);
+      int pieces = 1;
+      if (CellData == 0 && Shapes != 1 && sampleShape != ShapeTet)
+        pieces = curvedSegmentPieces(v0, sampleValue(origin + 0.5 * (from + to) * direction), v1, frame.transfer.w);
+      if (!isnan(v0) && !isinf(v0) && !isnan(v1) && !isinf(v1))
+      {
+        const float len = to - from;
+        float va = v0;
+        for (int i = 1; i <= pieces; ++i)
+        {
+          const float vb = i == pieces ? v1 : sampleValue(origin + (from + len * float(i) / float(pieces)) * direction);
+          integrateSegment(va, vb, len / float(pieces), result);
+          va = vb;
+        }
+      }
+    }
+    from = max(from, to);
+    if (to >= tExit || result.a >= frame.limits.y)
+      break;
+    t = max(t, segmentEnd) + nudge;
+  }
+  return result;
+}
+
 // ---- the ray ----
 
 bool clipRayToBox(vec3 origin, vec3 direction, out float tEnter, out float tExit)
@@ -389,125 +632,93 @@ void tracePixel(uvec2 pixelXY)
   {
     tExit = min(tExit, maxDistance);
     counts.w |= 1u;
-    const float step = frame.scalars.w;
-    const float faceTolerance = frame.limits.x;
-    const vec3 queryDirection = Method == 0 ? direction : frame.pointQueryDirection.xyz;
-    // BoundarySlack of RayTraversal.h: samples within 1e-3 steps outside the box are tried.
-    int k = int(ceil(tEnter / step - 1e-3));
-    int cell = -1;
-    float segmentEnd = -3.0e38;
-    int cellAfterSegment = -1;
-    float segmentExit = 0.0;
-    for (;; ++k)
+    if (Exact != 0)
     {
-      const float t = float(k) * step;
-      if (t > tExit + 1e-3 * step)
-        break;
-      const vec3 p = origin + t * direction;
-      if (Method == 0)
+      result = traceExact(origin, direction, tEnter, tExit, counts);
+    }
+    else
+    {
+      const float step = frame.scalars.w;
+      const float faceTolerance = frame.limits.x;
+      const vec3 queryDirection = Method == 0 ? direction : frame.pointQueryDirection.xyz;
+      // BoundarySlack of RayTraversal.h: samples within 1e-3 steps outside the box are tried.
+      int k = int(ceil(tEnter / step - 1e-3));
+      // The next sample's index; adaptive sampling takes the macrocell's stride (RayTraversal.h).
+      int nextK = k + 1;
+      int cell = -1; // point query: the last sample's cell
+      for (;; k = nextK)
       {
-        if (cell < 0 || t >= segmentEnd)
+        const float t = float(k) * step;
+        if (t > tExit + 1e-3 * step)
+          break;
+        const vec3 p = origin + t * direction;
+        nextK = k + 1;
+        if (Adaptive != 0)
+        {
+          enterMacrocell(origin, direction, p, t);
+          const int exitK = int(ceil(macrocellExit / step));
+          if (macrocellStride == 0)
+          {
+            // Empty: on to the first sample beyond it; the next query does not chain.
+            nextK = max(k + 1, exitK);
+            if (float(nextK) * step >= segmentEnd)
+              segmentCellAfter = -1;
+            continue;
+          }
+          nextK = k + macrocellStride;
+          if (float(nextK) * step > macrocellExit)
+            nextK = max(k + 1, exitK);
+        }
+        if (Method == 0)
+        {
+          if (segmentCell < 0 || t >= segmentEnd)
+          {
+            const int found = locateSegment(t, p, origin, direction, faceTolerance, counts);
+            if (found == FoundNothingAhead)
+              break; // nothing of the mesh lies ahead
+            if (found == FoundOutside)
+            {
+              nextK = max(k + 1, int(ceil(segmentExit / step - 1e-3)));
+              continue;
+            }
+          }
+        }
+        else
         {
           const QueryHit hit = closestFace(p, queryDirection);
           ++counts.x;
-          ivec2 cross = ivec2(-1, -1);
-          float hitDistance = 0.0;
-          if (hit.hit)
-          {
-            cross = crossing(hit.triangle, queryDirection);
-            hitDistance = t + hit.distance;
-          }
-          if (cross.x < 0 && cross.y >= 0 && hit.distance <= faceTolerance)
-          {
-            // On a face where the ray enters the mesh: the sample belongs to the cell behind.
-            const CellExit exit = exitCell(cross.y, origin, direction, t);
-            cross = ivec2(cross.y, exit.cellAfter);
-            hitDistance = exit.distance;
-          }
-          // Checked only where the answer does not chain with the last exit (RayTraversal.h).
-          if (cross.x >= 0 && cross.x != cellAfterSegment && cellConvex(cross.x) &&
-            !cellContains(cross.x, p, faceTolerance))
-          {
-            // The claimed cell does not hold the sample (recoverCell); else the walk below.
-            const int found = recoverCell(p, queryDirection, cross.x, faceTolerance, counts.x);
-            cross = ivec2(-1, -1);
-            if (found >= 0)
-            {
-              const CellExit exit = exitCell(found, origin, direction, t);
-              cross = ivec2(found, exit.cellAfter);
-              hitDistance = exit.distance;
-            }
-          }
-          if (cross.x < 0 && cellAfterSegment >= 0)
-          {
-            // "Outside", though the last face crossed led into a cell: walk to check.
-            CellExit exit;
-            const int walked = walkToDistance(cellAfterSegment, segmentExit, origin, direction, t,
-              faceTolerance, exit);
-            if (walked >= 0)
-            {
-              const bool onExitFace = exit.distance - t <= faceTolerance;
-              if (!hit.hit && !onExitFace)
-                counts.w |= 2u;
-              cross = ivec2(walked, exit.cellAfter);
-              hitDistance = exit.distance;
-            }
-          }
-          if (cross.x < 0)
-          {
-            cell = -1;
-            if (!hit.hit)
-              break; // nothing of the mesh lies ahead
-            cellAfterSegment = cross.y;
-            segmentExit = hitDistance;
-            k = max(k, int(ceil(hitDistance / step - 1e-3)) - 1);
+          if (!hit.hit)
             continue;
+          const ivec2 cross = crossing(hit.triangle, queryDirection);
+          // On a boundary face: the sample belongs to the cell behind it (closed cells).
+          int sampleCell = cross.x >= 0 || hit.distance > faceTolerance ? cross.x : cross.y;
+          if (sampleCell >= 0 && sampleCell != cell && cellConvex(sampleCell) &&
+            !cellContains(sampleCell, p, faceTolerance))
+          {
+            sampleCell = recoverCell(p, queryDirection, sampleCell, faceTolerance, counts.x);
           }
-          if (cross.x != cell)
+          if (sampleCell < 0)
+            continue;
+          if (sampleCell != cell)
           {
             ++counts.z;
-            prepareCell(cross.x);
+            prepareCell(sampleCell);
+            cell = sampleCell;
           }
-          cell = cross.x;
-          segmentEnd = hitDistance;
-          cellAfterSegment = cross.y;
-          segmentExit = hitDistance;
         }
-      }
-      else
-      {
-        const QueryHit hit = closestFace(p, queryDirection);
-        ++counts.x;
-        if (!hit.hit)
+        ++counts.y;
+        const float value = sampleValue(p);
+        if (isnan(value) || isinf(value))
           continue;
-        const ivec2 cross = crossing(hit.triangle, queryDirection);
-        // On a boundary face: the sample belongs to the cell behind it (closed cells).
-        int sampleCell = cross.x >= 0 || hit.distance > faceTolerance ? cross.x : cross.y;
-        if (sampleCell >= 0 && sampleCell != cell && cellConvex(sampleCell) &&
-          !cellContains(sampleCell, p, faceTolerance))
-        {
-          sampleCell = recoverCell(p, queryDirection, sampleCell, faceTolerance, counts.x);
-        }
-        if (sampleCell < 0)
+        const vec4 entry = lookupStep(value);
+        if (!(entry.a > 0.0))
           continue;
-        if (sampleCell != cell)
-        {
-          ++counts.z;
-          prepareCell(sampleCell);
-          cell = sampleCell;
-        }
+        const float alpha = Adaptive != 0 ? opacityOfDepth(entry.a * float(nextK - k)) : entry.a;
+        const float weight = (1.0 - result.a) * alpha;
+        result += vec4(weight * entry.rgb, weight);
+        if (result.a >= frame.limits.y)
+          break;
       }
-      ++counts.y;
-      const float value = sampleValue(p);
-      if (isnan(value) || isinf(value))
-        continue;
-      const vec4 entry = lookupStep(value);
-      if (!(entry.a > 0.0))
-        continue;
-      const float weight = (1.0 - result.a) * entry.a;
-      result += vec4(weight * entry.rgb, weight);
-      if (result.a >= frame.limits.y)
-        break;
     }
   }
   color[pixel] = result;

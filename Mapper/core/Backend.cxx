@@ -1,6 +1,7 @@
 #include "Backend.h"
 
 #include <stdexcept>
+#include <thread>
 
 #include <glm/geometric.hpp>
 #include <vector>
@@ -83,6 +84,8 @@ void finishRenderStats(RenderStats& stats, BackendKind kind, const RenderRequest
 {
   stats.backend = backendKindName(kind);
   stats.method = traversalMethodName(request.method);
+  stats.sampling = samplingName(request.sampling);
+  stats.integration = integrationName(request.integration);
   stats.width = request.camera.width;
   stats.height = request.camera.height;
   stats.renderSeconds = renderSeconds;
@@ -168,6 +171,19 @@ std::unique_ptr<Backend> createAutomaticBackend(const std::string& vulkanDevice,
   why = "this build has no Vulkan core";
 #endif
   return std::make_unique<EmbreeBackend>();
+}
+
+std::string backendDeviceName(const Backend& backend)
+{
+#ifdef SQ_HAVE_VULKAN
+  if (const auto* vulkan = dynamic_cast<const VulkanBackend*>(&backend))
+  {
+    return vulkan->device().name + " (" + vulkanQueryPathName(vulkan->queryPath()) + ", " +
+      vulkan->device().driver + ")";
+  }
+#endif
+  (void)backend;
+  return "cpu (" + std::to_string(std::thread::hardware_concurrency()) + " threads)";
 }
 
 } // namespace sq

@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <memory>
 #include <string>
+#include <type_traits>
 
 #include "MeshGeometry.h"
 #include "RenderTypes.h"
@@ -57,6 +58,55 @@ void finishRenderStats(RenderStats& stats, BackendKind kind, const RenderRequest
   const MeshGeometry& geometry, double renderSeconds, double buildSeconds,
   std::uint64_t accelerationStructureBytes);
 
+/// Calls kernel(centering, method, sampling, integration) with std::integral_constant tags for
+/// the combination `request` and the scalars' centering ask for: each combination is its own
+/// compiled kernel that does only its work. Exact integration exists only with segment query and
+/// fixed sampling (RenderRequest::validate refuses the rest).
+template <class Kernel>
+void dispatchKernel(const RenderRequest& request, ScalarCentering centering, Kernel&& kernel)
+{
+  using C = ScalarCentering;
+  using M = TraversalMethod;
+  using S = Sampling;
+  using I = Integration;
+  auto withCentering = [&](auto centeringTag) {
+    if (request.integration == I::Exact)
+    {
+      kernel(centeringTag, std::integral_constant<M, M::Segment>{},
+        std::integral_constant<S, S::Fixed>{}, std::integral_constant<I, I::Exact>{});
+      return;
+    }
+    auto withMethod = [&](auto methodTag) {
+      if (request.sampling == S::Adaptive)
+      {
+        kernel(centeringTag, methodTag, std::integral_constant<S, S::Adaptive>{},
+          std::integral_constant<I, I::Sampled>{});
+      }
+      else
+      {
+        kernel(centeringTag, methodTag, std::integral_constant<S, S::Fixed>{},
+          std::integral_constant<I, I::Sampled>{});
+      }
+    };
+    if (request.method == M::Segment)
+    {
+      withMethod(std::integral_constant<M, M::Segment>{});
+    }
+    else
+    {
+      withMethod(std::integral_constant<M, M::Point>{});
+    }
+  };
+  if (centering == C::Point)
+  {
+    withCentering(std::integral_constant<C, C::Point>{});
+  }
+  else
+  {
+    withCentering(std::integral_constant<C, C::Cell>{});
+  }
+}
+
 /// Creates a backend; throws std::runtime_error with the reason when it is not available
 /// (Vulkan: not built in, no driver, no ray-tracing device; `vulkanDevice` as VulkanOptions).
 std::unique_ptr<Backend> createBackend(BackendKind kind, const std::string& vulkanDevice = "");
@@ -64,6 +114,10 @@ std::unique_ptr<Backend> createBackend(BackendKind kind, const std::string& vulk
 /// The backend "auto" stands for: Vulkan on a GPU with ray tracing, else Embree. `why` says
 /// why Vulkan was not taken (empty when it was).
 std::unique_ptr<Backend> createAutomaticBackend(const std::string& vulkanDevice, std::string& why);
+
+/// What a backend runs on, for tables: "cpu (N threads)" for Embree; the Vulkan device's name,
+/// query path and driver.
+std::string backendDeviceName(const Backend& backend);
 
 /// True when this build has the Vulkan core.
 bool vulkanBuiltIn();

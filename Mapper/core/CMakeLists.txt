@@ -6,8 +6,10 @@ add_library(sq_core STATIC
   CoreMeshFile.cxx
   CellGeometry.cxx
   FaceSet.cxx
+  Macrocells.cxx
   Mesh.cxx
   MeshGeometry.cxx
+  PreIntegration.cxx
   ReferenceRenderer.cxx
   RenderTypes.cxx
   TransferFunction.cxx

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstring>
 #include <limits>
+#include <optional>
 #include <stdexcept>
 #include <thread>
 #include <vector>
@@ -217,6 +218,7 @@ void EmbreeBackend::setGeometry(std::shared_ptr<const MeshGeometry> geometry)
   }
   scene_ = scene;
   geometry_ = std::move(geometry);
+  macrocells_.geometryOrScalarsChanged();
   bvhBytes_ = static_cast<std::size_t>(std::max<std::ptrdiff_t>(0, bytesInUse_.load() - bytesBefore));
   const auto stop = std::chrono::steady_clock::now();
   buildSeconds_ = geometry_->faceSetSeconds + std::chrono::duration<double>(stop - start).count();
@@ -236,12 +238,14 @@ std::int32_t EmbreeBackend::findCell(const glm::dvec3& localPoint) const
 void EmbreeBackend::setScalars(std::shared_ptr<const ScalarField> field)
 {
   field_ = std::move(field);
+  macrocells_.geometryOrScalarsChanged();
 }
 
 void EmbreeBackend::setTransferFunction(const TransferFunction& transferFunction)
 {
   transferFunction_ = transferFunction;
   hasTransferFunction_ = true;
+  macrocells_.transferFunctionChanged();
 }
 
 RenderResult EmbreeBackend::render(const RenderRequest& request)
@@ -260,17 +264,9 @@ RenderResult EmbreeBackend::render(const RenderRequest& request)
   }
 
   const auto start = std::chrono::steady_clock::now();
-  const bool pointData = field_->centering == ScalarCentering::Point;
-  if (request.method == TraversalMethod::Segment)
-  {
-    pointData ? renderTiles<ScalarCentering::Point, TraversalMethod::Segment>(request, result)
-              : renderTiles<ScalarCentering::Cell, TraversalMethod::Segment>(request, result);
-  }
-  else
-  {
-    pointData ? renderTiles<ScalarCentering::Point, TraversalMethod::Point>(request, result)
-              : renderTiles<ScalarCentering::Cell, TraversalMethod::Point>(request, result);
-  }
+  dispatchKernel(request, field_->centering, [&](auto centering, auto method, auto sampling, auto integration) {
+    renderTiles<centering(), method(), sampling(), integration()>(request, result);
+  });
   const auto stop = std::chrono::steady_clock::now();
 
   finishRenderStats(result.stats, kind(), request, *geometry_,
@@ -279,7 +275,7 @@ RenderResult EmbreeBackend::render(const RenderRequest& request)
   return result;
 }
 
-template <ScalarCentering Centering, TraversalMethod Method>
+template <ScalarCentering Centering, TraversalMethod Method, Sampling Mode, Integration Integrate>
 void EmbreeBackend::renderTiles(const RenderRequest& request, RenderResult& result)
 {
   constexpr int TileSize = 16;
@@ -288,11 +284,22 @@ void EmbreeBackend::renderTiles(const RenderRequest& request, RenderResult& resu
   const int tilesX = (width + TileSize - 1) / TileSize;
   const int tilesY = (height + TileSize - 1) / TileSize;
   const int tileCount = tilesX * tilesY;
-  const StepTable table(transferFunction_, request.step);
+  const StepTable table(transferFunction_, request.step,
+    Mode == Sampling::Adaptive ? StepTable::Stores::OpticalDepth : StepTable::Stores::Opacity);
   TraversalContext context;
   context.geometry = geometry_.get();
   context.field = field_.get();
   context.table = &table;
+  if constexpr (Mode == Sampling::Adaptive)
+  {
+    context.macrocells = &macrocells_.update(*geometry_, *field_, transferFunction_);
+  }
+  std::optional<PiecewiseLinearTransfer> transfer;
+  if constexpr (Integrate == Integration::Exact)
+  {
+    transfer.emplace(transferFunction_);
+    context.transfer = &*transfer;
+  }
   context.step = request.step;
   context.earlyTerminationOpacity = request.earlyTerminationOpacity;
   context.faceTolerance = geometry_->faceTolerance();
@@ -323,8 +330,15 @@ void EmbreeBackend::renderTiles(const RenderRequest& request, RenderResult& resu
             maxDistance = std::min(
               maxDistance, request.camera.distanceAtDepth(ray, x, y, request.depthNdc[pixel]));
           }
-          const RayOutcome outcome =
-            traceRay<Centering, Method>(context, query, ray, maxDistance, sampler);
+          RayOutcome outcome;
+          if constexpr (Integrate == Integration::Exact)
+          {
+            outcome = traceRayExact<Centering>(context, query, ray, maxDistance, sampler);
+          }
+          else
+          {
+            outcome = traceRay<Centering, Method, Mode>(context, query, ray, maxDistance, sampler);
+          }
           glm::vec4 color = outcome.color;
           if (!std::isfinite(color.r) || !std::isfinite(color.g) || !std::isfinite(color.b) ||
             !std::isfinite(color.a))

@@ -7,6 +7,7 @@
 #include <embree3/rtcore.h>
 
 #include "Backend.h"
+#include "Macrocells.h"
 
 namespace sq
 {
@@ -34,7 +35,7 @@ public:
   std::size_t bvhBytes() const { return bvhBytes_; }
 
 private:
-  template <ScalarCentering Centering, TraversalMethod Method>
+  template <ScalarCentering Centering, TraversalMethod Method, Sampling Mode, Integration Integrate>
   void renderTiles(const RenderRequest& request, RenderResult& result);
 
   RTCDevice device_ = nullptr;
@@ -43,6 +44,7 @@ private:
   std::shared_ptr<const ScalarField> field_;
   TransferFunction transferFunction_;
   bool hasTransferFunction_ = false;
+  MacrocellCache macrocells_;
   double buildSeconds_ = 0.0;
   std::size_t bvhBytes_ = 0;
   std::string lastError_; // the last message of Embree's error callback

@@ -18,7 +18,9 @@
 
 #include "CellSampler.h"
 #include "FaceSet.h"
+#include "Macrocells.h"
 #include "MeshGeometry.h"
+#include "PreIntegration.h"
 #include "RenderTypes.h"
 #include "TransferFunction.h"
 
@@ -47,8 +49,15 @@ struct TraversalContext
 {
   const MeshGeometry* geometry = nullptr;
   const ScalarField* field = nullptr;
+  /// Sampling::Fixed: rgb and the opacity of one step. Sampling::Adaptive: rgb and the optical
+  /// depth of one minimum step (StepTable::Stores::OpticalDepth).
   const StepTable* table = nullptr;
+  /// The step (Sampling::Fixed) or the minimum step (Sampling::Adaptive).
   double step = 0.0;
+  /// Sampling::Adaptive only: the macrocells with their strides.
+  const MacrocellGrid* macrocells = nullptr;
+  /// Integration::Exact only: the transfer function as linear pieces.
+  const PiecewiseLinearTransfer* transfer = nullptr;
   float earlyTerminationOpacity = 0.99f;
   /// MeshGeometry::faceTolerance(): a query hit closer than this is on the face it hit.
   double faceTolerance = 0.0;
@@ -289,7 +298,152 @@ SQ_COLD_PATH std::int32_t recoverCell(const TraversalContext& context, const Que
   return stepBackToPoint(geometry, cell, p, glm::dvec3(turned), context.faceTolerance);
 }
 
-template <ScalarCentering Centering, TraversalMethod Method, class Query>
+/// Segment query's state along one ray: the current cell (-1: none), where its segment ends,
+/// the cell beyond its exit face and the distance of that face (after "outside": the re-entry).
+struct SegmentState
+{
+  std::int32_t cell = -1;
+  double end = -std::numeric_limits<double>::max();
+  std::int32_t cellAfter = -1;
+  double exit = 0.0;
+};
+
+enum class SegmentFound
+{
+  InCell,       ///< state.cell holds the sample; its segment ends at state.end
+  Outside,      ///< the sample is outside the mesh; the ray re-enters at state.exit
+  NothingAhead, ///< nothing of the mesh lies ahead
+};
+
+/// One segment query from the sample at distance t (point p) along the ray's own direction:
+/// the cell holding the sample and where the ray leaves it, checked and recovered as described
+/// inline. Shared by sampled and exact integration.
+template <ScalarCentering Centering, class Query>
+SQ_HOT_LOOP inline SegmentFound locateSegment(const TraversalContext& context, const Query& query,
+  const Ray& ray, double t, const glm::dvec3& p, const glm::vec3& direction, SegmentState& state,
+  CellSampler<Centering>& sampler, RayOutcome& outcome)
+{
+  const MeshGeometry& geometry = *context.geometry;
+  const FaceSet& faces = geometry.faces;
+    const QueryHit hit = query(p, direction);
+    ++outcome.queries;
+    FaceCrossing crossing{ -1, -1 };
+    double hitDistance = 0.0;
+    if (hit.hit)
+    {
+      crossing = faces.crossing(hit.triangle, direction);
+      hitDistance = t + hit.distance;
+    }
+    if (crossing.cellBefore < 0 && crossing.cellAfter >= 0 &&
+      hit.distance <= context.faceTolerance)
+    {
+      // The sample lies on a face where the ray enters the mesh: it belongs to the cell
+      // behind the face, whose exit the cell's own faces give.
+      const CellExit exit = exitCell(geometry, crossing.cellAfter, ray, t);
+      crossing = { crossing.cellAfter, exit.cellAfter };
+      hitDistance = exit.distance;
+    }
+    // The cell named must hold the sample. Checked only where the answer does not chain
+    // with the last exit face (a first query, a re-entry, cells crossed between two
+    // samples): a chained answer was checked by the face it shares with the last cell.
+    if (crossing.cellBefore >= 0 && crossing.cellBefore != state.cellAfter &&
+      faces.cellConvex[crossing.cellBefore] &&
+      !cellContains(geometry, crossing.cellBefore, p, context.faceTolerance))
+    {
+      // It does not (recoverCell); else the walk below from the previous segment's exit.
+      const std::int32_t found =
+        recoverCell(context, query, p, direction, crossing.cellBefore, outcome.queries);
+      crossing = { -1, -1 };
+      if (found >= 0)
+      {
+        const CellExit exit = exitCell(geometry, found, ray, t);
+        crossing = { found, exit.cellAfter };
+        hitDistance = exit.distance;
+      }
+    }
+    if (crossing.cellBefore < 0 && state.cellAfter >= 0)
+    {
+      // The query says "outside", but the last face crossed led into a cell. Either the
+      // ray left the mesh between samples (the walk reaches the boundary), or the query
+      // slipped through a crack between triangles: a lost ray, recovered by the walk.
+      const WalkResult walk = walkToDistance(geometry, state.cellAfter, state.exit, ray, t, context.faceTolerance);
+      if (walk.cell >= 0)
+      {
+        // A query that hit a face at or before the walked cell's exit reported the nearest
+        // face correctly: that face belongs to an unconnected cell touching or overlapping
+        // this one (a non-conforming interface, e.g. two parts in contact). Only a query
+        // that found nothing at all from inside a cell missed a face: a lost ray, unless the
+        // sample lies on the cell's exit face (float rounding put that hit behind it).
+        const bool onExitFace = walk.exit.distance - t <= context.faceTolerance;
+        outcome.lost = outcome.lost || (!hit.hit && !onExitFace);
+        crossing = { walk.cell, walk.exit.cellAfter };
+        hitDistance = walk.exit.distance;
+      }
+    }
+    if (crossing.cellBefore < 0)
+    {
+      state.cell = -1;
+      if (!hit.hit)
+      {
+        return SegmentFound::NothingAhead;
+      }
+      state.cellAfter = crossing.cellAfter;
+      state.exit = hitDistance;
+      return SegmentFound::Outside;
+    }
+    if (crossing.cellBefore != state.cell)
+    {
+      ++outcome.cellsCrossed;
+      sampler.prepare(crossing.cellBefore);
+    }
+    state.cell = crossing.cellBefore;
+    state.end = hitDistance;
+    state.cellAfter = crossing.cellAfter;
+    state.exit = hitDistance;
+    return SegmentFound::InCell;
+}
+
+/// The macrocell a ray is in and where the ray leaves it.
+struct MacrocellCursor
+{
+  std::size_t index = std::numeric_limits<std::size_t>::max();
+  double exit = 0.0;
+  int stride = 1; ///< in minimum steps; MacrocellGrid::Empty where nothing is visible
+};
+
+/// Moves the cursor to the macrocell holding p = ray at distance t (no work while it stays).
+inline void enterMacrocell(
+  const MacrocellGrid& grid, const Ray& ray, const glm::dvec3& p, double t, MacrocellCursor& cursor)
+{
+  const glm::ivec3 c = grid.cellOf(p);
+  const std::size_t index = grid.index(c);
+  if (index == cursor.index)
+  {
+    return;
+  }
+  cursor.index = index;
+  cursor.stride = grid.strides[index];
+  double exit = std::numeric_limits<double>::max();
+  for (int axis = 0; axis < 3; ++axis)
+  {
+    const double d = ray.direction[axis];
+    if (d != 0.0)
+    {
+      const double bound = grid.lower[axis] + (c[axis] + (d > 0.0 ? 1 : 0)) * grid.size[axis];
+      exit = std::min(exit, (bound - ray.origin[axis]) / d);
+    }
+  }
+  cursor.exit = std::max(exit, t);
+}
+
+/// 1 - exp(-depth) without the cancellation of small depths.
+inline float opacityOfDepth(float depth)
+{
+  return -std::expm1(-depth);
+}
+
+/// Sampling::Fixed takes a sample every step; Sampling::Adaptive asks the macrocells.
+template <ScalarCentering Centering, TraversalMethod Method, Sampling Mode, class Query>
 SQ_HOT_LOOP inline RayOutcome traceRay(const TraversalContext& context, const Query& query, const Ray& ray,
   double maxDistance, CellSampler<Centering>& sampler)
 {
@@ -319,14 +473,16 @@ SQ_HOT_LOOP inline RayOutcome traceRay(const TraversalContext& context, const Qu
   // decides whether it lies on the mesh.
   constexpr double BoundarySlack = 1e-3;
   std::int64_t k = static_cast<std::int64_t>(std::ceil(tEnter / step - BoundarySlack));
-  std::int32_t cell = -1;
-  double segmentEnd = -std::numeric_limits<double>::max();
-  // Segment query: the cell beyond the current segment's exit face, and where that face is.
-  std::int32_t cellAfterSegment = -1;
-  double segmentExit = 0.0;
+  // The next sample's index: k + 1 for fixed steps; adaptive sampling takes the macrocell's
+  // stride, cut at the macrocell's exit so a finer neighbour starts on time. A sample's weight
+  // is the distance to the next one (in steps: nextK - k).
+  std::int64_t nextK = k + 1;
+  MacrocellCursor macrocell;
+  SegmentState segment;    // segment query
+  std::int32_t cell = -1;  // point query: the last sample's cell
   glm::vec4 color(0.0f);
 
-  for (;; ++k)
+  for (;; k = nextK)
   {
     const double t = static_cast<double>(k) * step;
     if (t > tExit + BoundarySlack * step)
@@ -334,92 +490,48 @@ SQ_HOT_LOOP inline RayOutcome traceRay(const TraversalContext& context, const Qu
       break;
     }
     const glm::dvec3 p = ray.origin + t * ray.direction;
+    nextK = k + 1;
+    if constexpr (Mode == Sampling::Adaptive)
+    {
+      enterMacrocell(*context.macrocells, ray, p, t, macrocell);
+      const auto exitK = static_cast<std::int64_t>(std::ceil(macrocell.exit / step));
+      if (macrocell.stride == MacrocellGrid::Empty)
+      {
+        // Nothing in this macrocell is visible: on to the first sample beyond it. A query after
+        // the jump does not chain with the last exit face (cells were passed unseen).
+        nextK = std::max(k + 1, exitK);
+        if (static_cast<double>(nextK) * step >= segment.end)
+        {
+          segment.cellAfter = -1;
+        }
+        continue;
+      }
+      nextK = k + macrocell.stride;
+      if (static_cast<double>(nextK) * step > macrocell.exit)
+      {
+        nextK = std::max(k + 1, exitK);
+      }
+    }
     std::int32_t sampleCell;
     if constexpr (Method == TraversalMethod::Segment)
     {
-      if (cell < 0 || t >= segmentEnd)
+      if (segment.cell < 0 || t >= segment.end)
       {
-        const QueryHit hit = query(p, queryDirection);
-        ++outcome.queries;
-        FaceCrossing crossing{ -1, -1 };
-        double hitDistance = 0.0;
-        if (hit.hit)
+        const SegmentFound found = locateSegment<Centering>(context, query, ray, t, p, direction, segment, sampler, outcome);
+        if (found == SegmentFound::NothingAhead)
         {
-          crossing = faces.crossing(hit.triangle, queryDirection);
-          hitDistance = t + hit.distance;
+          break;
         }
-        if (crossing.cellBefore < 0 && crossing.cellAfter >= 0 &&
-          hit.distance <= context.faceTolerance)
+        if (found == SegmentFound::Outside)
         {
-          // The sample lies on a face where the ray enters the mesh: it belongs to the cell
-          // behind the face, whose exit the cell's own faces give.
-          const CellExit exit = exitCell(geometry, crossing.cellAfter, ray, t);
-          crossing = { crossing.cellAfter, exit.cellAfter };
-          hitDistance = exit.distance;
-        }
-        // The cell named must hold the sample. Checked only where the answer does not chain
-        // with the last exit face (a first query, a re-entry, cells crossed between two
-        // samples): a chained answer was checked by the face it shares with the last cell.
-        if (crossing.cellBefore >= 0 && crossing.cellBefore != cellAfterSegment &&
-          faces.cellConvex[crossing.cellBefore] &&
-          !cellContains(geometry, crossing.cellBefore, p, context.faceTolerance))
-        {
-          // It does not (recoverCell); else the walk below from the previous segment's exit.
-          const std::int32_t found =
-            recoverCell(context, query, p, queryDirection, crossing.cellBefore, outcome.queries);
-          crossing = { -1, -1 };
-          if (found >= 0)
-          {
-            const CellExit exit = exitCell(geometry, found, ray, t);
-            crossing = { found, exit.cellAfter };
-            hitDistance = exit.distance;
-          }
-        }
-        if (crossing.cellBefore < 0 && cellAfterSegment >= 0)
-        {
-          // The query says "outside", but the last face crossed led into a cell. Either the
-          // ray left the mesh between samples (the walk reaches the boundary), or the query
-          // slipped through a crack between triangles: a lost ray, recovered by the walk.
-          const WalkResult walk = walkToDistance(geometry, cellAfterSegment, segmentExit, ray, t, context.faceTolerance);
-          if (walk.cell >= 0)
-          {
-            // A query that hit a face at or before the walked cell's exit reported the nearest
-            // face correctly: that face belongs to an unconnected cell touching or overlapping
-            // this one (a non-conforming interface, e.g. two parts in contact). Only a query
-            // that found nothing at all from inside a cell missed a face: a lost ray, unless the
-            // sample lies on the cell's exit face (float rounding put that hit behind it).
-            const bool onExitFace = walk.exit.distance - t <= context.faceTolerance;
-            outcome.lost = outcome.lost || (!hit.hit && !onExitFace);
-            crossing = { walk.cell, walk.exit.cellAfter };
-            hitDistance = walk.exit.distance;
-          }
-        }
-        if (crossing.cellBefore < 0)
-        {
-          cell = -1;
-          if (!hit.hit)
-          {
-            break; // nothing of the mesh lies ahead
-          }
           // Outside the mesh: the hit is where the ray re-enters. Continue at the first
           // sample at or beyond it.
-          cellAfterSegment = crossing.cellAfter;
-          segmentExit = hitDistance;
-          const std::int64_t next = static_cast<std::int64_t>(std::ceil(hitDistance / step - BoundarySlack));
-          k = std::max(k, next - 1);
+          const std::int64_t next = static_cast<std::int64_t>(std::ceil(segment.exit / step - BoundarySlack));
+          nextK = std::max(k + 1, next);
           continue;
         }
-        if (crossing.cellBefore != cell)
-        {
-          ++outcome.cellsCrossed;
-          sampler.prepare(crossing.cellBefore);
-        }
-        cell = crossing.cellBefore;
-        segmentEnd = hitDistance;
-        cellAfterSegment = crossing.cellAfter;
-        segmentExit = hitDistance;
       }
-      sampleCell = cell;
+      sampleCell = segment.cell;
     }
     else
     {
@@ -465,12 +577,122 @@ SQ_HOT_LOOP inline RayOutcome traceRay(const TraversalContext& context, const Qu
     {
       continue;
     }
-    const float weight = (1.0f - color.a) * entry.a;
+    float alpha = entry.a;
+    if constexpr (Mode == Sampling::Adaptive)
+    {
+      alpha = opacityOfDepth(entry.a * static_cast<float>(nextK - k));
+    }
+    const float weight = (1.0f - color.a) * alpha;
     color += glm::vec4(weight * glm::vec3(entry), weight);
     if (color.a >= context.earlyTerminationOpacity)
     {
       break;
     }
+  }
+  outcome.color = color;
+  return outcome;
+}
+
+/// How many linear pieces a curved cell's segment needs: the midpoint's distance d from the
+/// straight line between the end values, for a quadratic, shrinks to d / n^2 on n equal pieces;
+/// n is chosen so that d / n^2 <= tolerance, at most 16.
+inline int curvedSegmentPieces(float v0, float vMid, float v1, double tolerance)
+{
+  const double d = std::abs(vMid - 0.5 * (static_cast<double>(v0) + v1));
+  if (!(d > tolerance))
+  {
+    return 1;
+  }
+  return static_cast<int>(std::min(16.0, std::ceil(std::sqrt(d / tolerance))));
+}
+
+/// Integration::Exact along one ray (segment query only): one query per cell crossed, from just
+/// beyond the last exit; each cell's segment, from where the ray entered it to its exit, is
+/// integrated in closed form (PreIntegration.h). No samples, no step.
+template <ScalarCentering Centering, class Query>
+SQ_HOT_LOOP inline RayOutcome traceRayExact(const TraversalContext& context, const Query& query,
+  const Ray& ray, double maxDistance, CellSampler<Centering>& sampler)
+{
+  RayOutcome outcome;
+  const MeshGeometry& geometry = *context.geometry;
+  double tEnter, tExit;
+  if (!clipRayToBox(ray, geometry.boundsLower, geometry.boundsUpper, tEnter, tExit))
+  {
+    return outcome;
+  }
+  tExit = std::min(tExit, maxDistance);
+  if (tEnter > tExit)
+  {
+    return outcome;
+  }
+  outcome.reachedMesh = true;
+  const glm::vec3 direction(ray.direction);
+  // Each query starts this far beyond the last exit face, inside the next cell: a query from
+  // on the face could report that face again. A cell thinner than this along the ray is passed;
+  // the stretch is integrated with the next cell.
+  const double nudge = 2.0 * context.faceTolerance;
+  const double tolerance = context.transfer->scalarTolerance();
+  SegmentState segment;
+  double t = std::max(0.0, tEnter - context.faceTolerance);
+  double from = t; // how far along the ray the integral has come
+  glm::vec4 color(0.0f);
+  while (t <= tExit)
+  {
+    const glm::dvec3 p = ray.origin + t * ray.direction;
+    const SegmentFound found =
+      locateSegment<Centering>(context, query, ray, t, p, direction, segment, sampler, outcome);
+    if (found == SegmentFound::NothingAhead)
+    {
+      break;
+    }
+    if (found == SegmentFound::Outside)
+    {
+      t = from = segment.exit;
+      continue;
+    }
+    const double to = std::min(segment.end, tExit);
+    if (to > from)
+    {
+      ++outcome.samples;
+      const float v0 = sampler.value(ray.origin + from * ray.direction);
+      const float v1 = sampler.value(ray.origin + to * ray.direction);
+      int pieces = 1;
+      float vMid = 0.0f;
+      if constexpr (Centering == ScalarCentering::Point)
+      {
+        if (geometry.mesh.cellShapes[segment.cell] != CellShape::Tetrahedron)
+        {
+          vMid = sampler.value(ray.origin + 0.5 * (from + to) * ray.direction);
+          pieces = curvedSegmentPieces(v0, vMid, v1, tolerance);
+        }
+      }
+      if (std::isfinite(v0) && std::isfinite(v1)) // NaN scalars are transparent
+      {
+        const float length = static_cast<float>(to - from);
+        if (pieces == 1)
+        {
+          context.transfer->integrate(v0, v1, length, color);
+        }
+        else
+        {
+          float va = v0;
+          for (int i = 1; i <= pieces; ++i)
+          {
+            const float vb = i == pieces
+              ? v1
+              : sampler.value(ray.origin + (from + (to - from) * i / pieces) * ray.direction);
+            context.transfer->integrate(va, vb, length / pieces, color);
+            va = vb;
+          }
+        }
+      }
+    }
+    from = std::max(from, to);
+    if (to >= tExit || color.a >= context.earlyTerminationOpacity)
+    {
+      break;
+    }
+    t = std::max(t, segment.end) + nudge;
   }
   outcome.color = color;
   return outcome;

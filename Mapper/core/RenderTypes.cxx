@@ -27,6 +27,36 @@ bool parseTraversalMethod(const std::string& text, TraversalMethod& method)
   return false;
 }
 
+const char* samplingName(Sampling sampling)
+{
+  return sampling == Sampling::Fixed ? "fixed" : "adaptive";
+}
+
+const char* integrationName(Integration integration)
+{
+  return integration == Integration::Sampled ? "sampled" : "exact";
+}
+
+bool parseSampling(const std::string& text, Sampling& sampling)
+{
+  if (text != "fixed" && text != "adaptive")
+  {
+    return false;
+  }
+  sampling = text == "fixed" ? Sampling::Fixed : Sampling::Adaptive;
+  return true;
+}
+
+bool parseIntegration(const std::string& text, Integration& integration)
+{
+  if (text != "sampled" && text != "exact")
+  {
+    return false;
+  }
+  integration = text == "sampled" ? Integration::Sampled : Integration::Exact;
+  return true;
+}
+
 std::string RenderRequest::validate() const
 {
   std::ostringstream why;
@@ -37,6 +67,16 @@ std::string RenderRequest::validate() const
   else if (!(step > 0.0) || !std::isfinite(step))
   {
     why << "the sampling step is " << step << ", it must be a positive finite distance";
+  }
+  else if (integration == Integration::Exact && method != TraversalMethod::Segment)
+  {
+    why << "exact integration needs segment query (a point query does not tell where a cell "
+           "ends)";
+  }
+  else if (integration == Integration::Exact && sampling == Sampling::Adaptive)
+  {
+    why << "exact integration takes every cell's whole segment; adaptive sampling does not "
+           "apply to it";
   }
   else if (!depthNdc.empty() &&
     depthNdc.size() != static_cast<std::size_t>(camera.width) * camera.height)
@@ -55,6 +95,8 @@ std::string RenderStats::toJson(const std::string& mapperName) const
        << "  \"backend\": \"" << backend << "\",\n"
        << "  \"device\": \"" << (device.empty() ? "cpu" : device) << "\",\n"
        << "  \"method\": \"" << method << "\",\n"
+       << "  \"sampling\": \"" << sampling << "\",\n"
+       << "  \"integration\": \"" << integration << "\",\n"
        << "  \"mapper\": \"" << mapperName << "\",\n"
        << "  \"width\": " << width << ",\n"
        << "  \"height\": " << height << ",\n"

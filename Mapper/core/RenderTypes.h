@@ -28,12 +28,42 @@ const char* traversalMethodName(TraversalMethod method);
 /// Parses "segment" or "point"; false for anything else.
 bool parseTraversalMethod(const std::string& text, TraversalMethod& method);
 
+/// Where samples are taken along a ray.
+enum class Sampling : std::uint8_t
+{
+  /// A sample every RenderRequest::step.
+  Fixed = 0,
+  /// Adaptive sampling and empty-space skipping (Macrocells.h): RenderRequest::step is the
+  /// minimum step; each macrocell samples at 1, 2, 4 or 8 times it, or is skipped.
+  Adaptive = 1,
+};
+
+/// How a ray's color is integrated.
+enum class Integration : std::uint8_t
+{
+  /// Point samples composited front to back (emission-absorption, rectangle rule).
+  Sampled = 0,
+  /// Each cell's whole segment, entry to exit, integrated in closed form through the piecewise
+  /// linear transfer function (PreIntegration.h). Needs segment query: it is what tells where
+  /// a cell ends.
+  Exact = 1,
+};
+
+const char* samplingName(Sampling sampling);
+const char* integrationName(Integration integration);
+/// Parse "fixed" / "adaptive" and "sampled" / "exact"; false for anything else.
+bool parseSampling(const std::string& text, Sampling& sampling);
+bool parseIntegration(const std::string& text, Integration& integration);
+
 struct RenderRequest
 {
   Camera camera;
   TraversalMethod method = TraversalMethod::Segment;
-  /// Distance between samples along a ray, in the mesh's units.
+  /// Distance between samples along a ray, in the mesh's units; with Sampling::Adaptive the
+  /// minimum distance. Integration::Exact takes no samples; the step is not used there.
   double step = 0.0;
+  Sampling sampling = Sampling::Fixed;
+  Integration integration = Integration::Sampled;
   /// A ray stops once its accumulated opacity reaches this (VTK's ray cast mapper uses 0.99).
   float earlyTerminationOpacity = 0.99f;
   /// Optional per-pixel depth of opaque geometry, normalized device z in [-1, 1], row-major
@@ -53,6 +83,8 @@ struct RenderStats
 {
   std::string backend;
   std::string method;
+  std::string sampling;
+  std::string integration;
   std::string device; ///< the Vulkan device's name (empty for Embree)
   int width = 0;
   int height = 0;

@@ -51,7 +51,7 @@ TransferFunction TransferFunction::ramp(double rangeMin, double rangeMax, const 
   return tf;
 }
 
-StepTable::StepTable(const TransferFunction& tf, double step)
+StepTable::StepTable(const TransferFunction& tf, double step, Stores stores)
 {
   size_ = static_cast<int>(tf.table.size());
   entries_.resize(size_);
@@ -59,7 +59,9 @@ StepTable::StepTable(const TransferFunction& tf, double step)
   for (int i = 0; i < size_; ++i)
   {
     const glm::vec4& e = tf.table[i];
-    const float alpha = static_cast<float>(1.0 - std::exp(-static_cast<double>(e.a) * tauScale));
+    const double depth = static_cast<double>(e.a) * tauScale;
+    const float alpha =
+      static_cast<float>(stores == Stores::Opacity ? -std::expm1(-depth) : depth);
     entries_[i] = glm::vec4(e.r, e.g, e.b, alpha);
     fullyTransparent_ = fullyTransparent_ && !(alpha > 0.0f);
   }

@@ -37,13 +37,19 @@ struct TransferFunction
 };
 
 /// The transfer function baked for one sampling step: rgb and the opacity of one step,
-/// alpha = 1 - exp(-opacity / unitDistance * step).
+/// alpha = 1 - exp(-opacity / unitDistance * step), or its optical depth
+/// opacity / unitDistance * step (for adaptive sampling, whose samples weigh 1 to 8 steps).
 class StepTable
 {
 public:
-  StepTable(const TransferFunction& tf, double step);
+  enum class Stores
+  {
+    Opacity,
+    OpticalDepth,
+  };
+  StepTable(const TransferFunction& tf, double step, Stores stores = Stores::Opacity);
 
-  /// rgb (not premultiplied) and step opacity for scalar `value`; linear interpolation between
+  /// rgb (not premultiplied) and step opacity (or depth) for scalar `value`; linear interpolation between
   /// table entries.
   glm::vec4 lookup(double value) const
   {

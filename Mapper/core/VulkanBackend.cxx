@@ -16,6 +16,8 @@
 
 #include "SqShared.h"
 #include "RayTraversal.h" // pointQueryDirection
+#include "Macrocells.h"
+#include "PreIntegration.h"
 #include "TransferFunction.h"
 
 // SPIR-V of the shaders in Shaders/, compiled by glslangValidator at build time.
@@ -222,6 +224,20 @@ struct VulkanBackend::Impl
   double tableStep = 0.0;
   Buffer stepTable;
   float tableRangeMin = 0.0f, tableScale = 0.0f, tableLast = 0.0f;
+  StepTable::Stores tableStores = StepTable::Stores::Opacity;
+  // Adaptive sampling: the macrocells' strides (ranges rebuilt with the scalars, strides with
+  // the transfer function: MacrocellCache), uploaded when either changed.
+  MacrocellCache macrocellCache;
+  Buffer macrocells;
+  bool macrocellsDirty = true;
+  gpu::vec4 macrocellLower{ 0.0f }, macrocellSize{ 1.0f }, macrocellDims{ 1.0f };
+  // Exact integration: the pre-integration table (uploaded once) and the transfer function's
+  // knots (with the transfer function).
+  Buffer preIntegration, transferKnots, transferIntervals;
+  bool knotsDirty = true;
+  gpu::vec4 transferParams{ 0.0f };
+  // Bound where a frame does not use a feature's buffer: the kernel of that frame never reads it.
+  Buffer placeholder;
   int uploads = 0;
 
   // Per frame.
@@ -619,7 +635,7 @@ struct VulkanBackend::Impl
   void createLayouts()
   {
     std::vector<VkDescriptorSetLayoutBinding> bindings;
-    for (std::uint32_t b = SQ_BINDING_TLAS; b <= SQ_BINDING_COUNTS; ++b)
+    for (std::uint32_t b = SQ_BINDING_TLAS; b < SQ_BINDING_END; ++b)
     {
       VkDescriptorSetLayoutBinding binding{};
       binding.binding = b;
@@ -639,7 +655,7 @@ struct VulkanBackend::Impl
     pipelineInfo.pSetLayouts = &setLayout;
     check(vkCreatePipelineLayout(device, &pipelineInfo, nullptr, &pipelineLayout), "vkCreatePipelineLayout");
     const VkDescriptorPoolSize sizes[] = { { VK_DESCRIPTOR_TYPE_ACCELERATION_STRUCTURE_KHR, 1 },
-      { VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, 1 }, { VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 11 } };
+      { VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, 1 }, { VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, SQ_BINDING_END - 2 } };
     VkDescriptorPoolCreateInfo poolInfo{ VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO };
     poolInfo.maxSets = 1;
     poolInfo.poolSizeCount = 3;
@@ -663,26 +679,30 @@ struct VulkanBackend::Impl
       modules[4] = createModule(TraversePipeline_rmiss, sizeof(TraversePipeline_rmiss));
     }
     frame = createBuffer(sizeof(gpu::FrameParams), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT, true);
+    placeholder = createBuffer(16, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, true);
   }
 
-  /// The pipeline specialized for one combination of method, centering, depth and cell shapes.
-  Pipeline& pipelineFor(int method, int cellData, int hasDepth, int shapes)
+  /// The pipeline specialized for one combination of method, centering, depth, cell shapes,
+  /// sampling and integration.
+  Pipeline& pipelineFor(int method, int cellData, int hasDepth, int shapes, int adaptive, int exact)
   {
-    const std::uint32_t key = method | (cellData << 1) | (hasDepth << 2) | (shapes << 3);
+    const std::uint32_t key =
+      method | (cellData << 1) | (hasDepth << 2) | (shapes << 3) | (adaptive << 7) | (exact << 8);
     auto found = pipelines.find(key);
     if (found != pipelines.end())
     {
       return found->second;
     }
-    const std::int32_t values[4] = { method, cellData, hasDepth, shapes };
-    VkSpecializationMapEntry entries[4];
-    for (std::uint32_t i = 0; i < 4; ++i)
+    const std::int32_t values[SQ_SPEC_COUNT] = { method, cellData, hasDepth, shapes, adaptive, exact };
+    VkSpecializationMapEntry entries[SQ_SPEC_COUNT];
+    for (std::uint32_t i = 0; i < SQ_SPEC_COUNT; ++i)
     {
       entries[i] = { i, static_cast<std::uint32_t>(i * sizeof(std::int32_t)), sizeof(std::int32_t) };
     }
-    static_assert(SQ_SPEC_METHOD == 0 && SQ_SPEC_CELL_DATA == 1 && SQ_SPEC_DEPTH == 2 && SQ_SPEC_SHAPES == 3,
+    static_assert(SQ_SPEC_METHOD == 0 && SQ_SPEC_CELL_DATA == 1 && SQ_SPEC_DEPTH == 2 &&
+        SQ_SPEC_SHAPES == 3 && SQ_SPEC_SAMPLING == 4 && SQ_SPEC_INTEGRATION == 5,
       "specialization constant ids are the indices of `values`");
-    VkSpecializationInfo specialization{ 4, entries, sizeof(values), values };
+    VkSpecializationInfo specialization{ SQ_SPEC_COUNT, entries, sizeof(values), values };
     Pipeline p;
     if (path == VulkanQueryPath::RayQuery)
     {
@@ -948,18 +968,21 @@ struct VulkanBackend::Impl
     b = createBuffer(bytes, usage, hostVisible);
   }
 
-  void writeDescriptors()
+  void writeDescriptors(bool adaptive, bool exact)
   {
     VkWriteDescriptorSetAccelerationStructureKHR structureWrite{
       VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET_ACCELERATION_STRUCTURE_KHR
     };
     structureWrite.accelerationStructureCount = 1;
     structureWrite.pAccelerationStructures = &tlas;
-    const Buffer* buffers[] = { nullptr, &frame, &points, &triangles, &faces, &cells, &connectivity,
-      &cellFaces, &scalars, &stepTable, &depth, &color, &counts };
-    VkDescriptorBufferInfo infos[13];
-    VkWriteDescriptorSet writes[13];
-    for (std::uint32_t b = 0; b < 13; ++b)
+    const Buffer* buffers[SQ_BINDING_END] = { nullptr, &frame, &points, &triangles, &faces, &cells,
+      &connectivity, &cellFaces, &scalars, &stepTable, &depth, &color, &counts,
+      adaptive ? &macrocells : &placeholder, exact ? &preIntegration : &placeholder,
+      exact ? &transferKnots : &placeholder, exact ? &transferIntervals : &placeholder };
+    static_assert(SQ_BINDING_TRANSFER_INTERVALS == 16 && SQ_BINDING_END == 17, "bindings are the indices of `buffers`");
+    VkDescriptorBufferInfo infos[SQ_BINDING_END];
+    VkWriteDescriptorSet writes[SQ_BINDING_END];
+    for (std::uint32_t b = 0; b < SQ_BINDING_END; ++b)
     {
       writes[b] = { VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET };
       writes[b].dstSet = descriptorSet;
@@ -975,7 +998,7 @@ struct VulkanBackend::Impl
       writes[b].descriptorType = b == SQ_BINDING_FRAME ? VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER : VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
       writes[b].pBufferInfo = &infos[b];
     }
-    vkUpdateDescriptorSets(device, 13, writes, 0, nullptr);
+    vkUpdateDescriptorSets(device, SQ_BINDING_END, writes, 0, nullptr);
   }
 
   RenderResult render(const RenderRequest& request);
@@ -987,7 +1010,8 @@ struct VulkanBackend::Impl
       vkDeviceWaitIdle(device);
       releaseGeometry();
       for (Buffer* b : { &scalars, &stepTable, &frame, &depth, &color, &counts,
-             &colorReadback, &countsReadback })
+             &colorReadback, &countsReadback, &macrocells, &preIntegration, &transferKnots,
+             &transferIntervals, &placeholder })
       {
         destroy(*b);
       }
@@ -1042,9 +1066,13 @@ RenderResult VulkanBackend::Impl::render(const RenderRequest& request)
     scalarsDirty = false;
     ++uploads;
   }
-  if (tableDirty || tableStep != request.step)
+  const bool adaptive = request.sampling == Sampling::Adaptive;
+  const bool exact = request.integration == Integration::Exact;
+  const StepTable::Stores stores = adaptive ? StepTable::Stores::OpticalDepth : StepTable::Stores::Opacity;
+  if (tableDirty || tableStep != request.step || tableStores != stores)
   {
-    const StepTable table(transferFunction, request.step);
+    const StepTable table(transferFunction, request.step, stores);
+    tableStores = stores;
     vkDeviceWaitIdle(device);
     destroy(stepTable);
     stepTable = upload(table.entries().data(), table.entries().size() * sizeof(glm::vec4),
@@ -1055,6 +1083,42 @@ RenderResult VulkanBackend::Impl::render(const RenderRequest& request)
     tableStep = request.step;
     tableDirty = false;
     ++uploads;
+  }
+  if (adaptive && macrocellsDirty)
+  {
+    const MacrocellGrid& grid = macrocellCache.update(*geometry, *field, transferFunction);
+    const std::vector<std::uint32_t> strides(grid.strides.begin(), grid.strides.end());
+    vkDeviceWaitIdle(device);
+    destroy(macrocells);
+    macrocells = upload(strides.data(), strides.size() * sizeof(std::uint32_t), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT);
+    macrocellLower = gpu::vec4(glm::vec3(grid.lower), 0.0f);
+    macrocellSize = gpu::vec4(glm::vec3(grid.size), 0.0f);
+    macrocellDims = gpu::vec4(glm::vec3(grid.dims), 0.0f);
+    macrocellsDirty = false;
+  }
+  if (exact && !preIntegration.buffer)
+  {
+    const std::vector<float>& values = PreIntegrationTable::instance().values();
+    preIntegration = upload(values.data(), values.size() * sizeof(float), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT);
+  }
+  if (exact && knotsDirty)
+  {
+    const PiecewiseLinearTransfer transfer(transferFunction);
+    std::vector<gpu::TransferKnot> knots(transfer.knots().size());
+    for (std::size_t i = 0; i < knots.size(); ++i)
+    {
+      knots[i].value = transfer.values()[i];
+      knots[i].position = gpu::vec4(transfer.knots()[i], 0.0f, 0.0f, 0.0f);
+    }
+    vkDeviceWaitIdle(device);
+    destroy(transferKnots);
+    destroy(transferIntervals);
+    transferKnots = upload(knots.data(), knots.size() * sizeof(gpu::TransferKnot), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT);
+    transferIntervals = upload(transfer.intervalOfEntry().data(),
+      transfer.intervalOfEntry().size() * sizeof(int), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT);
+    transferParams = gpu::vec4(static_cast<float>(transfer.rangeMin()), static_cast<float>(transfer.scale()),
+      transfer.last(), static_cast<float>(transfer.scalarTolerance()));
+    knotsDirty = false;
   }
 
   const int width = request.camera.width, height = request.camera.height;
@@ -1094,12 +1158,17 @@ RenderResult VulkanBackend::Impl::render(const RenderRequest& request)
     params.farDx = glm::vec4(glm::vec3(farDx), 0.0f);
     params.farDy = glm::vec4(glm::vec3(farDy), 0.0f);
   }
+  params.macrocellLower = macrocellLower;
+  params.macrocellSize = macrocellSize;
+  params.macrocellDims = macrocellDims;
+  params.transfer = transferParams;
   std::memcpy(frame.mapped, &params, sizeof(params));
-  writeDescriptors();
+  writeDescriptors(adaptive, exact);
 
   const int method = request.method == TraversalMethod::Point ? 1 : 0;
   const int cellData = field->centering == ScalarCentering::Cell ? 1 : 0;
-  Pipeline& p = pipelineFor(method, cellData, hasDepth ? 1 : 0, static_cast<int>(shapeMask));
+  Pipeline& p = pipelineFor(method, cellData, hasDepth ? 1 : 0, static_cast<int>(shapeMask),
+    adaptive ? 1 : 0, exact ? 1 : 0);
 
   const auto start = std::chrono::steady_clock::now();
   submitAndWait([&](VkCommandBuffer commands) {
@@ -1177,12 +1246,16 @@ VulkanBackend::~VulkanBackend() = default;
 void VulkanBackend::setGeometry(std::shared_ptr<const MeshGeometry> geometry)
 {
   impl_->setGeometry(std::move(geometry));
+  impl_->macrocellCache.geometryOrScalarsChanged();
+  impl_->macrocellsDirty = true;
 }
 
 void VulkanBackend::setScalars(std::shared_ptr<const ScalarField> field)
 {
   impl_->field = std::move(field);
   impl_->scalarsDirty = true;
+  impl_->macrocellCache.geometryOrScalarsChanged();
+  impl_->macrocellsDirty = true;
 }
 
 void VulkanBackend::setTransferFunction(const TransferFunction& transferFunction)
@@ -1190,6 +1263,9 @@ void VulkanBackend::setTransferFunction(const TransferFunction& transferFunction
   impl_->transferFunction = transferFunction;
   impl_->hasTransferFunction = true;
   impl_->tableDirty = true;
+  impl_->macrocellCache.transferFunctionChanged();
+  impl_->macrocellsDirty = true;
+  impl_->knotsDirty = true;
 }
 
 RenderResult VulkanBackend::render(const RenderRequest& request)

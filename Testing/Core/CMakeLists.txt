@@ -1,5 +1,6 @@
 # Unit tests of the VTK-free core (GoogleTest).
 add_executable(sq_core_tests
+  TestAdaptiveAndExact.cxx
   TestAnalyticImages.cxx
   TestBadInput.cxx
   TestCellInterpolation.cxx

@@ -1,0 +1,202 @@
+#include "PreIntegration.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include <glm/common.hpp>
+
+namespace sq
+{
+
+double preIntegralM(double a, double b)
+{
+  // Phi(v) = a v + (b - a) v^2 / 2 is the optical depth from the segment's front to v; it
+  // grows on [0, 1] (a, b >= 0). Beyond Phi = 40, exp(-Phi) < 5e-18: the integral stops there.
+  const double k = b - a;
+  auto phi = [&](double v) { return a * v + 0.5 * k * v * v; };
+  double end = 1.0;
+  if (phi(1.0) > 40.0)
+  {
+    end = std::abs(k) < 1e-12 * std::max(a, 1.0) ? 40.0 / a
+                                                : (-a + std::sqrt(a * a + 80.0 * k)) / k;
+    end = std::clamp(end, 0.0, 1.0);
+  }
+  // Pieces of depth at most 1/4: four-point Gauss-Legendre on exp over a unit of depth errs by
+  // about 5e-10 of the piece (the rule's remainder term with the 8th derivative), over a
+  // quarter unit by 4^-8 of that.
+  const double rate = std::max(a, a + k * end);
+  const int pieces = std::clamp(static_cast<int>(std::ceil(4.0 * rate * end)), 1, 400000);
+  static const double nodes[4] = { -0.8611363115940526, -0.3399810435848563, 0.3399810435848563,
+    0.8611363115940526 };
+  static const double weights[4] = { 0.3478548451374538, 0.6521451548625461, 0.6521451548625461,
+    0.3478548451374538 };
+  const double h = end / pieces;
+  double sum = 0.0;
+  for (int i = 0; i < pieces; ++i)
+  {
+    const double mid = (i + 0.5) * h;
+    for (int q = 0; q < 4; ++q)
+    {
+      sum += weights[q] * std::exp(-phi(mid + 0.5 * h * nodes[q]));
+    }
+  }
+  return 0.5 * h * sum;
+}
+
+namespace
+{
+double depthOfGamma(double gamma)
+{
+  return gamma / (1.0 - gamma);
+}
+} // namespace
+
+PreIntegrationTable::PreIntegrationTable()
+  : values_(static_cast<std::size_t>(Size) * Size)
+{
+  for (int j = 0; j < Size; ++j)
+  {
+    for (int i = 0; i < Size; ++i)
+    {
+      // The last entry stands for gamma = 1 (infinite depth), where M is 0.
+      const double ga = static_cast<double>(i) / (Size - 1);
+      const double gb = static_cast<double>(j) / (Size - 1);
+      values_[static_cast<std::size_t>(j) * Size + i] = i == Size - 1 || j == Size - 1
+        ? 0.0f
+        : static_cast<float>(preIntegralM(depthOfGamma(ga), depthOfGamma(gb)));
+    }
+  }
+}
+
+const PreIntegrationTable& PreIntegrationTable::instance()
+{
+  static const PreIntegrationTable table;
+  return table;
+}
+
+float PreIntegrationTable::lookup(float a, float b) const
+{
+  const float x = a / (a + 1.0f) * (Size - 1);
+  const float y = b / (b + 1.0f) * (Size - 1);
+  const int i = std::min(static_cast<int>(x), Size - 2);
+  const int j = std::min(static_cast<int>(y), Size - 2);
+  const float fx = x - i, fy = y - j;
+  const float* row0 = values_.data() + static_cast<std::size_t>(j) * Size + i;
+  const float* row1 = row0 + Size;
+  return (1.0f - fy) * ((1.0f - fx) * row0[0] + fx * row0[1]) +
+    fy * ((1.0f - fx) * row1[0] + fx * row1[1]);
+}
+
+PiecewiseLinearTransfer::PiecewiseLinearTransfer(const TransferFunction& tf)
+{
+  const int size = static_cast<int>(tf.table.size());
+  last_ = static_cast<float>(size - 1);
+  rangeMin_ = tf.rangeMin;
+  const double span = tf.rangeMax - tf.rangeMin;
+  scale_ = span > 0.0 ? (size - 1) / span : 0.0;
+  auto value = [&](int i) {
+    const glm::vec4& e = tf.table[i];
+    return glm::vec4(e.r, e.g, e.b, static_cast<float>(e.a / tf.unitDistance));
+  };
+  // Greedy merge: extend a piece while every entry inside stays within 1e-5 of the straight
+  // line between the piece's ends (in rgb and in the opacity value, both in [0, 1]).
+  constexpr float Tolerance = 1e-5f;
+  int start = 0;
+  knots_.push_back(0.0f);
+  values_.push_back(value(0));
+  while (start < size - 1)
+  {
+    int end = start + 1;
+    while (end + 1 < size)
+    {
+      const int candidate = end + 1;
+      bool linear = true;
+      for (int i = start + 1; i < candidate && linear; ++i)
+      {
+        const float f = static_cast<float>(i - start) / (candidate - start);
+        const glm::vec4 line = tf.table[start] + f * (tf.table[candidate] - tf.table[start]);
+        const glm::vec4 d = glm::abs(line - tf.table[i]);
+        linear = std::max(std::max(d.r, d.g), std::max(d.b, d.a)) <= Tolerance;
+      }
+      if (!linear)
+      {
+        break;
+      }
+      end = candidate;
+    }
+    knots_.push_back(static_cast<float>(end));
+    values_.push_back(value(end));
+    start = end;
+  }
+  intervalOfEntry_.resize(size);
+  int interval = 0;
+  for (int i = 0; i < size; ++i)
+  {
+    while (interval + 2 < static_cast<int>(knots_.size()) && knots_[interval + 1] <= i)
+    {
+      ++interval;
+    }
+    intervalOfEntry_[i] = interval;
+  }
+}
+
+glm::vec4 PiecewiseLinearTransfer::valueAt(float x, int interval) const
+{
+  const float x0 = knots_[interval], x1 = knots_[interval + 1];
+  const float f = x1 > x0 ? std::clamp((x - x0) / (x1 - x0), 0.0f, 1.0f) : 0.0f;
+  return values_[interval] + f * (values_[interval + 1] - values_[interval]);
+}
+
+void PiecewiseLinearTransfer::integrate(float s0, float s1, float length, glm::vec4& color) const
+{
+  const PreIntegrationTable& table = PreIntegrationTable::instance();
+  // Table coordinates of the ends, clamped: outside the range the transfer function is its end
+  // value, so the clamped coordinate is still piecewise linear along the segment.
+  const float x0 = std::clamp(static_cast<float>((s0 - rangeMin_) * scale_), 0.0f, last_);
+  const float x1 = std::clamp(static_cast<float>((s1 - rangeMin_) * scale_), 0.0f, last_);
+  const int lastInterval = static_cast<int>(knots_.size()) - 2;
+  int interval = intervalOfEntry_[static_cast<int>(x0)];
+  if (x0 == x1)
+  {
+    const glm::vec4 v = valueAt(x0, interval);
+    compositeLinearPiece(v, v, length, table, color);
+    return;
+  }
+  // Walk the knots between x0 and x1 in the direction of travel; each stretch between two
+  // consecutive breakpoints is one linear piece.
+  const bool rising = x1 > x0;
+  const float inverseSpan = 1.0f / (x1 - x0);
+  float xa = x0;
+  glm::vec4 va = valueAt(x0, interval);
+  while (color.a < 1.0f)
+  {
+    float xb;
+    if (rising)
+    {
+      xb = std::min(x1, knots_[interval + 1]);
+    }
+    else
+    {
+      const float knot = knots_[interval];
+      xb = std::max(x1, knot == xa && interval > 0 ? knots_[interval - 1] : knot);
+      if (knot == xa && interval > 0)
+      {
+        --interval;
+      }
+    }
+    const glm::vec4 vb = valueAt(xb, interval);
+    compositeLinearPiece(va, vb, length * (xb - xa) * inverseSpan, table, color);
+    if (xb == x1)
+    {
+      return;
+    }
+    xa = xb;
+    va = vb;
+    if (rising)
+    {
+      interval = std::min(interval + 1, lastInterval);
+    }
+  }
+}
+
+} // namespace sq
