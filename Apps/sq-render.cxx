@@ -53,6 +53,13 @@ the frame's statistics.
                              our mapper (default) or one of VTK's, same scene and camera
   --size WxH                 image size (default 512x512)
   --step S                   sampling distance in mesh units (default: half the mean cell size)
+  --min-step F               adaptive sampling and empty-space skipping, with a minimum step of
+                             F mean cell sizes (the mean cell size is the cube root of the
+                             rendered cells' volume per cell); macrocells take 1, 2, 4 or 8
+                             times it. Not with --step.
+  --integration sampled|exact
+                             point samples (default) or each cell's segment integrated in
+                             closed form (needs --method segment; no step)
   --azimuth DEG, --elevation DEG, --zoom F
                              camera: VTK's ResetCamera view, then these (defaults 0, 0, 1)
   --opacity A                opacity at the top of the range (default 1; linear ramp from 0)
@@ -72,6 +79,8 @@ struct Options
   std::string array;
   std::string association;
   std::string method = "segment";
+  std::string integration = "sampled";
+  double minStep = 0.0;
   std::string backend = "embree";
   std::string vulkanDevice;
   std::string exportCoreMesh;
@@ -143,6 +152,8 @@ Options parseArguments(int argc, char* argv[])
       }
     }
     else if (arg == "--step") o.step = parseNumber(arg, value());
+    else if (arg == "--min-step") o.minStep = parseNumber(arg, value());
+    else if (arg == "--integration") o.integration = value();
     else if (arg == "--azimuth") o.azimuth = parseNumber(arg, value());
     else if (arg == "--elevation") o.elevation = parseNumber(arg, value());
     else if (arg == "--zoom") o.zoom = parseNumber(arg, value());
@@ -173,6 +184,17 @@ Options parseArguments(int argc, char* argv[])
     o.mapper != "vtk-projected")
     badArguments("--mapper must be ours, vtk-raycast, vtk-zsweep or vtk-projected, got '" + o.mapper + "'");
   if (o.step < 0.0) badArguments("--step must be positive");
+  if (o.minStep < 0.0) badArguments("--min-step must be positive");
+  if (o.minStep > 0.0 && o.step > 0.0)
+    badArguments("--min-step (adaptive, in mean cell sizes) and --step (fixed, in mesh units) exclude each other");
+  if (o.integration != "sampled" && o.integration != "exact")
+    badArguments("--integration must be sampled or exact, got '" + o.integration + "'");
+  if (o.integration == "exact" && o.method != "segment")
+    badArguments("--integration exact needs --method segment (a point query does not tell where a cell ends)");
+  if (o.integration == "exact" && o.minStep > 0.0)
+    badArguments("--integration exact takes every cell's whole segment; --min-step does not apply");
+  if ((o.minStep > 0.0 || o.integration == "exact") && o.mapper != "ours")
+    badArguments("--min-step and --integration need --mapper ours");
   if (!(o.zoom > 0.0)) badArguments("--zoom must be positive");
   if (!(o.opacity >= 0.0 && o.opacity <= 1.0)) badArguments("--opacity must be in [0, 1]");
   if (o.opacity == 0.0)
@@ -267,6 +289,13 @@ int main(int argc, char* argv[])
     if (!o.vulkanDevice.empty())
       ours->SetVulkanDevice(o.vulkanDevice.c_str());
     ours->SetSampleDistance(o.step);
+    if (o.minStep > 0.0)
+    {
+      ours->SetSamplingToAdaptive();
+      ours->SetAutomaticSampleDistanceFactor(o.minStep);
+    }
+    if (o.integration == "exact")
+      ours->SetIntegrationToExact();
     ours->SetGenerateQueryCountImage(!o.queryImage.empty());
     mapper = ours;
   }

@@ -395,6 +395,9 @@ void vtkSegmentQueryVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
       ? this->SampleDistance
       : this->AutomaticSampleDistanceFactor * in.Geometry->meanCellSize;
     request.step = this->LastSampleDistance;
+    request.sampling = this->Sampling == ADAPTIVE_SAMPLING ? sq::Sampling::Adaptive : sq::Sampling::Fixed;
+    request.integration =
+      this->Integration == EXACT_INTEGRATION ? sq::Integration::Exact : sq::Integration::Sampled;
     request.earlyTerminationOpacity = static_cast<float>(this->EarlyRayTerminationOpacity);
     request.queryCounts = this->GenerateQueryCountImage != 0;
     request.threads = this->NumberOfThreads;
@@ -488,6 +491,9 @@ void vtkSegmentQueryVolumeMapper::PrintSelf(ostream& os, vtkIndent indent)
   this->Superclass::PrintSelf(os, indent);
   os << indent << "TraversalMethod: "
      << (this->TraversalMethod == POINT_QUERY ? "point query" : "segment query") << "\n";
+  os << indent << "Sampling: " << (this->Sampling == ADAPTIVE_SAMPLING ? "adaptive" : "fixed") << "\n";
+  os << indent << "Integration: " << (this->Integration == EXACT_INTEGRATION ? "exact" : "sampled")
+     << "\n";
   os << indent << "Backend: "
      << (this->Backend == BACKEND_EMBREE ? "embree" : this->Backend == BACKEND_VULKAN ? "vulkan" : "auto")
      << "\n";

@@ -94,6 +94,44 @@ public:
   vtkGetMacro(AutomaticSampleDistanceFactor, double);
   ///@}
 
+  enum SamplingModes
+  {
+    FIXED_SAMPLING = 0, ///< a sample every sample distance (default)
+    ADAPTIVE_SAMPLING = 1, ///< macrocells: 1, 2, 4 or 8 sample distances, empty space skipped
+  };
+
+  ///@{
+  /// Adaptive sampling and empty-space skipping (Morrical et al., IEEE VIS 2019): the sample
+  /// distance becomes the minimum step; a coarse grid of macrocells over the grid gives each
+  /// region 1, 2, 4 or 8 times it (finer where the transfer function's opacity varies more over
+  /// the region's scalar range) and skips regions where every value is transparent. Macrocells
+  /// are rebuilt when the scalars or the transfer function change, never the ray-tracing
+  /// structure.
+  vtkSetClampMacro(Sampling, int, FIXED_SAMPLING, ADAPTIVE_SAMPLING);
+  vtkGetMacro(Sampling, int);
+  void SetSamplingToFixed() { this->SetSampling(FIXED_SAMPLING); }
+  void SetSamplingToAdaptive() { this->SetSampling(ADAPTIVE_SAMPLING); }
+  ///@}
+
+  enum IntegrationModes
+  {
+    SAMPLED_INTEGRATION = 0, ///< point samples composited front to back (default)
+    EXACT_INTEGRATION = 1, ///< each cell's whole segment in closed form (segment query only)
+  };
+
+  ///@{
+  /// Exact integration: segment query tells where the ray enters and leaves each cell, and the
+  /// segment is integrated in closed form through the piecewise linear transfer function
+  /// (partial pre-integration, Moreland and Angel 2004), exactly where the scalar is linear
+  /// along it (tetrahedra with point data, any cell with cell data), in pieces bounded to 1e-3
+  /// of the scalar range elsewhere. No sample distance is used. With point query or adaptive
+  /// sampling it is an error (GetLastErrorMessage says so).
+  vtkSetClampMacro(Integration, int, SAMPLED_INTEGRATION, EXACT_INTEGRATION);
+  vtkGetMacro(Integration, int);
+  void SetIntegrationToSampled() { this->SetIntegration(SAMPLED_INTEGRATION); }
+  void SetIntegrationToExact() { this->SetIntegration(EXACT_INTEGRATION); }
+  ///@}
+
   /// The sample distance of the last render (SampleDistance, or the automatic one).
   vtkGetMacro(LastSampleDistance, double);
 
@@ -195,6 +233,8 @@ protected:
   ~vtkSegmentQueryVolumeMapper() override;
 
   int TraversalMethod = SEGMENT_QUERY;
+  int Sampling = FIXED_SAMPLING;
+  int Integration = SAMPLED_INTEGRATION;
   int Backend = BACKEND_AUTO;
   double SampleDistance = 0.0;
   double AutomaticSampleDistanceFactor = 0.5;
