@@ -16,7 +16,7 @@ install(TARGETS sq-render RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
 # What accuracy costs in time: sq-bench (markdown, CSV and plots).
 add_executable(sq-bench sq-bench.cxx)
-target_link_libraries(sq-bench PRIVATE sq_app_support VTK::FiltersSources VTK::ChartsCore VTK::ViewsContext2D
+target_link_libraries(sq-bench PRIVATE sq_app_support sq_paper_table VTK::FiltersSources VTK::ChartsCore VTK::ViewsContext2D
   VTK::RenderingContextOpenGL2)
 vtk_module_autoinit(TARGETS sq-bench MODULES
   VTK::RenderingOpenGL2 VTK::RenderingVolumeOpenGL2 VTK::InteractionStyle VTK::RenderingContextOpenGL2)
@@ -31,6 +31,9 @@ target_link_libraries(sq-generate-mesh PRIVATE sq_mesh_generator VTK::CommonCore
 install(TARGETS sq-generate-mesh RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
 # The core's benchmark: no VTK, so it runs where only the core's libraries are.
+add_library(sq_paper_table STATIC PaperTable.cxx)
+target_include_directories(sq_paper_table PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(sq_paper_table PUBLIC sq_core)
 add_executable(sq-core-bench sq-core-bench.cxx)
-target_link_libraries(sq-core-bench PRIVATE sq_core)
+target_link_libraries(sq-core-bench PRIVATE sq_paper_table)
 install(TARGETS sq-core-bench RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

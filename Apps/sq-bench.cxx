@@ -1,6 +1,10 @@
 // sq-bench: what accuracy costs in time. Markdown tables on stdout, files into --out, progress
 // on stderr.
 //
+//   sq-bench paper-table MESH... : the paper's Tables 1 and 2 (fps of segment and point query
+//     with adaptive sampling at each minimum step, vertex- and cell-centred) and its Figure 3
+//     images, per backend (PaperTable.h).
+//
 //   sq-bench effects MESH : each optional effect off and on (cell data, opaque geometry with and
 //     without the depth read), showing that an effect the scene does not call for costs nothing.
 //
@@ -28,6 +32,7 @@
 #include <glm/geometric.hpp>
 
 #include "MeshGeometry.h"
+#include "PaperTable.h"
 #include "ReferenceRenderer.h"
 #include "SceneSetup.h"
 #include "vtkSegmentQueryConversion.h"
@@ -41,6 +46,7 @@
 #include "vtkCubeSource.h"
 #include "vtkContextView.h"
 #include "vtkFloatArray.h"
+#include "vtkImageData.h"
 #include "vtkNew.h"
 #include "vtkPNGWriter.h"
 #include "vtkPen.h"
@@ -66,6 +72,8 @@ namespace
 const char* Usage = R"(usage: sq-bench accuracy MESH... [--out DIR] [--size WxH] [--frames N]
                 [--step-factors 1,0.5,0.25,0.125] [--azimuth DEG] [--elevation DEG]
                 [--early-termination A]
+       sq-bench paper-table MESH... [--out DIR] [--size WxH] [--frames N] [--backends embree,vulkan]
+                [--min-steps 0.005,0.05,0.1,0.2,0.4,0.8,1.0] [--figure-step 0.1]
        sq-bench effects MESH [--out DIR] [--size WxH] [--frames N] [--azimuth DEG] [--elevation DEG]
 
 accuracy: for each mesh, one scene (its first point array, sq-render's default transfer
@@ -75,6 +83,14 @@ double-precision reference at 1/32 of the mean cell size. Writes DIR/accuracy.cs
 DIR/accuracy.md and DIR/accuracy_<mesh>.png (error against time, log-log, Pareto front), and
 the markdown to stdout. Time: the median of N frames (default 3) after one warm-up frame.
 --early-termination: the opacity at which our rays stop (default 0.99, the mapper's; 1 never).
+
+paper-table: the layout of the paper's Table 1 (vertex-centred: the mesh's point array) and
+Table 2 (cell-centred: that array averaged to the cells): frames per second of segment and point
+query with adaptive sampling at each minimum step (in mean cell sizes), their ratio, queries,
+samples and cells per ray, and the highest speed-up, per mesh and backend (both methods in one
+process). Figure 3: DIR/figure3_<mesh>_<backend>_{render,segment_queries,point_queries}.png at
+--figure-step, both query images on one colour scale. The scene is PaperTable.h's (the same as
+sq-core-bench --paper-table). Writes DIR/paper_table.md and the markdown to stdout.
 
 effects: the time of each optional effect off and on, by both methods (ours, Embree, default
 step): cell data instead of point data (the point array averaged to cells); opaque geometry in
@@ -96,7 +112,24 @@ struct Options
   double azimuth = 30.0;
   double elevation = 20.0;
   double earlyTermination = 0.99;
+  std::vector<std::string> backends{ "embree", "vulkan" };
+  std::vector<double> minSteps{ 0.005, 0.05, 0.1, 0.2, 0.4, 0.8, 1.0 };
+  double figureStep = 0.1;
 };
+
+std::vector<double> parseFactors(const std::string& text, const std::string& option)
+{
+  std::vector<double> factors;
+  std::stringstream list(text);
+  for (std::string item; std::getline(list, item, ',');)
+  {
+    const double f = std::stod(item);
+    if (!(f > 0.0))
+      throw std::invalid_argument(option);
+    factors.push_back(f);
+  }
+  return factors;
+}
 
 [[noreturn]] void bad(const std::string& message)
 {
@@ -106,7 +139,8 @@ struct Options
 
 Options parse(int argc, char** argv)
 {
-  if (argc < 2 || (std::string(argv[1]) != "accuracy" && std::string(argv[1]) != "effects"))
+  if (argc < 2 ||
+    (std::string(argv[1]) != "accuracy" && std::string(argv[1]) != "effects" && std::string(argv[1]) != "paper-table"))
     bad(argc < 2 ? "no command" : std::string("unknown command '") + argv[1] + "'");
   Options o;
   o.command = argv[1];
@@ -142,15 +176,21 @@ Options parse(int argc, char** argv)
           bad("--early-termination must lie in (0, 1]");
       }
       else if (arg == "--step-factors")
+        o.stepFactors = parseFactors(value(), arg);
+      else if (arg == "--min-steps")
+        o.minSteps = parseFactors(value(), arg);
+      else if (arg == "--figure-step")
+        o.figureStep = parseFactors(value(), arg).at(0);
+      else if (arg == "--backends")
       {
-        o.stepFactors.clear();
+        o.backends.clear();
         std::stringstream list(value());
         for (std::string item; std::getline(list, item, ',');)
         {
-          const double f = std::stod(item);
-          if (!(f > 0.0))
-            bad("--step-factors must be positive");
-          o.stepFactors.push_back(f);
+          sq::BackendKind kind;
+          if (!sq::parseBackendKind(item, kind))
+            bad("--backends takes embree and/or vulkan, got '" + item + "'");
+          o.backends.push_back(item);
         }
       }
       else if (!arg.empty() && arg[0] == '-')
@@ -158,9 +198,9 @@ Options parse(int argc, char** argv)
       else
         o.meshes.push_back(arg);
     }
-    catch (const std::invalid_argument&)
+    catch (const std::exception&)
     {
-      bad(arg + " needs a number");
+      bad(arg + " needs positive numbers");
     }
   }
   if (o.meshes.empty())
@@ -495,6 +535,103 @@ int effects(const Options& o)
   return 0;
 }
 
+bool writeRgbPng(const std::string& path, int width, int height, const std::vector<std::uint8_t>& rgb)
+{
+  // PaperFigure's rows run top to bottom; VTK images bottom to top.
+  vtkNew<vtkImageData> image;
+  image->SetDimensions(width, height, 1);
+  image->AllocateScalars(VTK_UNSIGNED_CHAR, 3);
+  auto* pixels = static_cast<std::uint8_t*>(image->GetScalarPointer());
+  const std::size_t row = static_cast<std::size_t>(width) * 3;
+  for (int y = 0; y < height; ++y)
+    std::copy_n(rgb.data() + (height - 1 - y) * row, row, pixels + y * row);
+  vtkNew<vtkPNGWriter> writer;
+  writer->SetInputData(image);
+  writer->SetFileName(path.c_str());
+  writer->Write();
+  return writer->GetErrorCode() == 0;
+}
+
+// sq-bench paper-table: Tables 1 and 2 and Figure 3 of the paper, per backend.
+int paperTable(const Options& o)
+{
+  sqapp::PaperTableOptions options;
+  options.width = o.width;
+  options.height = o.height;
+  options.frames = o.frames;
+  options.minSteps = o.minSteps;
+  options.figureMinStep = o.figureStep;
+  std::vector<sqapp::PaperTableRow> rows;
+  int status = 0;
+  for (const std::string& path : o.meshes)
+  {
+    std::string error, array, association;
+    vtkSmartPointer<vtkUnstructuredGrid> grid = sqapp::ReadUnstructuredGrid(path, error);
+    auto pointField = std::make_shared<sq::ScalarField>();
+    sq::Mesh mesh;
+    if (!grid || !sqapp::ChooseScalars(grid, array, association, error) ||
+      !vtkSegmentQueryConversion::ConvertForCore(grid, array, association == "cell", mesh, *pointField, error))
+    {
+      std::cerr << "sq-bench: " << path << ": " << error << "\n";
+      status = 2;
+      continue;
+    }
+    const std::string name = std::filesystem::path(path).stem().string();
+    std::shared_ptr<const sq::ScalarField> cellField =
+      pointField->centering == sq::ScalarCentering::Point ? sqapp::averageToCells(mesh, *pointField) : nullptr;
+    std::shared_ptr<const sq::MeshGeometry> geometry;
+    try
+    {
+      geometry = sq::MeshGeometry::build(std::move(mesh));
+    }
+    catch (const std::exception& e)
+    {
+      std::cerr << "sq-bench: " << path << ": " << e.what() << "\n";
+      status = 2;
+      continue;
+    }
+    for (const std::string& backendName : o.backends)
+    {
+      sq::BackendKind kind;
+      sq::parseBackendKind(backendName, kind);
+      try
+      {
+        std::unique_ptr<sq::Backend> backend = sq::createBackend(kind);
+        const std::string device = sq::backendDeviceName(*backend);
+        sqapp::PaperFigure figure;
+        std::vector<sqapp::PaperTableRow> table =
+          sqapp::runPaperTable(*backend, device, name, geometry, pointField, options, &figure, std::cerr);
+        rows.insert(rows.end(), table.begin(), table.end());
+        const std::string stem = o.out + "/figure3_" + name + "_" + backendName;
+        if (!writeRgbPng(stem + "_render.png", figure.width, figure.height, figure.render) ||
+          !writeRgbPng(stem + "_segment_queries.png", figure.width, figure.height, figure.segmentQueries) ||
+          !writeRgbPng(stem + "_point_queries.png", figure.width, figure.height, figure.pointQueries))
+        {
+          std::cerr << "sq-bench: cannot write " << stem << "_*.png\n";
+          status = 2;
+        }
+        if (cellField)
+        {
+          table = sqapp::runPaperTable(*backend, device, name, geometry, cellField, options, nullptr, std::cerr);
+          rows.insert(rows.end(), table.begin(), table.end());
+        }
+      }
+      catch (const std::exception& e)
+      {
+        std::cerr << "sq-bench: " << name << ", " << backendName << ": " << e.what() << "\n";
+        status = 2;
+      }
+    }
+  }
+  // Table 1 (vertex-centred) first, then Table 2 (cell-centred).
+  std::stable_sort(rows.begin(), rows.end(),
+    [](const sqapp::PaperTableRow& a, const sqapp::PaperTableRow& b) { return a.centering > b.centering; });
+  const std::string md = sqapp::paperTableMarkdown(rows);
+  std::ofstream(o.out + "/paper_table.md") << md;
+  std::cout << md;
+  return status;
+}
+
 } // namespace
 
 int main(int argc, char** argv)
@@ -503,6 +640,8 @@ int main(int argc, char** argv)
   std::filesystem::create_directories(o.out);
   if (o.command == "effects")
     return effects(o);
+  if (o.command == "paper-table")
+    return paperTable(o);
   std::vector<Row> all;
   int status = 0;
   for (const std::string& path : o.meshes)

@@ -4,6 +4,9 @@
 //
 //   sq-core-bench MESH.sqmesh... [--size WxH] [--frames N] [--backends embree,vulkan]
 //                 [--step-factors 0.5,0.125] [--vulkan-device D]
+//   sq-core-bench --paper-table MESH.sqmesh... [--size WxH] [--frames N] [--backends ...]
+//                 [--min-steps 0.005,...,1.0] [--figure-step 0.1] [--out DIR]
+//                 (sq-bench paper-table's tables, PaperTable.h; Figure 3 as PPM into DIR)
 //   sq-core-bench --list-devices     (the Vulkan devices and their ray-tracing extensions)
 //
 // The camera looks at the mesh's centre from the direction (0.9, -1.3, 0.8), 30 degree view
@@ -24,6 +27,7 @@
 #include "Backend.h"
 #include "CoreMeshFile.h"
 #include "MeshGeometry.h"
+#include "PaperTable.h"
 #ifdef SQ_HAVE_VULKAN
 #include "VulkanBackend.h"
 #endif
@@ -45,7 +49,8 @@ int usage(const std::string& why)
 {
   std::cerr << "sq-core-bench: " << why
             << "\nusage: sq-core-bench MESH.sqmesh... [--size WxH] [--frames N] "
-               "[--backends embree,vulkan] [--step-factors 0.5,0.125] [--vulkan-device D]\n";
+               "[--backends embree,vulkan] [--step-factors 0.5,0.125] [--vulkan-device D]\n"
+               "       sq-core-bench --paper-table MESH.sqmesh... [--min-steps 0.005,...] [--figure-step F] [--out DIR]\n";
   return 1;
 }
 
@@ -61,6 +66,10 @@ int main(int argc, char* argv[])
 #endif
   std::vector<double> stepFactors = { 0.5, 0.125 };
   std::string vulkanDevice;
+  bool paperTable = false;
+  sqapp::PaperTableOptions paperOptions;
+  std::vector<sqapp::PaperTableRow> paperRows;
+  std::string out;
   for (int i = 1; i < argc; ++i)
   {
     const std::string arg = argv[i];
@@ -82,6 +91,18 @@ int main(int argc, char* argv[])
     }
     else if (arg == "--vulkan-device")
       vulkanDevice = value();
+    else if (arg == "--paper-table")
+      paperTable = true;
+    else if (arg == "--min-steps")
+    {
+      paperOptions.minSteps.clear();
+      for (const std::string& f : split(value()))
+        paperOptions.minSteps.push_back(std::atof(f.c_str()));
+    }
+    else if (arg == "--figure-step")
+      paperOptions.figureMinStep = std::atof(value().c_str());
+    else if (arg == "--out")
+      out = value();
     else if (arg == "--list-devices")
     {
 #ifdef SQ_HAVE_VULKAN
@@ -106,10 +127,17 @@ int main(int argc, char* argv[])
   }
   if (meshes.empty())
     return usage("no mesh given");
+  for (double f : paperOptions.minSteps)
+    if (!(f > 0.0))
+      return usage("--min-steps must be positive");
+  paperOptions.width = width;
+  paperOptions.height = height;
+  paperOptions.frames = frames;
 
-  std::cout << "| mesh | cells | backend | device | method | step / mean cell | image | build s | fps "
-               "| queries/ray | samples/ray | speed-up of segment |\n"
-               "|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+  if (!paperTable)
+    std::cout << "| mesh | cells | backend | device | method | step / mean cell | image | build s | fps "
+                 "| queries/ray | samples/ray | speed-up of segment |\n"
+                 "|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (const std::string& path : meshes)
   {
     sq::Mesh mesh;
@@ -149,15 +177,32 @@ int main(int argc, char* argv[])
       if (!sq::parseBackendKind(name, kind))
         return usage("unknown backend " + name);
       std::unique_ptr<sq::Backend> backend;
-      std::string device = "cpu";
+      std::string device;
       try
       {
         backend = sq::createBackend(kind, vulkanDevice);
-#ifdef SQ_HAVE_VULKAN
-        if (auto* vulkan = dynamic_cast<sq::VulkanBackend*>(backend.get()))
-          device = vulkan->device().name + " (" + sq::vulkanQueryPathName(vulkan->queryPath()) + ", " +
-            vulkan->device().driver + ")";
-#endif
+        device = sq::backendDeviceName(*backend);
+        if (paperTable)
+        {
+          sqapp::PaperFigure figure;
+          const std::string meshName = path.substr(path.find_last_of('/') + 1);
+          auto table = sqapp::runPaperTable(*backend, device, meshName, geometry, field, paperOptions, &figure, std::cerr);
+          paperRows.insert(paperRows.end(), table.begin(), table.end());
+          if (field->centering == sq::ScalarCentering::Point)
+          {
+            table = sqapp::runPaperTable(*backend, device, meshName, geometry,
+              sqapp::averageToCells(geometry->mesh, *field), paperOptions, nullptr, std::cerr);
+            paperRows.insert(paperRows.end(), table.begin(), table.end());
+          }
+          if (!out.empty())
+          {
+            const std::string stem = out + "/figure3_" + meshName + "_" + name;
+            sqapp::writePpm(stem + "_render.ppm", figure.width, figure.height, figure.render);
+            sqapp::writePpm(stem + "_segment_queries.ppm", figure.width, figure.height, figure.segmentQueries);
+            sqapp::writePpm(stem + "_point_queries.ppm", figure.width, figure.height, figure.pointQueries);
+          }
+          continue;
+        }
         backend->setGeometry(geometry);
         backend->setScalars(field);
         backend->setTransferFunction(tf);
@@ -197,6 +242,12 @@ int main(int argc, char* argv[])
         }
       }
     }
+  }
+  if (paperTable)
+  {
+    std::stable_sort(paperRows.begin(), paperRows.end(),
+      [](const sqapp::PaperTableRow& a, const sqapp::PaperTableRow& b) { return a.centering > b.centering; });
+    std::cout << sqapp::paperTableMarkdown(paperRows);
   }
   return 0;
 }
