@@ -13,11 +13,14 @@
 //     against a double-precision reference (RMSE, largest absolute error, PSNR), as CSV,
 //     markdown and a log-log PNG plot of error against time with the Pareto front marked.
 //
-// The reference is ReferenceRenderer.h (double precision, samples located by brute force), at a
-// step of 1/32 of the mean cell size: a converged sampled integral, not a closed form (exact
-// per-segment integration is a later addition). Errors are measured on the window's 8-bit RGB
-// over a black background, the only image all four mappers hand back alike; the alpha channel
-// is in it through the compositing.
+// The reference is renderExactReference (ReferenceRenderer.h): every cell's segment found by
+// clipping with the cell's face planes in double, integrated in closed form through the
+// transfer function; no face set, ray-tracing structure or traversal of ours. Errors are
+// measured on the window's 8-bit RGB over a black background, the only image all four mappers
+// hand back alike; the alpha channel is in it through the compositing. Our mapper draws its
+// image pixel for pixel (vtkSegmentQueryImageDisplay.h); VTK's ray cast mapper resamples its
+// image by (W - 1) / W when drawing it (vtkRayCastImageDisplayHelper), which is part of what
+// its users see and so part of its error here.
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -51,6 +54,7 @@
 #include "vtkPNGWriter.h"
 #include "vtkPen.h"
 #include "vtkPlot.h"
+#include "vtkPointData.h"
 #include "vtkPointDataToCellData.h"
 #include "vtkPolyDataMapper.h"
 #include "vtkRenderWindow.h"
@@ -78,8 +82,9 @@ const char* Usage = R"(usage: sq-bench accuracy MESH... [--out DIR] [--size WxH]
 
 accuracy: for each mesh, one scene (its first point array, sq-render's default transfer
 function and camera), rendered by ours (Embree; segment and point query at each step factor x
-the mean cell size) and by vtk-raycast, vtk-zsweep and vtk-projected; each against a
-double-precision reference at 1/32 of the mean cell size. Writes DIR/accuracy.csv,
+the mean cell size with fixed steps, the same with adaptive sampling at that minimum step, and
+exact integration) and by vtk-raycast, vtk-zsweep and vtk-projected; each against the exact
+double-precision reference (per-cell segments integrated in closed form). Writes DIR/accuracy.csv,
 DIR/accuracy.md and DIR/accuracy_<mesh>.png (error against time, log-log, Pareto front), and
 the markdown to stdout. Time: the median of N frames (default 3) after one warm-up frame.
 --early-termination: the opacity at which our rays stop (default 0.99, the mapper's; 1 never).
@@ -234,10 +239,31 @@ struct BenchScene
 struct Row
 {
   std::string mesh, mapper, method;
+  std::string mode = "-"; // ours: fixed, adaptive or exact
   double stepFactor = 0.0; // 0: the mapper's own sampling
   double seconds = 0.0;
   double rmse = 0.0, maxAbs = 0.0, psnr = 0.0;
+  // Ours only: the mapper's float RGBA image (GetLastImage) against the reference's RGBA, the
+  // accuracy of the integration itself, below the window's 8-bit steps. -1: not available.
+  double rmseRgba = -1.0, maxAbsRgba = -1.0;
 };
+
+void measureRgba(vtkImageData* image, const sq::ReferenceImage& reference, Row& row)
+{
+  vtkDataArray* pixels = image ? image->GetPointData()->GetScalars() : nullptr;
+  if (!pixels || pixels->GetNumberOfTuples() != static_cast<vtkIdType>(reference.rgba.size()))
+    return;
+  double sum = 0.0, largest = 0.0;
+  for (vtkIdType i = 0; i < pixels->GetNumberOfTuples(); ++i)
+    for (int k = 0; k < 4; ++k)
+    {
+      const double e = std::abs(pixels->GetComponent(i, k) - reference.rgba[static_cast<std::size_t>(i)][k]);
+      sum += e * e;
+      largest = std::max(largest, e);
+    }
+  row.rmseRgba = std::sqrt(sum / (4.0 * static_cast<double>(reference.rgba.size())));
+  row.maxAbsRgba = largest;
+}
 
 // The window's RGB as floats in [0, 1], bottom row first.
 std::vector<float> readRgb(vtkRenderWindow* window)
@@ -311,8 +337,10 @@ void plot(const std::vector<Row>& rows, const std::string& title, const std::str
     unsigned char color[3];
   };
   const Series series[] = { { "ours, segment query", { 200, 40, 40 } }, { "ours, point query", { 40, 90, 200 } },
-    { "VTK mappers", { 40, 150, 40 } }, { "Pareto front", { 0, 0, 0 } } };
-  for (int s = 0; s < 4; ++s)
+    { "ours, segment query, adaptive", { 240, 140, 30 } }, { "ours, point query, adaptive", { 130, 60, 200 } },
+    { "ours, exact integration", { 0, 170, 170 } }, { "VTK mappers", { 40, 150, 40 } }, { "Pareto front", { 0, 0, 0 } } };
+  constexpr int SeriesCount = 7;
+  for (int s = 0; s < SeriesCount; ++s)
   {
     vtkNew<vtkTable> table;
     vtkNew<vtkFloatArray> x, y;
@@ -323,9 +351,14 @@ void plot(const std::vector<Row>& rows, const std::string& title, const std::str
     std::vector<std::pair<double, double>> points;
     for (std::size_t i = 0; i < rows.size(); ++i)
     {
-      const bool in = s == 0 ? (rows[i].mapper == "ours" && rows[i].method == "segment")
-        : s == 1             ? (rows[i].mapper == "ours" && rows[i].method == "point")
-        : s == 2             ? rows[i].mapper != "ours"
+      const Row& r = rows[i];
+      const bool ours = r.mapper == "ours";
+      const bool in = s == 0 ? (ours && r.method == "segment" && r.mode == "fixed")
+        : s == 1             ? (ours && r.method == "point" && r.mode == "fixed")
+        : s == 2             ? (ours && r.method == "segment" && r.mode == "adaptive")
+        : s == 3             ? (ours && r.method == "point" && r.mode == "adaptive")
+        : s == 4             ? (ours && r.mode == "exact")
+        : s == 5             ? !ours
                              : static_cast<bool>(front[i]);
       if (in && rows[i].rmse > 0.0)
         points.emplace_back(rows[i].seconds, rows[i].rmse);
@@ -339,10 +372,10 @@ void plot(const std::vector<Row>& rows, const std::string& title, const std::str
       table->SetValue(static_cast<vtkIdType>(i), 0, points[i].first);
       table->SetValue(static_cast<vtkIdType>(i), 1, points[i].second);
     }
-    vtkPlot* p = chart->AddPlot(s == 3 ? vtkChart::LINE : vtkChart::POINTS);
+    vtkPlot* p = chart->AddPlot(s == SeriesCount - 1 ? vtkChart::LINE : vtkChart::POINTS);
     p->SetInputData(table, 0, 1);
     p->SetColor(series[s].color[0], series[s].color[1], series[s].color[2], 255);
-    p->SetWidth(s == 3 ? 1.5f : 4.0f);
+    p->SetWidth(s == SeriesCount - 1 ? 1.5f : 4.0f);
   }
   view->GetRenderWindow()->Render();
   vtkNew<vtkWindowToImageFilter> capture;
@@ -404,30 +437,37 @@ bool accuracyOf(const Options& o, const std::string& path, std::vector<Row>& row
     camera->GetCompositeProjectionTransformMatrix(renderer->GetTiledAspectRatio(), -1.0, 1.0));
   sq::RenderRequest request;
   request.camera = sq::Camera::fromLocalToNdc(worldToNdc * glm::translate(glm::dmat4(1.0), mesh.origin), o.width, o.height);
-  request.step = geometry->meanCellSize / 32.0;
-  request.earlyTerminationOpacity = 1.0f; // the whole integral
+  request.step = geometry->meanCellSize; // not used: the exact reference takes whole segments
   const double fieldRange[2] = { field.rangeMin, field.rangeMax };
-  const sq::ReferenceImage reference = sq::renderReference(mesh, field,
+  const sq::ReferenceImage reference = sq::renderExactReference(geometry->mesh, field,
     vtkSegmentQueryConversion::ConvertTransferFunction(property, fieldRange), request);
   std::vector<double> referenceRgb(reference.rgba.size() * 3);
   for (std::size_t i = 0; i < reference.rgba.size(); ++i)
     for (int k = 0; k < 3; ++k)
       referenceRgb[3 * i + k] = std::clamp(reference.rgba[i][k], 0.0, 1.0);
 
-  for (const double factor : o.stepFactors)
-  {
-    for (const char* method : { "segment", "point" })
-    {
-      std::cerr << "sq-bench: " << name << ": ours, " << method << " query, step " << factor << "\n";
-      ours->SetTraversalMethod(std::string(method) == "point" ? vtkSegmentQueryVolumeMapper::POINT_QUERY
-                                                              : vtkSegmentQueryVolumeMapper::SEGMENT_QUERY);
-      ours->SetAutomaticSampleDistanceFactor(factor);
-      Row row{ name, "ours", method, factor };
-      row.seconds = medianFrameSeconds(window, o.frames);
-      measure(readRgb(window), referenceRgb, row);
-      rows.push_back(row);
-    }
-  }
+  auto measureOurs = [&](const char* method, const char* mode, double factor) {
+    std::cerr << "sq-bench: " << name << ": ours, " << method << " query, " << mode << ", step " << factor << "\n";
+    ours->SetTraversalMethod(std::string(method) == "point" ? vtkSegmentQueryVolumeMapper::POINT_QUERY
+                                                            : vtkSegmentQueryVolumeMapper::SEGMENT_QUERY);
+    ours->SetSampling(std::string(mode) == "adaptive" ? vtkSegmentQueryVolumeMapper::ADAPTIVE_SAMPLING
+                                                      : vtkSegmentQueryVolumeMapper::FIXED_SAMPLING);
+    ours->SetIntegration(std::string(mode) == "exact" ? vtkSegmentQueryVolumeMapper::EXACT_INTEGRATION
+                                                      : vtkSegmentQueryVolumeMapper::SAMPLED_INTEGRATION);
+    ours->SetAutomaticSampleDistanceFactor(factor);
+    Row row{ name, "ours", method, mode, factor };
+    row.seconds = medianFrameSeconds(window, o.frames);
+    measure(readRgb(window), referenceRgb, row);
+    measureRgba(ours->GetLastImage(), reference, row);
+    rows.push_back(row);
+  };
+  for (const char* mode : { "fixed", "adaptive" })
+    for (const double factor : o.stepFactors)
+      for (const char* method : { "segment", "point" })
+        measureOurs(method, mode, factor);
+  measureOurs("segment", "exact", 1.0);
+  ours->SetIntegrationToSampled();
+  ours->SetSamplingToFixed();
   vtkSmartPointer<vtkUnstructuredGrid> tetrahedra = sqapp::Tetrahedralize(grid);
   for (const char* vtkName : { "vtk-raycast", "vtk-zsweep", "vtk-projected" })
   {
@@ -437,7 +477,7 @@ bool accuracyOf(const Options& o, const std::string& path, std::vector<Row>& row
     mapper->SetScalarMode(ours->GetScalarMode());
     mapper->SelectScalarArray(array.c_str());
     volume->SetMapper(mapper);
-    Row row{ name, vtkName, "-", 0.0 };
+    Row row{ name, vtkName, "-", "-", 0.0 };
     row.seconds = medianFrameSeconds(window, o.frames);
     measure(readRgb(window), referenceRgb, row);
     rows.push_back(row);
@@ -656,10 +696,11 @@ int main(int argc, char** argv)
     all.insert(all.end(), rows.begin(), rows.end());
   }
   std::ofstream csv(o.out + "/accuracy.csv");
-  csv << "mesh,mapper,method,step_factor,seconds,rmse,max_abs,psnr_db\n";
+  csv << "mesh,mapper,method,sampling,step_factor,seconds,rmse,max_abs,psnr_db,rmse_rgba_float,max_abs_rgba_float\n";
   std::ostringstream md;
-  md << "| mesh | mapper | method | step / mean cell | seconds | RMSE | max abs | PSNR dB | Pareto |\n"
-     << "|---|---|---|---|---|---|---|---|---|\n";
+  md << "| mesh | mapper | method | sampling | step / mean cell | seconds | RMSE | max abs | PSNR dB | Pareto | "
+        "RMSE, float RGBA | max abs, float RGBA |\n"
+     << "|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (const std::string& path : o.meshes)
   {
     std::vector<Row> rows;
@@ -672,12 +713,18 @@ int main(int argc, char** argv)
     {
       const Row& r = rows[i];
       char line[512];
-      std::snprintf(line, sizeof line, "| %s | %s | %s | %s | %.4f | %.5f | %.4f | %.2f | %s |\n", r.mesh.c_str(),
-        r.mapper.c_str(), r.method.c_str(), r.stepFactor > 0.0 ? std::to_string(r.stepFactor).substr(0, 5).c_str() : "own",
-        r.seconds, r.rmse, r.maxAbs, r.psnr, front[i] ? "yes" : "");
+      const std::string step = r.mode == "exact" ? "none"
+        : r.stepFactor > 0.0                   ? std::to_string(r.stepFactor).substr(0, 5)
+                                               : "own";
+      char floatColumns[64] = "- | -";
+      if (r.rmseRgba >= 0.0)
+        std::snprintf(floatColumns, sizeof floatColumns, "%.2e | %.2e", r.rmseRgba, r.maxAbsRgba);
+      std::snprintf(line, sizeof line, "| %s | %s | %s | %s | %s | %.4f | %.5f | %.4f | %.2f | %s | %s |\n", r.mesh.c_str(),
+        r.mapper.c_str(), r.method.c_str(), r.mode.c_str(), step.c_str(),
+        r.seconds, r.rmse, r.maxAbs, r.psnr, front[i] ? "yes" : "", floatColumns);
       md << line;
-      csv << r.mesh << "," << r.mapper << "," << r.method << "," << r.stepFactor << "," << r.seconds << ","
-          << r.rmse << "," << r.maxAbs << "," << r.psnr << "\n";
+      csv << r.mesh << "," << r.mapper << "," << r.method << "," << r.mode << "," << r.stepFactor << "," << r.seconds << ","
+          << r.rmse << "," << r.maxAbs << "," << r.psnr << "," << r.rmseRgba << "," << r.maxAbsRgba << "\n";
     }
   }
   std::ofstream(o.out + "/accuracy.md") << md.str();

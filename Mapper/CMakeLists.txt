@@ -5,5 +5,6 @@ set(classes
   vtkSegmentQueryConversion)
 
 vtk_module_add_module(SQ::SegmentQueryVolumeMapper
-  CLASSES ${classes})
+  CLASSES ${classes}
+  PRIVATE_CLASSES vtkSegmentQueryImageDisplay)
 vtk_module_link(SQ::SegmentQueryVolumeMapper PUBLIC sq_core)

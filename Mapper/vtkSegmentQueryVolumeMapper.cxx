@@ -3,13 +3,13 @@
 #include "vtkCamera.h"
 #include "vtkCellArray.h"
 #include "vtkDataArray.h"
+#include "vtkFloatArray.h"
 #include "vtkImageData.h"
 #include "vtkLogger.h"
 #include "vtkMatrix4x4.h"
 #include "vtkObjectFactory.h"
 #include "vtkPointData.h"
 #include "vtkPoints.h"
-#include "vtkRayCastImageDisplayHelper.h"
 #include "vtkRenderWindow.h"
 #include "vtkRenderer.h"
 #include "vtkSmartPointer.h"
@@ -23,6 +23,7 @@
 #include "MeshGeometry.h"
 #include "RenderTypes.h"
 #include "vtkSegmentQueryConversion.h"
+#include "vtkSegmentQueryImageDisplay.h"
 
 #include <glm/ext/matrix_transform.hpp>
 
@@ -78,15 +79,17 @@ public:
   vtkMTimeType GeometryStamp = 0; // bumped on every geometry rebuild
 
   vtkSmartPointer<vtkImageData> QueryImage;
-  vtkSmartPointer<vtkRayCastImageDisplayHelper> DisplayHelper;
+  // The last frame's float image (GetLastImage builds its vtkImageData on request).
+  std::vector<glm::vec4> LastRgba;
+  int LastWidth = 0, LastHeight = 0;
+  vtkSmartPointer<vtkImageData> LastImage;
+  vtkSegmentQueryImageDisplay Display;
   std::vector<unsigned char> Image;
 };
 
 vtkSegmentQueryVolumeMapper::vtkSegmentQueryVolumeMapper()
   : Internals(new vtkInternals)
 {
-  this->Internals->DisplayHelper =
-    vtkSmartPointer<vtkRayCastImageDisplayHelper>::Take(vtkRayCastImageDisplayHelper::New());
 }
 
 vtkSegmentQueryVolumeMapper::~vtkSegmentQueryVolumeMapper()
@@ -102,6 +105,27 @@ double vtkSegmentQueryVolumeMapper::GetMeanCellSize()
 vtkImageData* vtkSegmentQueryVolumeMapper::GetQueryCountImage()
 {
   return this->Internals->QueryImage;
+}
+
+vtkImageData* vtkSegmentQueryVolumeMapper::GetLastImage()
+{
+  vtkInternals& in = *this->Internals;
+  if (in.LastRgba.empty())
+  {
+    return nullptr;
+  }
+  if (!in.LastImage)
+  {
+    vtkNew<vtkFloatArray> pixels;
+    pixels->SetName("RGBA");
+    pixels->SetNumberOfComponents(4);
+    pixels->SetNumberOfTuples(static_cast<vtkIdType>(in.LastRgba.size()));
+    std::copy_n(&in.LastRgba[0].x, 4 * in.LastRgba.size(), pixels->GetPointer(0));
+    in.LastImage = vtkSmartPointer<vtkImageData>::New();
+    in.LastImage->SetDimensions(in.LastWidth, in.LastHeight, 1);
+    in.LastImage->GetPointData()->SetScalars(pixels);
+  }
+  return in.LastImage;
 }
 
 std::string vtkSegmentQueryVolumeMapper::GetLastRenderStatisticsJSON()
@@ -167,7 +191,7 @@ void vtkSegmentQueryVolumeMapper::ReleaseGraphicsResources(vtkWindow* window)
   in.Property = nullptr;
   in.Image.clear();
   in.Image.shrink_to_fit();
-  in.DisplayHelper->ReleaseGraphicsResources(window);
+  in.Display.ReleaseGraphicsResources(window);
 }
 
 void vtkSegmentQueryVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
@@ -425,35 +449,24 @@ void vtkSegmentQueryVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
     sq::RenderResult result = in.Backend->render(request);
     in.Stats = result.stats;
 
-    int memorySize[2] = { 32, 32 };
-    while (memorySize[0] < width)
+    in.Image.resize(static_cast<std::size_t>(width) * height * 4);
+    for (std::size_t i = 0; i < result.rgba.size(); ++i)
     {
-      memorySize[0] *= 2;
-    }
-    while (memorySize[1] < height)
-    {
-      memorySize[1] *= 2;
-    }
-    in.Image.assign(static_cast<std::size_t>(memorySize[0]) * memorySize[1] * 4, 0);
-    for (int y = 0; y < height; ++y)
-    {
-      for (int x = 0; x < width; ++x)
+      for (int k = 0; k < 4; ++k)
       {
-        const glm::vec4& c = result.rgba[static_cast<std::size_t>(y) * width + x];
-        unsigned char* out = &in.Image[(static_cast<std::size_t>(y) * memorySize[0] + x) * 4];
-        for (int k = 0; k < 4; ++k)
-        {
-          out[k] = static_cast<unsigned char>(std::lround(255.0f * std::clamp(c[k], 0.0f, 1.0f)));
-        }
+        in.Image[4 * i + k] =
+          static_cast<unsigned char>(std::lround(255.0f * std::clamp(result.rgba[i][k], 0.0f, 1.0f)));
       }
     }
-    int viewportSize[2] = { width, height };
-    int inUseSize[2] = { width, height };
-    int origin[2] = { 0, 0 };
-    // Depth -1: the image goes over what is there; occlusion by opaque geometry is already in
-    // the rays' lengths.
-    in.DisplayHelper->RenderTexture(
-      vol, ren, memorySize, viewportSize, inUseSize, origin, -1.0f, in.Image.data());
+    if (!in.Display.Draw(ren, width, height, in.Image.data()))
+    {
+      fail("the render window has no OpenGL context to draw the volume into");
+      return;
+    }
+    in.LastRgba = std::move(result.rgba);
+    in.LastWidth = width;
+    in.LastHeight = height;
+    in.LastImage = nullptr;
 
     if (request.queryCounts)
     {

@@ -199,6 +199,11 @@ public:
   /// The last query-count image (RGB, unsigned char, one pixel per ray), or nullptr.
   vtkImageData* GetQueryCountImage();
 
+  /// The last computed image before it is drawn: premultiplied RGBA as floats ("RGBA", one pixel
+  /// per ray, bottom row first), or nullptr before the first frame. The window holds the same
+  /// image to 8 bits.
+  vtkImageData* GetLastImage();
+
   /// The last frame's statistics as JSON (keys of sq-render's stats file).
   std::string GetLastRenderStatisticsJSON();
 

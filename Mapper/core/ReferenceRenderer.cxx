@@ -8,6 +8,10 @@
 #include <glm/mat3x3.hpp>
 
 #include "CellGeometry.h"
+#include "PreIntegration.h"
+
+#include <atomic>
+#include <thread>
 
 namespace sq
 {
@@ -85,6 +89,52 @@ public:
   const glm::dvec3& lower() const { return lower_; }
   const glm::dvec3& upper() const { return upper_; }
   double tolerance() const { return tolerance_; }
+
+  /// Every cell listed in a bin that the segment [t0, t1] of `ray` passes through (a 3D DDA
+  /// over the bins, Amanatides and Woo 1987; each cell once, in no particular order). A cell
+  /// the segment meets has a point of it in its bounding box, so in that point's bin.
+  void cellsAlong(const Ray& ray, double t0, double t1, std::vector<std::int32_t>& cells,
+    std::vector<std::uint32_t>& stamp, std::uint32_t mark) const
+  {
+    cells.clear();
+    if (cellsOfBin_.empty() || !(t1 >= t0))
+      return;
+    int b[3], stepOf[3];
+    double tNext[3], tDelta[3];
+    binRange(ray.origin + t0 * ray.direction, b);
+    for (int a = 0; a < 3; ++a)
+    {
+      const double d = ray.direction[a];
+      const double side = 1.0 / binScale_[a];
+      stepOf[a] = d > 0.0 ? 1 : d < 0.0 ? -1 : 0;
+      if (stepOf[a] == 0)
+      {
+        tNext[a] = tDelta[a] = std::numeric_limits<double>::max();
+        continue;
+      }
+      const double boundary = lower_[a] + (b[a] + (stepOf[a] > 0 ? 1 : 0)) * side;
+      tNext[a] = (boundary - ray.origin[a]) / d;
+      tDelta[a] = side / std::abs(d);
+    }
+    while (true)
+    {
+      for (std::int32_t c : cellsOfBin_[index(b[0], b[1], b[2])])
+      {
+        if (stamp[c] != mark)
+        {
+          stamp[c] = mark;
+          cells.push_back(c);
+        }
+      }
+      const int a = tNext[0] < tNext[1] ? (tNext[0] < tNext[2] ? 0 : 2) : (tNext[1] < tNext[2] ? 1 : 2);
+      if (tNext[a] > t1)
+        break;
+      b[a] += stepOf[a];
+      if (b[a] < 0 || b[a] >= bins_[a])
+        break;
+      tNext[a] += tDelta[a];
+    }
+  }
 
   /// The cell holding `p` (the one `p` lies deepest in where several touch it) and the
   /// interpolation weights at `p`; -1 outside every cell.
@@ -351,6 +401,227 @@ ReferenceImage renderReference(const Mesh& mesh, const ScalarField& field,
       image.rgba[static_cast<std::size_t>(y) * image.width + x] = color;
     }
   }
+  return image;
+}
+
+namespace
+{
+
+// Where the ray is inside cell `c`, by clipping with the planes of its faces (a quad's plane:
+// Newell's normal through its centroid), oriented outward by the cell's signed volume.
+bool clipToCell(const Mesh& mesh, std::int32_t c, const Ray& ray, double& t0, double& t1)
+{
+  const CellShape shape = mesh.cellShapes[c];
+  glm::dvec3 v[8];
+  const std::int32_t* ids = mesh.cellVertices(c);
+  for (int k = 0; k < vertexCount(shape); ++k)
+    v[k] = mesh.points[ids[k]];
+  const double orientation = signedCellVolume(shape, v) > 0.0 ? 1.0 : -1.0;
+  const CellFaceTable& table = cellFaceTable(shape);
+  t0 = -std::numeric_limits<double>::max();
+  t1 = std::numeric_limits<double>::max();
+  for (int f = 0; f < table.faceCount; ++f)
+  {
+    const int n = table.faceSize[f];
+    glm::dvec3 normal(0.0), centroid(0.0);
+    for (int k = 0; k < n; ++k)
+    {
+      const glm::dvec3& a = v[table.faces[f][k]];
+      const glm::dvec3& b = v[table.faces[f][(k + 1) % n]];
+      normal += glm::dvec3((a.y - b.y) * (a.z + b.z), (a.z - b.z) * (a.x + b.x), (a.x - b.x) * (a.y + b.y));
+      centroid += a / static_cast<double>(n);
+    }
+    normal *= orientation;
+    const double along = glm::dot(normal, ray.direction);
+    const double offset = glm::dot(normal, ray.origin - centroid); // > 0: outside this plane
+    if (along == 0.0)
+    {
+      if (offset > 0.0)
+        return false;
+      continue;
+    }
+    const double t = -offset / along;
+    if (along > 0.0)
+      t1 = std::min(t1, t);
+    else
+      t0 = std::max(t0, t);
+  }
+  return t0 < t1;
+}
+
+// The cell's scalar at p in double: barycentric in tetrahedra, the inverse map elsewhere.
+double scalarInCell(const Mesh& mesh, const ScalarField& field, std::int32_t c, const glm::dvec3& p)
+{
+  if (field.centering == ScalarCentering::Cell)
+    return field.values[c];
+  const CellShape shape = mesh.cellShapes[c];
+  glm::dvec3 v[8];
+  const std::int32_t* ids = mesh.cellVertices(c);
+  for (int k = 0; k < vertexCount(shape); ++k)
+    v[k] = mesh.points[ids[k]];
+  double w[8];
+  if (shape == CellShape::Tetrahedron)
+  {
+    const glm::dvec3 rst = glm::inverse(glm::dmat3(v[1] - v[0], v[2] - v[0], v[3] - v[0])) * (p - v[0]);
+    w[0] = 1.0 - rst.x - rst.y - rst.z;
+    w[1] = rst.x;
+    w[2] = rst.y;
+    w[3] = rst.z;
+  }
+  else
+  {
+    shapeFunctions(shape, parametricCoordinates(shape, v, p, parametricCenter(shape)).pcoords, w);
+  }
+  double value = 0.0;
+  for (int k = 0; k < vertexCount(shape); ++k)
+    value += w[k] * static_cast<double>(field.values[ids[k]]);
+  return value;
+}
+
+// Composites, front to back in double, the stretch of length `length` along which the scalar
+// goes linearly from s0 to s1: one linear piece per table interval crossed.
+void integrateLinearStretch(const TransferFunction& tf, double s0, double s1, double length, glm::dvec4& color)
+{
+  const int last = static_cast<int>(tf.table.size()) - 1;
+  const double span = tf.rangeMax - tf.rangeMin;
+  const double scale = span > 0.0 ? last / span : 0.0;
+  const double x0 = std::clamp((s0 - tf.rangeMin) * scale, 0.0, static_cast<double>(last));
+  const double x1 = std::clamp((s1 - tf.rangeMin) * scale, 0.0, static_cast<double>(last));
+  auto at = [&](double x) {
+    const int i = std::min(static_cast<int>(x), last - 1);
+    const glm::dvec4 a(tf.table[i]), b(tf.table[i + 1]);
+    const glm::dvec4 e = a + (x - i) * (b - a);
+    return glm::dvec4(glm::dvec3(e), e.a / tf.unitDistance);
+  };
+  auto piece = [&](double xa, double xb, double l) {
+    const glm::dvec4 va = at(xa), vb = at(xb);
+    const double a = va.w * l, b = vb.w * l;
+    const double transparency = std::exp(-0.5 * (a + b));
+    const glm::dvec3 emission =
+      glm::dvec3(va) - glm::dvec3(vb) * transparency + (glm::dvec3(vb) - glm::dvec3(va)) * preIntegralM(a, b);
+    const double remaining = 1.0 - color.a;
+    color += glm::dvec4(remaining * emission, remaining * (1.0 - transparency));
+  };
+  if (x0 == x1)
+  {
+    piece(x0, x1, length);
+    return;
+  }
+  // Breakpoints: the whole table coordinates strictly between x0 and x1.
+  const double step = x1 > x0 ? 1.0 : -1.0;
+  double xa = x0;
+  double next = x1 > x0 ? std::floor(x0) + 1.0 : std::ceil(x0) - 1.0;
+  while (true)
+  {
+    const bool final = x1 > x0 ? next >= x1 : next <= x1;
+    const double xb = final ? x1 : next;
+    piece(xa, xb, length * (xb - xa) / (x1 - x0));
+    if (final)
+      return;
+    xa = xb;
+    next += step;
+  }
+}
+
+} // namespace
+
+ReferenceImage renderExactReference(const Mesh& mesh, const ScalarField& field,
+  const TransferFunction& transferFunction, const RenderRequest& request)
+{
+  ReferenceImage image;
+  image.width = request.camera.width;
+  image.height = request.camera.height;
+  image.rgba.assign(static_cast<std::size_t>(image.width) * image.height, glm::dvec4(0.0));
+  image.ambiguity.assign(image.rgba.size(), 0.0);
+  const CellLocator locator(mesh);
+  constexpr int CurvedPieces = 32;
+  std::atomic<int> nextRow{ 0 };
+  std::atomic<std::uint64_t> segments{ 0 };
+  auto work = [&]() {
+    std::vector<std::int32_t> candidates;
+    std::vector<std::uint32_t> stamp(mesh.cellCount(), 0);
+    std::uint32_t mark = 0;
+    struct Stretch
+    {
+      double t0, t1;
+      std::int32_t cell;
+    };
+    std::vector<Stretch> stretches;
+    std::uint64_t count = 0;
+    for (int y = nextRow++; y < image.height; y = nextRow++)
+    {
+      for (int x = 0; x < image.width; ++x)
+      {
+        const Ray ray = request.camera.pixelRay(x, y);
+        const glm::dvec3 lower = locator.lower(), upper = locator.upper();
+        double tEnter = 0.0, tExit = ray.farDistance;
+        for (int a = 0; a < 3 && tEnter <= tExit; ++a)
+        {
+          if (ray.direction[a] == 0.0)
+          {
+            if (ray.origin[a] < lower[a] || ray.origin[a] > upper[a])
+              tExit = -1.0;
+            continue;
+          }
+          double t0 = (lower[a] - ray.origin[a]) / ray.direction[a];
+          double t1 = (upper[a] - ray.origin[a]) / ray.direction[a];
+          if (t0 > t1)
+            std::swap(t0, t1);
+          tEnter = std::max(tEnter, t0);
+          tExit = std::min(tExit, t1);
+        }
+        if (!(tEnter <= tExit))
+          continue;
+        locator.cellsAlong(ray, tEnter, tExit, candidates, stamp, ++mark);
+        stretches.clear();
+        for (std::int32_t c : candidates)
+        {
+          double t0, t1;
+          if (clipToCell(mesh, c, ray, t0, t1))
+          {
+            t0 = std::max(t0, tEnter);
+            t1 = std::min(t1, tExit);
+            if (t1 > t0)
+              stretches.push_back({ t0, t1, c });
+          }
+        }
+        std::sort(stretches.begin(), stretches.end(), [](const Stretch& a, const Stretch& b) { return a.t0 < b.t0; });
+        glm::dvec4 color(0.0);
+        double reached = tEnter; // overlapping cells (folds) are counted once
+        for (const Stretch& s : stretches)
+        {
+          const double from = std::max(s.t0, reached);
+          if (!(s.t1 > from))
+            continue;
+          ++count;
+          const int pieces = field.centering == ScalarCentering::Point && mesh.cellShapes[s.cell] != CellShape::Tetrahedron
+            ? CurvedPieces : 1;
+          double ta = from;
+          double va = scalarInCell(mesh, field, s.cell, ray.origin + ta * ray.direction);
+          for (int i = 1; i <= pieces; ++i)
+          {
+            const double tb = from + (s.t1 - from) * i / pieces;
+            const double vb = scalarInCell(mesh, field, s.cell, ray.origin + tb * ray.direction);
+            if (std::isfinite(va) && std::isfinite(vb)) // NaN scalars are transparent
+              integrateLinearStretch(transferFunction, va, vb, tb - ta, color);
+            ta = tb;
+            va = vb;
+          }
+          reached = s.t1;
+        }
+        image.rgba[static_cast<std::size_t>(y) * image.width + x] = color;
+      }
+    }
+    segments += count;
+  };
+  std::vector<std::thread> workers;
+  const unsigned threads = std::max(1u, std::thread::hardware_concurrency());
+  for (unsigned i = 1; i < threads; ++i)
+    workers.emplace_back(work);
+  work();
+  for (std::thread& t : workers)
+    t.join();
+  image.samples = segments;
   return image;
 }
 

@@ -45,6 +45,19 @@ struct ReferenceImage
 ReferenceImage renderReference(const Mesh& mesh, const ScalarField& field,
   const TransferFunction& transferFunction, const RenderRequest& request);
 
+/// The exact reference: every cell's segment along each pixel ray, found by clipping the ray
+/// with the planes of the cell's faces (exact for cells with planar faces: every tetrahedron),
+/// integrated in double in closed form through the transfer function's table as piecewise
+/// linear: one piece per table interval crossed, transparency exp(-(tau0 + tau1) l / 2) and
+/// emission c0 - c1 T + (c1 - c0) M (PreIntegration.h's formula, here with M by double
+/// quadrature, no table, no float, no merged knots). The scalar is linear along a tetrahedron's
+/// segment; other shapes' segments are cut into 32 pieces, the scalar at their ends from the
+/// cell's own map in double. The cells near a ray come from a bin grid over the cells' bounding
+/// boxes, as renderReference's; no face set, no ray-tracing structure, no traversal. The whole
+/// integral (early termination ignored); `request.step` is not used. Rows in parallel.
+ReferenceImage renderExactReference(const Mesh& mesh, const ScalarField& field,
+  const TransferFunction& transferFunction, const RenderRequest& request);
+
 /// Differences between a backend's image and another image over all RGBA channels.
 struct RgbaDifference
 {

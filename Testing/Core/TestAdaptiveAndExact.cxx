@@ -10,6 +10,7 @@
 #include "Macrocells.h"
 #include "MeshGeometry.h"
 #include "PreIntegration.h"
+#include "ReferenceRenderer.h"
 #include "TestMeshes.h"
 
 namespace
@@ -370,6 +371,16 @@ TEST(ExactIntegration, MatchesQuadratureOfTheTransferFunctionAlongLinearSegments
             worstSampled = std::max(worstSampled, std::abs(sampled.rgba[i][k] - expected[k]));
           }
         EXPECT_LT(worstExact, 2e-4);
+        // The double-precision exact reference agrees with the quadrature to the quadrature's
+        // precision: Simpson's rule meets the transfer function's 255 kinks between its nodes,
+        // each costing ~h^2 of the slope change (h = 5e-5): 1e-8 measured, 1e-7 allowed.
+        if (kind == sq::BackendKind::Embree)
+        {
+          const sq::ReferenceImage reference = sq::renderExactReference(geometry->mesh, *field, tf, request);
+          for (const glm::dvec4& pixel : reference.rgba)
+            for (int k = 0; k < 4; ++k)
+              ASSERT_NEAR(pixel[k], expected[k], 1e-7);
+        }
         // The point of it: exact beats 32 samples through the box by a wide margin.
         EXPECT_LT(worstExact * 10.0, worstSampled);
         EXPECT_EQ(exact.stats.integration, "exact");
@@ -426,6 +437,49 @@ TEST(ExactIntegration, CellDataSlabsCompositeExactly)
       for (int k = 0; k < 4; ++k)
         ASSERT_NEAR(pixel[k], expected[k], 1e-5); // constant pieces: M is not used; float only
   }
+}
+
+// On meshes of every shape, seen obliquely (segments of every length, through edges and
+// vertices), the fast exact integration against the double-precision exact reference.
+// Tolerances: tetrahedra, the M table's error over pieces of depth below 1 (5.3e-6 each, a few
+// hundred pieces: 2e-4 with margin) and float; mixed cells add the difference between our
+// curved-cell pieces (scalar within 1e-3 of the range of piecewise linear) and the
+// reference's 32 pieces: the opacity of 1e-3 of the range over a ray, 2e-3.
+TEST(ExactIntegration, MatchesTheExactReferenceOnMixedAndTetrahedralMeshes)
+{
+  for (sq::BackendKind kind : backendsHere())
+    for (bool mixed : { false, true })
+    {
+      SCOPED_TRACE(std::string(sq::backendKindName(kind)) + (mixed ? " mixed" : " tetrahedra"));
+      auto backend = makeBackend(kind);
+      if (!backend)
+        return;
+      sq::Mesh mesh = mixed ? sqtest::mixedCells(3) : sqtest::boxOfTetrahedra(6, glm::dvec3(0), glm::dvec3(1));
+      auto field = std::make_shared<sq::ScalarField>();
+      field->setValues(sq::ScalarCentering::Point,
+        sqtest::pointField(mesh, [](const glm::dvec3& p) { return std::sin(2.0 * p.x) + p.y * p.z; }));
+      auto geometry = sq::MeshGeometry::build(std::move(mesh));
+      backend->setGeometry(geometry);
+      backend->setScalars(field);
+      sq::TransferFunction tf = sq::TransferFunction::ramp(field->rangeMin, field->rangeMax,
+        glm::vec3(0.1f, 0.2f, 0.9f), glm::vec3(0.9f, 0.3f, 0.1f), 0.05f, 0.9f);
+      tf.unitDistance = 0.5;
+      backend->setTransferFunction(tf);
+      sq::RenderRequest request;
+      const glm::dvec3 centre = 0.5 * (geometry->boundsLower + geometry->boundsUpper);
+      const double radius = 0.5 * glm::length(geometry->boundsUpper - geometry->boundsLower);
+      request.camera = sq::Camera::lookAt(centre + radius * glm::dvec3(1.2, -2.1, 1.4), centre,
+        glm::dvec3(0, 0, 1), 30.0, 0.0, 0.1 * radius, 10.0 * radius, 40, 40);
+      request.step = 0.1;
+      request.earlyTerminationOpacity = 1.0f;
+      request.integration = sq::Integration::Exact;
+      const sq::RenderResult exact = backend->render(request);
+      const sq::ReferenceImage reference = sq::renderExactReference(geometry->mesh, *field, tf, request);
+      const sq::RgbaDifference d = sq::compareRgba(exact.rgba, reference.rgba, 0.0);
+      EXPECT_LT(d.maxAbs, mixed ? 2e-3 : 2e-4);
+      EXPECT_EQ(d.nonFinite, 0u);
+      EXPECT_EQ(exact.stats.lostRays, 0u);
+    }
 }
 
 TEST(ExactIntegration, IsRefusedWherePointQueryOrAdaptiveSamplingIsAsked)
