@@ -101,7 +101,8 @@ effects: the time of each optional effect off and on, by both methods (ours, Emb
 step): cell data instead of point data (the point array averaged to cells); opaque geometry in
 the scene (a box through the volume: the depth buffer is read and rays stop at it); the same
 geometry with IntermixIntersectingGeometry off (no depth read: the volume's own cost must be
-that of the empty scene). Writes DIR/effects.md and the markdown to stdout.
+that of the empty scene); adaptive sampling with the default step as its minimum; exact
+integration (segment query only). Writes DIR/effects.md and the markdown to stdout.
 Exit 0 done, 1 bad arguments, 2 a mesh could not be read or rendered.
 )";
 
@@ -532,11 +533,17 @@ int effects(const Options& o)
     const char* effect;
     const char* state;
     bool cellData, geometry, intermix;
+    int sampling = vtkSegmentQueryVolumeMapper::FIXED_SAMPLING;
+    int integration = vtkSegmentQueryVolumeMapper::SAMPLED_INTEGRATION;
   };
-  const Setting settings[] = { { "none (point data, no geometry)", "-", false, false, true },
+  const Setting settings[] = { { "none (point data, no geometry, fixed step)", "-", false, false, true },
     { "cell data", "on", true, false, true },
     { "opaque geometry, depth read", "on", false, true, true },
-    { "opaque geometry, IntermixIntersectingGeometry off", "on, depth not read", false, true, false } };
+    { "opaque geometry, IntermixIntersectingGeometry off", "on, depth not read", false, true, false },
+    { "adaptive sampling (minimum step = the fixed step)", "on", false, false, true,
+      vtkSegmentQueryVolumeMapper::ADAPTIVE_SAMPLING },
+    { "exact integration", "on", false, false, true, vtkSegmentQueryVolumeMapper::FIXED_SAMPLING,
+      vtkSegmentQueryVolumeMapper::EXACT_INTEGRATION } };
   std::ostringstream md;
   md << "| mesh | effect | state | method | mapper seconds (last frame) | frame seconds (median) | queries per ray | frame ratio to none |\n"
      << "|---|---|---|---|---|---|---|---|\n";
@@ -548,6 +555,10 @@ int effects(const Options& o)
     double baseline = 0.0;
     for (const Setting& s : settings)
     {
+      if (s.integration == vtkSegmentQueryVolumeMapper::EXACT_INTEGRATION && std::string(method) == "point")
+        continue; // exact integration is segment query's
+      ours->SetSampling(s.sampling);
+      ours->SetIntegration(s.integration);
       std::cerr << "sq-bench: " << name << ": " << method << " query, " << s.effect << "\n";
       ours->SetScalarMode(s.cellData ? VTK_SCALAR_MODE_USE_CELL_FIELD_DATA : VTK_SCALAR_MODE_USE_POINT_FIELD_DATA);
       ours->SetIntermixIntersectingGeometry(s.intermix);

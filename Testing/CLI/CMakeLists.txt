@@ -39,33 +39,62 @@ if(SQ_ENABLE_VULKAN)
     PROPERTIES ENVIRONMENT "VK_DRIVER_FILES=${CMAKE_CURRENT_BINARY_DIR}/no_such_icd.json;VK_ICD_FILENAMES=${CMAKE_CURRENT_BINARY_DIR}/no_such_icd.json")
 endif()
 
-add_test(NAME cli.error.missing_file
-  COMMAND ${CMAKE_COMMAND} -D SQ_RENDER=$<TARGET_FILE:sq-render>
-    -D INPUT=${sq_cli_out}/no_such_mesh.vtu -D OUTPUT_DIR=${sq_cli_out} -D EXPECT_EXIT=2
-    -D EXPECT_MESSAGE=no_such_mesh.vtu -P ${sq_cli_script})
+# sq_add_render_test(NAME INPUT EXIT [MESSAGE text] [ARGS "more arguments"] [TRUNCATE bytes]
+#   [BACKEND name] [STAT key=value] [OUTPUT_DIR dir]): RunSqRender.cmake with these.
+function(sq_add_render_test name input exit)
+  cmake_parse_arguments(PARSE_ARGV 3 arg "" "MESSAGE;ARGS;TRUNCATE;BACKEND;STAT;OUTPUT_DIR" "")
+  if(NOT DEFINED arg_OUTPUT_DIR)
+    set(arg_OUTPUT_DIR ${sq_cli_out})
+  endif()
+  file(MAKE_DIRECTORY "${arg_OUTPUT_DIR}")
+  set(defines -D SQ_RENDER=$<TARGET_FILE:sq-render> -D INPUT=${input} -D OUTPUT_DIR=${arg_OUTPUT_DIR}
+    -D EXPECT_EXIT=${exit})
+  if(DEFINED arg_MESSAGE)
+    list(APPEND defines -D EXPECT_MESSAGE=${arg_MESSAGE})
+  endif()
+  if(DEFINED arg_ARGS)
+    list(APPEND defines "-D EXTRA_ARGS=${arg_ARGS}")
+  endif()
+  if(DEFINED arg_TRUNCATE)
+    list(APPEND defines -D TRUNCATE_TO=${arg_TRUNCATE})
+  endif()
+  if(DEFINED arg_BACKEND)
+    list(APPEND defines -D EXPECT_BACKEND=${arg_BACKEND})
+  endif()
+  if(DEFINED arg_STAT)
+    list(APPEND defines -D EXPECT_STAT=${arg_STAT})
+  endif()
+  add_test(NAME ${name} COMMAND ${CMAKE_COMMAND} ${defines} -P ${sq_cli_script})
+endfunction()
+
+set(sq_tet_mesh ${PROJECT_SOURCE_DIR}/Data/tetraMesh.vtk)
+sq_add_render_test(cli.error.missing_file ${sq_cli_out}/no_such_mesh.vtu 2 MESSAGE no_such_mesh.vtu)
 foreach(mesh bluntfin_tet.vtu hexa.vtk)
-  add_test(NAME cli.error.truncated_${mesh}
-    COMMAND ${CMAKE_COMMAND} -D SQ_RENDER=$<TARGET_FILE:sq-render>
-      -D INPUT=${PROJECT_SOURCE_DIR}/Data/${mesh} -D OUTPUT_DIR=${sq_cli_out} -D TRUNCATE_TO=3000
-      -D EXPECT_EXIT=2 -D EXPECT_MESSAGE=truncated_${mesh} -P ${sq_cli_script})
+  sq_add_render_test(cli.error.truncated_${mesh} ${PROJECT_SOURCE_DIR}/Data/${mesh} 2
+    TRUNCATE 3000 MESSAGE truncated_${mesh})
 endforeach()
-add_test(NAME cli.error.unknown_array
-  COMMAND ${CMAKE_COMMAND} -D SQ_RENDER=$<TARGET_FILE:sq-render>
-    -D INPUT=${PROJECT_SOURCE_DIR}/Data/hexa.vtk -D OUTPUT_DIR=${sq_cli_out} -D EXPECT_EXIT=2
-    "-D EXTRA_ARGS=--array NoSuchArray" -D EXPECT_MESSAGE=NoSuchArray -P ${sq_cli_script})
+sq_add_render_test(cli.error.unknown_array ${PROJECT_SOURCE_DIR}/Data/hexa.vtk 2
+  ARGS "--array NoSuchArray" MESSAGE NoSuchArray)
 # Bad command lines: exit code 1 and a message naming the problem.
-add_test(NAME cli.error.zero_opacity
-  COMMAND ${CMAKE_COMMAND} -D SQ_RENDER=$<TARGET_FILE:sq-render>
-    -D INPUT=${PROJECT_SOURCE_DIR}/Data/tetraMesh.vtk -D OUTPUT_DIR=${sq_cli_out} -D EXPECT_EXIT=1
-    "-D EXTRA_ARGS=--opacity 0" -D EXPECT_MESSAGE=transparent -P ${sq_cli_script})
-add_test(NAME cli.error.huge_image
-  COMMAND ${CMAKE_COMMAND} -D SQ_RENDER=$<TARGET_FILE:sq-render>
-    -D INPUT=${PROJECT_SOURCE_DIR}/Data/tetraMesh.vtk -D OUTPUT_DIR=${sq_cli_out} -D EXPECT_EXIT=1
-    "-D EXTRA_ARGS=--size 100000x100000" -D EXPECT_MESSAGE=16384 -P ${sq_cli_script})
-add_test(NAME cli.error.empty_image
-  COMMAND ${CMAKE_COMMAND} -D SQ_RENDER=$<TARGET_FILE:sq-render>
-    -D INPUT=${PROJECT_SOURCE_DIR}/Data/tetraMesh.vtk -D OUTPUT_DIR=${sq_cli_out} -D EXPECT_EXIT=1
-    "-D EXTRA_ARGS=--size 0x64" -D EXPECT_MESSAGE=--size -P ${sq_cli_script})
+sq_add_render_test(cli.error.zero_opacity ${sq_tet_mesh} 1 ARGS "--opacity 0" MESSAGE transparent)
+sq_add_render_test(cli.error.huge_image ${sq_tet_mesh} 1 ARGS "--size 100000x100000" MESSAGE 16384)
+sq_add_render_test(cli.error.empty_image ${sq_tet_mesh} 1 ARGS "--size 0x64" MESSAGE --size)
+sq_add_render_test(cli.error.exact_with_point_query ${sq_tet_mesh} 1
+  ARGS "--integration exact --method point" MESSAGE "needs --method segment")
+sq_add_render_test(cli.error.min_step_with_step ${sq_tet_mesh} 1
+  ARGS "--min-step 0.25 --step 0.1" MESSAGE "exclude each other")
+sq_add_render_test(cli.error.unknown_integration ${sq_tet_mesh} 1
+  ARGS "--integration analytic" MESSAGE "sampled or exact")
+# Adaptive sampling and exact integration from the command line, both backends: zero lost rays
+# and NaN pixels, the stats name the mode.
+foreach(backend IN LISTS sq_cli_backends)
+  sq_add_render_test(cli.render.${backend}.adaptive.bluntfin_tet.vtu ${PROJECT_SOURCE_DIR}/Data/bluntfin_tet.vtu 0
+    ARGS "--min-step 0.25 --backend ${backend}" BACKEND ${backend} STAT sampling=adaptive
+    OUTPUT_DIR ${sq_cli_out}/${backend}_adaptive)
+  sq_add_render_test(cli.render.${backend}.exact.can.vtu ${PROJECT_SOURCE_DIR}/Data/can.vtu 0
+    ARGS "--integration exact --backend ${backend}" BACKEND ${backend} STAT integration=exact
+    OUTPUT_DIR ${sq_cli_out}/${backend}_exact)
+endforeach()
 
 # sq-bench accuracy end to end on a small mesh (RunSqBench.cmake says what is checked).
 add_test(NAME cli.bench.accuracy
@@ -76,3 +105,7 @@ add_test(NAME cli.bench.effects
   COMMAND ${CMAKE_COMMAND} -D SQ_BENCH=$<TARGET_FILE:sq-bench>
     -D INPUT=${PROJECT_SOURCE_DIR}/Data/Tetrahedron.vtu -D OUTPUT_DIR=${sq_cli_out}/bench_effects
     -P ${CMAKE_CURRENT_SOURCE_DIR}/RunSqBenchEffects.cmake)
+add_test(NAME cli.bench.paper_table
+  COMMAND ${CMAKE_COMMAND} -D SQ_BENCH=$<TARGET_FILE:sq-bench>
+    -D INPUT=${PROJECT_SOURCE_DIR}/Data/tetraMesh.vtk -D OUTPUT_DIR=${sq_cli_out}/bench_paper_table
+    "-D BACKENDS=${sq_cli_backends}" -P ${CMAKE_CURRENT_SOURCE_DIR}/RunSqBenchPaperTable.cmake)

@@ -3,6 +3,7 @@
 # -D SQ_RENDER=<exe> -D INPUT=<file> -D OUTPUT_DIR=<dir> -D EXPECT_EXIT=<code>
 #   [-D TRUNCATE_TO=<bytes>: render a copy of INPUT cut to this many bytes]
 #   [-D EXTRA_ARGS=<more sq-render arguments, space-separated>]  [-D EXPECT_MESSAGE=<text the error must contain>]
+#   [-D EXPECT_BACKEND=<backend>]  [-D EXPECT_STAT=<key>=<value>: a string the stats must hold]
 cmake_minimum_required(VERSION 3.19) # string(JSON)
 
 get_filename_component(name "${INPUT}" NAME)
@@ -39,6 +40,15 @@ if(EXPECT_EXIT EQUAL 0)
     string(JSON backend GET "${json}" backend)
     if(NOT backend STREQUAL "${EXPECT_BACKEND}")
       message(FATAL_ERROR "sq-render ${name}: backend ${backend}, expected ${EXPECT_BACKEND}")
+    endif()
+  endif()
+  if(DEFINED EXPECT_STAT)
+    string(REPLACE "=" ";" pair "${EXPECT_STAT}")
+    list(GET pair 0 key)
+    list(GET pair 1 expected)
+    string(JSON value GET "${json}" ${key})
+    if(NOT value STREQUAL "${expected}")
+      message(FATAL_ERROR "sq-render ${name}: ${key} is '${value}', expected '${expected}'\n${json}")
     endif()
   endif()
   string(JSON rays GET "${json}" rays)

@@ -560,3 +560,81 @@ TEST(Mapper, DegenerateFieldsAndTransferFunctionsRenderWhatTheyMean)
 }
 
 } // namespace
+
+namespace
+{
+
+// The window shows the mapper's computed image pixel for pixel: over a black background, each
+// pixel's RGB is the float image's premultiplied RGB rounded to 8 bits (one rounding into the
+// texture: at most half a step, 1/255 allowed for the framebuffer's own). VTK's display helper
+// resampled by (W - 1) / W and was off by up to 0.25 at edges.
+TEST(Mapper, TheWindowShowsTheComputedImagePixelForPixel)
+{
+  vtkNew<vtkSegmentQueryVolumeMapper> mapper;
+  mapper->SetInputData(smallGrid());
+  sqtest::VolumeScene scene;
+  const double range[2] = { 0.0, 5.0 };
+  scene.setUp(mapper, range, 0.5, 97, 61, 20.0, 10.0);
+  const std::vector<unsigned char> pixels = scene.renderPixels();
+  vtkImageData* image = mapper->GetLastImage();
+  ASSERT_TRUE(image);
+  ASSERT_EQ(image->GetDimensions()[0], 97);
+  ASSERT_EQ(image->GetDimensions()[1], 61);
+  vtkDataArray* rgba = image->GetPointData()->GetScalars();
+  int worst = 0, lit = 0;
+  for (vtkIdType i = 0; i < 97 * 61; ++i)
+  {
+    for (int k = 0; k < 3; ++k)
+    {
+      const int expected = static_cast<int>(std::lround(255.0 * std::clamp(rgba->GetComponent(i, k), 0.0, 1.0)));
+      worst = std::max(worst, std::abs(expected - int(pixels[3 * i + k])));
+    }
+    lit += rgba->GetComponent(i, 3) > 0.05 ? 1 : 0;
+  }
+  EXPECT_LE(worst, 1);
+  EXPECT_GT(lit, 500); // the volume covers a good part of the image
+}
+
+// Adaptive sampling and exact integration through the mapper: the options reach the core
+// (statistics say so), a new transfer function renews the macrocells and not the face structure,
+// and exact integration with point query is refused with a message.
+TEST(Mapper, AdaptiveSamplingAndExactIntegrationOptions)
+{
+  vtkNew<vtkSegmentQueryVolumeMapper> mapper;
+  // x^3 over the unit box: the opacity ramp's spread differs from macrocell to macrocell.
+  mapper->SetInputData(sqtest::toVtkGrid(sqtest::boxOfTetrahedra(12, glm::dvec3(0), glm::dvec3(1)),
+    [](const glm::dvec3& p) { return p.x * p.x * p.x; }));
+  sqtest::VolumeScene scene;
+  const double range[2] = { 0.0, 1.0 };
+  scene.setUp(mapper, range, 0.3, 64, 64, 20.0, 10.0);
+  const std::vector<unsigned char> fixed = scene.renderPixels();
+  const std::uint64_t fixedSamples = mapper->GetLastRenderStatistics().samplesTotal;
+
+  mapper->SetSamplingToAdaptive();
+  const std::vector<unsigned char> adaptive = scene.renderPixels();
+  EXPECT_EQ(mapper->GetLastRenderStatistics().sampling, "adaptive");
+  EXPECT_LT(mapper->GetLastRenderStatistics().samplesTotal, fixedSamples);
+  // The default ramp starts transparent: some space is skipped, the rest coarsened where the
+  // opacity varies less; the image stays close to the fixed one (within a few 8-bit steps on
+  // average; the sampling error of strides up to 8 steps).
+  EXPECT_LT(sqtest::compareImages(fixed, adaptive, 0).mean, 3.0);
+  scene.property->GetScalarOpacity()->AddPoint(0.5, 0.9);
+  const std::vector<unsigned char> newTransfer = scene.renderPixels();
+  EXPECT_EQ(mapper->GetGeometryBuildCount(), 1);
+  EXPECT_GT(sqtest::compareImages(adaptive, newTransfer, 0).mean, 0.1);
+
+  mapper->SetSamplingToFixed();
+  mapper->SetIntegrationToExact();
+  scene.renderPixels();
+  EXPECT_STREQ(mapper->GetLastErrorMessage(), "");
+  EXPECT_EQ(mapper->GetLastRenderStatistics().integration, "exact");
+
+  mapper->SetTraversalMethodToPointQuery();
+  scene.renderPixels();
+  EXPECT_NE(std::string(mapper->GetLastErrorMessage()).find("needs segment query"), std::string::npos);
+  mapper->SetIntegrationToSampled();
+  scene.renderPixels();
+  EXPECT_STREQ(mapper->GetLastErrorMessage(), "");
+}
+
+} // namespace
