@@ -150,7 +150,8 @@ std::string paperTableMarkdown(const std::vector<PaperTableRow>& rows)
   while (i < rows.size())
   {
     std::size_t end = i;
-    while (end < rows.size() && rows[end].mesh == rows[i].mesh && rows[end].backend == rows[i].backend)
+    while (end < rows.size() && rows[end].mesh == rows[i].mesh && rows[end].backend == rows[i].backend &&
+      rows[end].centering == rows[i].centering)
       ++end;
     const PaperTableRow& first = rows[i];
     md << "**" << first.mesh << "** (" << first.cells << " cells, " << first.centering << "), "

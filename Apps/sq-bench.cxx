@@ -738,6 +738,33 @@ int main(int argc, char** argv)
           << r.rmse << "," << r.maxAbs << "," << r.psnr << "," << r.rmseRgba << "," << r.maxAbsRgba << "\n";
     }
   }
+  // Ours against each of VTK's mappers at equal or lower error (window RGB RMSE, the measure
+  // all share): the fastest of our rows that is at least as accurate.
+  md << "\n| mesh | VTK mapper | its seconds | its RMSE | fastest of ours at equal or lower RMSE | our seconds | our RMSE | speed-up |\n"
+     << "|---|---|---|---|---|---|---|---|\n";
+  for (const Row& v : all)
+  {
+    if (v.mapper == "ours")
+      continue;
+    const Row* best = nullptr;
+    for (const Row& r : all)
+      if (r.mapper == "ours" && r.mesh == v.mesh && r.rmse <= v.rmse && (!best || r.seconds < best->seconds))
+        best = &r;
+    char line[512];
+    if (best)
+    {
+      std::string which = best->method + ", " + best->mode;
+      if (best->mode != "exact")
+        which += ", step " + std::to_string(best->stepFactor).substr(0, 5);
+      std::snprintf(line, sizeof line, "| %s | %s | %.4f | %.5f | %s | %.4f | %.5f | %.2fx |\n", v.mesh.c_str(),
+        v.mapper.c_str(), v.seconds, v.rmse, which.c_str(), best->seconds, best->rmse,
+        best->seconds > 0.0 ? v.seconds / best->seconds : 0.0);
+    }
+    else
+      std::snprintf(line, sizeof line, "| %s | %s | %.4f | %.5f | none | | | |\n", v.mesh.c_str(), v.mapper.c_str(),
+        v.seconds, v.rmse);
+    md << line;
+  }
   std::ofstream(o.out + "/accuracy.md") << md.str();
   std::cout << md.str();
   return status;

@@ -7,6 +7,8 @@
 //   sq-core-bench --paper-table MESH.sqmesh... [--size WxH] [--frames N] [--backends ...]
 //                 [--min-steps 0.005,...,1.0] [--figure-step 0.1] [--out DIR]
 //                 (sq-bench paper-table's tables, PaperTable.h; Figure 3 as PPM into DIR)
+//   A mesh may be generate:tet:CELLS or generate:mixed:CELLS: sq-generate-mesh's benchmark mesh,
+//   made in this process (hosts without VTK need no mesh file).
 //   sq-core-bench --list-devices     (the Vulkan devices and their ray-tracing extensions)
 //
 // The camera looks at the mesh's centre from the direction (0.9, -1.3, 0.8), 30 degree view
@@ -26,6 +28,7 @@
 
 #include "Backend.h"
 #include "CoreMeshFile.h"
+#include "MeshGenerator.h"
 #include "MeshGeometry.h"
 #include "PaperTable.h"
 #ifdef SQ_HAVE_VULKAN
@@ -143,7 +146,27 @@ int main(int argc, char* argv[])
     sq::Mesh mesh;
     auto field = std::make_shared<sq::ScalarField>();
     std::string error;
-    if (!sq::readCoreMesh(path, mesh, *field, error))
+    if (path.rfind("generate:", 0) == 0)
+    {
+      // generate:KIND:CELLS, the benchmark mesh of sq-generate-mesh made here (MeshGenerator.h).
+      sqapp::GeneratedMeshRequest generate;
+      const std::size_t colon = path.find(':', 9);
+      if (colon == std::string::npos || !sqapp::parseGeneratedCells(path.substr(9, colon - 9), generate.kind))
+        return usage("a generated mesh is generate:tet:CELLS or generate:mixed:CELLS, got " + path);
+      generate.cells = std::strtoull(path.c_str() + colon + 1, nullptr, 10);
+      try
+      {
+        sqapp::GeneratedMesh generated = sqapp::generateMesh(generate);
+        mesh = std::move(generated.mesh);
+        *field = std::move(generated.field);
+      }
+      catch (const std::exception& e)
+      {
+        std::cerr << "sq-core-bench: " << path << ": " << e.what() << "\n";
+        return 2;
+      }
+    }
+    else if (!sq::readCoreMesh(path, mesh, *field, error))
     {
       std::cerr << "sq-core-bench: " << error << "\n";
       return 2;

@@ -71,6 +71,8 @@ public:
   vtkMTimeType PropertyTime = 0;
   double PropertyRange[2] = { 0.0, 0.0 };
   std::string PropertyWarning; // about the current transfer function, empty when none
+  std::string ShadingWarning;  // why Shade is not applied this frame, empty when it is or is off
+  std::string LastShadingWarning; // said once until it changes
 
   sq::RenderStats Stats;
   std::string LastError;
@@ -171,8 +173,11 @@ const char* vtkSegmentQueryVolumeMapper::GetLastErrorMessage()
 const char* vtkSegmentQueryVolumeMapper::GetLastWarningMessage()
 {
   const vtkInternals& in = *this->Internals;
-  this->Internals->LastWarning = in.FieldWarning +
-    (in.FieldWarning.empty() || in.PropertyWarning.empty() ? "" : "; ") + in.PropertyWarning;
+  std::string warning = in.FieldWarning;
+  for (const std::string* more : { &in.PropertyWarning, &in.ShadingWarning })
+    if (!more->empty())
+      warning += (warning.empty() ? "" : "; ") + *more;
+  this->Internals->LastWarning = warning;
   return this->Internals->LastWarning.c_str();
 }
 
@@ -422,6 +427,27 @@ void vtkSegmentQueryVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
     request.sampling = this->Sampling == ADAPTIVE_SAMPLING ? sq::Sampling::Adaptive : sq::Sampling::Fixed;
     request.integration =
       this->Integration == EXACT_INTEGRATION ? sq::Integration::Exact : sq::Integration::Sampled;
+    // Shading: the property's Shade and lighting coefficients (component 0, as VTK's volume
+    // mappers). Where it cannot apply, the volume renders unshaded and a warning says why.
+    in.ShadingWarning.clear();
+    if (property->GetShade())
+    {
+      if (in.Field->centering == sq::ScalarCentering::Cell)
+        in.ShadingWarning = "Shade is on, but cell data has no gradient inside a cell: rendered unshaded";
+      else if (request.integration == sq::Integration::Exact)
+        in.ShadingWarning = "Shade is on, but exact integration composites whole segments: rendered unshaded";
+      else
+      {
+        request.shading.enabled = true;
+        request.shading.ambient = static_cast<float>(property->GetAmbient());
+        request.shading.diffuse = static_cast<float>(property->GetDiffuse());
+        request.shading.specular = static_cast<float>(property->GetSpecular());
+        request.shading.specularPower = static_cast<float>(property->GetSpecularPower());
+      }
+      if (!in.ShadingWarning.empty() && in.ShadingWarning != in.LastShadingWarning)
+        vtkWarningMacro(<< in.ShadingWarning);
+    }
+    in.LastShadingWarning = in.ShadingWarning;
     request.earlyTerminationOpacity = static_cast<float>(this->EarlyRayTerminationOpacity);
     request.queryCounts = this->GenerateQueryCountImage != 0;
     request.threads = this->NumberOfThreads;

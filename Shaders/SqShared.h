@@ -45,7 +45,8 @@ using uint = std::uint32_t;
 #define SQ_SPEC_SHAPES 3        // bit mask of the cell shapes present: 1 tet, 2 hex, 4 wedge, 8 pyramid
 #define SQ_SPEC_SAMPLING 4      // 0 fixed step, 1 adaptive (macrocells)
 #define SQ_SPEC_INTEGRATION 5   // 0 sampled, 1 exact (segment query, fixed sampling only)
-#define SQ_SPEC_COUNT 6
+#define SQ_SPEC_SHADING 6       // 1: gradient shading (point data, sampled integration)
+#define SQ_SPEC_COUNT 7
 
 #define SQ_PREINTEGRATION_SIZE 256 // PreIntegrationTable::Size
 
@@ -102,6 +103,7 @@ struct FrameParams
   // Exact integration: x: scalar at table coordinate 0, y: table entries per scalar unit,
   // z: last table coordinate, w: the curved-cell scalar tolerance (1e-3 of the range).
   vec4 transfer;
+  vec4 shading;             // ambient, diffuse, specular, specular power (Shading of RenderTypes.h)
 };
 
 #ifdef __cplusplus
@@ -109,7 +111,7 @@ static_assert(sizeof(TriangleRecord) == 32, "std430 layout of TriangleRecord");
 static_assert(sizeof(FaceRecord) == 16, "std430 layout of FaceRecord");
 static_assert(sizeof(PixelCounts) == 16, "std430 layout of PixelCounts");
 static_assert(sizeof(TransferKnot) == 32, "std430 layout of TransferKnot");
-static_assert(sizeof(FrameParams) == 64 + 15 * 16, "std140 layout of FrameParams");
+static_assert(sizeof(FrameParams) == 64 + 16 * 16, "std140 layout of FrameParams");
 } // namespace sq::gpu
 #endif
 

@@ -182,6 +182,41 @@ float sampleValue(vec3 p)
   return clamp(v, sampleLow, sampleHigh);
 }
 
+// The interpolant's gradient at the last sampleValue point (CellSampler::gradient): constant in
+// a tetrahedron, J^-T times the parametric gradient elsewhere.
+vec3 sampleGradientAt()
+{
+  if (CellData != 0)
+    return vec3(0.0);
+  if (sampleShape == ShapeTet)
+    return sampleGradient;
+  vec3 d[8];
+  shapeDerivatives(sampleShape, samplePcoords, d);
+  mat3 jacobian = mat3(0.0);
+  vec3 parametric = vec3(0.0);
+  for (int i = 0; i < vertexCount(sampleShape); ++i)
+  {
+    jacobian[0] += d[i].x * sampleVertices[i];
+    jacobian[1] += d[i].y * sampleVertices[i];
+    jacobian[2] += d[i].z * sampleVertices[i];
+    parametric += sampleValues[i] * d[i];
+  }
+  if (!(abs(determinant(jacobian)) > 0.0))
+    return vec3(0.0);
+  return inverse(transpose(jacobian)) * parametric;
+}
+
+// Shading::apply of RenderTypes.h: a white headlight, two-sided.
+vec3 shadeSample(vec3 c, vec3 gradient, vec3 viewDirection)
+{
+  const vec4 k = frame.shading; // ambient, diffuse, specular, power
+  const float len = length(gradient);
+  if (!(len > 0.0) || isinf(len))
+    return clamp(k.x * c, 0.0, 1.0);
+  const float facing = abs(dot(gradient / len, viewDirection));
+  return clamp(c * (k.x + k.y * facing) + vec3(k.z * pow(facing, k.w)), 0.0, 1.0);
+}
+
 vec4 lookupStep(float value)
 {
   float x = clamp((value - frame.scalars.x) * frame.scalars.y, 0.0, frame.scalars.z);
@@ -715,7 +750,8 @@ void tracePixel(uvec2 pixelXY)
           continue;
         const float alpha = Adaptive != 0 ? opacityOfDepth(entry.a * float(nextK - k)) : entry.a;
         const float weight = (1.0 - result.a) * alpha;
-        result += vec4(weight * entry.rgb, weight);
+        const vec3 rgb = Shade != 0 ? shadeSample(entry.rgb, sampleGradientAt(), direction) : entry.rgb;
+        result += vec4(weight * rgb, weight);
         if (result.a >= frame.limits.y)
           break;
       }

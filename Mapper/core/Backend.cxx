@@ -63,6 +63,10 @@ void checkRenderInputs(const RenderRequest& request, const MeshGeometry* geometr
   {
     problem = transferFunction->validate();
   }
+  if (problem.empty() && request.shading.enabled && field->centering == ScalarCentering::Cell)
+  {
+    problem = "shading needs point data (a cell's value has no gradient inside the cell)";
+  }
   // More than 1e7 samples along the mesh's diagonal is a mistake (a step in the wrong units),
   // not a render anybody waits for.
   const double diagonal = glm::length(geometry->boundsUpper - geometry->boundsLower);
@@ -86,6 +90,7 @@ void finishRenderStats(RenderStats& stats, BackendKind kind, const RenderRequest
   stats.method = traversalMethodName(request.method);
   stats.sampling = samplingName(request.sampling);
   stats.integration = integrationName(request.integration);
+  stats.shaded = request.shading.enabled;
   stats.width = request.camera.width;
   stats.height = request.camera.height;
   stats.renderSeconds = renderSeconds;

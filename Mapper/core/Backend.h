@@ -58,10 +58,11 @@ void finishRenderStats(RenderStats& stats, BackendKind kind, const RenderRequest
   const MeshGeometry& geometry, double renderSeconds, double buildSeconds,
   std::uint64_t accelerationStructureBytes);
 
-/// Calls kernel(centering, method, sampling, integration) with std::integral_constant tags for
-/// the combination `request` and the scalars' centering ask for: each combination is its own
-/// compiled kernel that does only its work. Exact integration exists only with segment query and
-/// fixed sampling (RenderRequest::validate refuses the rest).
+/// Calls kernel(centering, method, sampling, integration, shade) with std::integral_constant
+/// tags for the combination `request` and the scalars' centering ask for: each combination is
+/// its own compiled kernel that does only its work. Exact integration exists only with segment
+/// query and fixed sampling, shading only with point data and sampled integration
+/// (RenderRequest::validate and checkRenderInputs refuse the rest).
 template <class Kernel>
 void dispatchKernel(const RenderRequest& request, ScalarCentering centering, Kernel&& kernel)
 {
@@ -72,39 +73,36 @@ void dispatchKernel(const RenderRequest& request, ScalarCentering centering, Ker
   auto withCentering = [&](auto centeringTag) {
     if (request.integration == I::Exact)
     {
-      kernel(centeringTag, std::integral_constant<M, M::Segment>{},
-        std::integral_constant<S, S::Fixed>{}, std::integral_constant<I, I::Exact>{});
+      kernel(centeringTag, std::integral_constant<M, M::Segment>{}, std::integral_constant<S, S::Fixed>{},
+        std::integral_constant<I, I::Exact>{}, std::false_type{});
       return;
     }
+    auto withShade = [&](auto methodTag, auto samplingTag) {
+      if constexpr (decltype(centeringTag)::value == C::Point)
+      {
+        if (request.shading.enabled)
+        {
+          kernel(centeringTag, methodTag, samplingTag, std::integral_constant<I, I::Sampled>{}, std::true_type{});
+          return;
+        }
+      }
+      kernel(centeringTag, methodTag, samplingTag, std::integral_constant<I, I::Sampled>{}, std::false_type{});
+    };
     auto withMethod = [&](auto methodTag) {
       if (request.sampling == S::Adaptive)
-      {
-        kernel(centeringTag, methodTag, std::integral_constant<S, S::Adaptive>{},
-          std::integral_constant<I, I::Sampled>{});
-      }
+        withShade(methodTag, std::integral_constant<S, S::Adaptive>{});
       else
-      {
-        kernel(centeringTag, methodTag, std::integral_constant<S, S::Fixed>{},
-          std::integral_constant<I, I::Sampled>{});
-      }
+        withShade(methodTag, std::integral_constant<S, S::Fixed>{});
     };
     if (request.method == M::Segment)
-    {
       withMethod(std::integral_constant<M, M::Segment>{});
-    }
     else
-    {
       withMethod(std::integral_constant<M, M::Point>{});
-    }
   };
   if (centering == C::Point)
-  {
     withCentering(std::integral_constant<C, C::Point>{});
-  }
   else
-  {
     withCentering(std::integral_constant<C, C::Cell>{});
-  }
 }
 
 /// Creates a backend; throws std::runtime_error with the reason when it is not available

@@ -23,6 +23,8 @@ const CellFaceTable WedgeFaces = { 5, { 3, 3, 4, 4, 4, 0 },
 const CellFaceTable PyramidFaces = { 5, { 4, 3, 3, 3, 3, 0 },
   { { { 0, 3, 2, 1 }, { 0, 1, 4, -1 }, { 1, 2, 4, -1 }, { 2, 3, 4, -1 }, { 3, 0, 4, -1 } } } };
 
+} // namespace
+
 // Derivatives of the shape functions with respect to (r, s, t): derivatives[i] = dN_i/d(r,s,t).
 void shapeDerivatives(CellShape shape, const glm::dvec3& pc, glm::dvec3* derivatives)
 {
@@ -66,8 +68,6 @@ void shapeDerivatives(CellShape shape, const glm::dvec3& pc, glm::dvec3* derivat
       break;
   }
 }
-
-} // namespace
 
 const CellFaceTable& cellFaceTable(CellShape shape)
 {

@@ -38,6 +38,10 @@ double cellLengthScale(CellShape shape, const glm::dvec3* vertices);
 /// entries. Tetrahedra use barycentric weights (1 - r - s - t, r, s, t).
 void shapeFunctions(CellShape shape, const glm::dvec3& pcoords, double* weights);
 
+/// Derivatives of the shape functions with respect to (r, s, t): derivatives[i] = dN_i/d(r,s,t),
+/// vertexCount(shape) entries (not for tetrahedra, whose gradient is constant).
+void shapeDerivatives(CellShape shape, const glm::dvec3& pcoords, glm::dvec3* derivatives);
+
 /// Parametric centre of the cell, the start of the Newton iteration.
 glm::dvec3 parametricCenter(CellShape shape);
 

@@ -36,6 +36,8 @@ public:
   }
   void prepare(std::int32_t cell) { value_ = values_[cell]; }
   float value(const glm::dvec3&) { return value_; }
+  /// Constant inside the cell: no gradient (shading needs point data).
+  glm::dvec3 gradient() const { return glm::dvec3(0.0); }
 
 private:
   const float* values_;
@@ -108,6 +110,34 @@ public:
       }
     }
     return static_cast<float>(v < low_ ? low_ : (v > high_ ? high_ : v));
+  }
+
+  /// The interpolant's gradient at the point of the last value() call: constant in a
+  /// tetrahedron; elsewhere J^-T times the parametric gradient, J the map's Jacobian at the
+  /// parametric point Newton found (the chain rule on f(x(r, s, t))).
+  glm::dvec3 gradient() const
+  {
+    if (shape_ == CellShape::Tetrahedron)
+    {
+      return gradient_;
+    }
+    glm::dvec3 d[8];
+    shapeDerivatives(shape_, pcoords_, d);
+    glm::dmat3 jacobian(0.0);
+    glm::dvec3 parametric(0.0);
+    for (int i = 0; i < vertexCount(shape_); ++i)
+    {
+      jacobian[0] += d[i].x * vertices_[i];
+      jacobian[1] += d[i].y * vertices_[i];
+      jacobian[2] += d[i].z * vertices_[i];
+      parametric += vertexValues_[i] * d[i];
+    }
+    const double det = glm::determinant(jacobian);
+    if (!(std::abs(det) > 0.0))
+    {
+      return glm::dvec3(0.0); // a pyramid's apex: no defined gradient
+    }
+    return glm::inverse(glm::transpose(jacobian)) * parametric;
   }
 
 private:

@@ -264,9 +264,10 @@ RenderResult EmbreeBackend::render(const RenderRequest& request)
   }
 
   const auto start = std::chrono::steady_clock::now();
-  dispatchKernel(request, field_->centering, [&](auto centering, auto method, auto sampling, auto integration) {
-    renderTiles<centering(), method(), sampling(), integration()>(request, result);
-  });
+  dispatchKernel(request, field_->centering,
+    [&](auto centering, auto method, auto sampling, auto integration, auto shade) {
+      renderTiles<centering(), method(), sampling(), integration(), shade()>(request, result);
+    });
   const auto stop = std::chrono::steady_clock::now();
 
   finishRenderStats(result.stats, kind(), request, *geometry_,
@@ -275,7 +276,7 @@ RenderResult EmbreeBackend::render(const RenderRequest& request)
   return result;
 }
 
-template <ScalarCentering Centering, TraversalMethod Method, Sampling Mode, Integration Integrate>
+template <ScalarCentering Centering, TraversalMethod Method, Sampling Mode, Integration Integrate, bool Shade>
 void EmbreeBackend::renderTiles(const RenderRequest& request, RenderResult& result)
 {
   constexpr int TileSize = 16;
@@ -302,6 +303,7 @@ void EmbreeBackend::renderTiles(const RenderRequest& request, RenderResult& resu
   }
   context.step = request.step;
   context.earlyTerminationOpacity = request.earlyTerminationOpacity;
+  context.shading = request.shading;
   context.faceTolerance = geometry_->faceTolerance();
   const EmbreeClosestHit query{ scene_, &geometry_->faces, static_cast<float>(context.faceTolerance) };
 
@@ -337,7 +339,7 @@ void EmbreeBackend::renderTiles(const RenderRequest& request, RenderResult& resu
           }
           else
           {
-            outcome = traceRay<Centering, Method, Mode>(context, query, ray, maxDistance, sampler);
+            outcome = traceRay<Centering, Method, Mode, Shade>(context, query, ray, maxDistance, sampler);
           }
           glm::vec4 color = outcome.color;
           if (!std::isfinite(color.r) || !std::isfinite(color.g) || !std::isfinite(color.b) ||

@@ -35,7 +35,7 @@ public:
   std::size_t bvhBytes() const { return bvhBytes_; }
 
 private:
-  template <ScalarCentering Centering, TraversalMethod Method, Sampling Mode, Integration Integrate>
+  template <ScalarCentering Centering, TraversalMethod Method, Sampling Mode, Integration Integrate, bool Shade>
   void renderTiles(const RenderRequest& request, RenderResult& result);
 
   RTCDevice device_ = nullptr;

@@ -58,6 +58,8 @@ struct TraversalContext
   const MacrocellGrid* macrocells = nullptr;
   /// Integration::Exact only: the transfer function as linear pieces.
   const PiecewiseLinearTransfer* transfer = nullptr;
+  /// Used where the kernel is compiled with Shade.
+  Shading shading;
   float earlyTerminationOpacity = 0.99f;
   /// MeshGeometry::faceTolerance(): a query hit closer than this is on the face it hit.
   double faceTolerance = 0.0;
@@ -442,8 +444,9 @@ inline float opacityOfDepth(float depth)
   return -std::expm1(-depth);
 }
 
-/// Sampling::Fixed takes a sample every step; Sampling::Adaptive asks the macrocells.
-template <ScalarCentering Centering, TraversalMethod Method, Sampling Mode, class Query>
+/// Sampling::Fixed takes a sample every step; Sampling::Adaptive asks the macrocells. Shade:
+/// each sample's colour lit by its gradient (Shading).
+template <ScalarCentering Centering, TraversalMethod Method, Sampling Mode, bool Shade, class Query>
 SQ_HOT_LOOP inline RayOutcome traceRay(const TraversalContext& context, const Query& query, const Ray& ray,
   double maxDistance, CellSampler<Centering>& sampler)
 {
@@ -583,7 +586,12 @@ SQ_HOT_LOOP inline RayOutcome traceRay(const TraversalContext& context, const Qu
       alpha = opacityOfDepth(entry.a * static_cast<float>(nextK - k));
     }
     const float weight = (1.0f - color.a) * alpha;
-    color += glm::vec4(weight * glm::vec3(entry), weight);
+    glm::vec3 rgb(entry);
+    if constexpr (Shade)
+    {
+      rgb = context.shading.apply(rgb, sampler.gradient(), direction);
+    }
+    color += glm::vec4(weight * rgb, weight);
     if (color.a >= context.earlyTerminationOpacity)
     {
       break;

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <sstream>
 
+#include <glm/common.hpp>
+
 namespace sq
 {
 
@@ -57,6 +59,19 @@ bool parseIntegration(const std::string& text, Integration& integration)
   return true;
 }
 
+glm::vec3 Shading::apply(const glm::vec3& color, const glm::dvec3& gradient, const glm::vec3& viewDirection) const
+{
+  const double length = std::sqrt(gradient.x * gradient.x + gradient.y * gradient.y + gradient.z * gradient.z);
+  if (!(length > 0.0) || !std::isfinite(length))
+  {
+    return glm::clamp(ambient * color, 0.0f, 1.0f);
+  }
+  const glm::vec3 n(gradient / length);
+  const float facing = std::abs(n.x * viewDirection.x + n.y * viewDirection.y + n.z * viewDirection.z);
+  const glm::vec3 lit = color * (ambient + diffuse * facing) + glm::vec3(specular * std::pow(facing, specularPower));
+  return glm::clamp(lit, 0.0f, 1.0f);
+}
+
 std::string RenderRequest::validate() const
 {
   std::ostringstream why;
@@ -78,6 +93,17 @@ std::string RenderRequest::validate() const
     why << "exact integration takes every cell's whole segment; adaptive sampling does not "
            "apply to it";
   }
+  else if (shading.enabled && integration == Integration::Exact)
+  {
+    why << "shading needs sampled integration (exact integration composites whole segments, "
+           "not shaded samples)";
+  }
+  else if (shading.enabled &&
+    !(shading.ambient >= 0.0f && shading.diffuse >= 0.0f && shading.specular >= 0.0f &&
+      shading.specularPower >= 0.0f && std::isfinite(shading.specularPower)))
+  {
+    why << "the shading coefficients must be finite and not negative";
+  }
   else if (!depthNdc.empty() &&
     depthNdc.size() != static_cast<std::size_t>(camera.width) * camera.height)
   {
@@ -97,6 +123,7 @@ std::string RenderStats::toJson(const std::string& mapperName) const
        << "  \"method\": \"" << method << "\",\n"
        << "  \"sampling\": \"" << sampling << "\",\n"
        << "  \"integration\": \"" << integration << "\",\n"
+       << "  \"shaded\": " << (shaded ? "true" : "false") << ",\n"
        << "  \"mapper\": \"" << mapperName << "\",\n"
        << "  \"width\": " << width << ",\n"
        << "  \"height\": " << height << ",\n"

@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include <glm/vec3.hpp>
 #include <glm/vec4.hpp>
 
 #include "Camera.h"
@@ -55,6 +56,22 @@ const char* integrationName(Integration integration);
 bool parseSampling(const std::string& text, Sampling& sampling);
 bool parseIntegration(const std::string& text, Integration& integration);
 
+/// Gradient shading of the samples (vtkVolumeProperty's Shade with its ambient, diffuse,
+/// specular and specular power), lit by a white headlight (VTK's default light): with n the
+/// unit gradient and v the direction to the eye, a sample of colour c becomes
+/// c (ambient + diffuse |n.v|) + specular |n.v|^power, clamped to [0, 1] (two-sided, as VTK's
+/// volume shading). Where the gradient vanishes only the ambient term remains. Point data only.
+struct Shading
+{
+  bool enabled = false;
+  float ambient = 0.1f;
+  float diffuse = 0.7f;
+  float specular = 0.2f;
+  float specularPower = 10.0f;
+
+  glm::vec3 apply(const glm::vec3& color, const glm::dvec3& gradient, const glm::vec3& viewDirection) const;
+};
+
 struct RenderRequest
 {
   Camera camera;
@@ -64,6 +81,8 @@ struct RenderRequest
   double step = 0.0;
   Sampling sampling = Sampling::Fixed;
   Integration integration = Integration::Sampled;
+  /// Gradient shading; refused with cell data and with exact integration (validate()).
+  Shading shading;
   /// A ray stops once its accumulated opacity reaches this (VTK's ray cast mapper uses 0.99).
   float earlyTerminationOpacity = 0.99f;
   /// Optional per-pixel depth of opaque geometry, normalized device z in [-1, 1], row-major
@@ -85,6 +104,7 @@ struct RenderStats
   std::string method;
   std::string sampling;
   std::string integration;
+  bool shaded = false;
   std::string device; ///< the Vulkan device's name (empty for Embree)
   int width = 0;
   int height = 0;

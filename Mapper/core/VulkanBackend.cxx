@@ -684,23 +684,23 @@ struct VulkanBackend::Impl
 
   /// The pipeline specialized for one combination of method, centering, depth, cell shapes,
   /// sampling and integration.
-  Pipeline& pipelineFor(int method, int cellData, int hasDepth, int shapes, int adaptive, int exact)
+  Pipeline& pipelineFor(int method, int cellData, int hasDepth, int shapes, int adaptive, int exact, int shade)
   {
-    const std::uint32_t key =
-      method | (cellData << 1) | (hasDepth << 2) | (shapes << 3) | (adaptive << 7) | (exact << 8);
+    const std::uint32_t key = method | (cellData << 1) | (hasDepth << 2) | (shapes << 3) | (adaptive << 7) |
+      (exact << 8) | (shade << 9);
     auto found = pipelines.find(key);
     if (found != pipelines.end())
     {
       return found->second;
     }
-    const std::int32_t values[SQ_SPEC_COUNT] = { method, cellData, hasDepth, shapes, adaptive, exact };
+    const std::int32_t values[SQ_SPEC_COUNT] = { method, cellData, hasDepth, shapes, adaptive, exact, shade };
     VkSpecializationMapEntry entries[SQ_SPEC_COUNT];
     for (std::uint32_t i = 0; i < SQ_SPEC_COUNT; ++i)
     {
       entries[i] = { i, static_cast<std::uint32_t>(i * sizeof(std::int32_t)), sizeof(std::int32_t) };
     }
     static_assert(SQ_SPEC_METHOD == 0 && SQ_SPEC_CELL_DATA == 1 && SQ_SPEC_DEPTH == 2 &&
-        SQ_SPEC_SHAPES == 3 && SQ_SPEC_SAMPLING == 4 && SQ_SPEC_INTEGRATION == 5,
+        SQ_SPEC_SHAPES == 3 && SQ_SPEC_SAMPLING == 4 && SQ_SPEC_INTEGRATION == 5 && SQ_SPEC_SHADING == 6,
       "specialization constant ids are the indices of `values`");
     VkSpecializationInfo specialization{ SQ_SPEC_COUNT, entries, sizeof(values), values };
     Pipeline p;
@@ -1162,13 +1162,15 @@ RenderResult VulkanBackend::Impl::render(const RenderRequest& request)
   params.macrocellSize = macrocellSize;
   params.macrocellDims = macrocellDims;
   params.transfer = transferParams;
+  params.shading = gpu::vec4(request.shading.ambient, request.shading.diffuse, request.shading.specular,
+    request.shading.specularPower);
   std::memcpy(frame.mapped, &params, sizeof(params));
   writeDescriptors(adaptive, exact);
 
   const int method = request.method == TraversalMethod::Point ? 1 : 0;
   const int cellData = field->centering == ScalarCentering::Cell ? 1 : 0;
   Pipeline& p = pipelineFor(method, cellData, hasDepth ? 1 : 0, static_cast<int>(shapeMask),
-    adaptive ? 1 : 0, exact ? 1 : 0);
+    adaptive ? 1 : 0, exact ? 1 : 0, request.shading.enabled && !cellData ? 1 : 0);
 
   const auto start = std::chrono::steady_clock::now();
   submitAndWait([&](VkCommandBuffer commands) {

@@ -22,7 +22,8 @@ set(sq_image_tests
   TestMixedMeshImage.cxx
   TestCellDataImage.cxx
   TestNonConvexMeshImage.cxx
-  TestIntermixedGeometryImage.cxx)
+  TestIntermixedGeometryImage.cxx
+  TestShadedImage.cxx)
 create_test_sourcelist(sq_image_driver_sources sq_image_tests_driver.cxx ${sq_image_tests})
 add_executable(sq_image_tests ${sq_image_driver_sources})
 target_link_libraries(sq_image_tests PRIVATE sq_vtk_test_scenes)

@@ -64,8 +64,10 @@ int RenderAndCompare(int argc, char* argv[], const RegressionScene& scene)
   volume->SetMapper(mapper);
   // sq-render's default transfer function and opacity unit distance (an eighth of the
   // bounding-box diagonal), so a failing image can be reproduced with sq-render.
-  volume->SetProperty(
-    sqapp::DefaultProperty(range, 1.0, sqapp::DefaultUnitDistance(scene.grid)));
+  vtkSmartPointer<vtkVolumeProperty> property =
+    sqapp::DefaultProperty(range, 1.0, sqapp::DefaultUnitDistance(scene.grid));
+  property->SetShade(scene.shade ? 1 : 0);
+  volume->SetProperty(property);
 
   vtkNew<vtkRenderer> renderer;
   renderer->AddVolume(volume);

@@ -22,6 +22,7 @@ struct RegressionScene
   double elevation = 20.0;
   int size = 300;            ///< square image
   vtkProp* opaqueProp = nullptr; ///< opaque geometry intermixed with the volume
+  bool shade = false;        ///< vtkVolumeProperty's Shade, with its default coefficients
 };
 
 /// Renders the scene and runs VTK's regression test on it: returns 0 on pass (a ctest exit code).

@@ -637,4 +637,31 @@ TEST(Mapper, AdaptiveSamplingAndExactIntegrationOptions)
   EXPECT_STREQ(mapper->GetLastErrorMessage(), "");
 }
 
+// vtkVolumeProperty's Shade through the mapper: point data is lit (the image changes, the
+// statistics say so); cell data renders unshaded with a warning saying why.
+TEST(Mapper, ShadeLightsPointDataAndWarnsForCellData)
+{
+  vtkNew<vtkSegmentQueryVolumeMapper> mapper;
+  mapper->SetInputData(sqtest::toVtkGrid(sqtest::boxOfHexahedra(6, glm::dvec3(0), glm::dvec3(1)),
+    [](const glm::dvec3& p) { return p.x * p.x + p.z; }));
+  sqtest::VolumeScene scene;
+  const double range[2] = { 0.0, 2.0 };
+  scene.setUp(mapper, range, 0.5, 64, 64, 20.0, 10.0);
+  const std::vector<unsigned char> plain = scene.renderPixels();
+  EXPECT_FALSE(mapper->GetLastRenderStatistics().shaded);
+  scene.property->ShadeOn();
+  const std::vector<unsigned char> shaded = scene.renderPixels();
+  EXPECT_TRUE(mapper->GetLastRenderStatistics().shaded);
+  EXPECT_GT(sqtest::compareImages(plain, shaded, 0).mean, 1.0);
+  EXPECT_STREQ(mapper->GetLastWarningMessage(), "");
+
+  mapper->SetScalarModeToUseCellFieldData();
+  mapper->SelectScalarArray("cellField");
+  scene.renderPixels();
+  EXPECT_FALSE(mapper->GetLastRenderStatistics().shaded);
+  EXPECT_NE(std::string(mapper->GetLastWarningMessage()).find("cell data has no gradient"), std::string::npos)
+    << mapper->GetLastWarningMessage();
+  EXPECT_STREQ(mapper->GetLastErrorMessage(), "");
+}
+
 } // namespace
