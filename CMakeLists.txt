@@ -13,9 +13,6 @@ set(SQ_SANITIZE "" CACHE STRING "Sanitizers for every target, e.g. address,undef
 if(NOT SQ_ENABLE_EMBREE)
   message(FATAL_ERROR "SQ_ENABLE_EMBREE=OFF: the Embree core is the only core so far; enable it.")
 endif()
-if(SQ_BUILD_PARAVIEW_PLUGIN)
-  message(FATAL_ERROR "SQ_BUILD_PARAVIEW_PLUGIN: the ParaView plugin is not part of this version yet.")
-endif()
 
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -49,6 +46,29 @@ find_package(embree 3.13 REQUIRED)
 if(SQ_ENABLE_VULKAN)
   find_package(Vulkan REQUIRED)
   find_program(SQ_GLSLANG_VALIDATOR glslangValidator REQUIRED)
+endif()
+if(SQ_BUILD_PARAVIEW_PLUGIN)
+  # The ParaView plugin: a build of its own (ParaView brings its own VTK; Debian's paraview-dev
+  # and libvtk9-dev cannot be installed together). The VTK-free core, then the plugin with the
+  # mapper's module built against ParaView's VTK, then its tests.
+  find_package(Python3 REQUIRED COMPONENTS Interpreter Development) # ParaView's VTK::Python needs it
+  find_package(ParaView 5.11 REQUIRED COMPONENTS RemotingViews)
+  set(BUILD_SHARED_LIBS ON)
+  add_subdirectory(Mapper/core)
+  paraview_plugin_scan(
+    PLUGIN_FILES "${CMAKE_CURRENT_SOURCE_DIR}/Plugin/paraview.plugin"
+    PROVIDES_PLUGINS sq_plugins
+    ENABLE_BY_DEFAULT ON)
+  paraview_plugin_build(
+    PLUGINS ${sq_plugins}
+    RUNTIME_DESTINATION "${CMAKE_INSTALL_BINDIR}"
+    LIBRARY_DESTINATION "${CMAKE_INSTALL_LIBDIR}"
+    LIBRARY_SUBDIRECTORY "paraview-5.11/plugins")
+  if(SQ_BUILD_TESTING)
+    enable_testing()
+    add_subdirectory(Testing/ParaView)
+  endif()
+  return()
 endif()
 if(SQ_BUILD_VTK_MODULE)
   find_package(VTK 9.1 REQUIRED COMPONENTS

@@ -102,7 +102,7 @@ step): cell data instead of point data (the point array averaged to cells); opaq
 the scene (a box through the volume: the depth buffer is read and rays stop at it); the same
 geometry with IntermixIntersectingGeometry off (no depth read: the volume's own cost must be
 that of the empty scene); adaptive sampling with the default step as its minimum; exact
-integration (segment query only). Writes DIR/effects.md and the markdown to stdout.
+integration (segment query only); gradient shading. Writes DIR/effects.md and the markdown to stdout.
 Exit 0 done, 1 bad arguments, 2 a mesh could not be read or rendered.
 )";
 
@@ -535,6 +535,7 @@ int effects(const Options& o)
     bool cellData, geometry, intermix;
     int sampling = vtkSegmentQueryVolumeMapper::FIXED_SAMPLING;
     int integration = vtkSegmentQueryVolumeMapper::SAMPLED_INTEGRATION;
+    bool shade = false;
   };
   const Setting settings[] = { { "none (point data, no geometry, fixed step)", "-", false, false, true },
     { "cell data", "on", true, false, true },
@@ -543,7 +544,9 @@ int effects(const Options& o)
     { "adaptive sampling (minimum step = the fixed step)", "on", false, false, true,
       vtkSegmentQueryVolumeMapper::ADAPTIVE_SAMPLING },
     { "exact integration", "on", false, false, true, vtkSegmentQueryVolumeMapper::FIXED_SAMPLING,
-      vtkSegmentQueryVolumeMapper::EXACT_INTEGRATION } };
+      vtkSegmentQueryVolumeMapper::EXACT_INTEGRATION },
+    { "shading (vtkVolumeProperty Shade)", "on", false, false, true, vtkSegmentQueryVolumeMapper::FIXED_SAMPLING,
+      vtkSegmentQueryVolumeMapper::SAMPLED_INTEGRATION, true } };
   std::ostringstream md;
   md << "| mesh | effect | state | method | mapper seconds (last frame) | frame seconds (median) | queries per ray | frame ratio to none |\n"
      << "|---|---|---|---|---|---|---|---|\n";
@@ -559,6 +562,7 @@ int effects(const Options& o)
         continue; // exact integration is segment query's
       ours->SetSampling(s.sampling);
       ours->SetIntegration(s.integration);
+      scene.volume->GetProperty()->SetShade(s.shade ? 1 : 0);
       std::cerr << "sq-bench: " << name << ": " << method << " query, " << s.effect << "\n";
       ours->SetScalarMode(s.cellData ? VTK_SCALAR_MODE_USE_CELL_FIELD_DATA : VTK_SCALAR_MODE_USE_POINT_FIELD_DATA);
       ours->SetIntermixIntersectingGeometry(s.intermix);
