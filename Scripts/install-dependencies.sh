@@ -43,6 +43,16 @@ if [ $need_mesa -eq 1 ] && ! grep -rqs "bookworm-backports" /etc/apt/sources.lis
     $SUDO tee /etc/apt/sources.list.d/bookworm-backports.sources >/dev/null
 fi
 $SUDO apt-get update -q
+# ParaView's development files (Scripts/paraview-plugin.sh) conflict with libvtk9-dev and
+# python3-vtk9; apt does not resolve that by itself when libvtk9-dev is asked for.
+if printf '%s\n' "${missing[@]}" | grep -qx libvtk9-dev; then
+  for p in paraview-dev python3-paraview; do
+    if dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then
+      echo "install-dependencies: removing $p (it conflicts with libvtk9-dev; Scripts/paraview-plugin.sh puts it back)"
+      DEBIAN_FRONTEND=noninteractive $SUDO apt-get remove -y -q "$p"
+    fi
+  done
+fi
 if [ ${#missing[@]} -gt 0 ]; then
   echo "install-dependencies: installing ${missing[*]}"
   DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -q --no-install-recommends "${missing[@]}"
