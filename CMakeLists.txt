@@ -8,6 +8,7 @@ option(SQ_BUILD_PARAVIEW_PLUGIN "Build the ParaView plugin" OFF)
 option(SQ_BUILD_TESTING "Build the tests" ON)
 option(SQ_BUILD_VTK_MODULE "Build the VTK module, sq-render and the VTK-level tests (OFF: the VTK-free core, its tests and sq-core-bench only)" ON)
 option(SQ_BUILD_FUZZERS "Build the libFuzzer targets (needs clang)" OFF)
+option(SQ_BUILD_PYTHON "Wrap the VTK module for Python (Debian's python3-vtk9)" ON)
 set(SQ_SANITIZE "" CACHE STRING "Sanitizers for every target, e.g. address,undefined (a separate build tree)")
 
 if(NOT SQ_ENABLE_EMBREE)
@@ -40,6 +41,11 @@ set(CMAKE_RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/${CMAKE_INSTALL_BINDIR}"
 set(CMAKE_LIBRARY_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/${CMAKE_INSTALL_LIBDIR}")
 set(CMAKE_ARCHIVE_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/${CMAKE_INSTALL_LIBDIR}")
 
+# Debian's VTK and ParaView Python modules are built for Debian's own interpreter; a python3 from
+# pyenv or a virtual environment earlier on the PATH cannot import them.
+if(NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
+  set(Python3_EXECUTABLE /usr/bin/python3)
+endif()
 find_package(Threads REQUIRED)
 find_package(glm REQUIRED)
 find_package(embree 3.13 REQUIRED)
@@ -99,11 +105,9 @@ vtk_module_scan(
   PROVIDES_MODULES sq_modules
   ENABLE_TESTS OFF)
 # Debian's VTK 9.1 refuses absolute destinations here: name them relative (DESIGN.md, "Facts").
-# No wrapping hierarchy: VTK's header parser spends minutes in vtkSegmentQueryConversion.h
-# (it includes GLM), and nothing is wrapped for Python yet.
 vtk_module_build(
   MODULES ${sq_modules}
-  ENABLE_WRAPPING OFF
+  ENABLE_WRAPPING ${SQ_BUILD_PYTHON}
   INSTALL_EXPORT SegmentQueryVolumeMapper
   CMAKE_DESTINATION "${CMAKE_INSTALL_LIBDIR}/cmake/SegmentQueryVolumeMapper"
   HEADERS_DESTINATION "${CMAKE_INSTALL_INCLUDEDIR}/SegmentQueryVolumeMapper"
@@ -112,6 +116,27 @@ vtk_module_build(
   RUNTIME_DESTINATION "${CMAKE_INSTALL_BINDIR}"
   VERSION "${PROJECT_VERSION}"
   SOVERSION "0")
+
+if(SQ_BUILD_PYTHON)
+  # `from segmentquery import vtkSegmentQueryVolumeMapper` with Debian's python3-vtk9: the package
+  # lands in build/lib/python3/dist-packages (installed to the same place under the prefix).
+  find_package(Python3 REQUIRED COMPONENTS Interpreter Development)
+  set(sq_python_destination "${CMAKE_INSTALL_LIBDIR}/python3/dist-packages")
+  vtk_module_wrap_python(
+    MODULES ${sq_modules}
+    TARGET SQ::SegmentQueryPython
+    PYTHON_PACKAGE segmentquery
+    MODULE_DESTINATION "${sq_python_destination}"
+    LIBRARY_DESTINATION "${CMAKE_INSTALL_LIBDIR}"
+    INSTALL_EXPORT SegmentQueryVolumeMapper
+    CMAKE_DESTINATION "${CMAKE_INSTALL_LIBDIR}/cmake/SegmentQueryVolumeMapper"
+    BUILD_STATIC OFF)
+  # The package's __init__: the wrapped classes at the top level, VTK's Python loaded first.
+  file(GENERATE OUTPUT "${CMAKE_BINARY_DIR}/${sq_python_destination}/segmentquery/__init__.py"
+    CONTENT "import vtkmodules.vtkRenderingVolume  # noqa: F401 (the mapper's base classes)\nfrom .sqSegmentQueryVolumeMapper import *  # noqa: F401,F403\n")
+  install(FILES "${CMAKE_BINARY_DIR}/${sq_python_destination}/segmentquery/__init__.py"
+    DESTINATION "${sq_python_destination}/segmentquery")
+endif()
 
 add_subdirectory(Apps)
 

@@ -9,6 +9,7 @@ set -euo pipefail
 packages=(
   build-essential cmake ninja-build pkg-config
   libvtk9-dev            # VTK 9.1: the pipeline, readers, VTK's own volume mappers, regression testing
+  python3-vtk9 python3-dev # VTK's Python, against which the mapper is wrapped
   libembree-dev          # Embree 3.13: the CPU ray-tracing core
   libglm-dev             # GLM: vector math shared by the cores
   libgtest-dev           # GoogleTest: unit tests of the core
