@@ -89,7 +89,8 @@ add_subdirectory(Mapper/core)
 
 if(NOT SQ_BUILD_VTK_MODULE)
   # The core alone: its tests, the hard cases, the fuzz targets and sq-core-bench.
-  add_executable(sq-core-bench Apps/sq-core-bench.cxx)
+  add_executable(sq-core-bench Apps/sq-core-bench.cxx Apps/PaperTable.cxx Apps/MeshGenerator.cxx)
+  target_include_directories(sq-core-bench PRIVATE Apps)
   target_link_libraries(sq-core-bench PRIVATE sq_core)
   if(SQ_BUILD_TESTING)
     enable_testing()
