@@ -113,6 +113,19 @@ inline bool clipRayToBox(const Ray& ray, const glm::dvec3& lower, const glm::dve
   return tEnter <= tExit;
 }
 
+/// The stretch of the ray inside the mesh's bounding box and before `maxDistance` (the far plane
+/// or opaque geometry); false when there is none.
+inline bool clipRayToMesh(
+  const MeshGeometry& geometry, const Ray& ray, double maxDistance, double& tEnter, double& tExit)
+{
+  if (!clipRayToBox(ray, geometry.boundsLower, geometry.boundsUpper, tEnter, tExit))
+  {
+    return false;
+  }
+  tExit = std::min(tExit, maxDistance);
+  return tEnter <= tExit;
+}
+
 /// Where a ray that entered `cell` at distance `entry` leaves it: the nearest plane of the
 /// cell's face triangles that faces along the ray. Exact for convex cells with planar faces.
 struct CellExit
@@ -454,12 +467,7 @@ SQ_HOT_LOOP inline RayOutcome traceRay(const TraversalContext& context, const Qu
   const MeshGeometry& geometry = *context.geometry;
   const FaceSet& faces = geometry.faces;
   double tEnter, tExit;
-  if (!clipRayToBox(ray, geometry.boundsLower, geometry.boundsUpper, tEnter, tExit))
-  {
-    return outcome;
-  }
-  tExit = std::min(tExit, maxDistance);
-  if (tEnter > tExit)
+  if (!clipRayToMesh(geometry, ray, maxDistance, tEnter, tExit))
   {
     return outcome;
   }
@@ -624,12 +632,7 @@ SQ_HOT_LOOP inline RayOutcome traceRayExact(const TraversalContext& context, con
   RayOutcome outcome;
   const MeshGeometry& geometry = *context.geometry;
   double tEnter, tExit;
-  if (!clipRayToBox(ray, geometry.boundsLower, geometry.boundsUpper, tEnter, tExit))
-  {
-    return outcome;
-  }
-  tExit = std::min(tExit, maxDistance);
-  if (tEnter > tExit)
+  if (!clipRayToMesh(geometry, ray, maxDistance, tEnter, tExit))
   {
     return outcome;
   }

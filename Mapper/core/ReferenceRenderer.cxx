@@ -238,6 +238,31 @@ private:
   std::vector<std::vector<std::int32_t>> cellsOfBin_;
 };
 
+// The stretch [tEnter, tExit] of `ray` (from its origin to its far distance) inside the box
+// [lower, upper], by slabs in double; false (tExit < tEnter) when it misses. The reference's own,
+// not the traversal's clipRayToBox.
+bool raySpanInBox(const Ray& ray, const glm::dvec3& lower, const glm::dvec3& upper, double& tEnter, double& tExit)
+{
+  tEnter = 0.0;
+  tExit = ray.farDistance;
+  for (int a = 0; a < 3; ++a)
+  {
+    if (ray.direction[a] == 0.0)
+    {
+      if (ray.origin[a] < lower[a] || ray.origin[a] > upper[a])
+        tExit = -1.0;
+      continue;
+    }
+    double t0 = (lower[a] - ray.origin[a]) / ray.direction[a];
+    double t1 = (upper[a] - ray.origin[a]) / ray.direction[a];
+    if (t0 > t1)
+      std::swap(t0, t1);
+    tEnter = std::max(tEnter, t0);
+    tExit = std::min(tExit, t1);
+  }
+  return tEnter <= tExit;
+}
+
 // The per-step table of TransferFunction.h in double: each entry's opacity becomes the opacity
 // of one step, 1 - exp(-a step / unitDistance), and entries are interpolated linearly.
 struct ReferenceTable
@@ -335,24 +360,9 @@ ReferenceImage renderReference(const Mesh& mesh, const ScalarField& field,
     for (int x = 0; x < image.width; ++x)
     {
       const Ray ray = request.camera.pixelRay(x, y);
-      // The ray's stretch inside the cells' bounding box grown by the tolerance (a slab test).
-      const glm::dvec3 lower = locator.lower() - tolerance, upper = locator.upper() + tolerance;
-      double tEnter = 0.0, tExit = ray.farDistance;
-      for (int a = 0; a < 3; ++a)
-      {
-        if (ray.direction[a] == 0.0)
-        {
-          if (ray.origin[a] < lower[a] || ray.origin[a] > upper[a])
-            tExit = -1.0;
-          continue;
-        }
-        double t0 = (lower[a] - ray.origin[a]) / ray.direction[a];
-        double t1 = (upper[a] - ray.origin[a]) / ray.direction[a];
-        if (t0 > t1)
-          std::swap(t0, t1);
-        tEnter = std::max(tEnter, t0);
-        tExit = std::min(tExit, t1);
-      }
+      // The ray's stretch inside the cells' bounding box grown by the tolerance.
+      double tEnter, tExit;
+      raySpanInBox(ray, locator.lower() - tolerance, locator.upper() + tolerance, tEnter, tExit);
       glm::dvec4 color(0.0);
       for (std::int64_t k = static_cast<std::int64_t>(std::ceil(tEnter / request.step));; ++k)
       {
@@ -553,24 +563,8 @@ ReferenceImage renderExactReference(const Mesh& mesh, const ScalarField& field,
       for (int x = 0; x < image.width; ++x)
       {
         const Ray ray = request.camera.pixelRay(x, y);
-        const glm::dvec3 lower = locator.lower(), upper = locator.upper();
-        double tEnter = 0.0, tExit = ray.farDistance;
-        for (int a = 0; a < 3 && tEnter <= tExit; ++a)
-        {
-          if (ray.direction[a] == 0.0)
-          {
-            if (ray.origin[a] < lower[a] || ray.origin[a] > upper[a])
-              tExit = -1.0;
-            continue;
-          }
-          double t0 = (lower[a] - ray.origin[a]) / ray.direction[a];
-          double t1 = (upper[a] - ray.origin[a]) / ray.direction[a];
-          if (t0 > t1)
-            std::swap(t0, t1);
-          tEnter = std::max(tEnter, t0);
-          tExit = std::min(tExit, t1);
-        }
-        if (!(tEnter <= tExit))
+        double tEnter, tExit;
+        if (!raySpanInBox(ray, locator.lower(), locator.upper(), tEnter, tExit))
           continue;
         locator.cellsAlong(ray, tEnter, tExit, candidates, stamp, ++mark);
         stretches.clear();

@@ -467,4 +467,33 @@ sq::Mesh detachCells(const sq::Mesh& mesh, const std::function<bool(std::size_t 
   return out;
 }
 
+double chord(const sq::Ray& ray, const glm::dvec3& lower, const glm::dvec3& upper)
+{
+  double t0 = -1e300, t1 = 1e300;
+  for (int a = 0; a < 3; ++a)
+  {
+    if (std::abs(ray.direction[a]) < 1e-300)
+    {
+      if (ray.origin[a] < lower[a] || ray.origin[a] > upper[a])
+        return 0.0;
+      continue;
+    }
+    const double u = (lower[a] - ray.origin[a]) / ray.direction[a];
+    const double v = (upper[a] - ray.origin[a]) / ray.direction[a];
+    t0 = std::max(t0, std::min(u, v));
+    t1 = std::min(t1, std::max(u, v));
+  }
+  return std::max(0.0, t1 - std::max(t0, 0.0));
+}
+
+std::vector<sq::BackendKind> backendsHere()
+{
+  std::vector<sq::BackendKind> kinds = { sq::BackendKind::Embree };
+  if (sq::vulkanBuiltIn())
+  {
+    kinds.push_back(sq::BackendKind::Vulkan);
+  }
+  return kinds;
+}
+
 } // namespace sqtest

@@ -5,6 +5,8 @@
 
 #include <glm/vec3.hpp>
 
+#include "Backend.h"
+#include "Camera.h"
 #include "Mesh.h"
 
 namespace sqtest
@@ -79,5 +81,12 @@ std::vector<float> pointField(const sq::Mesh& mesh, const std::function<double(c
 
 /// Cell scalars f(centroid) for every cell.
 std::vector<float> cellField(const sq::Mesh& mesh, const std::function<double(const glm::dvec3&)>& f);
+
+/// Length of `ray` inside the box [lower, upper] (Kay-Kajiya slabs, written here again so the
+/// tests do not reuse the renderer's own clipping); 0 when it misses.
+double chord(const sq::Ray& ray, const glm::dvec3& lower, const glm::dvec3& upper);
+
+/// The backends this build has: Embree, and Vulkan where it is built in.
+std::vector<sq::BackendKind> backendsHere();
 
 } // namespace sqtest

@@ -123,16 +123,6 @@ TEST(Macrocells, RangesCoverTheCellsAndTheCacheRebuildsOnlyWhatChanged)
 
 // ---- rendering, both backends ----
 
-std::vector<sq::BackendKind> backendsHere()
-{
-  std::vector<sq::BackendKind> kinds = { sq::BackendKind::Embree };
-  if (sq::vulkanBuiltIn())
-  {
-    kinds.push_back(sq::BackendKind::Vulkan);
-  }
-  return kinds;
-}
-
 std::unique_ptr<sq::Backend> makeBackend(sq::BackendKind kind)
 {
   try
@@ -146,25 +136,6 @@ std::unique_ptr<sq::Backend> makeBackend(sq::BackendKind kind)
   }
 }
 
-// Independent chord of a ray through a box (slabs).
-double chord(const sq::Ray& ray, const glm::dvec3& lower, const glm::dvec3& upper)
-{
-  double t0 = -1e300, t1 = 1e300;
-  for (int a = 0; a < 3; ++a)
-  {
-    if (std::abs(ray.direction[a]) < 1e-300)
-    {
-      if (ray.origin[a] < lower[a] || ray.origin[a] > upper[a])
-        return 0.0;
-      continue;
-    }
-    const double u = (lower[a] - ray.origin[a]) / ray.direction[a];
-    const double v = (upper[a] - ray.origin[a]) / ray.direction[a];
-    t0 = std::max(t0, std::min(u, v));
-    t1 = std::min(t1, std::max(u, v));
-  }
-  return std::max(0.0, t1 - std::max(t0, 0.0));
-}
 
 // A field x over the unit box whose transfer function is transparent up to x = 0.5 and of
 // constant extinction beyond: the transparent half is skipped, the macrocells holding the
@@ -172,7 +143,7 @@ double chord(const sq::Ray& ray, const glm::dvec3& lower, const glm::dvec3& uppe
 // still Beer-Lambert over the visible half's chord.
 TEST(AdaptiveSampling, SkipsEmptySpaceAndKeepsBeerLambertOpacity)
 {
-  for (sq::BackendKind kind : backendsHere())
+  for (sq::BackendKind kind : sqtest::backendsHere())
     for (bool tetrahedra : { true, false })
       for (sq::TraversalMethod method : { sq::TraversalMethod::Segment, sq::TraversalMethod::Point })
       {
@@ -220,7 +191,7 @@ TEST(AdaptiveSampling, SkipsEmptySpaceAndKeepsBeerLambertOpacity)
         for (int y = 0; y < 48; ++y)
           for (int x = 0; x < 48; ++x)
           {
-            const double expected = 1.0 - std::exp(-tau * chord(request.camera.pixelRay(x, y), lower, upper));
+            const double expected = 1.0 - std::exp(-tau * sqtest::chord(request.camera.pixelRay(x, y), lower, upper));
             worst = std::max(worst, std::abs(adaptive.rgba[y * 48 + x].a - expected));
           }
         EXPECT_LT(worst, tolerance);
@@ -240,7 +211,7 @@ TEST(AdaptiveSampling, SkipsEmptySpaceAndKeepsBeerLambertOpacity)
 // table (1e-5 apart).
 TEST(AdaptiveSampling, EqualsFixedSamplingWhereEveryMacrocellNeedsTheMinimumStep)
 {
-  for (sq::BackendKind kind : backendsHere())
+  for (sq::BackendKind kind : sqtest::backendsHere())
   {
     SCOPED_TRACE(sq::backendKindName(kind));
     auto backend = makeBackend(kind);
@@ -327,7 +298,7 @@ TEST(ExactIntegration, MatchesQuadratureOfTheTransferFunctionAlongLinearSegments
     const float s = i / 255.0f;
     tf.table.push_back(glm::vec4(s * s, std::sin(3.0f * s) * 0.5f + 0.5f, 1.0f - s, 0.2f + 0.8f * s * s));
   }
-  for (sq::BackendKind kind : backendsHere())
+  for (sq::BackendKind kind : sqtest::backendsHere())
     for (bool tetrahedra : { true, false })
       for (bool rising : { true, false })
       {
@@ -395,7 +366,7 @@ TEST(ExactIntegration, MatchesQuadratureOfTheTransferFunctionAlongLinearSegments
 // own colour; the exact answer composites five slabs.
 TEST(ExactIntegration, CellDataSlabsCompositeExactly)
 {
-  for (sq::BackendKind kind : backendsHere())
+  for (sq::BackendKind kind : sqtest::backendsHere())
   {
     SCOPED_TRACE(sq::backendKindName(kind));
     auto backend = makeBackend(kind);
@@ -447,7 +418,7 @@ TEST(ExactIntegration, CellDataSlabsCompositeExactly)
 // reference's 32 pieces: the opacity of 1e-3 of the range over a ray, 2e-3.
 TEST(ExactIntegration, MatchesTheExactReferenceOnMixedAndTetrahedralMeshes)
 {
-  for (sq::BackendKind kind : backendsHere())
+  for (sq::BackendKind kind : sqtest::backendsHere())
     for (bool mixed : { false, true })
     {
       SCOPED_TRACE(std::string(sq::backendKindName(kind)) + (mixed ? " mixed" : " tetrahedra"));

@@ -27,26 +27,6 @@ class AnalyticImage : public ::testing::TestWithParam<Case>
 {
 };
 
-// Independent chord length of a ray through the unit box (Kay-Kajiya slabs, written again here
-// so the test does not reuse the renderer's own clipping).
-double chord(const sq::Ray& ray, const glm::dvec3& lower, const glm::dvec3& upper)
-{
-  double t0 = -1e300, t1 = 1e300;
-  for (int a = 0; a < 3; ++a)
-  {
-    if (std::abs(ray.direction[a]) < 1e-300)
-    {
-      if (ray.origin[a] < lower[a] || ray.origin[a] > upper[a])
-        return 0.0;
-      continue;
-    }
-    const double u = (lower[a] - ray.origin[a]) / ray.direction[a];
-    const double v = (upper[a] - ray.origin[a]) / ray.direction[a];
-    t0 = std::max(t0, std::min(u, v));
-    t1 = std::min(t1, std::max(u, v));
-  }
-  return std::max(0.0, t1 - std::max(t0, 0.0));
-}
 
 // A constant-density block: every pixel's opacity is 1 - exp(-tau L), L the exact path length.
 TEST_P(AnalyticImage, ConstantDensityBlockGivesBeerLambertOpacity)
@@ -85,7 +65,7 @@ TEST_P(AnalyticImage, ConstantDensityBlockGivesBeerLambertOpacity)
     for (int x = 0; x < 64; ++x)
     {
       const sq::Ray ray = request.camera.pixelRay(x, y);
-      const double expected = 1.0 - std::exp(-tau * chord(ray, lower, upper));
+      const double expected = 1.0 - std::exp(-tau * sqtest::chord(ray, lower, upper));
       const glm::vec4 pixel = result.rgba[y * 64 + x];
       ASSERT_NEAR(pixel.a, expected, tolerance) << c.name << " pixel " << x << "," << y;
       ASSERT_NEAR(pixel.r, pixel.a, 1e-6); // white emission, premultiplied

@@ -12,13 +12,6 @@
 namespace
 {
 
-std::vector<sq::BackendKind> backendsHere()
-{
-  std::vector<sq::BackendKind> kinds = { sq::BackendKind::Embree };
-  if (sq::vulkanBuiltIn())
-    kinds.push_back(sq::BackendKind::Vulkan);
-  return kinds;
-}
 
 // One backend per kind for the whole program: a Vulkan device and its pipelines take seconds
 // to make on lavapipe. Released before main returns (a Vulkan device destroyed during static
@@ -81,7 +74,7 @@ struct ShadingScene
 
 TEST(Shading, OffLeavesTheImageUnchanged)
 {
-  for (sq::BackendKind kind : backendsHere())
+  for (sq::BackendKind kind : sqtest::backendsHere())
   {
     ShadingScene scene(kind, false, 30.0, sq::ScalarCentering::Point);
     const sq::RenderResult plain = scene.backend->render(scene.request);
@@ -102,7 +95,7 @@ TEST(Shading, OffLeavesTheImageUnchanged)
 // the trilinear map's Jacobian, the tetrahedra their constant gradient.
 TEST(Shading, HeadlightOnALinearFieldMatchesTheClosedForm)
 {
-  for (sq::BackendKind kind : backendsHere())
+  for (sq::BackendKind kind : sqtest::backendsHere())
     for (bool tetrahedra : { true, false })
       for (double degrees : { 0.0, 50.0 })
       {
