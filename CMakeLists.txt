@@ -54,9 +54,14 @@ if(SQ_ENABLE_VULKAN)
   find_program(SQ_GLSLANG_VALIDATOR glslangValidator REQUIRED)
 endif()
 if(SQ_BUILD_PARAVIEW_PLUGIN)
-  # The ParaView plugin: a build of its own (ParaView brings its own VTK; Debian's paraview-dev
-  # and libvtk9-dev cannot be installed together). The VTK-free core, then the plugin with the
-  # mapper's module built against ParaView's VTK, then its tests.
+  # The ParaView plugin: a build of its own (ParaView brings its own VTK). The VTK-free core,
+  # then the plugin with the mapper's module built against ParaView's VTK, then its tests.
+  # SQ_PARAVIEW_SDK: the private prefix of Scripts/paraview-sdk.sh (paraview-dev and
+  # python3-paraview unpacked beside Debian's VTK 9.1); empty: ParaView as installed.
+  set(SQ_PARAVIEW_SDK "" CACHE PATH "Private ParaView prefix made by Scripts/paraview-sdk.sh")
+  if(SQ_PARAVIEW_SDK AND NOT ParaView_DIR)
+    set(ParaView_DIR "${SQ_PARAVIEW_SDK}/usr/lib/${CMAKE_LIBRARY_ARCHITECTURE}/cmake/paraview-5.11")
+  endif()
   find_package(Python3 REQUIRED COMPONENTS Interpreter Development) # ParaView's VTK::Python needs it
   find_package(ParaView 5.11 REQUIRED COMPONENTS RemotingViews)
   set(BUILD_SHARED_LIBS ON)

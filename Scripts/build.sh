@@ -3,5 +3,6 @@
 # configure step, e.g. -DSQ_ENABLE_VULKAN=ON.
 set -euo pipefail
 cd "$(dirname "$0")/.."
+bash Scripts/install-dependencies.sh
 cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release "$@"
 cmake --build build --parallel

@@ -3,9 +3,11 @@
 # built with clang, AddressSanitizer and UndefinedBehaviorSanitizer in ./build-fuzz. The corpus
 # grows in build-fuzz/corpus across runs; an input that crashes is written to build-fuzz/crashes/
 # and the run fails: copy it into Testing/Fuzz/regressions/ with the fix, where every build
-# replays it. Longer runs: bash Scripts/fuzz.sh 3600. Assumes install-dependencies.sh ran.
+# replays it. Longer runs: bash Scripts/fuzz.sh 3600. Installs what it needs first
+# (Scripts/install-dependencies.sh: nothing when all is there).
 set -euo pipefail
 cd "$(dirname "$0")/.."
+bash Scripts/install-dependencies.sh
 seconds="${1:-60}"
 CC=clang CXX=clang++ cmake -S . -B build-fuzz -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
   -DSQ_BUILD_VTK_MODULE=OFF -DSQ_ENABLE_VULKAN=OFF -DSQ_BUILD_FUZZERS=ON

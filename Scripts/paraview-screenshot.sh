@@ -2,10 +2,18 @@
 # The README's screenshot: ParaView's GUI under Xvfb with the plugin loaded, bluntfin_tet shown as
 # "Segment Query Volume" and the Properties panel beside it (Testing/ParaView/GuiScreenshot.py),
 # captured with ImageMagick's `import`; xdotool closes the welcome dialog, widens the panel and
-# scrolls it to the "Segment Query" group. Needs Scripts/paraview-plugin.sh to have run, and
-# imagemagick and xdotool. Writes Documentation/paraview_gui.png (or $1).
+# scrolls it to the "Segment Query" group. Builds the plugin first when it is not built
+# (Scripts/paraview-plugin.sh); installs imagemagick and xdotool. Writes
+# Documentation/paraview_gui.png (or $1).
 set -euo pipefail
 cd "$(dirname "$0")/.."
+source Scripts/packages.sh
+sq_require_packages paraview-screenshot imagemagick xdotool xvfb xauth
+if [ ! -f build-paraview/lib/paraview-5.11/plugins/SegmentQueryVolume/SegmentQueryVolume.so ]; then
+  bash Scripts/paraview-plugin.sh
+fi
+# The GUI's Python (the script) from the private prefix (Scripts/paraview-sdk.sh).
+export PYTHONPATH=$(bash Scripts/paraview-sdk.sh)/usr/lib/python3/dist-packages
 out=$(realpath -m "${1:-Documentation/paraview_gui.png}")
 export SQ_PLUGIN=$PWD/build-paraview/lib/paraview-5.11/plugins/SegmentQueryVolume/SegmentQueryVolume.so
 export SQ_MESH=$PWD/Data/bluntfin_tet.vtu
@@ -13,7 +21,7 @@ export SQ_MESH=$PWD/Data/bluntfin_tet.vtu
 export HOME=$(mktemp -d)
 mkdir -p "$HOME/.config/ParaView"
 echo '{ "settings": { "GeneralSettings": { "ShowWelcomeDialog": 0 } } }' > "$HOME/.config/ParaView/ParaView-UserSettings.json"
-xvfb-run -a -s "-screen 0 1500x1100x24" bash -c "
+xvfb-run -a -s "-screen 0 1500x1100x24 -noreset" bash -c "
   paraview --script=$PWD/Testing/ParaView/GuiScreenshot.py -geometry 1500x1100+0+0 >/dev/null 2>&1 &
   pid=\$!; sleep 25
   xdotool key Escape; sleep 1                                        # the welcome dialog

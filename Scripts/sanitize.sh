@@ -1,9 +1,11 @@
 #!/usr/bin/env bash
 # The VTK-free core built with AddressSanitizer and UndefinedBehaviorSanitizer in ./build-sanitize,
 # and its tests run there: unit tests, the hard cases on both backends (Vulkan on lavapipe), the
-# fuzz seeds and regressions. Extra arguments go to ctest. Assumes install-dependencies.sh ran.
+# fuzz seeds and regressions. Extra arguments go to ctest. Installs what it needs first
+# (Scripts/install-dependencies.sh: nothing when all is there).
 set -euo pipefail
 cd "$(dirname "$0")/.."
+bash Scripts/install-dependencies.sh
 cmake -S . -B build-sanitize -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
   -DSQ_BUILD_VTK_MODULE=OFF -DSQ_SANITIZE=address,undefined
 cmake --build build-sanitize --parallel

@@ -1,10 +1,27 @@
 # The ParaView plugin as users load it (Testing/ParaView/RenderWithPlugin.py): pvbatch, pvpython,
 # two MPI ranks of pvbatch (ParaView's redistribution and ordered compositing for volumes), and
 # a pvserver with a pvpython client over loopback; each image against one baseline.
-find_program(SQ_PVBATCH pvbatch REQUIRED)
-find_program(SQ_PVPYTHON pvpython REQUIRED)
-find_program(SQ_PVSERVER pvserver REQUIRED)
-find_program(SQ_MPIEXEC mpiexec REQUIRED)
+if(SQ_PARAVIEW_SDK)
+  # ParaView's Python from the private prefix (Scripts/paraview-sdk.sh): its pvpython finds its
+  # own modules; the installed pvbatch and pvserver are told where they are.
+  find_program(SQ_PVPYTHON pvpython PATHS "${SQ_PARAVIEW_SDK}/usr/bin" NO_DEFAULT_PATH REQUIRED)
+  set(sq_pv_environment "PYTHONPATH=${SQ_PARAVIEW_SDK}/usr/lib/python3/dist-packages")
+else()
+  find_program(SQ_PVPYTHON pvpython REQUIRED)
+  set(sq_pv_environment "")
+endif()
+foreach(sq_program_package "PVBATCH=pvbatch=paraview" "PVSERVER=pvserver=paraview"
+                           "MPIEXEC=mpiexec=mpi-default-bin")
+  string(REPLACE "=" ";" sq_triple "${sq_program_package}")
+  list(GET sq_triple 0 sq_variable)
+  list(GET sq_triple 1 sq_program)
+  list(GET sq_triple 2 sq_package)
+  find_program(SQ_${sq_variable} ${sq_program})
+  if(NOT SQ_${sq_variable})
+    message(FATAL_ERROR "The ParaView tests need ${sq_program}: install the Debian package "
+      "${sq_package} (Scripts/paraview-plugin.sh installs it)")
+  endif()
+endforeach()
 set(sq_plugin_file "$<TARGET_FILE:SegmentQueryVolume>")
 set(sq_render_script "${CMAKE_CURRENT_SOURCE_DIR}/RenderWithPlugin.py")
 set(sq_pv_out "${CMAKE_CURRENT_BINARY_DIR}/output")
@@ -21,15 +38,19 @@ add_test(NAME paraview.pvbatch
 add_test(NAME paraview.pvpython
   COMMAND ${SQ_PVPYTHON} ${sq_render_script} ${sq_plugin_file} ${sq_pv_mesh} Density
     ${sq_pv_out}/pvpython.png ${sq_pv_compare})
+# --timeout: a rank that waits forever (a collective another rank never joins) ends the job
+# with OpenMPI's report of each rank's state instead of ctest's five minutes; one run takes
+# about 10 s here.
 add_test(NAME paraview.mpi_2_ranks
-  COMMAND ${SQ_MPIEXEC} -n 2 ${SQ_PVBATCH} ${sq_render_script} ${sq_plugin_file} ${sq_pv_mesh} Density
+  COMMAND ${SQ_MPIEXEC} --timeout 120 --report-state-on-timeout -n 2
+    ${SQ_PVBATCH} ${sq_render_script} ${sq_plugin_file} ${sq_pv_mesh} Density
     ${sq_pv_out}/mpi.png ${sq_pv_compare} --expect-ranks 2)
-# OpenMPI refuses to start as root unless told; CI runs as root.
-set_tests_properties(paraview.mpi_2_ranks PROPERTIES
-  ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_rmaps_base_oversubscribe=1")
 add_test(NAME paraview.client_server
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/RunClientServer.sh ${SQ_PVSERVER} ${SQ_PVPYTHON}
     ${sq_render_script} ${sq_plugin_file} ${sq_pv_mesh} Density ${sq_pv_out}/client_server.png
     ${sq_pv_compare})
 set_tests_properties(paraview.pvbatch paraview.pvpython paraview.mpi_2_ranks paraview.client_server
-  PROPERTIES TIMEOUT 300)
+  PROPERTIES TIMEOUT 300 ENVIRONMENT "${sq_pv_environment}")
+# OpenMPI refuses to start as root unless told; CI runs as root.
+set_property(TEST paraview.mpi_2_ranks APPEND PROPERTY ENVIRONMENT
+  "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_rmaps_base_oversubscribe=1")

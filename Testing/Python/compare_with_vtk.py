@@ -12,6 +12,10 @@ less than a fifth of the image.
 import json
 import sys
 
+try:
+    import numpy  # noqa: F401 (vtkmodules.util.numpy_support needs it)
+except ImportError:
+    sys.exit("compare_with_vtk: numpy is missing: install the Debian package python3-numpy")
 import vtkmodules.vtkRenderingOpenGL2  # noqa: F401 (the OpenGL render window)
 import vtkmodules.vtkRenderingVolumeOpenGL2  # noqa: F401
 from vtkmodules.util.numpy_support import vtk_to_numpy
