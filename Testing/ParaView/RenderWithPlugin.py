@@ -11,6 +11,7 @@ than 4 T. With --expect-ranks, the run must have that many MPI ranks. With --ser
 it connects to a running pvserver and loads the plugin on both sides.
 Exit 0 on success, 1 with a message on failure.
 """
+import os
 import sys
 
 from paraview.simple import (ColorBy, Connect, GetActiveViewOrCreate, LoadPlugin, Render,
@@ -24,6 +25,10 @@ def fail(message):
 
 
 def compare(image, baseline, tolerance):
+    try:
+        import numpy  # noqa: F401 (vtkmodules.util.numpy_support needs it)
+    except ImportError:
+        fail("numpy is missing: install the Debian package python3-numpy")
     from vtkmodules.vtkIOImage import vtkPNGReader
     from vtkmodules.util.numpy_support import vtk_to_numpy
 
@@ -49,6 +54,25 @@ def compare(image, baseline, tolerance):
              % (image, baseline, mean, tolerance, 100 * far, 4 * tolerance))
 
 
+def check_every_process_renders():
+    """Fails at once when a process of the session cannot render with OpenGL.
+
+    ParaView probes each rank's X display and OpenGL when the view is made; where one rank's
+    probe fails, remote rendering is "not available" and the volume's ordered compositing then
+    waits for a rank that renders nothing (a hang until the job is killed). The same probe run
+    on every rendering process (pvbatch's ranks, or pvserver) and combined (a capability holds
+    only if it holds on all of them) turns that into a message.
+    """
+    from paraview.modules.vtkRemotingCore import vtkPVSession
+    from paraview.modules.vtkRemotingViews import vtkPVRenderingCapabilitiesInformation as Caps
+    info = Caps()
+    servermanager.ActiveConnection.Session.GatherInformation(vtkPVSession.RENDER_SERVER, info, 0)
+    if not info.Supports(Caps.RENDERING) or not info.Supports(Caps.OPENGL):
+        fail("a rendering process cannot render with OpenGL (capabilities %d; DISPLAY=%s): "
+             "check the X server each process reaches" % (info.GetCapabilities(),
+                                                          os.environ.get("DISPLAY", "")))
+
+
 def main(argv):
     if len(argv) < 5:
         fail(__doc__)
@@ -64,6 +88,7 @@ def main(argv):
         LoadPlugin(plugin, remote=True, ns=globals())
     else:
         LoadPlugin(plugin, ns=globals())
+    check_every_process_renders()
     reader = XMLUnstructuredGridReader(FileName=[mesh]) if mesh.endswith(".vtu") else LegacyVTKReader(FileNames=[mesh])
     view = GetActiveViewOrCreate("RenderView")
     view.ViewSize = [300, 300]
