@@ -1,0 +1,188 @@
+// sq-bench's command line, scene and frame timing (BenchCommon.h).
+#include "BenchCommon.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <iostream>
+#include <sstream>
+
+#include "Backend.h"
+#include "SceneSetup.h"
+
+#include "vtkAbstractVolumeMapper.h"
+#include "vtkUnsignedCharArray.h"
+#include "vtkVolumeProperty.h"
+
+namespace sqbench
+{
+namespace
+{
+
+const char* Usage = R"(usage: sq-bench accuracy MESH... [--out DIR] [--size WxH] [--frames N]
+                [--step-factors 1,0.5,0.25,0.125] [--azimuth DEG] [--elevation DEG]
+                [--early-termination A]
+       sq-bench paper-table MESH... [--out DIR] [--size WxH] [--frames N] [--backends embree,vulkan]
+                [--min-steps 0.005,0.05,0.1,0.2,0.4,0.8,1.0] [--figure-step 0.1]
+       sq-bench effects MESH [--out DIR] [--size WxH] [--frames N] [--azimuth DEG] [--elevation DEG]
+
+accuracy: for each mesh, one scene (its first point array, sq-render's default transfer
+function and camera), rendered by ours (Embree; segment and point query at each step factor x
+the mean cell size with fixed steps, the same with adaptive sampling at that minimum step, and
+exact integration) and by vtk-raycast, vtk-zsweep and vtk-projected; each against the exact
+double-precision reference (per-cell segments integrated in closed form). Writes DIR/accuracy.csv,
+DIR/accuracy.md and DIR/accuracy_<mesh>.png (error against time, log-log, Pareto front), and
+the markdown to stdout. Time: the median of N frames (default 3) after one warm-up frame.
+--early-termination: the opacity at which our rays stop (default 0.99, the mapper's; 1 never).
+
+paper-table: the layout of the paper's Table 1 (vertex-centred: the mesh's point array) and
+Table 2 (cell-centred: that array averaged to the cells): frames per second of segment and point
+query with adaptive sampling at each minimum step (in mean cell sizes), their ratio, queries,
+samples and cells per ray, and the highest speed-up, per mesh and backend (both methods in one
+process). Figure 3: DIR/figure3_<mesh>_<backend>_{render,segment_queries,point_queries}.png at
+--figure-step, both query images on one colour scale. The scene is PaperTable.h's (the same as
+sq-core-bench --paper-table). Writes DIR/paper_table.md and the markdown to stdout.
+
+effects: the time of each optional effect off and on, by both methods (ours, Embree, default
+step): cell data instead of point data (the point array averaged to cells); opaque geometry in
+the scene (a box through the volume: the depth buffer is read and rays stop at it); the same
+geometry with IntermixIntersectingGeometry off (no depth read: the volume's own cost must be
+that of the empty scene); adaptive sampling with the default step as its minimum; exact
+integration (segment query only); gradient shading. Writes DIR/effects.md and the markdown to stdout.
+Exit 0 done, 1 bad arguments, 2 a mesh could not be read or rendered.
+)";
+
+std::vector<double> parseFactors(const std::string& text, const std::string& option)
+{
+  std::vector<double> factors;
+  std::stringstream list(text);
+  for (std::string item; std::getline(list, item, ',');)
+  {
+    const double f = std::stod(item);
+    if (!(f > 0.0))
+      throw std::invalid_argument(option);
+    factors.push_back(f);
+  }
+  return factors;
+}
+
+[[noreturn]] void bad(const std::string& message)
+{
+  std::cerr << "sq-bench: " << message << "\n" << Usage;
+  std::exit(1);
+}
+
+} // namespace
+
+Options parse(int argc, char** argv)
+{
+  if (argc < 2 ||
+    (std::string(argv[1]) != "accuracy" && std::string(argv[1]) != "effects" && std::string(argv[1]) != "paper-table"))
+    bad(argc < 2 ? "no command" : std::string("unknown command '") + argv[1] + "'");
+  Options o;
+  o.command = argv[1];
+  for (int i = 2; i < argc; ++i)
+  {
+    const std::string arg = argv[i];
+    auto value = [&]() -> std::string {
+      if (i + 1 >= argc)
+        bad(arg + " needs a value");
+      return argv[++i];
+    };
+    try
+    {
+      if (arg == "--out")
+        o.out = value();
+      else if (arg == "--size")
+      {
+        const std::string s = value();
+        if (std::sscanf(s.c_str(), "%dx%d", &o.width, &o.height) != 2 || o.width < 8 || o.height < 8 ||
+          o.width > 4096 || o.height > 4096)
+          bad("--size needs WxH with 8 <= W, H <= 4096, got '" + s + "'");
+      }
+      else if (arg == "--frames")
+        o.frames = std::max(1, std::stoi(value()));
+      else if (arg == "--azimuth")
+        o.azimuth = std::stod(value());
+      else if (arg == "--elevation")
+        o.elevation = std::stod(value());
+      else if (arg == "--early-termination")
+      {
+        o.earlyTermination = std::stod(value());
+        if (!(o.earlyTermination > 0.0 && o.earlyTermination <= 1.0))
+          bad("--early-termination must lie in (0, 1]");
+      }
+      else if (arg == "--step-factors")
+        o.stepFactors = parseFactors(value(), arg);
+      else if (arg == "--min-steps")
+        o.minSteps = parseFactors(value(), arg);
+      else if (arg == "--figure-step")
+        o.figureStep = parseFactors(value(), arg).at(0);
+      else if (arg == "--backends")
+      {
+        o.backends.clear();
+        std::stringstream list(value());
+        for (std::string item; std::getline(list, item, ',');)
+        {
+          sq::BackendKind kind;
+          if (!sq::parseBackendKind(item, kind))
+            bad("--backends takes embree and/or vulkan, got '" + item + "'");
+          o.backends.push_back(item);
+        }
+      }
+      else if (!arg.empty() && arg[0] == '-')
+        bad("unknown option " + arg);
+      else
+        o.meshes.push_back(arg);
+    }
+    catch (const std::exception&)
+    {
+      bad(arg + " needs positive numbers");
+    }
+  }
+  if (o.meshes.empty())
+    bad("no mesh given");
+  if (o.command == "effects" && o.meshes.size() != 1)
+    bad("effects takes one mesh");
+  return o;
+}
+
+BenchScene::BenchScene(vtkAbstractVolumeMapper* mapper, vtkVolumeProperty* property, const Options& o)
+{
+  volume->SetMapper(mapper);
+  volume->SetProperty(property);
+  renderer->AddVolume(volume);
+  renderer->SetBackground(0.0, 0.0, 0.0);
+  window->SetOffScreenRendering(1);
+  window->SetMultiSamples(0);
+  window->SetSize(o.width, o.height);
+  window->AddRenderer(renderer);
+  sqapp::FrameCamera(renderer, o.azimuth, o.elevation);
+}
+
+double medianFrameSeconds(vtkRenderWindow* window, int frames)
+{
+  window->Render(); // warm-up: builds what is built once
+  std::vector<double> seconds;
+  for (int f = 0; f < frames; ++f)
+  {
+    const auto start = std::chrono::steady_clock::now();
+    window->Render();
+    seconds.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+  }
+  std::sort(seconds.begin(), seconds.end());
+  return seconds[seconds.size() / 2];
+}
+
+std::vector<float> readRgb(vtkRenderWindow* window)
+{
+  const int* size = window->GetSize();
+  vtkNew<vtkUnsignedCharArray> pixels;
+  window->GetPixelData(0, 0, size[0] - 1, size[1] - 1, 0, pixels);
+  std::vector<float> rgb(static_cast<std::size_t>(size[0]) * size[1] * 3);
+  for (std::size_t i = 0; i < rgb.size(); ++i)
+    rgb[i] = pixels->GetValue(static_cast<vtkIdType>(i)) / 255.0f;
+  return rgb;
+}
+
+} // namespace sqbench
