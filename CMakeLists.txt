@@ -89,14 +89,16 @@ if(SQ_BUILD_VTK_MODULE)
     RenderingOpenGL2 InteractionStyle TestingRendering ChartsCore ViewsContext2D RenderingContextOpenGL2)
 endif()
 
-# The VTK-free core, then the VTK module around it.
+# The VTK-free core, then what judges it (the reference renderers and the core-mesh file, not
+# shipped), then the VTK module around the core.
 add_subdirectory(Mapper/core)
+add_subdirectory(Testing/Oracle)
 
 if(NOT SQ_BUILD_VTK_MODULE)
   # The core alone: its tests, the hard cases, the fuzz targets and sq-core-bench.
   add_executable(sq-core-bench Apps/sq-core-bench.cxx Apps/PaperTable.cxx Apps/MeshGenerator.cxx)
   target_include_directories(sq-core-bench PRIVATE Apps)
-  target_link_libraries(sq-core-bench PRIVATE sq_core)
+  target_link_libraries(sq-core-bench PRIVATE sq_oracle)
   if(SQ_BUILD_TESTING)
     enable_testing()
     add_subdirectory(Testing)

@@ -3,7 +3,7 @@ include(GoogleTest)
 
 add_library(sq_test_meshes STATIC Common/TestMeshes.cxx)
 target_include_directories(sq_test_meshes PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/Common)
-target_link_libraries(sq_test_meshes PUBLIC sq_core)
+target_link_libraries(sq_test_meshes PUBLIC sq_core sq_oracle)
 
 add_subdirectory(Core)
 add_subdirectory(HardCases)

@@ -3,14 +3,12 @@
 add_library(sq_core STATIC
   Backend.cxx
   Camera.cxx
-  CoreMeshFile.cxx
   CellGeometry.cxx
   FaceSet.cxx
   Macrocells.cxx
   Mesh.cxx
   MeshGeometry.cxx
   PreIntegration.cxx
-  ReferenceRenderer.cxx
   RenderTypes.cxx
   TransferFunction.cxx
   EmbreeBackend.cxx

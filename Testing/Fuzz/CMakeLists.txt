@@ -5,7 +5,7 @@ add_executable(sq_fuzz_seeds FuzzSeeds.cxx)
 target_link_libraries(sq_fuzz_seeds PRIVATE sq_test_meshes)
 
 add_executable(sq_replay_core_mesh FuzzCoreMesh.cxx ReplayMain.cxx)
-target_link_libraries(sq_replay_core_mesh PRIVATE sq_core)
+target_link_libraries(sq_replay_core_mesh PRIVATE sq_oracle)
 file(GLOB sq_fuzz_regressions CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/regressions/*")
 set(sq_fuzz_seed_dir "${CMAKE_CURRENT_BINARY_DIR}/seeds")
 add_test(NAME fuzz.seeds COMMAND sq_fuzz_seeds "${sq_fuzz_seed_dir}")
@@ -16,6 +16,6 @@ set_tests_properties(fuzz.replay_seeds_and_regressions PROPERTIES FIXTURES_REQUI
 
 if(SQ_BUILD_FUZZERS)
   add_executable(sq_fuzz_core_mesh FuzzCoreMesh.cxx)
-  target_link_libraries(sq_fuzz_core_mesh PRIVATE sq_core)
+  target_link_libraries(sq_fuzz_core_mesh PRIVATE sq_oracle)
   target_link_options(sq_fuzz_core_mesh PRIVATE -fsanitize=fuzzer)
 endif()
