@@ -15,3 +15,13 @@ if(SQ_BUILD_VTK_MODULE)
     add_subdirectory(Python)
   endif()
 endif()
+
+if(SQ_BUILD_VTK_MODULE)
+  # The README's C++ example built as a separate project against an installed copy of this
+  # build (find_package(VTK) and find_package(SegmentQueryVolumeMapper)), then run.
+  add_test(NAME consumer.find_package
+    COMMAND ${CMAKE_COMMAND} -DBUILD=${CMAKE_BINARY_DIR} -DSOURCE=${CMAKE_CURRENT_SOURCE_DIR}/Consumer
+      -DMESH=${PROJECT_SOURCE_DIR}/Data/bluntfin_tet.vtu -DARRAY=Density
+      -P ${CMAKE_CURRENT_SOURCE_DIR}/Consumer/BuildAndRun.cmake)
+  set_tests_properties(consumer.find_package PROPERTIES TIMEOUT 600)
+endif()
