@@ -42,7 +42,7 @@ public:
   std::string BackendDevice;
 
   // The face structure and what it was built from. The BVH is rebuilt only when the grid
-  // object, its points or its cells change (DESIGN.md, layer 1).
+  // object, its points or its cells change (Documentation/ARCHITECTURE.md, "One frame").
   std::shared_ptr<const sq::MeshGeometry> Geometry;
   std::vector<vtkIdType> SourceCells;
   vtkIdType SourceCellCount = 0;
@@ -199,330 +199,462 @@ void vtkSegmentQueryVolumeMapper::ReleaseGraphicsResources(vtkWindow* window)
   in.Display.ReleaseGraphicsResources(window);
 }
 
+// Render() in named steps. Each step that can fail says why (Fail) and returns false; the
+// mapper then draws nothing this frame. The geometry, field and transfer function steps redo
+// their work only when what they were made from changed (Documentation/ARCHITECTURE.md,
+// "One frame").
+class vtkSegmentQueryVolumeMapper::vtkFrame
+{
+public:
+  vtkFrame(vtkSegmentQueryVolumeMapper& mapper, vtkRenderer* renderer, vtkVolume* volume)
+    : Mapper(mapper)
+    , In(*mapper.Internals)
+    , Renderer(renderer)
+    , Volume(volume)
+  {
+  }
+
+  vtkUnstructuredGrid* Input();
+  bool Geometry(vtkUnstructuredGrid* input);
+  bool Field();
+  bool TransferFunction();
+  bool Request();
+  bool Present();
+
+private:
+  void Fail(const std::string& message)
+  {
+    this->In.LastError = message;
+    vtkErrorWithObjectMacro(&this->Mapper, << message);
+  }
+  vtkUnstructuredGrid* NativeGrid(vtkUnstructuredGrid* input);
+  void EnsureBackend();
+  bool ImageSize();
+  void Camera();
+  void Shading(vtkVolumeProperty* property);
+  void OpaqueDepth();
+
+  vtkSegmentQueryVolumeMapper& Mapper;
+  vtkInternals& In;
+  vtkRenderer* Renderer;
+  vtkVolume* Volume;
+  vtkUnstructuredGrid* Grid = nullptr; // what the cores see: the input or its tessellation
+  sq::RenderRequest Frame;
+  int Width = 0, Height = 0; // the image: the viewport over the image sample distance
+  int ViewportWidth = 0, ViewportHeight = 0, ViewportX = 0, ViewportY = 0;
+};
+
 void vtkSegmentQueryVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
 {
-  vtkInternals& in = *this->Internals;
   vtkNew<vtkTimerLog> wholeRender;
   wholeRender->StartTimer();
-  in.LastError.clear();
-  auto fail = [&](const std::string& message) {
-    in.LastError = message;
-    vtkErrorMacro(<< message);
-  };
-
-  if (!this->GetInput())
-  {
-    fail("no input: connect a vtkUnstructuredGrid to the mapper");
-    return;
-  }
-  this->GetInputAlgorithm()->Update();
-  vtkUnstructuredGrid* input = vtkUnstructuredGrid::SafeDownCast(this->GetInput());
-  if (!input)
-  {
-    fail(std::string("the input is a ") + this->GetInput()->GetClassName() +
-      "; the mapper renders vtkUnstructuredGrid");
-    return;
-  }
-  if (input->GetNumberOfCells() == 0 || !input->GetPoints() || input->GetNumberOfPoints() == 0)
-  {
-    fail("the input grid is empty (" + std::to_string(input->GetNumberOfPoints()) + " points, " +
-      std::to_string(input->GetNumberOfCells()) + " cells)");
-    return;
-  }
-
+  this->Internals->LastError.clear();
+  vtkFrame frame(*this, ren, vol);
   try
   {
-    // 1. The grid the cores see: the input, or its tessellation.
-    vtkUnstructuredGrid* grid = input;
-    std::string others;
-    if (!vtkSegmentQueryConversion::HasOnlyNativeCells(input, &others))
+    vtkUnstructuredGrid* input = frame.Input();
+    if (!input || !frame.Geometry(input) || !frame.Field() || !frame.TransferFunction() ||
+      !frame.Request() || !frame.Present())
     {
-      if (!in.Tessellated || in.TessellatedFrom != input || in.TessellatedTime < input->GetMTime())
-      {
-        std::string error;
-        in.Tessellated = vtkSegmentQueryConversion::Tessellate(input, error);
-        if (!in.Tessellated)
-        {
-          fail("cannot render the grid's cells (" + others + "): " + error);
-          return;
-        }
-        in.TessellatedFrom = input;
-        in.TessellatedTime = input->GetMTime();
-        vtkWarningMacro(<< "tessellated " << others << " into "
-                        << in.Tessellated->GetNumberOfCells() << " tetrahedra");
-      }
-      grid = in.Tessellated;
-    }
-
-    // 2. The face structure, only when the grid's points or cells changed.
-    const vtkMTimeType pointsTime = input->GetPoints()->GetMTime();
-    const vtkMTimeType cellsTime =
-      std::max(input->GetCells() ? input->GetCells()->GetMTime() : 0,
-        input->GetCellTypesArray() ? input->GetCellTypesArray()->GetMTime() : 0);
-    const std::string device = this->VulkanDevice ? this->VulkanDevice : "";
-    if (!in.Backend || in.BackendRequest != this->Backend || in.BackendDevice != device)
-    {
-      in.Backend.reset();
-      in.Geometry.reset();
-      in.Field.reset();
-      in.Property = nullptr;
-      if (this->Backend == BACKEND_AUTO)
-      {
-        std::string why;
-        in.Backend = sq::createAutomaticBackend(device, why);
-        if (!why.empty())
-        {
-          vtkLog(INFO, "vtkSegmentQueryVolumeMapper: rendering with Embree on the CPU (" << why << ")");
-        }
-      }
-      else
-      {
-        in.Backend = sq::createBackend(
-          this->Backend == BACKEND_VULKAN ? sq::BackendKind::Vulkan : sq::BackendKind::Embree, device);
-      }
-      in.BackendRequest = this->Backend;
-      in.BackendDevice = device;
-    }
-    if (!in.Geometry || in.GeometryGrid != input || in.GeometryPointsTime != pointsTime ||
-      in.GeometryCellsTime != cellsTime)
-    {
-      vtkSegmentQueryConversion::GridConversion conversion =
-        vtkSegmentQueryConversion::ConvertGrid(grid);
-      if (!conversion.error.empty())
-      {
-        in.Geometry.reset();
-        fail("cannot render the input grid: " + conversion.error);
-        return;
-      }
-      in.SourceCells = std::move(conversion.sourceCells);
-      in.SourceCellCount = conversion.sourceCellCount;
-      in.Geometry = sq::MeshGeometry::build(std::move(conversion.mesh));
-      in.Backend->setGeometry(in.Geometry);
-      in.GeometryGrid = input;
-      in.GeometryPointsTime = pointsTime;
-      in.GeometryCellsTime = cellsTime;
-      ++in.GeometryStamp;
-      ++this->GeometryBuildCount;
-    }
-
-    // 3. Scalars, only when the array or the way it is read changed.
-    int cellFlag = 0;
-    vtkDataArray* scalars = vtkAbstractMapper::GetScalars(grid, this->ScalarMode,
-      this->ArrayAccessMode, this->ArrayId, this->ArrayName, cellFlag);
-    if (!scalars)
-    {
-      fail("the input has no scalars to render: select a point or cell array "
-           "(SelectScalarArray and ScalarMode)");
       return;
-    }
-    const bool cellData = cellFlag == 1;
-    if (!in.Field || in.FieldArray != scalars || in.FieldTime != scalars->GetMTime() ||
-      in.FieldCellData != cellData || in.FieldVectorMode != this->VectorMode ||
-      in.FieldComponent != this->VectorComponent || in.FieldGeometryStamp != in.GeometryStamp)
-    {
-      vtkSegmentQueryConversion::GridConversion cells; // only the cell mapping is needed
-      cells.sourceCells = in.SourceCells;
-      cells.sourceCellCount = in.SourceCellCount;
-      cells.mesh.points.resize(in.Geometry->mesh.pointCount());
-      auto field = std::make_shared<sq::ScalarField>();
-      std::string error;
-      if (!vtkSegmentQueryConversion::ConvertScalars(scalars, cellData, cells, this->VectorMode,
-            this->VectorComponent, *field, error))
-      {
-        in.Field.reset();
-        fail("cannot use the scalars: " + error);
-        return;
-      }
-      const std::string arrayName = scalars->GetName() ? scalars->GetName() : "(unnamed)";
-      if (!field->values.empty() && field->nonFiniteCount == field->values.size())
-      {
-        in.Field.reset();
-        fail("cannot use the scalars: every value of array '" + arrayName +
-          "' is NaN or infinite (" + std::to_string(field->values.size()) + " values)");
-        return;
-      }
-      in.FieldWarning.clear();
-      if (field->nonFiniteCount > 0)
-      {
-        in.FieldWarning = "array '" + arrayName + "' has " +
-          std::to_string(field->nonFiniteCount) + " NaN or infinite values of " +
-          std::to_string(field->values.size()) + "; they render transparent";
-        vtkWarningMacro(<< in.FieldWarning);
-      }
-      in.Field = field;
-      in.FieldArray = scalars;
-      in.FieldTime = scalars->GetMTime();
-      in.FieldCellData = cellData;
-      in.FieldVectorMode = this->VectorMode;
-      in.FieldComponent = this->VectorComponent;
-      in.FieldGeometryStamp = in.GeometryStamp;
-      in.Backend->setScalars(in.Field);
-    }
-
-    // 4. Transfer function, over the scalars' range (as VTK's unstructured-grid integrators).
-    vtkVolumeProperty* property = vol->GetProperty();
-    const double range[2] = { in.Field->rangeMin, in.Field->rangeMax };
-    if (in.Property != property || in.PropertyTime != property->GetMTime() ||
-      in.PropertyRange[0] != range[0] || in.PropertyRange[1] != range[1])
-    {
-      const sq::TransferFunction tf =
-        vtkSegmentQueryConversion::ConvertTransferFunction(property, range);
-      const std::string problem = tf.validate();
-      if (!problem.empty())
-      {
-        fail("cannot use the volume property: " + problem);
-        return;
-      }
-      in.PropertyWarning.clear();
-      if (std::all_of(tf.table.begin(), tf.table.end(), [](const glm::vec4& e) { return !(e.a > 0.0f); }))
-      {
-        in.PropertyWarning = "the scalar opacity is zero over the whole scalar range [" +
-          std::to_string(range[0]) + ", " + std::to_string(range[1]) + "]: the volume is invisible";
-        vtkWarningMacro(<< in.PropertyWarning);
-      }
-      in.Backend->setTransferFunction(tf);
-      in.Property = property;
-      in.PropertyTime = property->GetMTime();
-      in.PropertyRange[0] = range[0];
-      in.PropertyRange[1] = range[1];
-    }
-
-    // 5. Image size: the viewport divided by the image sample distance.
-    if (this->AutoAdjustSampleDistances && in.LastRenderSeconds > 0.0)
-    {
-      const double allocated = vol->GetAllocatedRenderTime();
-      if (allocated > 0.0)
-      {
-        this->ImageSampleDistance = static_cast<float>(
-          this->ImageSampleDistance * std::sqrt(in.LastRenderSeconds / allocated));
-        this->ImageSampleDistance = std::clamp(
-          this->ImageSampleDistance, this->MinimumImageSampleDistance, this->MaximumImageSampleDistance);
-      }
-    }
-    int viewportWidth = 0, viewportHeight = 0, viewportX = 0, viewportY = 0;
-    ren->GetTiledSizeAndOrigin(&viewportWidth, &viewportHeight, &viewportX, &viewportY);
-    const int width = static_cast<int>(viewportWidth / this->ImageSampleDistance);
-    const int height = static_cast<int>(viewportHeight / this->ImageSampleDistance);
-    if (width <= 0 || height <= 0)
-    {
-      fail("the viewport is empty (" + std::to_string(viewportWidth) + "x" +
-        std::to_string(viewportHeight) + " pixels)");
-      return;
-    }
-
-    // 6. Camera: data (local frame) -> world -> normalized device coordinates.
-    sq::RenderRequest request;
-    vtkCamera* camera = ren->GetActiveCamera();
-    const glm::dmat4 worldToNdc = vtkSegmentQueryConversion::ToGlm(
-      camera->GetCompositeProjectionTransformMatrix(ren->GetTiledAspectRatio(), -1.0, 1.0));
-    const glm::dmat4 dataToWorld = vtkSegmentQueryConversion::ToGlm(vol->GetMatrix());
-    const glm::dmat4 localToData = glm::translate(glm::dmat4(1.0), in.Geometry->mesh.origin);
-    request.camera = sq::Camera::fromLocalToNdc(worldToNdc * dataToWorld * localToData, width, height);
-    request.method = this->TraversalMethod == POINT_QUERY ? sq::TraversalMethod::Point
-                                                          : sq::TraversalMethod::Segment;
-    this->LastSampleDistance = this->SampleDistance > 0.0
-      ? this->SampleDistance
-      : this->AutomaticSampleDistanceFactor * in.Geometry->meanCellSize;
-    request.step = this->LastSampleDistance;
-    request.sampling = this->Sampling == ADAPTIVE_SAMPLING ? sq::Sampling::Adaptive : sq::Sampling::Fixed;
-    request.integration =
-      this->Integration == EXACT_INTEGRATION ? sq::Integration::Exact : sq::Integration::Sampled;
-    // Shading: the property's Shade and lighting coefficients (component 0, as VTK's volume
-    // mappers). Where it cannot apply, the volume renders unshaded and a warning says why.
-    in.ShadingWarning.clear();
-    if (property->GetShade())
-    {
-      if (in.Field->centering == sq::ScalarCentering::Cell)
-        in.ShadingWarning = "Shade is on, but cell data has no gradient inside a cell: rendered unshaded";
-      else if (request.integration == sq::Integration::Exact)
-        in.ShadingWarning = "Shade is on, but exact integration composites whole segments: rendered unshaded";
-      else
-      {
-        request.shading.enabled = true;
-        request.shading.ambient = static_cast<float>(property->GetAmbient());
-        request.shading.diffuse = static_cast<float>(property->GetDiffuse());
-        request.shading.specular = static_cast<float>(property->GetSpecular());
-        request.shading.specularPower = static_cast<float>(property->GetSpecularPower());
-      }
-      if (!in.ShadingWarning.empty() && in.ShadingWarning != in.LastShadingWarning)
-        vtkWarningMacro(<< in.ShadingWarning);
-    }
-    in.LastShadingWarning = in.ShadingWarning;
-    request.earlyTerminationOpacity = static_cast<float>(this->EarlyRayTerminationOpacity);
-    request.queryCounts = this->GenerateQueryCountImage != 0;
-    request.threads = this->NumberOfThreads;
-
-    // 7. Opaque geometry: read the depth buffer only when something was rendered before us.
-    if (this->IntermixIntersectingGeometry && ren->GetNumberOfPropsRendered() > 0)
-    {
-      std::vector<float> depth(static_cast<std::size_t>(viewportWidth) * viewportHeight);
-      ren->GetRenderWindow()->GetZbufferData(viewportX, viewportY,
-        viewportX + viewportWidth - 1, viewportY + viewportHeight - 1, depth.data());
-      request.depthNdc.resize(static_cast<std::size_t>(width) * height);
-      for (int y = 0; y < height; ++y)
-      {
-        const int sy = std::min(viewportHeight - 1, static_cast<int>((y + 0.5) * viewportHeight / height));
-        for (int x = 0; x < width; ++x)
-        {
-          const int sx = std::min(viewportWidth - 1, static_cast<int>((x + 0.5) * viewportWidth / width));
-          request.depthNdc[static_cast<std::size_t>(y) * width + x] =
-            2.0f * depth[static_cast<std::size_t>(sy) * viewportWidth + sx] - 1.0f;
-        }
-      }
-    }
-
-    // 8. Render, then hand the image to VTK's display helper, as VTK's ray cast mappers do.
-    sq::RenderResult result = in.Backend->render(request);
-    in.Stats = result.stats;
-
-    in.Image.resize(static_cast<std::size_t>(width) * height * 4);
-    for (std::size_t i = 0; i < result.rgba.size(); ++i)
-    {
-      for (int k = 0; k < 4; ++k)
-      {
-        in.Image[4 * i + k] =
-          static_cast<unsigned char>(std::lround(255.0f * std::clamp(result.rgba[i][k], 0.0f, 1.0f)));
-      }
-    }
-    if (!in.Display.Draw(ren, width, height, in.Image.data()))
-    {
-      fail("the render window has no OpenGL context to draw the volume into");
-      return;
-    }
-    in.LastRgba = std::move(result.rgba);
-    in.LastWidth = width;
-    in.LastHeight = height;
-    in.LastImage = nullptr;
-
-    if (request.queryCounts)
-    {
-      const std::vector<std::uint8_t> rgb = sq::colorQueryCounts(result.queryCounts);
-      vtkNew<vtkUnsignedCharArray> pixels;
-      pixels->SetName("QueryCount");
-      pixels->SetNumberOfComponents(3);
-      pixels->SetNumberOfTuples(static_cast<vtkIdType>(width) * height);
-      std::copy(rgb.begin(), rgb.end(), pixels->GetPointer(0));
-      in.QueryImage = vtkSmartPointer<vtkImageData>::New();
-      in.QueryImage->SetDimensions(width, height, 1);
-      in.QueryImage->GetPointData()->SetScalars(pixels);
-    }
-    else
-    {
-      in.QueryImage = nullptr;
     }
   }
   catch (const std::bad_alloc&)
   {
-    fail("out of memory while rendering (image or acceleration structure too large)");
+    this->Internals->LastError = "out of memory while rendering (image or acceleration structure too large)";
+    vtkErrorMacro(<< this->Internals->LastError);
     return;
   }
   catch (const std::exception& e)
   {
-    fail(e.what());
+    this->Internals->LastError = e.what();
+    vtkErrorMacro(<< this->Internals->LastError);
     return;
   }
   wholeRender->StopTimer();
-  in.LastRenderSeconds = wholeRender->GetElapsedTime();
+  this->Internals->LastRenderSeconds = wholeRender->GetElapsedTime();
+}
+
+// The input, brought up to date: a non-empty vtkUnstructuredGrid, or null with the reason.
+vtkUnstructuredGrid* vtkSegmentQueryVolumeMapper::vtkFrame::Input()
+{
+  vtkSegmentQueryVolumeMapper& m = this->Mapper;
+  if (!m.GetInput())
+  {
+    this->Fail("no input: connect a vtkUnstructuredGrid to the mapper");
+    return nullptr;
+  }
+  m.GetInputAlgorithm()->Update();
+  vtkUnstructuredGrid* input = vtkUnstructuredGrid::SafeDownCast(m.GetInput());
+  if (!input)
+  {
+    this->Fail(std::string("the input is a ") + m.GetInput()->GetClassName() +
+      "; the mapper renders vtkUnstructuredGrid");
+    return nullptr;
+  }
+  if (input->GetNumberOfCells() == 0 || !input->GetPoints() || input->GetNumberOfPoints() == 0)
+  {
+    this->Fail("the input grid is empty (" + std::to_string(input->GetNumberOfPoints()) +
+      " points, " + std::to_string(input->GetNumberOfCells()) + " cells)");
+    return nullptr;
+  }
+  return input;
+}
+
+// The grid the cores see: the input, or its tessellation where it has cells the cores do not
+// take directly (redone when the input changes at all: the tessellation carries its arrays).
+vtkUnstructuredGrid* vtkSegmentQueryVolumeMapper::vtkFrame::NativeGrid(vtkUnstructuredGrid* input)
+{
+  vtkInternals& in = this->In;
+  std::string others;
+  if (vtkSegmentQueryConversion::HasOnlyNativeCells(input, &others))
+  {
+    return input;
+  }
+  if (!in.Tessellated || in.TessellatedFrom != input || in.TessellatedTime < input->GetMTime())
+  {
+    std::string error;
+    in.Tessellated = vtkSegmentQueryConversion::Tessellate(input, error);
+    if (!in.Tessellated)
+    {
+      this->Fail("cannot render the grid's cells (" + others + "): " + error);
+      return nullptr;
+    }
+    in.TessellatedFrom = input;
+    in.TessellatedTime = input->GetMTime();
+    vtkWarningWithObjectMacro(&this->Mapper, << "tessellated " << others << " into "
+                                           << in.Tessellated->GetNumberOfCells() << " tetrahedra");
+  }
+  return in.Tessellated;
+}
+
+// The backend the Backend setting and Vulkan device ask for; a new one forgets every upload.
+void vtkSegmentQueryVolumeMapper::vtkFrame::EnsureBackend()
+{
+  vtkSegmentQueryVolumeMapper& m = this->Mapper;
+  vtkInternals& in = this->In;
+  const std::string device = m.VulkanDevice ? m.VulkanDevice : "";
+  if (in.Backend && in.BackendRequest == m.Backend && in.BackendDevice == device)
+  {
+    return;
+  }
+  in.Backend.reset();
+  in.Geometry.reset();
+  in.Field.reset();
+  in.Property = nullptr;
+  if (m.Backend == BACKEND_AUTO)
+  {
+    std::string why;
+    in.Backend = sq::createAutomaticBackend(device, why);
+    if (!why.empty())
+    {
+      vtkLog(INFO, "vtkSegmentQueryVolumeMapper: rendering with Embree on the CPU (" << why << ")");
+    }
+  }
+  else
+  {
+    in.Backend = sq::createBackend(
+      m.Backend == BACKEND_VULKAN ? sq::BackendKind::Vulkan : sq::BackendKind::Embree, device);
+  }
+  in.BackendRequest = m.Backend;
+  in.BackendDevice = device;
+}
+
+// Step "geometry": the face structure and acceleration structure, rebuilt only when the
+// grid object, its points or its cells changed.
+bool vtkSegmentQueryVolumeMapper::vtkFrame::Geometry(vtkUnstructuredGrid* input)
+{
+  vtkInternals& in = this->In;
+  this->Grid = this->NativeGrid(input);
+  if (!this->Grid)
+  {
+    return false;
+  }
+  const vtkMTimeType pointsTime = input->GetPoints()->GetMTime();
+  const vtkMTimeType cellsTime =
+    std::max(input->GetCells() ? input->GetCells()->GetMTime() : 0,
+      input->GetCellTypesArray() ? input->GetCellTypesArray()->GetMTime() : 0);
+  this->EnsureBackend();
+  if (in.Geometry && in.GeometryGrid == input && in.GeometryPointsTime == pointsTime &&
+    in.GeometryCellsTime == cellsTime)
+  {
+    return true;
+  }
+  vtkSegmentQueryConversion::GridConversion conversion =
+    vtkSegmentQueryConversion::ConvertGrid(this->Grid);
+  if (!conversion.error.empty())
+  {
+    in.Geometry.reset();
+    this->Fail("cannot render the input grid: " + conversion.error);
+    return false;
+  }
+  in.SourceCells = std::move(conversion.sourceCells);
+  in.SourceCellCount = conversion.sourceCellCount;
+  in.Geometry = sq::MeshGeometry::build(std::move(conversion.mesh));
+  in.Backend->setGeometry(in.Geometry);
+  in.GeometryGrid = input;
+  in.GeometryPointsTime = pointsTime;
+  in.GeometryCellsTime = cellsTime;
+  ++in.GeometryStamp;
+  ++this->Mapper.GeometryBuildCount;
+  return true;
+}
+
+// Step "field": the scalars, converted only when the array or the way it is read changed.
+bool vtkSegmentQueryVolumeMapper::vtkFrame::Field()
+{
+  vtkSegmentQueryVolumeMapper& m = this->Mapper;
+  vtkInternals& in = this->In;
+  int cellFlag = 0;
+  vtkDataArray* scalars = vtkAbstractMapper::GetScalars(
+    this->Grid, m.ScalarMode, m.ArrayAccessMode, m.ArrayId, m.ArrayName, cellFlag);
+  if (!scalars)
+  {
+    this->Fail("the input has no scalars to render: select a point or cell array "
+               "(SelectScalarArray and ScalarMode)");
+    return false;
+  }
+  const bool cellData = cellFlag == 1;
+  if (in.Field && in.FieldArray == scalars && in.FieldTime == scalars->GetMTime() &&
+    in.FieldCellData == cellData && in.FieldVectorMode == m.VectorMode &&
+    in.FieldComponent == m.VectorComponent && in.FieldGeometryStamp == in.GeometryStamp)
+  {
+    return true;
+  }
+  vtkSegmentQueryConversion::GridConversion cells; // only the cell mapping is needed
+  cells.sourceCells = in.SourceCells;
+  cells.sourceCellCount = in.SourceCellCount;
+  cells.mesh.points.resize(in.Geometry->mesh.pointCount());
+  auto field = std::make_shared<sq::ScalarField>();
+  std::string error;
+  if (!vtkSegmentQueryConversion::ConvertScalars(
+        scalars, cellData, cells, m.VectorMode, m.VectorComponent, *field, error))
+  {
+    in.Field.reset();
+    this->Fail("cannot use the scalars: " + error);
+    return false;
+  }
+  const std::string arrayName = scalars->GetName() ? scalars->GetName() : "(unnamed)";
+  if (!field->values.empty() && field->nonFiniteCount == field->values.size())
+  {
+    in.Field.reset();
+    this->Fail("cannot use the scalars: every value of array '" + arrayName +
+      "' is NaN or infinite (" + std::to_string(field->values.size()) + " values)");
+    return false;
+  }
+  in.FieldWarning.clear();
+  if (field->nonFiniteCount > 0)
+  {
+    in.FieldWarning = "array '" + arrayName + "' has " + std::to_string(field->nonFiniteCount) +
+      " NaN or infinite values of " + std::to_string(field->values.size()) +
+      "; they render transparent";
+    vtkWarningWithObjectMacro(&m, << in.FieldWarning);
+  }
+  in.Field = field;
+  in.FieldArray = scalars;
+  in.FieldTime = scalars->GetMTime();
+  in.FieldCellData = cellData;
+  in.FieldVectorMode = m.VectorMode;
+  in.FieldComponent = m.VectorComponent;
+  in.FieldGeometryStamp = in.GeometryStamp;
+  in.Backend->setScalars(in.Field);
+  return true;
+}
+
+// Step "transfer function": the volume property over the scalars' range (as VTK's
+// unstructured-grid integrators), sampled only when the property or the range changed.
+bool vtkSegmentQueryVolumeMapper::vtkFrame::TransferFunction()
+{
+  vtkInternals& in = this->In;
+  vtkVolumeProperty* property = this->Volume->GetProperty();
+  const double range[2] = { in.Field->rangeMin, in.Field->rangeMax };
+  if (in.Property == property && in.PropertyTime == property->GetMTime() &&
+    in.PropertyRange[0] == range[0] && in.PropertyRange[1] == range[1])
+  {
+    return true;
+  }
+  const sq::TransferFunction tf = vtkSegmentQueryConversion::ConvertTransferFunction(property, range);
+  const std::string problem = tf.validate();
+  if (!problem.empty())
+  {
+    this->Fail("cannot use the volume property: " + problem);
+    return false;
+  }
+  in.PropertyWarning.clear();
+  if (std::all_of(tf.table.begin(), tf.table.end(), [](const glm::vec4& e) { return !(e.a > 0.0f); }))
+  {
+    in.PropertyWarning = "the scalar opacity is zero over the whole scalar range [" +
+      std::to_string(range[0]) + ", " + std::to_string(range[1]) + "]: the volume is invisible";
+    vtkWarningWithObjectMacro(&this->Mapper, << in.PropertyWarning);
+  }
+  in.Backend->setTransferFunction(tf);
+  in.Property = property;
+  in.PropertyTime = property->GetMTime();
+  in.PropertyRange[0] = range[0];
+  in.PropertyRange[1] = range[1];
+  return true;
+}
+
+// The image size: the viewport divided by the image sample distance (adjusted to the
+// allocated render time when AutoAdjustSampleDistances is on).
+bool vtkSegmentQueryVolumeMapper::vtkFrame::ImageSize()
+{
+  vtkSegmentQueryVolumeMapper& m = this->Mapper;
+  if (m.AutoAdjustSampleDistances && this->In.LastRenderSeconds > 0.0)
+  {
+    const double allocated = this->Volume->GetAllocatedRenderTime();
+    if (allocated > 0.0)
+    {
+      m.ImageSampleDistance =
+        static_cast<float>(m.ImageSampleDistance * std::sqrt(this->In.LastRenderSeconds / allocated));
+      m.ImageSampleDistance =
+        std::clamp(m.ImageSampleDistance, m.MinimumImageSampleDistance, m.MaximumImageSampleDistance);
+    }
+  }
+  this->Renderer->GetTiledSizeAndOrigin(
+    &this->ViewportWidth, &this->ViewportHeight, &this->ViewportX, &this->ViewportY);
+  this->Width = static_cast<int>(this->ViewportWidth / m.ImageSampleDistance);
+  this->Height = static_cast<int>(this->ViewportHeight / m.ImageSampleDistance);
+  if (this->Width <= 0 || this->Height <= 0)
+  {
+    this->Fail("the viewport is empty (" + std::to_string(this->ViewportWidth) + "x" +
+      std::to_string(this->ViewportHeight) + " pixels)");
+    return false;
+  }
+  return true;
+}
+
+// The camera: data (local frame) -> world -> normalized device coordinates.
+void vtkSegmentQueryVolumeMapper::vtkFrame::Camera()
+{
+  vtkCamera* camera = this->Renderer->GetActiveCamera();
+  const glm::dmat4 worldToNdc = vtkSegmentQueryConversion::ToGlm(
+    camera->GetCompositeProjectionTransformMatrix(this->Renderer->GetTiledAspectRatio(), -1.0, 1.0));
+  const glm::dmat4 dataToWorld = vtkSegmentQueryConversion::ToGlm(this->Volume->GetMatrix());
+  const glm::dmat4 localToData = glm::translate(glm::dmat4(1.0), this->In.Geometry->mesh.origin);
+  this->Frame.camera =
+    sq::Camera::fromLocalToNdc(worldToNdc * dataToWorld * localToData, this->Width, this->Height);
+}
+
+// Shading: the property's Shade and lighting coefficients (component 0, as VTK's volume
+// mappers). Where it cannot apply, the volume renders unshaded and a warning says why, once.
+void vtkSegmentQueryVolumeMapper::vtkFrame::Shading(vtkVolumeProperty* property)
+{
+  vtkInternals& in = this->In;
+  sq::RenderRequest& request = this->Frame;
+  in.ShadingWarning.clear();
+  if (property->GetShade())
+  {
+    if (in.Field->centering == sq::ScalarCentering::Cell)
+      in.ShadingWarning = "Shade is on, but cell data has no gradient inside a cell: rendered unshaded";
+    else if (request.integration == sq::Integration::Exact)
+      in.ShadingWarning = "Shade is on, but exact integration composites whole segments: rendered unshaded";
+    else
+    {
+      request.shading.enabled = true;
+      request.shading.ambient = static_cast<float>(property->GetAmbient());
+      request.shading.diffuse = static_cast<float>(property->GetDiffuse());
+      request.shading.specular = static_cast<float>(property->GetSpecular());
+      request.shading.specularPower = static_cast<float>(property->GetSpecularPower());
+    }
+    if (!in.ShadingWarning.empty() && in.ShadingWarning != in.LastShadingWarning)
+      vtkWarningWithObjectMacro(&this->Mapper, << in.ShadingWarning);
+  }
+  in.LastShadingWarning = in.ShadingWarning;
+}
+
+// Opaque geometry: the depth buffer, read only when something was rendered before the volume.
+void vtkSegmentQueryVolumeMapper::vtkFrame::OpaqueDepth()
+{
+  if (!this->Mapper.IntermixIntersectingGeometry || this->Renderer->GetNumberOfPropsRendered() == 0)
+  {
+    return;
+  }
+  const int vw = this->ViewportWidth, vh = this->ViewportHeight;
+  std::vector<float> depth(static_cast<std::size_t>(vw) * vh);
+  this->Renderer->GetRenderWindow()->GetZbufferData(
+    this->ViewportX, this->ViewportY, this->ViewportX + vw - 1, this->ViewportY + vh - 1, depth.data());
+  std::vector<float>& ndc = this->Frame.depthNdc;
+  ndc.resize(static_cast<std::size_t>(this->Width) * this->Height);
+  for (int y = 0; y < this->Height; ++y)
+  {
+    const int sy = std::min(vh - 1, static_cast<int>((y + 0.5) * vh / this->Height));
+    for (int x = 0; x < this->Width; ++x)
+    {
+      const int sx = std::min(vw - 1, static_cast<int>((x + 0.5) * vw / this->Width));
+      ndc[static_cast<std::size_t>(y) * this->Width + x] =
+        2.0f * depth[static_cast<std::size_t>(sy) * vw + sx] - 1.0f;
+    }
+  }
+}
+
+// Step "request": what this frame asks of the backend.
+bool vtkSegmentQueryVolumeMapper::vtkFrame::Request()
+{
+  vtkSegmentQueryVolumeMapper& m = this->Mapper;
+  sq::RenderRequest& request = this->Frame;
+  if (!this->ImageSize())
+  {
+    return false;
+  }
+  this->Camera();
+  request.method = m.TraversalMethod == POINT_QUERY ? sq::TraversalMethod::Point
+                                                    : sq::TraversalMethod::Segment;
+  m.LastSampleDistance = m.SampleDistance > 0.0
+    ? m.SampleDistance
+    : m.AutomaticSampleDistanceFactor * this->In.Geometry->meanCellSize;
+  request.step = m.LastSampleDistance;
+  request.sampling = m.Sampling == ADAPTIVE_SAMPLING ? sq::Sampling::Adaptive : sq::Sampling::Fixed;
+  request.integration =
+    m.Integration == EXACT_INTEGRATION ? sq::Integration::Exact : sq::Integration::Sampled;
+  this->Shading(this->Volume->GetProperty());
+  request.earlyTerminationOpacity = static_cast<float>(m.EarlyRayTerminationOpacity);
+  request.queryCounts = m.GenerateQueryCountImage != 0;
+  request.threads = m.NumberOfThreads;
+  this->OpaqueDepth();
+  return true;
+}
+
+// Step "present": render, hand the 8-bit image to the display helper (pixel for pixel), keep
+// the float image and the query-count image for the getters.
+bool vtkSegmentQueryVolumeMapper::vtkFrame::Present()
+{
+  vtkInternals& in = this->In;
+  const int width = this->Width, height = this->Height;
+  sq::RenderResult result = in.Backend->render(this->Frame);
+  in.Stats = result.stats;
+  in.Image.resize(static_cast<std::size_t>(width) * height * 4);
+  for (std::size_t i = 0; i < result.rgba.size(); ++i)
+  {
+    for (int k = 0; k < 4; ++k)
+    {
+      in.Image[4 * i + k] =
+        static_cast<unsigned char>(std::lround(255.0f * std::clamp(result.rgba[i][k], 0.0f, 1.0f)));
+    }
+  }
+  if (!in.Display.Draw(this->Renderer, width, height, in.Image.data()))
+  {
+    this->Fail("the render window has no OpenGL context to draw the volume into");
+    return false;
+  }
+  in.LastRgba = std::move(result.rgba);
+  in.LastWidth = width;
+  in.LastHeight = height;
+  in.LastImage = nullptr;
+  in.QueryImage = nullptr;
+  if (this->Frame.queryCounts)
+  {
+    const std::vector<std::uint8_t> rgb = sq::colorQueryCounts(result.queryCounts);
+    vtkNew<vtkUnsignedCharArray> pixels;
+    pixels->SetName("QueryCount");
+    pixels->SetNumberOfComponents(3);
+    pixels->SetNumberOfTuples(static_cast<vtkIdType>(width) * height);
+    std::copy(rgb.begin(), rgb.end(), pixels->GetPointer(0));
+    in.QueryImage = vtkSmartPointer<vtkImageData>::New();
+    in.QueryImage->SetDimensions(width, height, 1);
+    in.QueryImage->GetPointData()->SetScalars(pixels);
+  }
+  return true;
 }
 
 void vtkSegmentQueryVolumeMapper::PrintSelf(ostream& os, vtkIndent indent)

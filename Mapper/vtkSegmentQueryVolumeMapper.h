@@ -263,6 +263,8 @@ private:
 
   class vtkInternals;
   std::unique_ptr<vtkInternals> Internals;
+  class vtkFrame; // Render()'s steps
+  friend class vtkFrame;
 };
 
 #endif
