@@ -112,7 +112,8 @@ vtk_module_scan(
   REQUEST_MODULES SQ::SegmentQueryVolumeMapper
   PROVIDES_MODULES sq_modules
   ENABLE_TESTS OFF)
-# Debian's VTK 9.1 refuses absolute destinations here: name them relative (DESIGN.md, "Facts").
+# Debian's VTK 9.1 refuses absolute destinations here: name them relative
+# (Documentation/ARCHITECTURE.md, "Facts found by building against Debian 12's packages").
 vtk_module_build(
   MODULES ${sq_modules}
   ENABLE_WRAPPING ${SQ_BUILD_PYTHON}

@@ -1,11 +1,13 @@
-// The data that crosses the CPU/GPU boundary, compiled both as C++ (VulkanBackend.cxx) and as
-// GLSL (the traversal shaders): one definition of every struct, binding and specialization
-// constant. Layouts are std430 (storage buffers) and std140 (the frame's uniform block); the
-// static_asserts below keep the C++ side in step (DESIGN.md, "One source of truth").
+// The data that crosses the CPU/GPU boundary, compiled both as C++ (VulkanBackend.cxx) and as GLSL
+// (the traversal shaders): one definition of every struct, binding and specialization constant.
+// Layouts are std430 (storage buffers) and std140 (the frame's uniform block); the static_asserts
+// below keep the C++ side in step (Documentation/ARCHITECTURE.md, "Where the CPU and the GPU mirror
+// each other").
 #ifndef SQ_SHARED_H
 #define SQ_SHARED_H
 
 #ifdef __cplusplus
+#include <cstddef>
 #include <cstdint>
 #include <glm/mat4x4.hpp>
 #include <glm/vec4.hpp>
@@ -85,8 +87,16 @@ struct FrameParams
   vec4 boundsLower;         // xyz: local-frame bounds of the rendered cells
   vec4 boundsUpper;
   vec4 pointQueryDirection; // xyz: fixed direction of point-query rays
-  vec4 scalars;             // x: step table range minimum, y: its scale (entries per unit), z: last index, w: step
-  vec4 limits;              // x: face tolerance, y: early termination opacity, z: width, w: height
+  // The step table (StepTable of TransferFunction.h): entry = (scalar - tableScalarMin) *
+  // tableEntriesPerUnit, clamped to [0, tableLastEntry].
+  float tableScalarMin;
+  float tableEntriesPerUnit;
+  float tableLastEntry;
+  float step;                    // the step (fixed sampling) or the minimum step (adaptive), local units
+  float faceTolerance;           // MeshGeometry::faceTolerance()
+  float earlyTerminationOpacity; // a ray stops once its opacity reaches this
+  uint width;                    // the image, in pixels
+  uint height;
   // The pixel rays' end points on the near and far planes, affine in the pixel centre (x, y):
   // corner + x * dx + y * dy, computed on the host in double. A float unprojection through
   // ndcToLocal loses the near point when far / near is large (a camera inside the mesh).
@@ -100,9 +110,14 @@ struct FrameParams
   vec4 macrocellLower;      // xyz: local-frame corner
   vec4 macrocellSize;       // xyz: one macrocell's size
   vec4 macrocellDims;       // xyz: macrocells per axis (whole numbers)
-  // Exact integration: x: scalar at table coordinate 0, y: table entries per scalar unit,
-  // z: last table coordinate, w: the curved-cell scalar tolerance (1e-3 of the range).
-  vec4 transfer;
+  // Exact integration: the transfer function's table coordinates as the step table's
+  // (coordinate = (scalar - transferScalarMin) * transferEntriesPerUnit, at most
+  // transferLastEntry), and the scalar tolerance that decides how many pieces a curved
+  // cell's segment is cut into (1e-3 of the range, RayTraversal.h curvedSegmentPieces).
+  float transferScalarMin;
+  float transferEntriesPerUnit;
+  float transferLastEntry;
+  float curvedSegmentTolerance;
   vec4 shading;             // ambient, diffuse, specular, specular power (Shading of RenderTypes.h)
 };
 
@@ -112,6 +127,11 @@ static_assert(sizeof(FaceRecord) == 16, "std430 layout of FaceRecord");
 static_assert(sizeof(PixelCounts) == 16, "std430 layout of PixelCounts");
 static_assert(sizeof(TransferKnot) == 32, "std430 layout of TransferKnot");
 static_assert(sizeof(FrameParams) == 64 + 16 * 16, "std140 layout of FrameParams");
+// std140 packs the eight scalars after pointQueryDirection into two 16-byte slots.
+static_assert(offsetof(FrameParams, tableScalarMin) == 112 && offsetof(FrameParams, height) == 140 &&
+    offsetof(FrameParams, nearCorner) == 144 && offsetof(FrameParams, transferScalarMin) == 288 &&
+    offsetof(FrameParams, shading) == 304,
+  "std140 offsets of FrameParams");
 } // namespace sq::gpu
 #endif
 

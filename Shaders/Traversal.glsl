@@ -219,9 +219,9 @@ vec3 shadeSample(vec3 c, vec3 gradient, vec3 viewDirection)
 
 vec4 lookupStep(float value)
 {
-  float x = clamp((value - frame.scalars.x) * frame.scalars.y, 0.0, frame.scalars.z);
+  float x = clamp((value - frame.tableScalarMin) * frame.tableEntriesPerUnit, 0.0, frame.tableLastEntry);
   const int i = int(x);
-  const int j = min(i + 1, int(frame.scalars.z));
+  const int j = min(i + 1, int(frame.tableLastEntry));
   return mix(stepTable[i], stepTable[j], x - float(i));
 }
 
@@ -346,8 +346,8 @@ int recoverCell(vec3 p, vec3 direction, int claimed, float faceTolerance, inout 
   ++queries;
   if (!hit.hit)
     return -1;
-  const ivec2 cross = crossing(hit.triangle, turned);
-  cell = cross.x >= 0 || hit.distance > faceTolerance ? cross.x : cross.y;
+  const ivec2 crossed = crossing(hit.triangle, turned);
+  cell = crossed.x >= 0 || hit.distance > faceTolerance ? crossed.x : crossed.y;
   return stepBackToPoint(cell, p, turned, faceTolerance);
 }
 
@@ -374,73 +374,73 @@ const int FoundInCell = 0, FoundOutside = 1, FoundNothingAhead = 2;
 int segmentCell = -1;
 float segmentEnd = -3.0e38;
 int segmentCellAfter = -1;
-float segmentExit = 0.0;
+float segmentCellAfterEntry = 0.0;
 
 int locateSegment(float t, vec3 p, vec3 origin, vec3 direction, float faceTolerance, inout uvec4 counts)
 {
   const QueryHit hit = closestFace(p, direction);
   ++counts.x;
-  ivec2 cross = ivec2(-1, -1);
+  ivec2 crossed = ivec2(-1, -1);
   float hitDistance = 0.0;
   if (hit.hit)
   {
-    cross = crossing(hit.triangle, direction);
+    crossed = crossing(hit.triangle, direction);
     hitDistance = t + hit.distance;
   }
-  if (cross.x < 0 && cross.y >= 0 && hit.distance <= faceTolerance)
+  if (crossed.x < 0 && crossed.y >= 0 && hit.distance <= faceTolerance)
   {
     // On a face where the ray enters the mesh: the sample belongs to the cell behind.
-    const CellExit exit = exitCell(cross.y, origin, direction, t);
-    cross = ivec2(cross.y, exit.cellAfter);
+    const CellExit exit = exitCell(crossed.y, origin, direction, t);
+    crossed = ivec2(crossed.y, exit.cellAfter);
     hitDistance = exit.distance;
   }
   // Checked only where the answer does not chain with the last exit (RayTraversal.h).
-  if (cross.x >= 0 && cross.x != segmentCellAfter && cellConvex(cross.x) &&
-    !cellContains(cross.x, p, faceTolerance))
+  if (crossed.x >= 0 && crossed.x != segmentCellAfter && cellConvex(crossed.x) &&
+    !cellContains(crossed.x, p, faceTolerance))
   {
     // The claimed cell does not hold the sample (recoverCell); else the walk below.
-    const int found = recoverCell(p, direction, cross.x, faceTolerance, counts.x);
-    cross = ivec2(-1, -1);
+    const int found = recoverCell(p, direction, crossed.x, faceTolerance, counts.x);
+    crossed = ivec2(-1, -1);
     if (found >= 0)
     {
       const CellExit exit = exitCell(found, origin, direction, t);
-      cross = ivec2(found, exit.cellAfter);
+      crossed = ivec2(found, exit.cellAfter);
       hitDistance = exit.distance;
     }
   }
-  if (cross.x < 0 && segmentCellAfter >= 0)
+  if (crossed.x < 0 && segmentCellAfter >= 0)
   {
     // "Outside", though the last face crossed led into a cell: walk to check.
     CellExit exit;
-    const int walked = walkToDistance(segmentCellAfter, segmentExit, origin, direction, t,
+    const int walked = walkToDistance(segmentCellAfter, segmentCellAfterEntry, origin, direction, t,
       faceTolerance, exit);
     if (walked >= 0)
     {
       const bool onExitFace = exit.distance - t <= faceTolerance;
       if (!hit.hit && !onExitFace)
         counts.w |= 2u;
-      cross = ivec2(walked, exit.cellAfter);
+      crossed = ivec2(walked, exit.cellAfter);
       hitDistance = exit.distance;
     }
   }
-  if (cross.x < 0)
+  if (crossed.x < 0)
   {
     segmentCell = -1;
     if (!hit.hit)
       return FoundNothingAhead;
-    segmentCellAfter = cross.y;
-    segmentExit = hitDistance;
+    segmentCellAfter = crossed.y;
+    segmentCellAfterEntry = hitDistance;
     return FoundOutside;
   }
-  if (cross.x != segmentCell)
+  if (crossed.x != segmentCell)
   {
     ++counts.z;
-    prepareCell(cross.x);
+    prepareCell(crossed.x);
   }
-  segmentCell = cross.x;
+  segmentCell = crossed.x;
   segmentEnd = hitDistance;
-  segmentCellAfter = cross.y;
-  segmentExit = hitDistance;
+  segmentCellAfter = crossed.y;
+  segmentCellAfterEntry = hitDistance;
   return FoundInCell;
 }
 
@@ -512,9 +512,9 @@ vec4 transferValueAt(float x, int interval)
 // linearly from s0 to s1, one linear piece per knot interval crossed.
 void integrateSegment(float s0, float s1, float len, inout vec4 result)
 {
-  const float last = frame.transfer.z;
-  const float x0 = clamp((s0 - frame.transfer.x) * frame.transfer.y, 0.0, last);
-  const float x1 = clamp((s1 - frame.transfer.x) * frame.transfer.y, 0.0, last);
+  const float last = frame.transferLastEntry;
+  const float x0 = clamp((s0 - frame.transferScalarMin) * frame.transferEntriesPerUnit, 0.0, last);
+  const float x1 = clamp((s1 - frame.transferScalarMin) * frame.transferEntriesPerUnit, 0.0, last);
   int interval = transferIntervals[int(x0)];
   if (x0 == x1)
   {
@@ -564,7 +564,7 @@ int curvedSegmentPieces(float v0, float vMid, float v1, float tolerance)
 // integrated in closed form.
 vec4 traceExact(vec3 origin, vec3 direction, float tEnter, float tExit, inout uvec4 counts)
 {
-  const float faceTolerance = frame.limits.x;
+  const float faceTolerance = frame.faceTolerance;
   const float nudge = 2.0 * faceTolerance;
   float t = max(0.0, tEnter - faceTolerance);
   float from = t;
@@ -577,7 +577,7 @@ vec4 traceExact(vec3 origin, vec3 direction, float tEnter, float tExit, inout uv
       break;
     if (found == FoundOutside)
     {
-      t = from = segmentExit;
+      t = from = segmentCellAfterEntry;
       continue;
     }
     const float to = min(segmentEnd, tExit);
@@ -588,7 +588,7 @@ vec4 traceExact(vec3 origin, vec3 direction, float tEnter, float tExit, inout uv
       const float v1 = sampleValue(origin + to * direction);
       int pieces = 1;
       if (CellData == 0 && Shapes != 1 && sampleShape != ShapeTet)
-        pieces = curvedSegmentPieces(v0, sampleValue(origin + 0.5 * (from + to) * direction), v1, frame.transfer.w);
+        pieces = curvedSegmentPieces(v0, sampleValue(origin + 0.5 * (from + to) * direction), v1, frame.curvedSegmentTolerance);
       if (!isnan(v0) && !isinf(v0) && !isnan(v1) && !isinf(v1))
       {
         const float len = to - from;
@@ -602,7 +602,7 @@ vec4 traceExact(vec3 origin, vec3 direction, float tEnter, float tExit, inout uv
       }
     }
     from = max(from, to);
-    if (to >= tExit || result.a >= frame.limits.y)
+    if (to >= tExit || result.a >= frame.earlyTerminationOpacity)
       break;
     t = max(t, segmentEnd) + nudge;
   }
@@ -646,7 +646,7 @@ vec3 unproject(vec2 ndc, float z)
 
 void tracePixel(uvec2 pixelXY)
 {
-  const uint width = uint(frame.limits.z), height = uint(frame.limits.w);
+  const uint width = frame.width, height = frame.height;
   if (pixelXY.x >= width || pixelXY.y >= height)
     return;
   const uint pixel = pixelXY.y * width + pixelXY.x;
@@ -673,8 +673,8 @@ void tracePixel(uvec2 pixelXY)
     }
     else
     {
-      const float step = frame.scalars.w;
-      const float faceTolerance = frame.limits.x;
+      const float step = frame.step;
+      const float faceTolerance = frame.faceTolerance;
       const vec3 queryDirection = Method == 0 ? direction : frame.pointQueryDirection.xyz;
       // BoundarySlack of RayTraversal.h: samples within 1e-3 steps outside the box are tried.
       int k = int(ceil(tEnter / step - 1e-3));
@@ -713,7 +713,7 @@ void tracePixel(uvec2 pixelXY)
               break; // nothing of the mesh lies ahead
             if (found == FoundOutside)
             {
-              nextK = max(k + 1, int(ceil(segmentExit / step - 1e-3)));
+              nextK = max(k + 1, int(ceil(segmentCellAfterEntry / step - 1e-3)));
               continue;
             }
           }
@@ -724,9 +724,9 @@ void tracePixel(uvec2 pixelXY)
           ++counts.x;
           if (!hit.hit)
             continue;
-          const ivec2 cross = crossing(hit.triangle, queryDirection);
+          const ivec2 crossed = crossing(hit.triangle, queryDirection);
           // On a boundary face: the sample belongs to the cell behind it (closed cells).
-          int sampleCell = cross.x >= 0 || hit.distance > faceTolerance ? cross.x : cross.y;
+          int sampleCell = crossed.x >= 0 || hit.distance > faceTolerance ? crossed.x : crossed.y;
           if (sampleCell >= 0 && sampleCell != cell && cellConvex(sampleCell) &&
             !cellContains(sampleCell, p, faceTolerance))
           {
@@ -752,7 +752,7 @@ void tracePixel(uvec2 pixelXY)
         const float weight = (1.0 - result.a) * alpha;
         const vec3 rgb = Shade != 0 ? shadeSample(entry.rgb, sampleGradientAt(), direction) : entry.rgb;
         result += vec4(weight * rgb, weight);
-        if (result.a >= frame.limits.y)
+        if (result.a >= frame.earlyTerminationOpacity)
           break;
       }
     }

@@ -42,7 +42,7 @@ QueryHit closestFace(vec3 origin, vec3 direction)
     hit = QueryHit(true, rayQueryGetIntersectionTEXT(query, true),
       rayQueryGetIntersectionPrimitiveIndexEXT(query, true));
   }
-  if (entryHit && (!hit.hit || entryDistance < hit.distance - frame.limits.x))
+  if (entryHit && (!hit.hit || entryDistance < hit.distance - frame.faceTolerance))
     hit = QueryHit(true, entryDistance, entryTriangle);
   return hit;
 }

@@ -1,5 +1,5 @@
-// The interface both cores implement (DESIGN.md, layer 4). The traversal method is a parameter
-// of the request, not a separate backend.
+// The interface both cores implement (Documentation/ARCHITECTURE.md, "Layers and what each may
+// include"). The traversal method is a parameter of the request, not a separate backend.
 #pragma once
 
 #include <cstdint>

@@ -55,11 +55,11 @@ struct ParametricResult
   bool converged = false;
 };
 
-/// Inverts the cell's map x(r, s, t) = sum_i N_i(r, s, t) x_i for the point `p` by Newton's
-/// method, starting from `start`. The iteration stops when the parametric update falls under
-/// 1e-10 (parametric units, so the tolerance is relative to the cell size), or after 20 steps;
-/// the result is clamped into the parametric domain so that interpolation stays bounded even
-/// for points just outside the cell or cells with non-planar faces (DESIGN.md, "Numerics").
+/// Inverts the cell's map x(r, s, t) = sum_i N_i(r, s, t) x_i for the point `p` by Newton's method,
+/// starting from `start`. The iteration stops when the parametric update falls under 1e-10
+/// (parametric units, so the tolerance is relative to the cell size), or after 20 steps; the result
+/// is clamped into the parametric domain so that interpolation stays bounded even for points just
+/// outside the cell or cells with non-planar faces (Documentation/ARCHITECTURE.md, "Numerics").
 ParametricResult parametricCoordinates(
   CellShape shape, const glm::dvec3* vertices, const glm::dvec3& p, const glm::dvec3& start);
 

@@ -1,4 +1,5 @@
-// The scalar value at a point inside a known cell (DESIGN.md, layer 5 "Sampling").
+// The scalar value at a point inside a known cell (Documentation/ARCHITECTURE.md, "The traversal
+// methods and what they guarantee").
 //
 // Segment query takes many samples in one cell, so the sampler is prepared once per cell and
 // then evaluated per sample: a tetrahedron's linear field becomes value = f0 + g . (p - x0); a

@@ -160,8 +160,9 @@ FaceSet FaceSet::build(const Mesh& mesh)
   records.clear();
   records.shrink_to_fit();
 
-  // 3. Triangulate. A quad is split along the diagonal through its smallest global vertex id,
-  // a choice both of its cells agree on because it depends on the ids alone (DESIGN.md, layer 3).
+  // 3. Triangulate. A quad is split along the diagonal through its smallest global vertex id, a
+  // choice both of its cells agree on because it depends on the ids alone
+  // (Documentation/ARCHITECTURE.md, "The face set's orientation").
   set.triangles.reserve(set.faces.size() * 2);
   for (std::size_t f = 0; f < set.faces.size(); ++f)
   {

@@ -1,5 +1,6 @@
-// The unique faces of a mesh, each knowing the cells on both of its sides, and their
-// triangulation: what goes into a ray-tracing acceleration structure (DESIGN.md, layer 3).
+// The unique faces of a mesh, each knowing the cells on both of its sides, and their triangulation:
+// what goes into a ray-tracing acceleration structure (Documentation/ARCHITECTURE.md, "The face
+// set's orientation").
 #pragma once
 
 #include <cstdint>

@@ -2,7 +2,8 @@
 //
 // Points are stored in a local frame centred on the mesh (double precision), so that meshes far
 // from the origin keep their float precision once they reach the ray-tracing structure
-// (DESIGN.md, "Numerics"). Everything downstream of Mesh works in that local frame.
+// (Documentation/ARCHITECTURE.md, "Numerics"). Everything downstream of Mesh works in that local
+// frame.
 #pragma once
 
 #include <cstdint>

@@ -1,11 +1,12 @@
 // One primary ray through the mesh with point query or segment query, front-to-back
-// emission-absorption compositing and early ray termination (DESIGN.md, layers 4 and 5).
+// emission-absorption compositing and early ray termination (Documentation/ARCHITECTURE.md, "The
+// traversal methods and what they guarantee").
 //
 // The traversal is written once against a `Query` callable that returns the closest face hit
 // from a point along a direction; the Embree backend passes its BVH query, tests can pass a
 // brute-force double-precision one. It is a template on the scalar centering and the method so
-// that each combination compiles to a kernel that does only its own work (DESIGN.md, "Only the
-// effects the scene calls for").
+// that each combination compiles to a kernel that does only its own work
+// (Documentation/ARCHITECTURE.md, "Only the effects a scene calls for").
 #pragma once
 
 #include <cmath>
@@ -317,16 +318,19 @@ SQ_COLD_PATH std::int32_t recoverCell(const TraversalContext& context, const Que
 /// the cell beyond its exit face and the distance of that face (after "outside": the re-entry).
 struct SegmentState
 {
-  std::int32_t cell = -1;
-  double end = -std::numeric_limits<double>::max();
+  std::int32_t cell = -1; ///< the cell holding the current sample; -1 outside the mesh
+  double end = -std::numeric_limits<double>::max(); ///< where the ray leaves `cell`
+  /// The cell behind the face the last query named (-1: outside the mesh), and the distance
+  /// at which the ray enters it: the end of `cell`'s segment, or the re-entry into the mesh
+  /// when the sample was outside.
   std::int32_t cellAfter = -1;
-  double exit = 0.0;
+  double cellAfterEntry = 0.0;
 };
 
 enum class SegmentFound
 {
   InCell,       ///< state.cell holds the sample; its segment ends at state.end
-  Outside,      ///< the sample is outside the mesh; the ray re-enters at state.exit
+  Outside,      ///< the sample is outside the mesh; the ray re-enters at state.cellAfterEntry
   NothingAhead, ///< nothing of the mesh lies ahead
 };
 
@@ -381,7 +385,7 @@ SQ_HOT_LOOP inline SegmentFound locateSegment(const TraversalContext& context, c
       // The query says "outside", but the last face crossed led into a cell. Either the
       // ray left the mesh between samples (the walk reaches the boundary), or the query
       // slipped through a crack between triangles: a lost ray, recovered by the walk.
-      const WalkResult walk = walkToDistance(geometry, state.cellAfter, state.exit, ray, t, context.faceTolerance);
+      const WalkResult walk = walkToDistance(geometry, state.cellAfter, state.cellAfterEntry, ray, t, context.faceTolerance);
       if (walk.cell >= 0)
       {
         // A query that hit a face at or before the walked cell's exit reported the nearest
@@ -403,7 +407,7 @@ SQ_HOT_LOOP inline SegmentFound locateSegment(const TraversalContext& context, c
         return SegmentFound::NothingAhead;
       }
       state.cellAfter = crossing.cellAfter;
-      state.exit = hitDistance;
+      state.cellAfterEntry = hitDistance;
       return SegmentFound::Outside;
     }
     if (crossing.cellBefore != state.cell)
@@ -414,7 +418,7 @@ SQ_HOT_LOOP inline SegmentFound locateSegment(const TraversalContext& context, c
     state.cell = crossing.cellBefore;
     state.end = hitDistance;
     state.cellAfter = crossing.cellAfter;
-    state.exit = hitDistance;
+    state.cellAfterEntry = hitDistance;
     return SegmentFound::InCell;
 }
 
@@ -537,7 +541,7 @@ SQ_HOT_LOOP inline RayOutcome traceRay(const TraversalContext& context, const Qu
         {
           // Outside the mesh: the hit is where the ray re-enters. Continue at the first
           // sample at or beyond it.
-          const std::int64_t next = static_cast<std::int64_t>(std::ceil(segment.exit / step - BoundarySlack));
+          const std::int64_t next = static_cast<std::int64_t>(std::ceil(segment.cellAfterEntry / step - BoundarySlack));
           nextK = std::max(k + 1, next);
           continue;
         }
@@ -658,7 +662,7 @@ SQ_HOT_LOOP inline RayOutcome traceRayExact(const TraversalContext& context, con
     }
     if (found == SegmentFound::Outside)
     {
-      t = from = segment.exit;
+      t = from = segment.cellAfterEntry;
       continue;
     }
     const double to = std::min(segment.end, tExit);

@@ -13,7 +13,7 @@
 namespace sq
 {
 
-/// How the cell holding a sample is found (DESIGN.md, "The idea in one paragraph").
+/// How the cell holding a sample is found (Documentation/ARCHITECTURE.md, "The idea").
 enum class TraversalMethod : std::uint8_t
 {
   /// Ray-guided segment query (Rajendiran, Sarton, Dischler): from the first sample in a cell a
@@ -97,7 +97,7 @@ struct RenderRequest
   std::string validate() const;
 };
 
-/// Per-frame figures (DESIGN.md, "Diagnostics a user can look at").
+/// Per-frame figures (Documentation/ARCHITECTURE.md, "Diagnostics").
 struct RenderStats
 {
   std::string backend;

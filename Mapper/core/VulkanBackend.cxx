@@ -1140,9 +1140,14 @@ RenderResult VulkanBackend::Impl::render(const RenderRequest& request)
   params.boundsLower = glm::vec4(glm::vec3(geometry->boundsLower), 0.0f);
   params.boundsUpper = glm::vec4(glm::vec3(geometry->boundsUpper), 0.0f);
   params.pointQueryDirection = glm::vec4(pointQueryDirection(), 0.0f);
-  params.scalars = glm::vec4(tableRangeMin, tableScale, tableLast, static_cast<float>(request.step));
-  params.limits = glm::vec4(static_cast<float>(geometry->faceTolerance()), request.earlyTerminationOpacity,
-    static_cast<float>(width), static_cast<float>(height));
+  params.tableScalarMin = tableRangeMin;
+  params.tableEntriesPerUnit = tableScale;
+  params.tableLastEntry = tableLast;
+  params.step = static_cast<float>(request.step);
+  params.faceTolerance = static_cast<float>(geometry->faceTolerance());
+  params.earlyTerminationOpacity = request.earlyTerminationOpacity;
+  params.width = static_cast<gpu::uint>(width);
+  params.height = static_cast<gpu::uint>(height);
   {
     // Near and far points of the pixel rays, affine in the pixel centre (the unprojection's w
     // does not depend on x, y for perspective and parallel projections).
@@ -1161,7 +1166,10 @@ RenderResult VulkanBackend::Impl::render(const RenderRequest& request)
   params.macrocellLower = macrocellLower;
   params.macrocellSize = macrocellSize;
   params.macrocellDims = macrocellDims;
-  params.transfer = transferParams;
+  params.transferScalarMin = transferParams.x;
+  params.transferEntriesPerUnit = transferParams.y;
+  params.transferLastEntry = transferParams.z;
+  params.curvedSegmentTolerance = transferParams.w;
   params.shading = gpu::vec4(request.shading.ambient, request.shading.diffuse, request.shading.specular,
     request.shading.specularPower);
   std::memcpy(frame.mapped, &params, sizeof(params));

@@ -1,4 +1,5 @@
-// Interpolation reproduces linear fields exactly in every cell type (DESIGN.md, "Numerics").
+// Interpolation reproduces linear fields exactly in every cell type (Documentation/ARCHITECTURE.md,
+// "Numerics").
 #include <gtest/gtest.h>
 
 #include <random>

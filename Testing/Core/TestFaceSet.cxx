@@ -1,4 +1,5 @@
-// Unique faces, their cells and the quad triangulation (DESIGN.md, layer 3).
+// Unique faces, their cells and the quad triangulation (Documentation/ARCHITECTURE.md, "The face
+// set's orientation").
 #include <gtest/gtest.h>
 
 #include <glm/geometric.hpp>

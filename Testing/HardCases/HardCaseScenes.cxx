@@ -280,9 +280,9 @@ HardCase makeHardCase(const std::string& name)
               c.field.centering == sq::ScalarCentering::Point
             ? c.field
             : pointScalars(*c.clean);
-        // The clean scene is framed as the case's own mesh is, in its own units: scaled
-        // meshes get the camera and step of the original (DESIGN.md: defaults are relative
-        // to the mesh's size).
+        // The clean scene is framed as the case's own mesh is, in its own units: scaled meshes get
+        // the camera and step of the original (Documentation/ARCHITECTURE.md, "Numerics": defaults
+        // are relative to the mesh's size).
         const double scale = c.clean->diagonal() / c.mesh.diagonal();
         c.cleanCamera = c.camera;
         c.cleanCamera.eye *= scale;
