@@ -1,0 +1,222 @@
+#include "VulkanFrame.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstring>
+
+#include "Backend.h"
+#include "RayTraversal.h" // pointQueryDirection
+
+namespace sq::vulkan
+{
+
+Frame::Frame(const Context& context)
+  : context_(context)
+  , frame_(context.createBuffer(sizeof(gpu::FrameParams), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT, true))
+{
+}
+
+// A buffer of at least `bytes`: kept while large enough, else replaced.
+void Frame::ensureBuffer(Buffer& b, VkDeviceSize bytes, VkBufferUsageFlags usage, bool hostVisible)
+{
+  if (b && b.size >= bytes)
+  {
+    return;
+  }
+  context_.waitIdle();
+  b = Buffer{};
+  b = context_.createBuffer(bytes, usage, hostVisible);
+}
+
+RenderResult Frame::render(const RenderRequest& request, const Scene& scene, Pipelines& pipelines)
+{
+  const bool adaptive = request.sampling == Sampling::Adaptive;
+  const bool exact = request.integration == Integration::Exact;
+  const bool hasDepth = !request.depthNdc.empty();
+  allocate(request);
+  const gpu::FrameParams frameParams = params(request, scene);
+  std::memcpy(frame_.mapped, &frameParams, sizeof(frameParams));
+  writeDescriptors(scene, pipelines.descriptorSet(), adaptive, exact);
+
+  const int cellData = scene.field()->centering == ScalarCentering::Cell ? 1 : 0;
+  PipelineKey key;
+  key.method = request.method == TraversalMethod::Point ? 1 : 0;
+  key.cellData = cellData;
+  key.hasDepth = hasDepth ? 1 : 0;
+  key.shapes = static_cast<int>(scene.shapeMask());
+  key.adaptive = adaptive ? 1 : 0;
+  key.exact = exact ? 1 : 0;
+  key.shade = request.shading.enabled && !cellData ? 1 : 0;
+  const Pipeline& pipeline = pipelines.pipelineFor(key);
+
+  const auto start = std::chrono::steady_clock::now();
+  dispatch(pipeline, pipelines.layout(), pipelines.descriptorSet(), request.camera.width, request.camera.height);
+  const auto stop = std::chrono::steady_clock::now();
+  RenderResult result = readBack(request);
+  finishRenderStats(result.stats, BackendKind::Vulkan, request, *scene.geometry(),
+    std::chrono::duration<double>(stop - start).count(), scene.buildSeconds(), scene.structureBytes());
+  result.stats.device = context_.info().name;
+  return result;
+}
+
+void Frame::allocate(const RenderRequest& request)
+{
+  const int width = request.camera.width, height = request.camera.height;
+  const std::size_t pixels = static_cast<std::size_t>(width) * height;
+  const bool hasDepth = !request.depthNdc.empty();
+  const VkBufferUsageFlags storage = VK_BUFFER_USAGE_STORAGE_BUFFER_BIT;
+  ensureBuffer(depth_, hasDepth ? pixels * sizeof(float) : 16, storage, true);
+  if (hasDepth)
+  {
+    std::memcpy(depth_.mapped, request.depthNdc.data(), pixels * sizeof(float));
+  }
+  ensureBuffer(color_, pixels * sizeof(glm::vec4), storage | VK_BUFFER_USAGE_TRANSFER_SRC_BIT, false);
+  ensureBuffer(counts_, pixels * sizeof(gpu::PixelCounts), storage | VK_BUFFER_USAGE_TRANSFER_SRC_BIT, false);
+  ensureBuffer(colorReadback_, pixels * sizeof(glm::vec4), VK_BUFFER_USAGE_TRANSFER_DST_BIT, true);
+  ensureBuffer(countsReadback_, pixels * sizeof(gpu::PixelCounts), VK_BUFFER_USAGE_TRANSFER_DST_BIT, true);
+}
+
+gpu::FrameParams Frame::params(const RenderRequest& request, const Scene& scene) const
+{
+  const int width = request.camera.width, height = request.camera.height;
+  gpu::FrameParams params{};
+  scene.fillFrameParams(params);
+  const MeshGeometry* geometry = scene.geometry();
+  params.ndcToLocal = glm::mat4(request.camera.ndcToLocal);
+  params.boundsLower = glm::vec4(glm::vec3(geometry->boundsLower), 0.0f);
+  params.boundsUpper = glm::vec4(glm::vec3(geometry->boundsUpper), 0.0f);
+  params.pointQueryDirection = glm::vec4(pointQueryDirection(), 0.0f);
+  params.step = static_cast<float>(request.step);
+  params.faceTolerance = static_cast<float>(geometry->faceTolerance());
+  params.earlyTerminationOpacity = request.earlyTerminationOpacity;
+  params.width = static_cast<gpu::uint>(width);
+  params.height = static_cast<gpu::uint>(height);
+  {
+    // Near and far points of the pixel rays, affine in the pixel centre (the unprojection's w
+    // does not depend on x, y for perspective and parallel projections).
+    const Ray r00 = request.camera.pixelRay(0, 0), r10 = request.camera.pixelRay(1, 0),
+              r01 = request.camera.pixelRay(0, 1);
+    auto farPoint = [](const Ray& r) { return r.origin + r.farDistance * r.direction; };
+    const glm::dvec3 nearDx = r10.origin - r00.origin, nearDy = r01.origin - r00.origin;
+    const glm::dvec3 farDx = farPoint(r10) - farPoint(r00), farDy = farPoint(r01) - farPoint(r00);
+    params.nearCorner = glm::vec4(glm::vec3(r00.origin - 0.5 * (nearDx + nearDy)), 0.0f);
+    params.nearDx = glm::vec4(glm::vec3(nearDx), 0.0f);
+    params.nearDy = glm::vec4(glm::vec3(nearDy), 0.0f);
+    params.farCorner = glm::vec4(glm::vec3(farPoint(r00) - 0.5 * (farDx + farDy)), 0.0f);
+    params.farDx = glm::vec4(glm::vec3(farDx), 0.0f);
+    params.farDy = glm::vec4(glm::vec3(farDy), 0.0f);
+  }
+  params.shading = gpu::vec4(request.shading.ambient, request.shading.diffuse, request.shading.specular,
+    request.shading.specularPower);
+  return params;
+}
+
+void Frame::writeDescriptors(const Scene& scene, VkDescriptorSet set, bool adaptive, bool exact) const
+{
+  VkWriteDescriptorSetAccelerationStructureKHR structureWrite{
+    VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET_ACCELERATION_STRUCTURE_KHR
+  };
+  structureWrite.accelerationStructureCount = 1;
+  structureWrite.pAccelerationStructures = scene.tlas();
+  // The frame's own buffers; the scene's for the rest (placeholders for unused features).
+  auto bufferOf = [&](std::uint32_t binding) -> const Buffer& {
+    switch (binding)
+    {
+      case SQ_BINDING_FRAME: return frame_;
+      case SQ_BINDING_DEPTH: return depth_;
+      case SQ_BINDING_COLOR: return color_;
+      case SQ_BINDING_COUNTS: return counts_;
+      default: return scene.buffer(binding, adaptive, exact);
+    }
+  };
+  VkDescriptorBufferInfo infos[SQ_BINDING_END];
+  VkWriteDescriptorSet writes[SQ_BINDING_END];
+  for (std::uint32_t b = 0; b < SQ_BINDING_END; ++b)
+  {
+    writes[b] = { VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET };
+    writes[b].dstSet = set;
+    writes[b].dstBinding = b;
+    writes[b].descriptorCount = 1;
+    if (b == SQ_BINDING_TLAS)
+    {
+      writes[b].pNext = &structureWrite;
+      writes[b].descriptorType = VK_DESCRIPTOR_TYPE_ACCELERATION_STRUCTURE_KHR;
+      continue;
+    }
+    infos[b] = { bufferOf(b).get(), 0, VK_WHOLE_SIZE };
+    writes[b].descriptorType = b == SQ_BINDING_FRAME ? VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER : VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
+    writes[b].pBufferInfo = &infos[b];
+  }
+  vkUpdateDescriptorSets(context_.device(), SQ_BINDING_END, writes, 0, nullptr);
+}
+
+void Frame::dispatch(const Pipeline& p, VkPipelineLayout layout, VkDescriptorSet set, int width, int height)
+{
+  const std::size_t pixels = static_cast<std::size_t>(width) * height;
+  context_.submitAndWait([&](VkCommandBuffer commands) {
+    const VkPipelineBindPoint bindPoint = context_.path() == VulkanQueryPath::RayQuery
+      ? VK_PIPELINE_BIND_POINT_COMPUTE
+      : VK_PIPELINE_BIND_POINT_RAY_TRACING_KHR;
+    vkCmdBindPipeline(commands, bindPoint, p.pipeline.get());
+    vkCmdBindDescriptorSets(commands, bindPoint, layout, 0, 1, &set, 0, nullptr);
+    VkPipelineStageFlags shaderStage;
+    if (context_.path() == VulkanQueryPath::RayQuery)
+    {
+      vkCmdDispatch(commands, (width + SQ_WORKGROUP_SIZE - 1) / SQ_WORKGROUP_SIZE,
+        (height + SQ_WORKGROUP_SIZE - 1) / SQ_WORKGROUP_SIZE, 1);
+      shaderStage = VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT;
+    }
+    else
+    {
+      context_.cmdTraceRays(commands, &p.raygen, &p.miss, &p.hit, &p.callable, width, height, 1);
+      shaderStage = VK_PIPELINE_STAGE_RAY_TRACING_SHADER_BIT_KHR;
+    }
+    Context::barrier(commands, shaderStage, VK_PIPELINE_STAGE_TRANSFER_BIT);
+    VkBufferCopy colorRegion{ 0, 0, pixels * sizeof(glm::vec4) };
+    vkCmdCopyBuffer(commands, color_.get(), colorReadback_.get(), 1, &colorRegion);
+    VkBufferCopy countRegion{ 0, 0, pixels * sizeof(gpu::PixelCounts) };
+    vkCmdCopyBuffer(commands, counts_.get(), countsReadback_.get(), 1, &countRegion);
+    Context::barrier(commands, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_PIPELINE_STAGE_HOST_BIT);
+  });
+}
+
+RenderResult Frame::readBack(const RenderRequest& request) const
+{
+  const int width = request.camera.width, height = request.camera.height;
+  const std::size_t pixels = static_cast<std::size_t>(width) * height;
+  RenderResult result;
+  result.width = width;
+  result.height = height;
+  result.rgba.resize(pixels);
+  std::memcpy(result.rgba.data(), colorReadback_.mapped, pixels * sizeof(glm::vec4));
+  if (request.queryCounts)
+  {
+    result.queryCounts.resize(pixels);
+  }
+  RenderStats& stats = result.stats;
+  const auto* pixelCounts = static_cast<const gpu::PixelCounts*>(countsReadback_.mapped);
+  for (std::size_t i = 0; i < pixels; ++i)
+  {
+    const glm::uvec4 c = pixelCounts[i].counts;
+    stats.rays += c.w & 1u;
+    stats.lostRays += (c.w >> 1) & 1u;
+    stats.queriesTotal += c.x;
+    stats.queriesPerRayMax = std::max<std::uint64_t>(stats.queriesPerRayMax, c.x);
+    stats.samplesTotal += c.y;
+    stats.cellsCrossed += c.z;
+    if (request.queryCounts)
+    {
+      result.queryCounts[i] = c.x;
+    }
+    glm::vec4& px = result.rgba[i];
+    if (!std::isfinite(px.r) || !std::isfinite(px.g) || !std::isfinite(px.b) || !std::isfinite(px.a))
+    {
+      ++stats.nanPixels;
+      px = glm::vec4(0.0f);
+    }
+  }
+  return result;
+}
+
+} // namespace sq::vulkan

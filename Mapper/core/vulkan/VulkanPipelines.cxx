@@ -1,0 +1,195 @@
+#include "VulkanPipelines.h"
+
+#include <cstring>
+#include <vector>
+
+#include "SqShared.h"
+
+// SPIR-V of the shaders in Shaders/, compiled by glslangValidator at build time.
+#include "TraversePipeline.rahit.h"
+#include "TraversePipeline.rchit.h"
+#include "TraversePipeline.rgen.h"
+#include "TraversePipeline.rmiss.h"
+#include "TraverseRayQuery.comp.h"
+
+namespace sq::vulkan
+{
+
+DeviceObject<VkShaderModule> Pipelines::createModule(const std::uint32_t* code, std::size_t bytes) const
+{
+  VkShaderModuleCreateInfo info{ VK_STRUCTURE_TYPE_SHADER_MODULE_CREATE_INFO };
+  info.codeSize = bytes;
+  info.pCode = code;
+  VkShaderModule module;
+  check(vkCreateShaderModule(context_.device(), &info, nullptr, &module), "vkCreateShaderModule");
+  return DeviceObject<VkShaderModule>(context_.device(), module, vkDestroyShaderModule);
+}
+
+Pipelines::Pipelines(const Context& context)
+  : context_(context)
+{
+  std::vector<VkDescriptorSetLayoutBinding> bindings;
+  for (std::uint32_t b = SQ_BINDING_TLAS; b < SQ_BINDING_END; ++b)
+  {
+    VkDescriptorSetLayoutBinding binding{};
+    binding.binding = b;
+    binding.descriptorCount = 1;
+    binding.stageFlags = context.stages();
+    binding.descriptorType = b == SQ_BINDING_TLAS ? VK_DESCRIPTOR_TYPE_ACCELERATION_STRUCTURE_KHR
+      : b == SQ_BINDING_FRAME                     ? VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER
+                                                  : VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
+    bindings.push_back(binding);
+  }
+  VkDescriptorSetLayoutCreateInfo layoutInfo{ VK_STRUCTURE_TYPE_DESCRIPTOR_SET_LAYOUT_CREATE_INFO };
+  layoutInfo.bindingCount = static_cast<std::uint32_t>(bindings.size());
+  layoutInfo.pBindings = bindings.data();
+  const VkDevice device = context.device();
+  VkDescriptorSetLayout setLayout = VK_NULL_HANDLE;
+  check(vkCreateDescriptorSetLayout(device, &layoutInfo, nullptr, &setLayout), "vkCreateDescriptorSetLayout");
+  setLayout_ = DeviceObject<VkDescriptorSetLayout>(device, setLayout, vkDestroyDescriptorSetLayout);
+  VkPipelineLayoutCreateInfo pipelineInfo{ VK_STRUCTURE_TYPE_PIPELINE_LAYOUT_CREATE_INFO };
+  pipelineInfo.setLayoutCount = 1;
+  pipelineInfo.pSetLayouts = &setLayout;
+  VkPipelineLayout pipelineLayout = VK_NULL_HANDLE;
+  check(vkCreatePipelineLayout(device, &pipelineInfo, nullptr, &pipelineLayout), "vkCreatePipelineLayout");
+  pipelineLayout_ = DeviceObject<VkPipelineLayout>(device, pipelineLayout, vkDestroyPipelineLayout);
+  const VkDescriptorPoolSize sizes[] = { { VK_DESCRIPTOR_TYPE_ACCELERATION_STRUCTURE_KHR, 1 },
+    { VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, 1 }, { VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, SQ_BINDING_END - 2 } };
+  VkDescriptorPoolCreateInfo poolInfo{ VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO };
+  poolInfo.maxSets = 1;
+  poolInfo.poolSizeCount = 3;
+  poolInfo.pPoolSizes = sizes;
+  VkDescriptorPool descriptorPool = VK_NULL_HANDLE;
+  check(vkCreateDescriptorPool(device, &poolInfo, nullptr, &descriptorPool), "vkCreateDescriptorPool");
+  descriptorPool_ = DeviceObject<VkDescriptorPool>(device, descriptorPool, vkDestroyDescriptorPool);
+  VkDescriptorSetAllocateInfo setInfo{ VK_STRUCTURE_TYPE_DESCRIPTOR_SET_ALLOCATE_INFO };
+  setInfo.descriptorPool = descriptorPool;
+  setInfo.descriptorSetCount = 1;
+  setInfo.pSetLayouts = &setLayout;
+  check(vkAllocateDescriptorSets(device, &setInfo, &descriptorSet_), "vkAllocateDescriptorSets");
+
+  if (context.path() == VulkanQueryPath::RayQuery)
+  {
+    modules_[0] = createModule(TraverseRayQuery_comp, sizeof(TraverseRayQuery_comp));
+  }
+  else
+  {
+    modules_[1] = createModule(TraversePipeline_rgen, sizeof(TraversePipeline_rgen));
+    modules_[2] = createModule(TraversePipeline_rahit, sizeof(TraversePipeline_rahit));
+    modules_[3] = createModule(TraversePipeline_rchit, sizeof(TraversePipeline_rchit));
+    modules_[4] = createModule(TraversePipeline_rmiss, sizeof(TraversePipeline_rmiss));
+  }
+}
+
+
+/// The pipeline specialized for one combination of method, centering, depth, cell shapes,
+/// sampling, integration and shading.
+const Pipeline& Pipelines::pipelineFor(const PipelineKey& k)
+{
+const int method = k.method, cellData = k.cellData, hasDepth = k.hasDepth, shapes = k.shapes,
+  adaptive = k.adaptive, exact = k.exact, shade = k.shade;
+const std::uint32_t key = method | (cellData << 1) | (hasDepth << 2) | (shapes << 3) | (adaptive << 7) |
+    (exact << 8) | (shade << 9);
+  auto found = pipelines_.find(key);
+  if (found != pipelines_.end())
+  {
+    return found->second;
+  }
+  const std::int32_t values[SQ_SPEC_COUNT] = { method, cellData, hasDepth, shapes, adaptive, exact, shade };
+  VkSpecializationMapEntry entries[SQ_SPEC_COUNT];
+  for (std::uint32_t i = 0; i < SQ_SPEC_COUNT; ++i)
+  {
+    entries[i] = { i, static_cast<std::uint32_t>(i * sizeof(std::int32_t)), sizeof(std::int32_t) };
+  }
+  static_assert(SQ_SPEC_METHOD == 0 && SQ_SPEC_CELL_DATA == 1 && SQ_SPEC_DEPTH == 2 &&
+      SQ_SPEC_SHAPES == 3 && SQ_SPEC_SAMPLING == 4 && SQ_SPEC_INTEGRATION == 5 && SQ_SPEC_SHADING == 6,
+    "specialization constant ids are the indices of `values`");
+  VkSpecializationInfo specialization{ SQ_SPEC_COUNT, entries, sizeof(values), values };
+  Pipeline p;
+  if (context_.path() == VulkanQueryPath::RayQuery)
+  {
+    VkComputePipelineCreateInfo info{ VK_STRUCTURE_TYPE_COMPUTE_PIPELINE_CREATE_INFO };
+    info.stage = { VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO };
+    info.stage.stage = VK_SHADER_STAGE_COMPUTE_BIT;
+    info.stage.module = modules_[0].get();
+    info.stage.pName = "main";
+    info.stage.pSpecializationInfo = &specialization;
+    info.layout = pipelineLayout_.get();
+    VkPipeline pipeline = VK_NULL_HANDLE;
+    check(vkCreateComputePipelines(context_.device(), VK_NULL_HANDLE, 1, &info, nullptr, &pipeline),
+      "vkCreateComputePipelines");
+    p.pipeline = DeviceObject<VkPipeline>(context_.device(), pipeline, vkDestroyPipeline);
+  }
+  else
+  {
+    createRayTracingPipeline(p, specialization);
+  }
+  return pipelines_.emplace(key, std::move(p)).first->second;
+}
+
+
+void Pipelines::createRayTracingPipeline(Pipeline& p, const VkSpecializationInfo& specialization) const
+{
+  const VkShaderStageFlagBits stageBits[4] = { VK_SHADER_STAGE_RAYGEN_BIT_KHR,
+    VK_SHADER_STAGE_ANY_HIT_BIT_KHR, VK_SHADER_STAGE_CLOSEST_HIT_BIT_KHR, VK_SHADER_STAGE_MISS_BIT_KHR };
+  VkPipelineShaderStageCreateInfo stageInfos[4];
+  for (int i = 0; i < 4; ++i)
+  {
+    stageInfos[i] = { VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO };
+    stageInfos[i].stage = stageBits[i];
+    stageInfos[i].module = modules_[i + 1].get();
+    stageInfos[i].pName = "main";
+    stageInfos[i].pSpecializationInfo = &specialization;
+  }
+  VkRayTracingShaderGroupCreateInfoKHR groups[3];
+  for (auto& g : groups)
+  {
+    g = { VK_STRUCTURE_TYPE_RAY_TRACING_SHADER_GROUP_CREATE_INFO_KHR };
+    g.generalShader = g.closestHitShader = g.anyHitShader = g.intersectionShader = VK_SHADER_UNUSED_KHR;
+  }
+  groups[0].type = VK_RAY_TRACING_SHADER_GROUP_TYPE_GENERAL_KHR;
+  groups[0].generalShader = 0;
+  groups[1].type = VK_RAY_TRACING_SHADER_GROUP_TYPE_GENERAL_KHR;
+  groups[1].generalShader = 3;
+  groups[2].type = VK_RAY_TRACING_SHADER_GROUP_TYPE_TRIANGLES_HIT_GROUP_KHR;
+  groups[2].anyHitShader = 1;
+  groups[2].closestHitShader = 2;
+  VkRayTracingPipelineCreateInfoKHR info{ VK_STRUCTURE_TYPE_RAY_TRACING_PIPELINE_CREATE_INFO_KHR };
+  info.stageCount = 4;
+  info.pStages = stageInfos;
+  info.groupCount = 3;
+  info.pGroups = groups;
+  info.maxPipelineRayRecursionDepth = 1;
+  info.layout = pipelineLayout_.get();
+  const VkDevice device = context_.device();
+  VkPipeline pipeline = VK_NULL_HANDLE;
+  check(context_.createRtPipelines(device, VK_NULL_HANDLE, VK_NULL_HANDLE, 1, &info, nullptr, &pipeline),
+    "vkCreateRayTracingPipelinesKHR");
+  p.pipeline = DeviceObject<VkPipeline>(device, pipeline, vkDestroyPipeline);
+
+  // Shader binding table: raygen, miss, hit group, each in a region aligned to the base
+  // alignment (one record per region).
+  const VkPhysicalDeviceRayTracingPipelinePropertiesKHR& rtProperties = context_.pipelineProperties();
+  const std::uint32_t handleSize = rtProperties.shaderGroupHandleSize;
+  const auto align = [](std::uint32_t x, std::uint32_t a) { return (x + a - 1) / a * a; };
+  const std::uint32_t stride = align(handleSize, rtProperties.shaderGroupHandleAlignment);
+  const std::uint32_t region = align(stride, rtProperties.shaderGroupBaseAlignment);
+  std::vector<std::uint8_t> handles(3 * handleSize);
+  check(context_.getGroupHandles(device, pipeline, 0, 3, handles.size(), handles.data()),
+    "vkGetRayTracingShaderGroupHandlesKHR");
+  p.shaderBindingTable = context_.createBuffer(3 * region + rtProperties.shaderGroupBaseAlignment,
+    VK_BUFFER_USAGE_SHADER_BINDING_TABLE_BIT_KHR, true);
+  const VkDeviceSize baseAlignment = rtProperties.shaderGroupBaseAlignment;
+  const VkDeviceAddress base =
+    (p.shaderBindingTable.address + baseAlignment - 1) / baseAlignment * baseAlignment;
+  auto* bytes = static_cast<std::uint8_t*>(p.shaderBindingTable.mapped) + (base - p.shaderBindingTable.address);
+  for (int g = 0; g < 3; ++g)
+  {
+    std::memcpy(bytes + g * region, handles.data() + g * handleSize, handleSize);
+  }
+  p.raygen = { base, region, region };
+  p.miss = { base + region, stride, stride };
+  p.hit = { base + 2 * region, stride, stride };
+}
+
+} // namespace sq::vulkan

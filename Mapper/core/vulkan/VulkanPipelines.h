@@ -1,0 +1,58 @@
+// The traversal's pipelines: the one descriptor set layout and set (the bindings of
+// Shaders/SqShared.h), the shader modules of the query path, and one pipeline per combination
+// of specialization constants a frame asks for (made on first use, kept).
+#pragma once
+
+#include <cstdint>
+#include <map>
+
+#include "VulkanContext.h"
+
+namespace sq::vulkan
+{
+
+/// The specialization constants of one frame (SQ_SPEC_* of SqShared.h).
+struct PipelineKey
+{
+  int method = 0;   ///< 0 segment query, 1 point query
+  int cellData = 0; ///< 1: cell-centred scalars
+  int hasDepth = 0; ///< 1: the opaque geometry's depth is read
+  int shapes = 1;   ///< bit mask of the cell shapes present
+  int adaptive = 0; ///< 1: adaptive sampling
+  int exact = 0;    ///< 1: exact integration
+  int shade = 0;    ///< 1: gradient shading
+};
+
+struct Pipeline
+{
+  Buffer shaderBindingTable; // ray-tracing pipelines only
+  DeviceObject<VkPipeline> pipeline;
+  VkStridedDeviceAddressRegionKHR raygen{}, miss{}, hit{}, callable{};
+};
+
+class Pipelines
+{
+public:
+  explicit Pipelines(const Context& context);
+  Pipelines(const Pipelines&) = delete;
+  Pipelines& operator=(const Pipelines&) = delete;
+
+  VkPipelineLayout layout() const { return pipelineLayout_.get(); }
+  VkDescriptorSet descriptorSet() const { return descriptorSet_; }
+  /// The pipeline specialized for `key`.
+  const Pipeline& pipelineFor(const PipelineKey& key);
+
+private:
+  DeviceObject<VkShaderModule> createModule(const std::uint32_t* code, std::size_t bytes) const;
+  void createRayTracingPipeline(Pipeline& p, const VkSpecializationInfo& specialization) const;
+
+  const Context& context_;
+  DeviceObject<VkDescriptorSetLayout> setLayout_;
+  DeviceObject<VkPipelineLayout> pipelineLayout_;
+  DeviceObject<VkDescriptorPool> descriptorPool_; // frees the set with it
+  VkDescriptorSet descriptorSet_ = VK_NULL_HANDLE;
+  DeviceObject<VkShaderModule> modules_[5]; // ray query: [0]; pipeline: rgen, rahit, rchit, rmiss
+  std::map<std::uint32_t, Pipeline> pipelines_;
+};
+
+} // namespace sq::vulkan

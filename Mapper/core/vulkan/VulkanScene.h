@@ -1,0 +1,98 @@
+// What the GPU holds of a scene: the mesh (points, face triangles, faces, cells, connectivity,
+// cell faces) and its acceleration structures (one BLAS over the face triangles, one TLAS
+// instance), the scalars, the step table, and what adaptive sampling (macrocell strides) and
+// exact integration (pre-integration table, transfer-function knots) need. Each part is
+// uploaded when what it is made from changed, and only for a frame that uses it.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+
+#include "Macrocells.h"
+#include "MeshGeometry.h"
+#include "RenderTypes.h"
+#include "SqShared.h"
+#include "TransferFunction.h"
+#include "VulkanContext.h"
+
+namespace sq::vulkan
+{
+
+class Scene
+{
+public:
+  explicit Scene(const Context& context);
+  Scene(const Scene&) = delete;
+  Scene& operator=(const Scene&) = delete;
+
+  /// Builds the buffers and acceleration structures of `geometry`.
+  void setGeometry(std::shared_ptr<const MeshGeometry> geometry);
+  void setScalars(std::shared_ptr<const ScalarField> field);
+  void setTransferFunction(const TransferFunction& transferFunction);
+  /// Frees the geometry's buffers and acceleration structures; setGeometry must come again.
+  void releaseGeometry();
+  /// Uploads what `request` needs and changed since the last frame (scalars, step table,
+  /// macrocell strides, pre-integration table, transfer-function knots).
+  void prepare(const RenderRequest& request);
+
+  const MeshGeometry* geometry() const { return geometry_.get(); }
+  const ScalarField* field() const { return field_.get(); }
+  const TransferFunction* transferFunction() const { return hasTransferFunction_ ? &transferFunction_ : nullptr; }
+  /// The scene's fields of FrameParams (step table, macrocell grid, transfer-function table).
+  void fillFrameParams(gpu::FrameParams& params) const;
+  /// The buffer bound at `binding` (SQ_BINDING_POINTS ... SQ_BINDING_TRANSFER_INTERVALS, not
+  /// the frame's own); a 16-byte placeholder where the frame does not use a feature.
+  const Buffer& buffer(std::uint32_t binding, bool adaptive, bool exact) const;
+  const VkAccelerationStructureKHR* tlas() const { return tlas_.address(); }
+  std::uint32_t shapeMask() const { return shapeMask_; }
+  double buildSeconds() const { return buildSeconds_; }
+  std::uint64_t structureBytes() const { return structureBytes_; }
+  int uploads() const { return uploads_; }
+  int accelerationStructureBuilds() const { return asBuilds_; }
+
+private:
+  DeviceObject<VkAccelerationStructureKHR> buildStructure(VkAccelerationStructureTypeKHR type,
+    const VkAccelerationStructureGeometryKHR& geometryInfo, std::uint32_t primitiveCount, Buffer& storage);
+  void buildStructures(std::uint32_t pointCount, std::uint32_t triangleCount);
+  void uploadTables(const RenderRequest& request);
+
+  const Context& context_;
+
+  // Geometry, with its acceleration structures after the buffers they are built over.
+  std::shared_ptr<const MeshGeometry> geometry_;
+  Buffer points_, indices_, triangles_, faces_, cells_, connectivity_, cellFaces_;
+  Buffer blasBuffer_, tlasBuffer_, instances_;
+  DeviceObject<VkAccelerationStructureKHR> blas_, tlas_;
+  double buildSeconds_ = 0.0;
+  std::uint64_t structureBytes_ = 0;
+  int asBuilds_ = 0;
+  std::uint32_t shapeMask_ = 0;
+
+  // Scalars and transfer function.
+  std::shared_ptr<const ScalarField> field_;
+  Buffer scalars_;
+  bool scalarsDirty_ = false;
+  TransferFunction transferFunction_;
+  bool hasTransferFunction_ = false;
+  bool tableDirty_ = true;
+  double tableStep_ = 0.0;
+  Buffer stepTable_;
+  float tableRangeMin_ = 0.0f, tableScale_ = 0.0f, tableLast_ = 0.0f;
+  StepTable::Stores tableStores_ = StepTable::Stores::Opacity;
+  // Adaptive sampling: the macrocells' strides (ranges rebuilt with the scalars, strides with
+  // the transfer function: MacrocellCache), uploaded when either changed.
+  MacrocellCache macrocellCache_;
+  Buffer macrocells_;
+  bool macrocellsDirty_ = true;
+  gpu::vec4 macrocellLower_{ 0.0f }, macrocellSize_{ 1.0f }, macrocellDims_{ 1.0f };
+  // Exact integration: the pre-integration table (uploaded once) and the transfer function's
+  // knots (with the transfer function).
+  Buffer preIntegration_, transferKnots_, transferIntervals_;
+  bool knotsDirty_ = true;
+  gpu::vec4 transferParams_{ 0.0f };
+  // Bound where a frame does not use a feature's buffer: the kernel of that frame never reads it.
+  Buffer placeholder_;
+  int uploads_ = 0;
+};
+
+} // namespace sq::vulkan
