@@ -12,72 +12,11 @@ struct QueryHit
 
 QueryHit closestFace(vec3 origin, vec3 direction);
 
-// ---- cell geometry (CellGeometry.cxx) ----
+// ---- cell geometry: shape functions and parametric domain, shared with C++ (SqCellShapes.h) ----
 
-const int ShapeTet = 0, ShapeHex = 1, ShapeWedge = 2, ShapePyramid = 3;
+#include "SqCellShapes.h"
 
-int vertexCount(int shape)
-{
-  return shape == ShapeTet ? 4 : shape == ShapeHex ? 8 : shape == ShapeWedge ? 6 : 5;
-}
-
-void shapeFunctions(int shape, vec3 pc, out float w[8])
-{
-  const float r = pc.x, s = pc.y, t = pc.z, rm = 1.0 - r, sm = 1.0 - s, tm = 1.0 - t;
-  for (int i = 0; i < 8; ++i) w[i] = 0.0;
-  if (shape == ShapeHex)
-  {
-    w[0] = rm * sm * tm; w[1] = r * sm * tm; w[2] = r * s * tm; w[3] = rm * s * tm;
-    w[4] = rm * sm * t;  w[5] = r * sm * t;  w[6] = r * s * t;  w[7] = rm * s * t;
-  }
-  else if (shape == ShapeWedge)
-  {
-    w[0] = (1.0 - r - s) * tm; w[1] = r * tm; w[2] = s * tm;
-    w[3] = (1.0 - r - s) * t;  w[4] = r * t;  w[5] = s * t;
-  }
-  else // pyramid
-  {
-    w[0] = rm * sm * tm; w[1] = r * sm * tm; w[2] = r * s * tm; w[3] = rm * s * tm; w[4] = t;
-  }
-}
-
-void shapeDerivatives(int shape, vec3 pc, out vec3 d[8])
-{
-  const float r = pc.x, s = pc.y, t = pc.z, rm = 1.0 - r, sm = 1.0 - s, tm = 1.0 - t;
-  for (int i = 0; i < 8; ++i) d[i] = vec3(0.0);
-  if (shape == ShapeHex)
-  {
-    d[0] = vec3(-sm * tm, -rm * tm, -rm * sm); d[1] = vec3(sm * tm, -r * tm, -r * sm);
-    d[2] = vec3(s * tm, r * tm, -r * s);       d[3] = vec3(-s * tm, rm * tm, -rm * s);
-    d[4] = vec3(-sm * t, -rm * t, rm * sm);    d[5] = vec3(sm * t, -r * t, r * sm);
-    d[6] = vec3(s * t, r * t, r * s);          d[7] = vec3(-s * t, rm * t, rm * s);
-  }
-  else if (shape == ShapeWedge)
-  {
-    d[0] = vec3(-tm, -tm, -(1.0 - r - s)); d[1] = vec3(tm, 0.0, -r); d[2] = vec3(0.0, tm, -s);
-    d[3] = vec3(-t, -t, 1.0 - r - s);      d[4] = vec3(t, 0.0, r);   d[5] = vec3(0.0, t, s);
-  }
-  else
-  {
-    d[0] = vec3(-sm * tm, -rm * tm, -rm * sm); d[1] = vec3(sm * tm, -r * tm, -r * sm);
-    d[2] = vec3(s * tm, r * tm, -r * s);       d[3] = vec3(-s * tm, rm * tm, -rm * s);
-    d[4] = vec3(0.0, 0.0, 1.0);
-  }
-}
-
-vec3 parametricCenter(int shape)
-{
-  return shape == ShapeHex ? vec3(0.5) : shape == ShapeWedge ? vec3(1.0 / 3.0, 1.0 / 3.0, 0.5)
-                                                             : vec3(0.5, 0.5, 0.2);
-}
-
-vec3 clampToParametricDomain(int shape, vec3 pc)
-{
-  vec3 c = clamp(pc, vec3(0.0), vec3(1.0));
-  if (shape == ShapeWedge && c.x + c.y > 1.0)
-    c.xy /= c.x + c.y;
-  return c;
-}
+const int ShapeTet = SQ_SHAPE_TETRAHEDRON, ShapeHex = SQ_SHAPE_HEXAHEDRON, ShapeWedge = SQ_SHAPE_WEDGE;
 
 // ---- the sampler of one cell (CellSampler.h) ----
 
@@ -611,31 +550,11 @@ vec4 traceExact(vec3 origin, vec3 direction, float tEnter, float tExit, inout uv
 
 // ---- the ray ----
 
+#include "SqRayBox.h"
+
 bool clipRayToBox(vec3 origin, vec3 direction, out float tEnter, out float tExit)
 {
-  tEnter = 0.0;
-  tExit = 3.0e38;
-  for (int axis = 0; axis < 3; ++axis)
-  {
-    const float o = origin[axis], d = direction[axis];
-    const float lower = frame.boundsLower[axis], upper = frame.boundsUpper[axis];
-    if (d == 0.0)
-    {
-      if (o < lower || o > upper)
-        return false;
-      continue;
-    }
-    float t0 = (lower - o) / d, t1 = (upper - o) / d;
-    if (t0 > t1)
-    {
-      const float swap = t0;
-      t0 = t1;
-      t1 = swap;
-    }
-    tEnter = max(tEnter, t0);
-    tExit = min(tExit, t1);
-  }
-  return tEnter <= tExit;
+  return clipToBox(origin, direction, frame.boundsLower.xyz, frame.boundsUpper.xyz, tEnter, tExit);
 }
 
 vec3 unproject(vec2 ndc, float z)

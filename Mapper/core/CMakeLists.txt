@@ -20,6 +20,11 @@ target_include_directories(sq_core PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/SegmentQueryVolumeMapper/core>)
 target_link_libraries(sq_core PUBLIC glm::glm embree Threads::Threads)
+# The math shared with the shaders (Shaders/SqCellShapes.h, SqRayBox.h and their language
+# bridge SqLanguage.h): public, since RayTraversal.h includes it; installed beside the core's headers.
+set(sq_shared_math_headers "${PROJECT_SOURCE_DIR}/Shaders/SqLanguage.h"
+  "${PROJECT_SOURCE_DIR}/Shaders/SqCellShapes.h" "${PROJECT_SOURCE_DIR}/Shaders/SqRayBox.h")
+target_include_directories(sq_core PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/Shaders>)
 
 if(SQ_ENABLE_VULKAN)
   # The shaders of Shaders/ compiled to SPIR-V and embedded as uint32_t arrays (glslangValidator
@@ -54,4 +59,4 @@ endif()
 # Installed with the VTK module, so that C++ users can read RenderStats and drive the core.
 install(TARGETS sq_core EXPORT SegmentQueryVolumeMapper ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
 file(GLOB sq_core_headers CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.h)
-install(FILES ${sq_core_headers} DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/SegmentQueryVolumeMapper/core)
+install(FILES ${sq_core_headers} ${sq_shared_math_headers} DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/SegmentQueryVolumeMapper/core)

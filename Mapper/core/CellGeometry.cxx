@@ -1,5 +1,7 @@
 #include "CellGeometry.h"
 
+#include "SqCellShapes.h"
+
 #include <algorithm>
 #include <cmath>
 
@@ -8,6 +10,11 @@
 
 namespace sq
 {
+
+static_assert(static_cast<int>(CellShape::Tetrahedron) == SQ_SHAPE_TETRAHEDRON &&
+    static_cast<int>(CellShape::Hexahedron) == SQ_SHAPE_HEXAHEDRON &&
+    static_cast<int>(CellShape::Wedge) == SQ_SHAPE_WEDGE && static_cast<int>(CellShape::Pyramid) == SQ_SHAPE_PYRAMID,
+  "CellShape and the shared shape ids agree");
 
 namespace
 {
@@ -25,48 +32,13 @@ const CellFaceTable PyramidFaces = { 5, { 4, 3, 3, 3, 3, 0 },
 
 } // namespace
 
-// Derivatives of the shape functions with respect to (r, s, t): derivatives[i] = dN_i/d(r,s,t).
+// Derivatives of the shape functions with respect to (r, s, t): derivatives[i] = dN_i/d(r,s,t)
+// (Shaders/SqCellShapes.h, shared with the shaders).
 void shapeDerivatives(CellShape shape, const glm::dvec3& pc, glm::dvec3* derivatives)
 {
-  const double r = pc.x, s = pc.y, t = pc.z;
-  const double rm = 1.0 - r, sm = 1.0 - s, tm = 1.0 - t;
-  switch (shape)
-  {
-    case CellShape::Tetrahedron:
-      derivatives[0] = { -1, -1, -1 };
-      derivatives[1] = { 1, 0, 0 };
-      derivatives[2] = { 0, 1, 0 };
-      derivatives[3] = { 0, 0, 1 };
-      break;
-    case CellShape::Hexahedron:
-      derivatives[0] = { -sm * tm, -rm * tm, -rm * sm };
-      derivatives[1] = { sm * tm, -r * tm, -r * sm };
-      derivatives[2] = { s * tm, r * tm, -r * s };
-      derivatives[3] = { -s * tm, rm * tm, -rm * s };
-      derivatives[4] = { -sm * t, -rm * t, rm * sm };
-      derivatives[5] = { sm * t, -r * t, r * sm };
-      derivatives[6] = { s * t, r * t, r * s };
-      derivatives[7] = { -s * t, rm * t, rm * s };
-      break;
-    case CellShape::Wedge:
-    {
-      const double u = 1.0 - r - s;
-      derivatives[0] = { -tm, -tm, -u };
-      derivatives[1] = { tm, 0, -r };
-      derivatives[2] = { 0, tm, -s };
-      derivatives[3] = { -t, -t, u };
-      derivatives[4] = { t, 0, r };
-      derivatives[5] = { 0, t, s };
-      break;
-    }
-    case CellShape::Pyramid:
-      derivatives[0] = { -sm * tm, -rm * tm, -rm * sm };
-      derivatives[1] = { sm * tm, -r * tm, -r * sm };
-      derivatives[2] = { s * tm, r * tm, -r * s };
-      derivatives[3] = { -s * tm, rm * tm, -rm * s };
-      derivatives[4] = { 0, 0, 1 };
-      break;
-  }
+  glm::dvec3 all[8];
+  shared::shapeDerivatives(static_cast<int>(shape), pc, all);
+  std::copy_n(all, vertexCount(shape), derivatives);
 }
 
 const CellFaceTable& cellFaceTable(CellShape shape)
@@ -122,74 +94,19 @@ double cellLengthScale(CellShape shape, const glm::dvec3* v)
 
 void shapeFunctions(CellShape shape, const glm::dvec3& pc, double* w)
 {
-  const double r = pc.x, s = pc.y, t = pc.z;
-  const double rm = 1.0 - r, sm = 1.0 - s, tm = 1.0 - t;
-  switch (shape)
-  {
-    case CellShape::Tetrahedron:
-      w[0] = 1.0 - r - s - t;
-      w[1] = r;
-      w[2] = s;
-      w[3] = t;
-      break;
-    case CellShape::Hexahedron:
-      w[0] = rm * sm * tm;
-      w[1] = r * sm * tm;
-      w[2] = r * s * tm;
-      w[3] = rm * s * tm;
-      w[4] = rm * sm * t;
-      w[5] = r * sm * t;
-      w[6] = r * s * t;
-      w[7] = rm * s * t;
-      break;
-    case CellShape::Wedge:
-      w[0] = (1.0 - r - s) * tm;
-      w[1] = r * tm;
-      w[2] = s * tm;
-      w[3] = (1.0 - r - s) * t;
-      w[4] = r * t;
-      w[5] = s * t;
-      break;
-    case CellShape::Pyramid:
-      w[0] = rm * sm * tm;
-      w[1] = r * sm * tm;
-      w[2] = r * s * tm;
-      w[3] = rm * s * tm;
-      w[4] = t;
-      break;
-  }
+  double all[8];
+  shared::shapeFunctions(static_cast<int>(shape), pc, all);
+  std::copy_n(all, vertexCount(shape), w);
 }
 
 glm::dvec3 parametricCenter(CellShape shape)
 {
-  switch (shape)
-  {
-    case CellShape::Tetrahedron: return glm::dvec3(0.25);
-    case CellShape::Hexahedron: return glm::dvec3(0.5);
-    case CellShape::Wedge: return glm::dvec3(1.0 / 3.0, 1.0 / 3.0, 0.5);
-    case CellShape::Pyramid: return glm::dvec3(0.5, 0.5, 0.2);
-  }
-  return glm::dvec3(0.5);
+  return shared::parametricCenter<double>(static_cast<int>(shape));
 }
 
 glm::dvec3 clampToParametricDomain(CellShape shape, const glm::dvec3& pc)
 {
-  glm::dvec3 c = glm::clamp(pc, glm::dvec3(0.0), glm::dvec3(1.0));
-  if (shape == CellShape::Tetrahedron || shape == CellShape::Wedge)
-  {
-    // Project back onto the simplex r + s (+ t) <= 1 by scaling towards the origin vertex.
-    const double sum = shape == CellShape::Tetrahedron ? c.x + c.y + c.z : c.x + c.y;
-    if (sum > 1.0)
-    {
-      c.x /= sum;
-      c.y /= sum;
-      if (shape == CellShape::Tetrahedron)
-      {
-        c.z /= sum;
-      }
-    }
-  }
-  return c;
+  return shared::clampToParametricDomain(static_cast<int>(shape), pc);
 }
 
 ParametricResult parametricCoordinates(

@@ -18,6 +18,7 @@
 #include <glm/vec4.hpp>
 
 #include "CellSampler.h"
+#include "SqRayBox.h"
 #include "FaceSet.h"
 #include "Macrocells.h"
 #include "MeshGeometry.h"
@@ -88,30 +89,7 @@ inline glm::vec3 pointQueryDirection()
 inline bool clipRayToBox(const Ray& ray, const glm::dvec3& lower, const glm::dvec3& upper,
   double& tEnter, double& tExit)
 {
-  tEnter = 0.0;
-  tExit = std::numeric_limits<double>::max();
-  for (int axis = 0; axis < 3; ++axis)
-  {
-    const double o = ray.origin[axis];
-    const double d = ray.direction[axis];
-    if (d == 0.0)
-    {
-      if (o < lower[axis] || o > upper[axis])
-      {
-        return false;
-      }
-      continue;
-    }
-    double t0 = (lower[axis] - o) / d;
-    double t1 = (upper[axis] - o) / d;
-    if (t0 > t1)
-    {
-      std::swap(t0, t1);
-    }
-    tEnter = std::max(tEnter, t0);
-    tExit = std::min(tExit, t1);
-  }
-  return tEnter <= tExit;
+  return shared::clipToBox(ray.origin, ray.direction, lower, upper, tEnter, tExit);
 }
 
 /// The stretch of the ray inside the mesh's bounding box and before `maxDistance` (the far plane

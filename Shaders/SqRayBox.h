@@ -1,0 +1,42 @@
+// Where a ray meets an axis-aligned box (the slab test): one definition for the CPU
+// (RayTraversal.h clipRayToBox, in double) and the GPU (Traversal.glsl, in float).
+#ifndef SQ_RAY_BOX_H
+#define SQ_RAY_BOX_H
+
+#include "SqLanguage.h"
+
+SQ_SHARED_BEGIN
+
+/// The part [tEnter, tExit] of the ray origin + t direction, t >= 0, inside the box [lower,
+/// upper]; false when the ray misses it. A zero direction component keeps the slab only when
+/// the origin lies in it.
+SQ_REAL_FUNCTION bool clipToBox(SqVec3 origin, SqVec3 direction, SqVec3 lower, SqVec3 upper,
+  SQ_OUT(Real) tEnter, SQ_OUT(Real) tExit)
+{
+  tEnter = Real(0);
+  tExit = SQ_REAL_MAX;
+  for (int axis = 0; axis < 3; ++axis)
+  {
+    const Real o = origin[axis], d = direction[axis];
+    if (d == Real(0))
+    {
+      if (o < lower[axis] || o > upper[axis])
+        return false;
+      continue;
+    }
+    Real t0 = (lower[axis] - o) / d, t1 = (upper[axis] - o) / d;
+    if (t0 > t1)
+    {
+      const Real swap = t0;
+      t0 = t1;
+      t1 = swap;
+    }
+    tEnter = max(tEnter, t0);
+    tExit = min(tExit, t1);
+  }
+  return tEnter <= tExit;
+}
+
+SQ_SHARED_END
+
+#endif // SQ_RAY_BOX_H
