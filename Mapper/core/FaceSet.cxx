@@ -59,16 +59,18 @@ bool sameCyclicOrder(const std::int32_t* a, const std::int32_t* b, int n)
   return start < n && a[(start + 1) % n] == b[1];
 }
 
-} // namespace
-
-FaceSet FaceSet::build(const Mesh& mesh)
+// Where a cell's faces are listed: one entry per (cell, face), with the orientation.
+struct CellFace
 {
-  FaceSet set;
-  const std::size_t cellCount = mesh.cellCount();
-  set.statistics.inputCells = cellCount;
-  set.cellRendered.assign(cellCount, 0);
+  std::uint32_t cell;
+  std::uint32_t face;
+  std::int8_t outward;
+};
 
-  // 1. Classify cells, emit one record per face of each rendered cell.
+// 1. Classify cells (dropped, inverted, rendered), one record per face of each rendered cell.
+std::vector<FaceRecord> faceRecords(const Mesh& mesh, FaceSet& set)
+{
+  const std::size_t cellCount = mesh.cellCount();
   std::vector<FaceRecord> records;
   records.reserve(cellCount * 5);
   glm::dvec3 vertices[8];
@@ -110,18 +112,16 @@ FaceSet FaceSet::build(const Mesh& mesh)
       records.push_back(record);
     }
   }
+  return records;
+}
 
-  // 2. Match the records of each face.
-  std::sort(records.begin(), records.end());
-  std::vector<std::uint32_t> facesPerCell(cellCount, 0);
-  struct CellFace
-  {
-    std::uint32_t cell;
-    std::uint32_t face;
-    std::int8_t outward;
-  };
+// 2. Match the records of each face: its inner and outer cell, and each cell's side of it.
+std::vector<CellFace> matchFaces(const Mesh& mesh, std::vector<FaceRecord>& records, FaceSet& set,
+  std::vector<std::uint32_t>& facesPerCell)
+{
   std::vector<CellFace> cellFacePairs;
   cellFacePairs.reserve(records.size());
+  std::sort(records.begin(), records.end());
   for (std::size_t begin = 0; begin < records.size();)
   {
     std::size_t end = begin + 1;
@@ -157,12 +157,14 @@ FaceSet FaceSet::build(const Mesh& mesh)
     set.faces.push_back(face);
     begin = end;
   }
-  records.clear();
-  records.shrink_to_fit();
+  return cellFacePairs;
+}
 
-  // 3. Triangulate. A quad is split along the diagonal through its smallest global vertex id, a
-  // choice both of its cells agree on because it depends on the ids alone
-  // (Documentation/ARCHITECTURE.md, "The face set's orientation").
+// 3. Triangulate. A quad is split along the diagonal through its smallest global vertex id, a
+// choice both of its cells agree on because it depends on the ids alone
+// (Documentation/ARCHITECTURE.md, "The face set's orientation").
+void triangulate(const Mesh& mesh, FaceSet& set)
+{
   set.triangles.reserve(set.faces.size() * 2);
   for (std::size_t f = 0; f < set.faces.size(); ++f)
   {
@@ -198,8 +200,12 @@ FaceSet FaceSet::build(const Mesh& mesh)
     }
     face.triangleCount = static_cast<std::uint8_t>(set.triangles.size() - face.firstTriangle);
   }
+}
 
-  // 4. Faces of each cell (for walking from cell to cell when a query needs checking).
+// 4. The faces of each cell (for walking from cell to cell when a query needs checking).
+void listCellFaces(std::size_t cellCount, const std::vector<std::uint32_t>& facesPerCell,
+  const std::vector<CellFace>& cellFacePairs, FaceSet& set)
+{
   set.cellFaceOffsets.assign(cellCount + 1, 0);
   for (std::size_t c = 0; c < cellCount; ++c)
   {
@@ -213,9 +219,14 @@ FaceSet FaceSet::build(const Mesh& mesh)
     set.cellFaceOutward[fill[entry.cell]] = entry.outward;
     set.cellFaces[fill[entry.cell]++] = entry.face;
   }
+}
 
-  // 5. Convexity, against the triangles' planes in double precision; 1e-9 of the cell's size
-  // forgives the rounding of planar faces, not a warp.
+// 5. Convexity, against the triangles' planes in double precision; 1e-9 of the cell's size
+// forgives the rounding of planar faces, not a warp.
+void classifyConvexity(const Mesh& mesh, FaceSet& set)
+{
+  const std::size_t cellCount = mesh.cellCount();
+  glm::dvec3 vertices[8];
   set.cellConvex.assign(cellCount, 0);
   for (std::size_t c = 0; c < cellCount; ++c)
   {
@@ -247,13 +258,35 @@ FaceSet FaceSet::build(const Mesh& mesh)
     }
     set.cellConvex[c] = convex ? 1 : 0;
   }
-
-  set.statistics.bytes = set.faces.size() * sizeof(Face) +
-    set.triangles.size() * (sizeof(glm::u32vec3) + sizeof(std::uint32_t) + sizeof(glm::vec3)) +
-    set.cellFaceOffsets.size() * sizeof(std::uint32_t) +
-    set.cellFaces.size() * (sizeof(std::uint32_t) + 1) + set.cellRendered.size() +
-    set.cellConvex.size();
-  return set;
 }
 
+// What the FaceSet's arrays hold, in bytes.
+std::size_t faceSetBytes(const FaceSet& set)
+{
+  return set.faces.size() * sizeof(Face) +
+  set.triangles.size() * (sizeof(glm::u32vec3) + sizeof(std::uint32_t) + sizeof(glm::vec3)) +
+  set.cellFaceOffsets.size() * sizeof(std::uint32_t) +
+  set.cellFaces.size() * (sizeof(std::uint32_t) + 1) + set.cellRendered.size() +
+  set.cellConvex.size();
+}
+
+} // namespace
+
+FaceSet FaceSet::build(const Mesh& mesh)
+{
+  FaceSet set;
+  const std::size_t cellCount = mesh.cellCount();
+  set.statistics.inputCells = cellCount;
+  set.cellRendered.assign(cellCount, 0);
+  std::vector<FaceRecord> records = faceRecords(mesh, set);
+  std::vector<std::uint32_t> facesPerCell(cellCount, 0);
+  const std::vector<CellFace> cellFacePairs = matchFaces(mesh, records, set, facesPerCell);
+  records.clear();
+  records.shrink_to_fit();
+  triangulate(mesh, set);
+  listCellFaces(cellCount, facesPerCell, cellFacePairs, set);
+  classifyConvexity(mesh, set);
+  set.statistics.bytes = faceSetBytes(set);
+  return set;
+}
 } // namespace sq
