@@ -116,26 +116,11 @@ vtkSmartPointer<vtkUnstructuredGrid> Tessellate(vtkUnstructuredGrid* grid, std::
   return result;
 }
 
-GridConversion ConvertGrid(vtkUnstructuredGrid* grid)
+// The grid's cells into out.mesh (voxels renumbered as hexahedra), remembering each one's
+// source cell; lower-dimensional cells are skipped and counted. False with out.error set on
+// a cell with the wrong point count, a point id out of range, or 3D cells of other types.
+static bool addCells(vtkUnstructuredGrid* grid, vtkIdType pointCount, GridConversion& out)
 {
-  GridConversion out;
-  vtkPoints* points = grid->GetPoints();
-  const vtkIdType pointCount = points ? points->GetNumberOfPoints() : 0;
-  if (pointCount > std::numeric_limits<std::int32_t>::max())
-  {
-    out.error = "the grid has " + std::to_string(pointCount) +
-      " points; the renderer supports up to 2^31 - 1";
-    return out;
-  }
-  std::vector<glm::dvec3> world(static_cast<std::size_t>(pointCount));
-  for (vtkIdType i = 0; i < pointCount; ++i)
-  {
-    double p[3];
-    points->GetPoint(i, p);
-    world[i] = glm::dvec3(p[0], p[1], p[2]);
-  }
-  out.mesh.setWorldPoints(world);
-
   const vtkIdType cellCount = grid->GetNumberOfCells();
   out.sourceCellCount = cellCount;
   out.mesh.cellShapes.reserve(cellCount);
@@ -171,7 +156,7 @@ GridConversion ConvertGrid(vtkUnstructuredGrid* grid)
       out.error = "cell " + std::to_string(c) + " (" + cellTypeName(type) + ") has " +
         std::to_string(ids->GetNumberOfIds()) + " points, expected " +
         std::to_string(sq::vertexCount(shape));
-      return out;
+      return false;
     }
     std::int32_t v[8];
     for (int k = 0; k < sq::vertexCount(shape); ++k)
@@ -181,7 +166,7 @@ GridConversion ConvertGrid(vtkUnstructuredGrid* grid)
       {
         out.error = "cell " + std::to_string(c) + " refers to point " + std::to_string(id) +
           ", but the grid has " + std::to_string(pointCount) + " points";
-        return out;
+        return false;
       }
       v[k] = static_cast<std::int32_t>(id);
     }
@@ -204,18 +189,43 @@ GridConversion ConvertGrid(vtkUnstructuredGrid* grid)
     }
     text << " (tessellate them into tetrahedra first)";
     out.error = text.str();
-    return out;
+    return false;
   }
   if (out.mesh.cellCount() == 0)
   {
     out.error = "the grid has no 3D cells (" + std::to_string(cellCount) +
       " cells, none of them tetrahedra, hexahedra, voxels, wedges or pyramids)";
+    return false;
+  }
+  return true;
+}
+
+GridConversion ConvertGrid(vtkUnstructuredGrid* grid)
+{
+  GridConversion out;
+  vtkPoints* points = grid->GetPoints();
+  const vtkIdType pointCount = points ? points->GetNumberOfPoints() : 0;
+  if (pointCount > std::numeric_limits<std::int32_t>::max())
+  {
+    out.error = "the grid has " + std::to_string(pointCount) +
+      " points; the renderer supports up to 2^31 - 1";
     return out;
   }
-  const std::string problem = out.mesh.validate();
-  if (!problem.empty())
+  std::vector<glm::dvec3> world(static_cast<std::size_t>(pointCount));
+  for (vtkIdType i = 0; i < pointCount; ++i)
   {
-    out.error = problem;
+    double p[3];
+    points->GetPoint(i, p);
+    world[i] = glm::dvec3(p[0], p[1], p[2]);
+  }
+  out.mesh.setWorldPoints(world);
+  if (addCells(grid, pointCount, out))
+  {
+    const std::string problem = out.mesh.validate();
+    if (!problem.empty())
+    {
+      out.error = problem;
+    }
   }
   return out;
 }
