@@ -17,6 +17,7 @@
 #include "vtkVolumeProperty.h"
 
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <map>
 #include <sstream>
@@ -119,6 +120,63 @@ vtkSmartPointer<vtkUnstructuredGrid> Tessellate(vtkUnstructuredGrid* grid, std::
 // The grid's cells into out.mesh (voxels renumbered as hexahedra), remembering each one's
 // source cell; lower-dimensional cells are skipped and counted. False with out.error set on
 // a cell with the wrong point count, a point id out of range, or 3D cells of other types.
+namespace
+{
+// Hashes bytes eight at a time through splitmix64's finalizer (a bijective mix with full
+// avalanche: Steele, Lea and Flood, "Fast splittable pseudorandom number generators", 2014).
+class ContentHash
+{
+public:
+  void add(const void* data, std::size_t bytes)
+  {
+    const auto* p = static_cast<const unsigned char*>(data);
+    std::size_t i = 0;
+    for (; i + 8 <= bytes; i += 8)
+    {
+      std::uint64_t word;
+      std::memcpy(&word, p + i, 8);
+      hash_ = mix(hash_ ^ word);
+    }
+    std::uint64_t tail = 0;
+    if (bytes > i)
+    {
+      std::memcpy(&tail, p + i, bytes - i);
+    }
+    hash_ = mix(hash_ ^ tail ^ (static_cast<std::uint64_t>(bytes) << 56));
+  }
+  void add(std::uint64_t value) { add(&value, sizeof value); }
+  bool addArray(vtkDataArray* array)
+  {
+    if (!array)
+    {
+      add(0);
+      return true;
+    }
+    if (!array->HasStandardMemoryLayout())
+    {
+      return false;
+    }
+    const std::uint64_t values =
+      static_cast<std::uint64_t>(array->GetNumberOfTuples()) * array->GetNumberOfComponents();
+    add(static_cast<std::uint64_t>(array->GetDataType()));
+    add(values);
+    add(array->GetVoidPointer(0), static_cast<std::size_t>(values) * array->GetDataTypeSize());
+    return true;
+  }
+  std::uint64_t value() const { return hash_; }
+
+private:
+  static std::uint64_t mix(std::uint64_t x)
+  {
+    x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ull;
+    x = (x ^ (x >> 27)) * 0x94d049bb133111ebull;
+    return x ^ (x >> 31);
+  }
+  std::uint64_t hash_ = 0x9e3779b97f4a7c15ull;
+};
+
+} // namespace
+
 static bool addCells(vtkUnstructuredGrid* grid, vtkIdType pointCount, GridConversion& out)
 {
   const vtkIdType cellCount = grid->GetNumberOfCells();
@@ -197,6 +255,21 @@ static bool addCells(vtkUnstructuredGrid* grid, vtkIdType pointCount, GridConver
       " cells, none of them tetrahedra, hexahedra, voxels, wedges or pyramids)";
     return false;
   }
+  return true;
+}
+
+bool GeometryFingerprint(vtkUnstructuredGrid* grid, std::uint64_t& fingerprint)
+{
+  ContentHash hash;
+  vtkCellArray* cells = grid->GetCells();
+  if (!hash.addArray(grid->GetPoints() ? grid->GetPoints()->GetData() : nullptr) ||
+    !hash.addArray(cells ? cells->GetOffsetsArray() : nullptr) ||
+    !hash.addArray(cells ? cells->GetConnectivityArray() : nullptr) ||
+    !hash.addArray(grid->GetCellTypesArray()))
+  {
+    return false;
+  }
+  fingerprint = hash.value();
   return true;
 }
 

@@ -14,6 +14,7 @@
 #include "vtkSmartPointer.h"
 #include "vtkType.h"
 
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -59,6 +60,13 @@ SQSEGMENTQUERYVOLUMEMAPPER_EXPORT vtkSmartPointer<vtkUnstructuredGrid> Tessellat
 /// Converts the grid's linear 3D cells (voxels reordered into hexahedra) and points. Other 3D
 /// cells give an error naming their type; lower-dimensional cells are skipped and counted.
 SQSEGMENTQUERYVOLUMEMAPPER_EXPORT GridConversion ConvertGrid(vtkUnstructuredGrid* grid);
+
+/// A 64-bit fingerprint of what the face structure is built from: the points (their type and
+/// bytes), the cells' offsets and connectivity, and the cell types. Two grids with the same
+/// fingerprint have, but for a 2^-64 chance, the same geometry, whatever their objects and
+/// MTimes (a time series read from files, a filter that re-executed). False when an array is
+/// not in a plain contiguous layout (then the caller rebuilds).
+SQSEGMENTQUERYVOLUMEMAPPER_EXPORT bool GeometryFingerprint(vtkUnstructuredGrid* grid, std::uint64_t& fingerprint);
 
 /// How a multi-component array becomes one scalar (vtkSmartVolumeMapper's VectorMode values).
 enum VectorMode

@@ -49,6 +49,10 @@ public:
   vtkUnstructuredGrid* GeometryGrid = nullptr; // identity only, never dereferenced
   vtkMTimeType GeometryPointsTime = 0;
   vtkMTimeType GeometryCellsTime = 0;
+  // The content it was built from (GeometryFingerprint), so that a new grid object or MTime
+  // with the same points and cells (a time series from files) reuses it.
+  bool HasGeometryFingerprint = false;
+  std::uint64_t GeometryFingerprint = 0;
 
   // Grids with cells the cores do not take directly are tessellated; redone when the input
   // changes at all, since the tessellation carries the input's arrays.
@@ -380,6 +384,17 @@ bool vtkSegmentQueryVolumeMapper::vtkFrame::Geometry(vtkUnstructuredGrid* input)
   {
     return true;
   }
+  // A new object or MTime: the same content is still the same geometry (a reader handing out
+  // new arrays per time step, a filter that re-executed). Costs one pass over the arrays.
+  std::uint64_t fingerprint = 0;
+  const bool hashable = vtkSegmentQueryConversion::GeometryFingerprint(input, fingerprint);
+  if (in.Geometry && hashable && in.HasGeometryFingerprint && fingerprint == in.GeometryFingerprint)
+  {
+    in.GeometryGrid = input;
+    in.GeometryPointsTime = pointsTime;
+    in.GeometryCellsTime = cellsTime;
+    return true;
+  }
   vtkSegmentQueryConversion::GridConversion conversion =
     vtkSegmentQueryConversion::ConvertGrid(this->Grid);
   if (!conversion.error.empty())
@@ -395,6 +410,8 @@ bool vtkSegmentQueryVolumeMapper::vtkFrame::Geometry(vtkUnstructuredGrid* input)
   in.GeometryGrid = input;
   in.GeometryPointsTime = pointsTime;
   in.GeometryCellsTime = cellsTime;
+  in.HasGeometryFingerprint = hashable;
+  in.GeometryFingerprint = fingerprint;
   ++in.GeometryStamp;
   ++this->Mapper.GeometryBuildCount;
   return true;

@@ -15,8 +15,9 @@
  * ScalarOpacityUnitDistance (opacity / unit distance is the attenuation per unit length, as in
  * vtkUnstructuredGridVolumeRayCastMapper), point or cell scalars chosen as for any
  * vtkAbstractVolumeMapper (ScalarMode, SelectScalarArray), and opaque geometry in the scene
- * through the depth buffer. The face structure is rebuilt only when the grid's points or cells
- * change; new scalars or transfer functions alone do not rebuild it.
+ * through the depth buffer. The face structure is rebuilt only when the content of the grid's
+ * points or cells changes (a fingerprint of the arrays, not their identity or MTime); new
+ * scalars or transfer functions alone do not rebuild it.
  *
  * @sa vtkUnstructuredGridVolumeRayCastMapper vtkUnstructuredGridVolumeZSweepMapper
  * vtkProjectedTetrahedraMapper

@@ -35,6 +35,13 @@
 #include "vtkUnstructuredGridVolumeRayCastMapper.h"
 #include "vtkVolume.h"
 #include "vtkVolumeProperty.h"
+#include "vtkXMLUnstructuredGridReader.h"
+#include "vtkXMLUnstructuredGridWriter.h"
+
+#include <unistd.h>
+
+#include <cstdio>
+#include <filesystem>
 
 #include <glm/geometric.hpp>
 
@@ -339,6 +346,75 @@ TEST(Mapper, RebuildsTheFaceStructureOnlyWhenPointsOrCellsChange)
   scene.renderPixels();
   EXPECT_EQ(mapper->GetGeometryBuildCount(), 3);
   EXPECT_STREQ(mapper->GetLastErrorMessage(), "");
+}
+
+// The face structure is keyed by content: a new grid object, new point and cell arrays, or a
+// file series read step by step (vtkXMLUnstructuredGridReader hands out new arrays each time)
+// with the same points and cells reuse it; different points rebuild it.
+TEST(Mapper, ReusesTheFaceStructureForTheSameContentInNewObjects)
+{
+  vtkSmartPointer<vtkUnstructuredGrid> first = smallGrid();
+  auto copyWithField = [&](double scale) {
+    vtkNew<vtkUnstructuredGrid> copy;
+    copy->DeepCopy(first); // new vtkPoints, vtkCellArray and type arrays, equal content
+    vtkDataArray* field = copy->GetPointData()->GetArray("field");
+    for (vtkIdType i = 0; i < field->GetNumberOfTuples(); ++i)
+      field->SetTuple1(i, scale * field->GetTuple1(i));
+    return vtkSmartPointer<vtkUnstructuredGrid>(copy);
+  };
+  vtkNew<vtkSegmentQueryVolumeMapper> mapper;
+  mapper->SetInputData(first);
+  sqtest::VolumeScene scene;
+  const double range[2] = { 0.0, 5.0 };
+  scene.setUp(mapper, range, 1.0, 64, 64, 20.0, 10.0);
+  const std::vector<unsigned char> firstImage = scene.renderPixels();
+  EXPECT_EQ(mapper->GetGeometryBuildCount(), 1);
+
+  vtkSmartPointer<vtkUnstructuredGrid> second = copyWithField(0.5);
+  ASSERT_NE(second->GetPoints(), first->GetPoints());
+  mapper->SetInputData(second);
+  const std::vector<unsigned char> secondImage = scene.renderPixels();
+  EXPECT_EQ(mapper->GetGeometryBuildCount(), 1);
+  EXPECT_GT(sqtest::compareImages(firstImage, secondImage, 0).mean, 0.1); // the new scalars show
+
+  // A two-step file series through one reader.
+  const std::string stem = (std::filesystem::temp_directory_path() /
+    ("sq_series_" + std::to_string(::getpid()))).string();
+  for (int step = 0; step < 2; ++step)
+  {
+    vtkNew<vtkXMLUnstructuredGridWriter> writer;
+    writer->SetInputData(step == 0 ? first : second);
+    writer->SetFileName((stem + "_" + std::to_string(step) + ".vtu").c_str());
+    ASSERT_EQ(writer->Write(), 1);
+  }
+  vtkNew<vtkXMLUnstructuredGridReader> reader;
+  reader->SetFileName((stem + "_0.vtu").c_str());
+  vtkNew<vtkSegmentQueryVolumeMapper> fromFiles;
+  fromFiles->SetInputConnection(reader->GetOutputPort());
+  fromFiles->SetScalarModeToUsePointFieldData();
+  fromFiles->SelectScalarArray("field");
+  scene.volume->SetMapper(fromFiles);
+  const std::vector<unsigned char> step0 = scene.renderPixels();
+  reader->SetFileName((stem + "_1.vtu").c_str());
+  const std::vector<unsigned char> step1 = scene.renderPixels();
+  EXPECT_EQ(fromFiles->GetGeometryBuildCount(), 1);
+  // Each step's image is the one rendered from its grid directly (same scene, same mapper kind).
+  EXPECT_LT(sqtest::compareImages(step0, firstImage, 0).mean, 1e-9);
+  EXPECT_LT(sqtest::compareImages(step1, secondImage, 0).mean, 1e-9);
+  std::remove((stem + "_0.vtu").c_str());
+  std::remove((stem + "_1.vtu").c_str());
+
+  // Different points in a new object: rebuilt.
+  vtkSmartPointer<vtkUnstructuredGrid> moved = copyWithField(1.0);
+  double p[3];
+  moved->GetPoints()->GetPoint(0, p);
+  moved->GetPoints()->SetPoint(0, p[0] - 0.1, p[1], p[2]);
+  mapper->SetInputData(moved);
+  scene.volume->SetMapper(mapper);
+  scene.renderPixels();
+  EXPECT_EQ(mapper->GetGeometryBuildCount(), 2);
+  EXPECT_STREQ(mapper->GetLastErrorMessage(), "");
+  EXPECT_STREQ(fromFiles->GetLastErrorMessage(), "");
 }
 
 TEST(Mapper, ImageSampleDistanceRendersFewerRays)
