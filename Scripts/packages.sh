@@ -2,7 +2,6 @@
 #   sq_require_packages WHO PACKAGE...   installs the Debian packages that are missing
 #   sq_missing_packages PACKAGE...       prints the ones not installed, one a line
 #   sq_add_backports WHO                 adds bookworm-backports from the configured Debian sources
-#   sq_require_commands WHO CMD=PKG...   fails, naming the package, when a command is missing
 # Every script installs what it uses itself, so each one works on a fresh Debian 12 machine.
 
 SQ_SUDO=""
@@ -25,18 +24,15 @@ sq_apt_update() {
   fi
 }
 
-# sq_require_packages WHO [-t SUITE] PACKAGE...
+# sq_require_packages WHO PACKAGE...
 sq_require_packages() {
   local who=$1; shift
-  local suite=()
-  if [ "${1:-}" = "-t" ]; then suite=(-t "$2"); shift 2; fi
   local missing
   mapfile -t missing < <(sq_missing_packages "$@")
   [ ${#missing[@]} -eq 0 ] && return 0
   echo "$who: installing ${missing[*]}"
   sq_apt_update
-  DEBIAN_FRONTEND=noninteractive $SQ_SUDO apt-get install -y -q --no-install-recommends \
-    "${suite[@]}" "${missing[@]}"
+  DEBIAN_FRONTEND=noninteractive $SQ_SUDO apt-get install -y -q --no-install-recommends "${missing[@]}"
 }
 
 # The active apt source files: the ones apt reads (sources.list, *.list, *.sources).
@@ -111,18 +107,4 @@ sq_add_backports() {
   echo "$who: adding the bookworm-backports suite from $shown (for Mesa 25's lavapipe)"
   printf '%s' "$text" | $SQ_SUDO tee /etc/apt/sources.list.d/bookworm-backports.sources >/dev/null
   SQ_APT_UPDATED=0
-}
-
-# sq_require_commands WHO COMMAND=PACKAGE...: a clear message naming the package instead of a
-# "command not found" deep inside a run.
-sq_require_commands() {
-  local who=$1; shift
-  local pair bad=0
-  for pair in "$@"; do
-    if ! command -v "${pair%%=*}" >/dev/null 2>&1; then
-      echo "$who: '${pair%%=*}' is missing: install the Debian package ${pair#*=}" >&2
-      bad=1
-    fi
-  done
-  return $bad
 }

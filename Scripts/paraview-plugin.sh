@@ -9,8 +9,8 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 source Scripts/packages.sh
-sq_require_packages paraview-plugin paraview mpi-default-bin python3-dev \
-  python3-numpy xvfb xauth ninja-build cmake build-essential
+sq_require_packages paraview-plugin mpi-default-bin xvfb xauth ninja-build cmake build-essential
+# paraview-sdk.sh installs ParaView itself and what its development files need.
 paraview_sdk=$(bash Scripts/paraview-sdk.sh)
 cmake -S . -B build-paraview -G Ninja -DCMAKE_BUILD_TYPE=Release \
   -DSQ_BUILD_PARAVIEW_PLUGIN=ON -DSQ_BUILD_TESTING=ON -DSQ_PARAVIEW_SDK="$paraview_sdk"

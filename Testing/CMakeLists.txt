@@ -14,9 +14,6 @@ if(SQ_BUILD_VTK_MODULE)
   if(SQ_BUILD_PYTHON)
     add_subdirectory(Python)
   endif()
-endif()
-
-if(SQ_BUILD_VTK_MODULE)
   # The README's C++ example built as a separate project against an installed copy of this
   # build (find_package(VTK) and find_package(SegmentQueryVolumeMapper)), then run.
   add_test(NAME consumer.find_package
