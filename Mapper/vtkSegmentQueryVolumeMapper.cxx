@@ -224,13 +224,14 @@ public:
   bool TransferFunction();
   bool Request();
   bool Present();
-
-private:
+  /// Says why the frame draws nothing: GetLastErrorMessage() and a VTK error.
   void Fail(const std::string& message)
   {
     this->In.LastError = message;
     vtkErrorWithObjectMacro(&this->Mapper, << message);
   }
+
+private:
   vtkUnstructuredGrid* NativeGrid(vtkUnstructuredGrid* input);
   void EnsureBackend();
   bool ImageSize();
@@ -265,14 +266,12 @@ void vtkSegmentQueryVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
   }
   catch (const std::bad_alloc&)
   {
-    this->Internals->LastError = "out of memory while rendering (image or acceleration structure too large)";
-    vtkErrorMacro(<< this->Internals->LastError);
+    frame.Fail("out of memory while rendering (image or acceleration structure too large)");
     return;
   }
   catch (const std::exception& e)
   {
-    this->Internals->LastError = e.what();
-    vtkErrorMacro(<< this->Internals->LastError);
+    frame.Fail(e.what());
     return;
   }
   wholeRender->StopTimer();

@@ -7,8 +7,10 @@
 #include <vulkan/vulkan.h>
 
 #include <cstdint>
+#include <memory>
 #include <stdexcept>
 #include <string>
+#include <type_traits>
 #include <utility>
 
 namespace sq::vulkan
@@ -103,44 +105,17 @@ private:
   VkDebugUtilsMessengerEXT messenger_ = VK_NULL_HANDLE;
 };
 
-/// The logical device; everything created from it must be gone before it is.
-class Device
+/// Waits for the device to be idle, then destroys it.
+struct DeviceDeleter
 {
-public:
-  Device() = default;
-  explicit Device(VkDevice device)
-    : device_(device)
+  void operator()(VkDevice device) const
   {
+    vkDeviceWaitIdle(device);
+    vkDestroyDevice(device, nullptr);
   }
-  ~Device() { reset(); }
-  Device(Device&& other) noexcept { *this = std::move(other); }
-  Device& operator=(Device&& other) noexcept
-  {
-    if (this != &other)
-    {
-      reset();
-      device_ = std::exchange(other.device_, VK_NULL_HANDLE);
-    }
-    return *this;
-  }
-  Device(const Device&) = delete;
-  Device& operator=(const Device&) = delete;
-
-  VkDevice get() const { return device_; }
-  explicit operator bool() const { return device_ != VK_NULL_HANDLE; }
-  void reset()
-  {
-    if (device_ != VK_NULL_HANDLE)
-    {
-      vkDeviceWaitIdle(device_);
-      vkDestroyDevice(device_, nullptr);
-    }
-    device_ = VK_NULL_HANDLE;
-  }
-
-private:
-  VkDevice device_ = VK_NULL_HANDLE;
 };
+/// The logical device; everything created from it must be gone before it is.
+using Device = std::unique_ptr<std::remove_pointer_t<VkDevice>, DeviceDeleter>;
 
 /// A buffer with its own memory, mapped when host-visible, with its device address.
 struct Buffer
