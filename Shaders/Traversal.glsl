@@ -12,9 +12,12 @@ struct QueryHit
 
 QueryHit closestFace(vec3 origin, vec3 direction);
 
-// ---- cell geometry: shape functions and parametric domain, shared with C++ (SqCellShapes.h) ----
+// ---- the math shared with C++: cells, interpolation, compositing, pre-integration ----
 
 #include "SqCellShapes.h"
+#include "SqInterpolation.h"
+#include "SqCompositing.h"
+#include "SqPreIntegration.h"
 
 const int ShapeTet = SQ_SHAPE_TETRAHEDRON, ShapeHex = SQ_SHAPE_HEXAHEDRON, ShapeWedge = SQ_SHAPE_WEDGE;
 
@@ -51,51 +54,21 @@ void prepareCell(int cell)
     sampleFinite = sampleFinite && !isnan(sampleValues[i]) && !isinf(sampleValues[i]);
   }
   if (sampleShape == ShapeTet)
-  {
-    const mat3 edges = mat3(sampleVertices[1] - sampleVertices[0],
-      sampleVertices[2] - sampleVertices[0], sampleVertices[3] - sampleVertices[0]);
-    const vec3 differences = vec3(sampleValues[1] - sampleValues[0],
-      sampleValues[2] - sampleValues[0], sampleValues[3] - sampleValues[0]);
-    sampleGradient = inverse(transpose(edges)) * differences;
-  }
+    sampleGradient = tetrahedronGradient(sampleVertices, sampleValues);
   else
   {
     samplePcoords = parametricCenter(sampleShape);
   }
 }
 
-// Newton's iteration for the inverse trilinear map, warm-started from the previous sample.
-// Float precision: the update tolerance is 1e-5 parametric units (the float counterpart of the
-// CPU's 1e-10 in double; relative to the cell size), at most 12 iterations.
+// Newton's iteration (SqInterpolation.h), warm-started from the previous sample. Float
+// precision: updates under 1e-5 parametric units (the float counterpart of the CPU's 1e-10 in
+// double), singular below 1e-7 of the columns' lengths, at most 12 iterations.
 vec3 parametricCoordinates(vec3 p)
 {
-  vec3 pc = samplePcoords;
-  const int n = vertexCount(sampleShape);
-  for (int it = 0; it < 12; ++it)
-  {
-    float w[8];
-    vec3 d[8];
-    shapeFunctions(sampleShape, pc, w);
-    shapeDerivatives(sampleShape, pc, d);
-    vec3 x = vec3(0.0);
-    mat3 jacobian = mat3(0.0);
-    for (int i = 0; i < n; ++i)
-    {
-      x += w[i] * sampleVertices[i];
-      jacobian[0] += d[i].x * sampleVertices[i];
-      jacobian[1] += d[i].y * sampleVertices[i];
-      jacobian[2] += d[i].z * sampleVertices[i];
-    }
-    const float det = determinant(jacobian);
-    const float scale = length(jacobian[0]) * length(jacobian[1]) * length(jacobian[2]);
-    if (!(abs(det) > 1e-7 * scale))
-      break; // singular (a pyramid's apex): keep the clamped estimate
-    const vec3 update = inverse(jacobian) * (p - x);
-    pc = clamp(pc + update, vec3(-0.5), vec3(1.5));
-    if (max(abs(update.x), max(abs(update.y), abs(update.z))) < 1e-5)
-      break;
-  }
-  return clampToParametricDomain(sampleShape, pc);
+  int iterations;
+  bool converged;
+  return invertCellMap(sampleShape, sampleVertices, p, samplePcoords, 1e-5, 1e-7, 12, iterations, converged);
 }
 
 float sampleValue(vec3 p)
@@ -112,11 +85,7 @@ float sampleValue(vec3 p)
   else
   {
     samplePcoords = parametricCoordinates(p);
-    float w[8];
-    shapeFunctions(sampleShape, samplePcoords, w);
-    v = 0.0;
-    for (int i = 0; i < vertexCount(sampleShape); ++i)
-      v += w[i] * sampleValues[i];
+    v = interpolate(sampleShape, sampleValues, samplePcoords);
   }
   return clamp(v, sampleLow, sampleHigh);
 }
@@ -129,39 +98,14 @@ vec3 sampleGradientAt()
     return vec3(0.0);
   if (sampleShape == ShapeTet)
     return sampleGradient;
-  vec3 d[8];
-  shapeDerivatives(sampleShape, samplePcoords, d);
-  mat3 jacobian = mat3(0.0);
-  vec3 parametric = vec3(0.0);
-  for (int i = 0; i < vertexCount(sampleShape); ++i)
-  {
-    jacobian[0] += d[i].x * sampleVertices[i];
-    jacobian[1] += d[i].y * sampleVertices[i];
-    jacobian[2] += d[i].z * sampleVertices[i];
-    parametric += sampleValues[i] * d[i];
-  }
-  if (!(abs(determinant(jacobian)) > 0.0))
-    return vec3(0.0);
-  return inverse(transpose(jacobian)) * parametric;
+  return interpolantGradient(sampleShape, sampleVertices, sampleValues, samplePcoords);
 }
 
-// Shading::apply of RenderTypes.h: a white headlight, two-sided.
+// Shading::apply// Shading::apply of RenderTypes.h, in float.
 vec3 shadeSample(vec3 c, vec3 gradient, vec3 viewDirection)
 {
-  const vec4 k = frame.shading; // ambient, diffuse, specular, power
   const float len = length(gradient);
-  if (!(len > 0.0) || isinf(len))
-    return clamp(k.x * c, 0.0, 1.0);
-  const float facing = abs(dot(gradient / len, viewDirection));
-  return clamp(c * (k.x + k.y * facing) + vec3(k.z * pow(facing, k.w)), 0.0, 1.0);
-}
-
-vec4 lookupStep(float value)
-{
-  float x = clamp((value - frame.tableScalarMin) * frame.tableEntriesPerUnit, 0.0, frame.tableLastEntry);
-  const int i = int(x);
-  const int j = min(i + 1, int(frame.tableLastEntry));
-  return mix(stepTable[i], stepTable[j], x - float(i));
+  return shadeColor(c, len > 0.0 && !isinf(len) ? gradient / len : vec3(0.0), viewDirection, frame.shading);
 }
 
 // ---- walking from cell to cell, to check a query that says "outside" (RayTraversal.h) ----
@@ -386,117 +330,29 @@ int locateSegment(float t, vec3 p, vec3 origin, vec3 direction, float faceTolera
 // ---- adaptive sampling (Macrocells.h) ----
 
 uint macrocellIndex = 0xFFFFFFFFu;
-float macrocellExit = 0.0;
+float macrocellExitDistance = 0.0;
 int macrocellStride = 1; // 0: empty
 
 void enterMacrocell(vec3 origin, vec3 direction, vec3 p, float t)
 {
-  const vec3 dims = frame.macrocellDims.xyz;
-  const vec3 c = clamp(floor((p - frame.macrocellLower.xyz) / frame.macrocellSize.xyz), vec3(0.0), dims - 1.0);
-  const uint index = uint((c.z * dims.y + c.y) * dims.x + c.x);
+  const vec3 c = macrocellOf(p, frame.macrocellLower.xyz, frame.macrocellSize.xyz, frame.macrocellDims.xyz);
+  const uint index = uint((c.z * frame.macrocellDims.y + c.y) * frame.macrocellDims.x + c.x);
   if (index == macrocellIndex)
     return;
   macrocellIndex = index;
   macrocellStride = int(macrocellStrides[index]);
-  float exit = 3.0e38;
-  for (int axis = 0; axis < 3; ++axis)
-  {
-    const float d = direction[axis];
-    if (d != 0.0)
-    {
-      const float bound = frame.macrocellLower[axis] + (c[axis] + (d > 0.0 ? 1.0 : 0.0)) * frame.macrocellSize[axis];
-      exit = min(exit, (bound - origin[axis]) / d);
-    }
-  }
-  macrocellExit = max(exit, t);
-}
-
-// 1 - exp(-depth) without the cancellation of small depths (expm1 of RayTraversal.h).
-float opacityOfDepth(float depth)
-{
-  return depth < 1e-3 ? depth * (1.0 - depth * (0.5 - depth / 6.0)) : 1.0 - exp(-depth);
+  macrocellExitDistance = macrocellExit(origin, direction, frame.macrocellLower.xyz, frame.macrocellSize.xyz, c, t);
 }
 
 // ---- exact integration (PreIntegration.h) ----
 
-float lookupPreIntegral(float a, float b)
-{
-  const float last = float(SQ_PREINTEGRATION_SIZE - 1);
-  const float x = a / (a + 1.0) * last, y = b / (b + 1.0) * last;
-  const int i = min(int(x), SQ_PREINTEGRATION_SIZE - 2), j = min(int(y), SQ_PREINTEGRATION_SIZE - 2);
-  const float fx = x - float(i), fy = y - float(j);
-  const int row = j * SQ_PREINTEGRATION_SIZE + i;
-  return mix(mix(preIntegration[row], preIntegration[row + 1], fx),
-    mix(preIntegration[row + SQ_PREINTEGRATION_SIZE], preIntegration[row + SQ_PREINTEGRATION_SIZE + 1], fx), fy);
-}
-
-void compositeLinearPiece(vec4 v0, vec4 v1, float len, inout vec4 result)
-{
-  const float a = v0.w * len, b = v1.w * len;
-  const float transparency = exp(-0.5 * (a + b));
-  const float m = lookupPreIntegral(a, b);
-  const vec3 emission = v0.rgb - v1.rgb * transparency + (v1.rgb - v0.rgb) * m;
-  const float remaining = 1.0 - result.a;
-  result += vec4(remaining * emission, remaining * (1.0 - transparency));
-}
-
-vec4 transferValueAt(float x, int interval)
-{
-  const float x0 = transferKnots[interval].position.x, x1 = transferKnots[interval + 1].position.x;
-  const float f = x1 > x0 ? clamp((x - x0) / (x1 - x0), 0.0, 1.0) : 0.0;
-  return mix(transferKnots[interval].value, transferKnots[interval + 1].value, f);
-}
-
 // PiecewiseLinearTransfer::integrate: the segment of length `len` along which the scalar goes
-// linearly from s0 to s1, one linear piece per knot interval crossed.
+// linearly from s0 to s1.
 void integrateSegment(float s0, float s1, float len, inout vec4 result)
 {
-  const float last = frame.transferLastEntry;
-  const float x0 = clamp((s0 - frame.transferScalarMin) * frame.transferEntriesPerUnit, 0.0, last);
-  const float x1 = clamp((s1 - frame.transferScalarMin) * frame.transferEntriesPerUnit, 0.0, last);
-  int interval = transferIntervals[int(x0)];
-  if (x0 == x1)
-  {
-    const vec4 v = transferValueAt(x0, interval);
-    compositeLinearPiece(v, v, len, result);
-    return;
-  }
-  const int lastInterval = int(transferKnots.length()) - 2;
-  const bool rising = x1 > x0;
-  const float inverseSpan = 1.0 / (x1 - x0);
-  float xa = x0;
-  vec4 va = transferValueAt(x0, interval);
-  for (int guard = 0; guard < 4096 && result.a < 1.0; ++guard)
-  {
-    float xb;
-    if (rising)
-    {
-      xb = min(x1, transferKnots[interval + 1].position.x);
-    }
-    else
-    {
-      const float knot = transferKnots[interval].position.x;
-      const bool onKnot = knot == xa && interval > 0;
-      xb = max(x1, onKnot ? transferKnots[interval - 1].position.x : knot);
-      if (onKnot)
-        --interval;
-    }
-    const vec4 vb = transferValueAt(xb, interval);
-    compositeLinearPiece(va, vb, len * (xb - xa) * inverseSpan, result);
-    if (xb == x1)
-      return;
-    xa = xb;
-    va = vb;
-    if (rising)
-      interval = min(interval + 1, lastInterval);
-  }
-}
-
-// curvedSegmentPieces of RayTraversal.h.
-int curvedSegmentPieces(float v0, float vMid, float v1, float tolerance)
-{
-  const float d = abs(vMid - 0.5 * (v0 + v1));
-  return d > tolerance ? int(min(16.0, ceil(sqrt(d / tolerance)))) : 1;
+  const float x0 = tableCoordinate(s0, frame.transferScalarMin, frame.transferEntriesPerUnit, frame.transferLastEntry);
+  const float x1 = tableCoordinate(s1, frame.transferScalarMin, frame.transferEntriesPerUnit, frame.transferLastEntry);
+  result = integrateLinearSegment(x0, x1, len, int(transferKnots.length()), result);
 }
 
 // traceRayExact of RayTraversal.h: one query per cell crossed, each cell's whole segment
@@ -610,7 +466,7 @@ void tracePixel(uvec2 pixelXY)
         if (Adaptive != 0)
         {
           enterMacrocell(origin, direction, p, t);
-          const int exitK = int(ceil(macrocellExit / step));
+          const int exitK = int(ceil(macrocellExitDistance / step));
           if (macrocellStride == 0)
           {
             // Empty: on to the first sample beyond it; the next query does not chain.
@@ -620,7 +476,7 @@ void tracePixel(uvec2 pixelXY)
             continue;
           }
           nextK = k + macrocellStride;
-          if (float(nextK) * step > macrocellExit)
+          if (float(nextK) * step > macrocellExitDistance)
             nextK = max(k + 1, exitK);
         }
         if (Method == 0)
@@ -664,13 +520,13 @@ void tracePixel(uvec2 pixelXY)
         const float value = sampleValue(p);
         if (isnan(value) || isinf(value))
           continue;
-        const vec4 entry = lookupStep(value);
+        const vec4 entry = lookupStepTable(tableCoordinate(value, frame.tableScalarMin,
+          frame.tableEntriesPerUnit, frame.tableLastEntry), int(frame.tableLastEntry));
         if (!(entry.a > 0.0))
           continue;
         const float alpha = Adaptive != 0 ? opacityOfDepth(entry.a * float(nextK - k)) : entry.a;
-        const float weight = (1.0 - result.a) * alpha;
         const vec3 rgb = Shade != 0 ? shadeSample(entry.rgb, sampleGradientAt(), direction) : entry.rgb;
-        result += vec4(weight * rgb, weight);
+        result = compositeBehind(result, rgb, alpha);
         if (result.a >= frame.earlyTerminationOpacity)
           break;
       }

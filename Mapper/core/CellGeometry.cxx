@@ -1,6 +1,7 @@
 #include "CellGeometry.h"
 
 #include "SqCellShapes.h"
+#include "SqInterpolation.h"
 
 #include <algorithm>
 #include <cmath>
@@ -112,46 +113,11 @@ glm::dvec3 clampToParametricDomain(CellShape shape, const glm::dvec3& pc)
 ParametricResult parametricCoordinates(
   CellShape shape, const glm::dvec3* v, const glm::dvec3& p, const glm::dvec3& start)
 {
-  constexpr int MaxIterations = 20;
-  constexpr double Tolerance = 1e-10;
-  const int n = vertexCount(shape);
+  // Shaders/SqInterpolation.h, shared with the shaders; double's tolerances: updates under
+  // 1e-10 parametric units, singular below 1e-14 of the columns' lengths, 20 steps.
   ParametricResult result;
-  glm::dvec3 pc = start;
-  double weights[8];
-  glm::dvec3 derivatives[8];
-  for (int it = 0; it < MaxIterations; ++it)
-  {
-    shapeFunctions(shape, pc, weights);
-    shapeDerivatives(shape, pc, derivatives);
-    glm::dvec3 x(0.0);
-    glm::dmat3 jacobian(0.0); // columns: dx/dr, dx/ds, dx/dt
-    for (int i = 0; i < n; ++i)
-    {
-      x += weights[i] * v[i];
-      jacobian[0] += derivatives[i].x * v[i];
-      jacobian[1] += derivatives[i].y * v[i];
-      jacobian[2] += derivatives[i].z * v[i];
-    }
-    result.iterations = it + 1;
-    const double det = glm::determinant(jacobian);
-    // A singular Jacobian (the apex of a pyramid, a collapsed cell): stop and keep the
-    // clamped estimate, which still interpolates a bounded value.
-    const double scale = glm::length(jacobian[0]) * glm::length(jacobian[1]) * glm::length(jacobian[2]);
-    if (!(std::abs(det) > 1e-14 * scale))
-    {
-      break;
-    }
-    const glm::dvec3 update = glm::inverse(jacobian) * (p - x);
-    pc += update;
-    // Keep the iterate in a neighbourhood of the domain so that a poor start cannot diverge.
-    pc = glm::clamp(pc, glm::dvec3(-0.5), glm::dvec3(1.5));
-    if (std::max({ std::abs(update.x), std::abs(update.y), std::abs(update.z) }) < Tolerance)
-    {
-      result.converged = true;
-      break;
-    }
-  }
-  result.pcoords = clampToParametricDomain(shape, pc);
+  result.pcoords = shared::invertCellMap(
+    static_cast<int>(shape), v, p, start, 1e-10, 1e-14, 20, result.iterations, result.converged);
   return result;
 }
 

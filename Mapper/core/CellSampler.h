@@ -18,6 +18,7 @@
 
 #include "CellGeometry.h"
 #include "Mesh.h"
+#include "SqInterpolation.h"
 
 namespace sq
 {
@@ -76,14 +77,7 @@ public:
       vertexValues_, vertexValues_ + n, [](double x) { return std::isfinite(x); });
     if (shape_ == CellShape::Tetrahedron)
     {
-      // Gradient of the linear interpolant: solve E^T g = (f1 - f0, f2 - f0, f3 - f0) with the
-      // edge matrix E = [x1 - x0, x2 - x0, x3 - x0]. FaceSet dropped zero-volume cells, so E is
-      // invertible.
-      const glm::dmat3 edges(
-        vertices_[1] - vertices_[0], vertices_[2] - vertices_[0], vertices_[3] - vertices_[0]);
-      const glm::dvec3 differences(vertexValues_[1] - vertexValues_[0],
-        vertexValues_[2] - vertexValues_[0], vertexValues_[3] - vertexValues_[0]);
-      gradient_ = glm::inverse(glm::transpose(edges)) * differences;
+      gradient_ = shared::tetrahedronGradient(vertices_, vertexValues_);
     }
     pcoords_ = parametricCenter(shape_);
   }
@@ -102,43 +96,20 @@ public:
     else
     {
       pcoords_ = parametricCoordinates(shape_, vertices_, p, pcoords_).pcoords;
-      double weights[8];
-      shapeFunctions(shape_, pcoords_, weights);
-      v = 0.0;
-      for (int i = 0; i < vertexCount(shape_); ++i)
-      {
-        v += weights[i] * vertexValues_[i];
-      }
+      v = shared::interpolate(static_cast<int>(shape_), vertexValues_, pcoords_);
     }
     return static_cast<float>(v < low_ ? low_ : (v > high_ ? high_ : v));
   }
 
   /// The interpolant's gradient at the point of the last value() call: constant in a
-  /// tetrahedron; elsewhere J^-T times the parametric gradient, J the map's Jacobian at the
-  /// parametric point Newton found (the chain rule on f(x(r, s, t))).
+  /// tetrahedron; elsewhere at the parametric point Newton found (zero at a pyramid's apex).
   glm::dvec3 gradient() const
   {
     if (shape_ == CellShape::Tetrahedron)
     {
       return gradient_;
     }
-    glm::dvec3 d[8];
-    shapeDerivatives(shape_, pcoords_, d);
-    glm::dmat3 jacobian(0.0);
-    glm::dvec3 parametric(0.0);
-    for (int i = 0; i < vertexCount(shape_); ++i)
-    {
-      jacobian[0] += d[i].x * vertices_[i];
-      jacobian[1] += d[i].y * vertices_[i];
-      jacobian[2] += d[i].z * vertices_[i];
-      parametric += vertexValues_[i] * d[i];
-    }
-    const double det = glm::determinant(jacobian);
-    if (!(std::abs(det) > 0.0))
-    {
-      return glm::dvec3(0.0); // a pyramid's apex: no defined gradient
-    }
-    return glm::inverse(glm::transpose(jacobian)) * parametric;
+    return shared::interpolantGradient(static_cast<int>(shape_), vertices_, vertexValues_, pcoords_);
   }
 
 private:

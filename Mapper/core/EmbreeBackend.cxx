@@ -141,7 +141,58 @@ struct TileCounters
   std::uint64_t cells = 0;
   std::uint64_t lost = 0;
   std::uint64_t nan = 0;
+
+  /// One pixel's ray: its colour into the image (a non-finite colour is counted and stored as
+  /// transparent black: no NaN reaches the image) and its counts.
+  void store(const RayOutcome& outcome, std::size_t pixel, RenderResult& result)
+  {
+    glm::vec4 color = outcome.color;
+    if (!std::isfinite(color.r) || !std::isfinite(color.g) || !std::isfinite(color.b) ||
+      !std::isfinite(color.a))
+    {
+      ++nan;
+      color = glm::vec4(0.0f);
+    }
+    result.rgba[pixel] = color;
+    if (!result.queryCounts.empty())
+    {
+      result.queryCounts[pixel] = outcome.queries;
+    }
+    rays += outcome.reachedMesh ? 1 : 0;
+    queries += outcome.queries;
+    queriesMax = std::max<std::uint64_t>(queriesMax, outcome.queries);
+    samples += outcome.samples;
+    cells += outcome.cellsCrossed;
+    lost += outcome.lost ? 1 : 0;
+  }
+
+  void addTo(RenderStats& stats) const
+  {
+    stats.rays += rays;
+    stats.queriesTotal += queries;
+    stats.queriesPerRayMax = std::max(stats.queriesPerRayMax, queriesMax);
+    stats.samplesTotal += samples;
+    stats.cellsCrossed += cells;
+    stats.lostRays += lost;
+    stats.nanPixels += nan;
+  }
 };
+
+/// Runs work(0) .. work(threadCount - 1) at once, work(0) on the calling thread.
+template <class Work>
+void runOnThreads(int threadCount, const Work& work)
+{
+  std::vector<std::thread> workers;
+  for (int i = 1; i < threadCount; ++i)
+  {
+    workers.emplace_back(work, i);
+  }
+  work(0);
+  for (std::thread& worker : workers)
+  {
+    worker.join();
+  }
+}
 
 } // namespace
 
@@ -341,50 +392,15 @@ void EmbreeBackend::renderTiles(const RenderRequest& request, RenderResult& resu
           {
             outcome = traceRay<Centering, Method, Mode, Shade>(context, query, ray, maxDistance, sampler);
           }
-          glm::vec4 color = outcome.color;
-          if (!std::isfinite(color.r) || !std::isfinite(color.g) || !std::isfinite(color.b) ||
-            !std::isfinite(color.a))
-          {
-            ++c.nan;
-            color = glm::vec4(0.0f);
-          }
-          result.rgba[pixel] = color;
-          if (!result.queryCounts.empty())
-          {
-            result.queryCounts[pixel] = outcome.queries;
-          }
-          c.rays += outcome.reachedMesh ? 1 : 0;
-          c.queries += outcome.queries;
-          c.queriesMax = std::max<std::uint64_t>(c.queriesMax, outcome.queries);
-          c.samples += outcome.samples;
-          c.cells += outcome.cellsCrossed;
-          c.lost += outcome.lost ? 1 : 0;
+          c.store(outcome, pixel, result);
         }
       }
     }
   };
-
-  std::vector<std::thread> workers;
-  for (int i = 1; i < threadCount; ++i)
-  {
-    workers.emplace_back(work, i);
-  }
-  work(0);
-  for (std::thread& worker : workers)
-  {
-    worker.join();
-  }
-
-  RenderStats& stats = result.stats;
+  runOnThreads(threadCount, work);
   for (const TileCounters& c : counters)
   {
-    stats.rays += c.rays;
-    stats.queriesTotal += c.queries;
-    stats.queriesPerRayMax = std::max(stats.queriesPerRayMax, c.queriesMax);
-    stats.samplesTotal += c.samples;
-    stats.cellsCrossed += c.cells;
-    stats.lostRays += c.lost;
-    stats.nanPixels += c.nan;
+    c.addTo(result.stats);
   }
 }
 

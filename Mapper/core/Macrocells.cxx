@@ -1,5 +1,7 @@
 #include "Macrocells.h"
 
+#include "SqCompositing.h"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -72,13 +74,8 @@ MacrocellGrid MacrocellGrid::build(const MeshGeometry& geometry, const ScalarFie
 
 glm::ivec3 MacrocellGrid::cellOf(const glm::dvec3& p) const
 {
-  glm::ivec3 c;
-  for (int axis = 0; axis < 3; ++axis)
-  {
-    const double f = std::floor((p[axis] - lower[axis]) / size[axis]);
-    c[axis] = static_cast<int>(std::clamp(f, 0.0, static_cast<double>(dims[axis] - 1)));
-  }
-  return c;
+  // Shaders/SqCompositing.h, shared with the shaders.
+  return glm::ivec3(shared::macrocellOf(p, lower, size, glm::dvec3(dims)));
 }
 
 void MacrocellGrid::assignStrides(const TransferFunction& tf)

@@ -1,5 +1,8 @@
 #include "PreIntegration.h"
 
+#include "SqCompositing.h"
+#include "SqPreIntegration.h"
+
 #include <algorithm>
 #include <cmath>
 
@@ -76,15 +79,7 @@ const PreIntegrationTable& PreIntegrationTable::instance()
 
 float PreIntegrationTable::lookup(float a, float b) const
 {
-  const float x = a / (a + 1.0f) * (Size - 1);
-  const float y = b / (b + 1.0f) * (Size - 1);
-  const int i = std::min(static_cast<int>(x), Size - 2);
-  const int j = std::min(static_cast<int>(y), Size - 2);
-  const float fx = x - i, fy = y - j;
-  const float* row0 = values_.data() + static_cast<std::size_t>(j) * Size + i;
-  const float* row1 = row0 + Size;
-  return (1.0f - fy) * ((1.0f - fx) * row0[0] + fx * row0[1]) +
-    fy * ((1.0f - fx) * row1[0] + fx * row1[1]);
+  return shared::lookupPreIntegral(values_.data(), a, b);
 }
 
 PiecewiseLinearTransfer::PiecewiseLinearTransfer(const TransferFunction& tf)
@@ -102,8 +97,10 @@ PiecewiseLinearTransfer::PiecewiseLinearTransfer(const TransferFunction& tf)
   // line between the piece's ends (in rgb and in the opacity value, both in [0, 1]).
   constexpr float Tolerance = 1e-5f;
   int start = 0;
-  knots_.push_back(0.0f);
-  values_.push_back(value(0));
+  auto addKnot = [&](int entry) {
+    knots_.push_back(gpu::TransferKnot{ value(entry), glm::vec4(static_cast<float>(entry), 0.0f, 0.0f, 0.0f) });
+  };
+  addKnot(0);
   while (start < size - 1)
   {
     int end = start + 1;
@@ -124,15 +121,14 @@ PiecewiseLinearTransfer::PiecewiseLinearTransfer(const TransferFunction& tf)
       }
       end = candidate;
     }
-    knots_.push_back(static_cast<float>(end));
-    values_.push_back(value(end));
+    addKnot(end);
     start = end;
   }
   intervalOfEntry_.resize(size);
   int interval = 0;
   for (int i = 0; i < size; ++i)
   {
-    while (interval + 2 < static_cast<int>(knots_.size()) && knots_[interval + 1] <= i)
+    while (interval + 2 < static_cast<int>(knots_.size()) && knots_[interval + 1].position.x <= i)
     {
       ++interval;
     }
@@ -140,63 +136,17 @@ PiecewiseLinearTransfer::PiecewiseLinearTransfer(const TransferFunction& tf)
   }
 }
 
-glm::vec4 PiecewiseLinearTransfer::valueAt(float x, int interval) const
-{
-  const float x0 = knots_[interval], x1 = knots_[interval + 1];
-  const float f = x1 > x0 ? std::clamp((x - x0) / (x1 - x0), 0.0f, 1.0f) : 0.0f;
-  return values_[interval] + f * (values_[interval + 1] - values_[interval]);
-}
-
 void PiecewiseLinearTransfer::integrate(float s0, float s1, float length, glm::vec4& color) const
 {
-  const PreIntegrationTable& table = PreIntegrationTable::instance();
   // Table coordinates of the ends, clamped: outside the range the transfer function is its end
-  // value, so the clamped coordinate is still piecewise linear along the segment.
-  const float x0 = std::clamp(static_cast<float>((s0 - rangeMin_) * scale_), 0.0f, last_);
-  const float x1 = std::clamp(static_cast<float>((s1 - rangeMin_) * scale_), 0.0f, last_);
-  const int lastInterval = static_cast<int>(knots_.size()) - 2;
-  int interval = intervalOfEntry_[static_cast<int>(x0)];
-  if (x0 == x1)
-  {
-    const glm::vec4 v = valueAt(x0, interval);
-    compositeLinearPiece(v, v, length, table, color);
-    return;
-  }
-  // Walk the knots between x0 and x1 in the direction of travel; each stretch between two
-  // consecutive breakpoints is one linear piece.
-  const bool rising = x1 > x0;
-  const float inverseSpan = 1.0f / (x1 - x0);
-  float xa = x0;
-  glm::vec4 va = valueAt(x0, interval);
-  while (color.a < 1.0f)
-  {
-    float xb;
-    if (rising)
-    {
-      xb = std::min(x1, knots_[interval + 1]);
-    }
-    else
-    {
-      const float knot = knots_[interval];
-      xb = std::max(x1, knot == xa && interval > 0 ? knots_[interval - 1] : knot);
-      if (knot == xa && interval > 0)
-      {
-        --interval;
-      }
-    }
-    const glm::vec4 vb = valueAt(xb, interval);
-    compositeLinearPiece(va, vb, length * (xb - xa) * inverseSpan, table, color);
-    if (xb == x1)
-    {
-      return;
-    }
-    xa = xb;
-    va = vb;
-    if (rising)
-    {
-      interval = std::min(interval + 1, lastInterval);
-    }
-  }
+  // value, so the clamped coordinate is still piecewise linear along the segment. The walk
+  // over the knots is Shaders/SqPreIntegration.h, shared with the shaders.
+  const auto coordinate = [&](float s) {
+    return static_cast<float>(shared::tableCoordinate<double>(s, rangeMin_, scale_, last_));
+  };
+  const float x0 = coordinate(s0), x1 = coordinate(s1);
+  color = shared::integrateLinearSegment(PreIntegrationTable::instance().values().data(), knots_.data(),
+    intervalOfEntry_.data(), x0, x1, length, static_cast<int>(knots_.size()), color);
 }
 
 } // namespace sq

@@ -26,6 +26,7 @@
 
 #include <glm/vec4.hpp>
 
+#include "SqShared.h"
 #include "TransferFunction.h"
 
 namespace sq
@@ -66,9 +67,9 @@ public:
   /// which the scalar goes linearly from s0 to s1.
   void integrate(float s0, float s1, float length, glm::vec4& color) const;
 
-  /// Knots in table coordinates (0 .. table size - 1) and the values there: rgb, tau.
-  const std::vector<float>& knots() const { return knots_; }
-  const std::vector<glm::vec4>& values() const { return values_; }
+  /// Knots in table coordinates (0 .. table size - 1) and the values there: rgb, tau, in the
+  /// layout the GPU reads (Shaders/SqShared.h).
+  const std::vector<gpu::TransferKnot>& knots() const { return knots_; }
   /// The knot interval holding each table entry (for an O(1) start of the walk).
   const std::vector<int>& intervalOfEntry() const { return intervalOfEntry_; }
   double rangeMin() const { return rangeMin_; }
@@ -78,27 +79,11 @@ public:
   double scalarTolerance() const { return scale_ > 0.0 ? 1e-3 * last_ / scale_ : 0.0; }
 
 private:
-  glm::vec4 valueAt(float x, int interval) const;
-  std::vector<float> knots_;
-  std::vector<glm::vec4> values_;
+  std::vector<gpu::TransferKnot> knots_;
   std::vector<int> intervalOfEntry_;
   double rangeMin_ = 0.0;
   double scale_ = 0.0;
   float last_ = 0.0f;
 };
-
-/// One linear piece: composites transparency and emission (see the file comment) into `color`.
-inline void compositeLinearPiece(const glm::vec4& v0, const glm::vec4& v1, float length,
-  const PreIntegrationTable& table, glm::vec4& color)
-{
-  const float a = v0.w * length;
-  const float b = v1.w * length;
-  const float transparency = std::exp(-0.5f * (a + b));
-  const float m = table.lookup(a, b);
-  const glm::vec3 c0(v0), c1(v1);
-  const glm::vec3 emission = c0 - c1 * transparency + (c1 - c0) * m;
-  const float remaining = 1.0f - color.a;
-  color += glm::vec4(remaining * emission, remaining * (1.0f - transparency));
-}
 
 } // namespace sq

@@ -18,6 +18,7 @@
 #include <glm/vec4.hpp>
 
 #include "CellSampler.h"
+#include "SqCompositing.h"
 #include "SqRayBox.h"
 #include "FaceSet.h"
 #include "Macrocells.h"
@@ -420,23 +421,100 @@ inline void enterMacrocell(
   }
   cursor.index = index;
   cursor.stride = grid.strides[index];
-  double exit = std::numeric_limits<double>::max();
-  for (int axis = 0; axis < 3; ++axis)
-  {
-    const double d = ray.direction[axis];
-    if (d != 0.0)
-    {
-      const double bound = grid.lower[axis] + (c[axis] + (d > 0.0 ? 1 : 0)) * grid.size[axis];
-      exit = std::min(exit, (bound - ray.origin[axis]) / d);
-    }
-  }
-  cursor.exit = std::max(exit, t);
+  // Shaders/SqCompositing.h, shared with the shaders.
+  cursor.exit = shared::macrocellExit(ray.origin, ray.direction, grid.lower, grid.size, glm::dvec3(c), t);
 }
 
-/// 1 - exp(-depth) without the cancellation of small depths.
-inline float opacityOfDepth(float depth)
+/// Adaptive sampling: sets nextK, the index of the sample after sample k (at distance t, point
+/// p), from the macrocell's stride, cut at the macrocell's exit so that a finer neighbour starts
+/// on time. False where the macrocell is empty (nothing in it is visible): sample k is skipped,
+/// nextK is the first sample beyond the macrocell, and a query after the jump does not chain
+/// with the last exit face (cells were passed unseen).
+inline bool nextAdaptiveSample(const MacrocellGrid& grid, const Ray& ray, const glm::dvec3& p, double t,
+  double step, std::int64_t k, MacrocellCursor& macrocell, SegmentState& segment, std::int64_t& nextK)
 {
-  return -std::expm1(-depth);
+  enterMacrocell(grid, ray, p, t, macrocell);
+  const auto exitK = static_cast<std::int64_t>(std::ceil(macrocell.exit / step));
+  if (macrocell.stride == MacrocellGrid::Empty)
+  {
+    nextK = std::max(k + 1, exitK);
+    if (static_cast<double>(nextK) * step >= segment.end)
+    {
+      segment.cellAfter = -1;
+    }
+    return false;
+  }
+  nextK = k + macrocell.stride;
+  if (static_cast<double>(nextK) * step > macrocell.exit)
+  {
+    nextK = std::max(k + 1, exitK);
+  }
+  return true;
+}
+
+/// Point query for the sample at p: its cell (prepared in the sampler when it changes from the
+/// last sample's `cell`), or -1 outside the mesh.
+template <ScalarCentering Centering, class Query>
+SQ_HOT_LOOP inline std::int32_t pointQueryCell(const TraversalContext& context, const Query& query,
+  const glm::dvec3& p, const glm::vec3& queryDirection, std::int32_t cell, CellSampler<Centering>& sampler,
+  RayOutcome& outcome)
+{
+  const FaceSet& faces = context.geometry->faces;
+  const QueryHit hit = query(p, queryDirection);
+  ++outcome.queries;
+  if (!hit.hit)
+  {
+    return -1;
+  }
+  const FaceCrossing crossing = faces.crossing(hit.triangle, queryDirection);
+  // A sample on a boundary face belongs to the mesh (closed cells, as in segment query): the
+  // face it lies on is where the query ray enters the mesh.
+  std::int32_t sampleCell = crossing.cellBefore >= 0 || hit.distance > context.faceTolerance
+    ? crossing.cellBefore
+    : crossing.cellAfter;
+  // Checked where the cell changes from the previous sample's (see locateSegment).
+  if (sampleCell >= 0 && sampleCell != cell && faces.cellConvex[sampleCell] &&
+    !cellContains(*context.geometry, sampleCell, p, context.faceTolerance))
+  {
+    sampleCell = recoverCell(context, query, p, queryDirection, sampleCell, outcome.queries);
+  }
+  if (sampleCell >= 0 && sampleCell != cell)
+  {
+    ++outcome.cellsCrossed;
+    sampler.prepare(sampleCell);
+  }
+  return sampleCell;
+}
+
+/// One sample at p in the sampler's cell, weighing `steps` steps (adaptive sampling), composited
+/// behind `color`. True once the ray's opacity reaches early termination.
+template <ScalarCentering Centering, Sampling Mode, bool Shade>
+SQ_HOT_LOOP inline bool addSample(const TraversalContext& context, CellSampler<Centering>& sampler,
+  const glm::dvec3& p, const glm::vec3& direction, std::int64_t steps, glm::vec4& color, RayOutcome& outcome)
+{
+  ++outcome.samples;
+  const float value = sampler.value(p);
+  if (!std::isfinite(value))
+  {
+    return false; // NaN scalars are transparent
+  }
+  const glm::vec4 entry = context.table->lookup(value);
+  if (!(entry.a > 0.0f))
+  {
+    return false;
+  }
+  float alpha = entry.a;
+  if constexpr (Mode == Sampling::Adaptive)
+  {
+    alpha = shared::opacityOfDepth(entry.a * static_cast<float>(steps));
+  }
+  glm::vec3 rgb(entry);
+  if constexpr (Shade)
+  {
+    rgb = context.shading.apply(rgb, sampler.gradient(), direction);
+  }
+  color = shared::compositeBehind(color, rgb, alpha);
+  return color.a >= context.earlyTerminationOpacity;
 }
 
 /// Sampling::Fixed takes a sample every step; Sampling::Adaptive asks the macrocells. Shade:
@@ -446,10 +524,8 @@ SQ_HOT_LOOP inline RayOutcome traceRay(const TraversalContext& context, const Qu
   double maxDistance, CellSampler<Centering>& sampler)
 {
   RayOutcome outcome;
-  const MeshGeometry& geometry = *context.geometry;
-  const FaceSet& faces = geometry.faces;
   double tEnter, tExit;
-  if (!clipRayToMesh(geometry, ray, maxDistance, tEnter, tExit))
+  if (!clipRayToMesh(*context.geometry, ray, maxDistance, tEnter, tExit))
   {
     return outcome;
   }
@@ -486,26 +562,11 @@ SQ_HOT_LOOP inline RayOutcome traceRay(const TraversalContext& context, const Qu
     nextK = k + 1;
     if constexpr (Mode == Sampling::Adaptive)
     {
-      enterMacrocell(*context.macrocells, ray, p, t, macrocell);
-      const auto exitK = static_cast<std::int64_t>(std::ceil(macrocell.exit / step));
-      if (macrocell.stride == MacrocellGrid::Empty)
+      if (!nextAdaptiveSample(*context.macrocells, ray, p, t, step, k, macrocell, segment, nextK))
       {
-        // Nothing in this macrocell is visible: on to the first sample beyond it. A query after
-        // the jump does not chain with the last exit face (cells were passed unseen).
-        nextK = std::max(k + 1, exitK);
-        if (static_cast<double>(nextK) * step >= segment.end)
-        {
-          segment.cellAfter = -1;
-        }
         continue;
       }
-      nextK = k + macrocell.stride;
-      if (static_cast<double>(nextK) * step > macrocell.exit)
-      {
-        nextK = std::max(k + 1, exitK);
-      }
     }
-    std::int32_t sampleCell;
     if constexpr (Method == TraversalMethod::Segment)
     {
       if (segment.cell < 0 || t >= segment.end)
@@ -524,84 +585,23 @@ SQ_HOT_LOOP inline RayOutcome traceRay(const TraversalContext& context, const Qu
           continue;
         }
       }
-      sampleCell = segment.cell;
     }
     else
     {
-      const QueryHit hit = query(p, queryDirection);
-      ++outcome.queries;
-      if (!hit.hit)
-      {
-        continue;
-      }
-      const FaceCrossing crossing = faces.crossing(hit.triangle, queryDirection);
-      // A sample on a boundary face belongs to the mesh (closed cells, as in segment query):
-      // the face it lies on is where the query ray enters the mesh.
-      sampleCell = crossing.cellBefore >= 0 || hit.distance > context.faceTolerance
-        ? crossing.cellBefore
-        : crossing.cellAfter;
-      // Checked where the cell changes from the previous sample's (see segment query above).
-      if (sampleCell >= 0 && sampleCell != cell && faces.cellConvex[sampleCell] &&
-        !cellContains(geometry, sampleCell, p, context.faceTolerance))
-      {
-        sampleCell = recoverCell(context, query, p, queryDirection, sampleCell, outcome.queries);
-      }
+      const std::int32_t sampleCell = pointQueryCell<Centering>(context, query, p, queryDirection, cell, sampler, outcome);
       if (sampleCell < 0)
       {
         continue;
       }
-      if (sampleCell != cell)
-      {
-        ++outcome.cellsCrossed;
-        sampler.prepare(sampleCell);
-        cell = sampleCell;
-      }
+      cell = sampleCell;
     }
-    (void)sampleCell;
-
-    ++outcome.samples;
-    const float value = sampler.value(p);
-    if (!std::isfinite(value))
-    {
-      continue; // NaN scalars are transparent
-    }
-    const glm::vec4 entry = context.table->lookup(value);
-    if (!(entry.a > 0.0f))
-    {
-      continue;
-    }
-    float alpha = entry.a;
-    if constexpr (Mode == Sampling::Adaptive)
-    {
-      alpha = opacityOfDepth(entry.a * static_cast<float>(nextK - k));
-    }
-    const float weight = (1.0f - color.a) * alpha;
-    glm::vec3 rgb(entry);
-    if constexpr (Shade)
-    {
-      rgb = context.shading.apply(rgb, sampler.gradient(), direction);
-    }
-    color += glm::vec4(weight * rgb, weight);
-    if (color.a >= context.earlyTerminationOpacity)
+    if (addSample<Centering, Mode, Shade>(context, sampler, p, direction, nextK - k, color, outcome))
     {
       break;
     }
   }
   outcome.color = color;
   return outcome;
-}
-
-/// How many linear pieces a curved cell's segment needs: the midpoint's distance d from the
-/// straight line between the end values, for a quadratic, shrinks to d / n^2 on n equal pieces;
-/// n is chosen so that d / n^2 <= tolerance, at most 16.
-inline int curvedSegmentPieces(float v0, float vMid, float v1, double tolerance)
-{
-  const double d = std::abs(vMid - 0.5 * (static_cast<double>(v0) + v1));
-  if (!(d > tolerance))
-  {
-    return 1;
-  }
-  return static_cast<int>(std::min(16.0, std::ceil(std::sqrt(d / tolerance))));
 }
 
 /// Integration::Exact along one ray (segment query only): one query per cell crossed, from just
@@ -624,7 +624,7 @@ SQ_HOT_LOOP inline RayOutcome traceRayExact(const TraversalContext& context, con
   // on the face could report that face again. A cell thinner than this along the ray is passed;
   // the stretch is integrated with the next cell.
   const double nudge = 2.0 * context.faceTolerance;
-  const double tolerance = context.transfer->scalarTolerance();
+  const float tolerance = static_cast<float>(context.transfer->scalarTolerance());
   SegmentState segment;
   double t = std::max(0.0, tEnter - context.faceTolerance);
   double from = t; // how far along the ray the integral has come
@@ -656,7 +656,7 @@ SQ_HOT_LOOP inline RayOutcome traceRayExact(const TraversalContext& context, con
         if (geometry.mesh.cellShapes[segment.cell] != CellShape::Tetrahedron)
         {
           vMid = sampler.value(ray.origin + 0.5 * (from + to) * ray.direction);
-          pieces = curvedSegmentPieces(v0, vMid, v1, tolerance);
+          pieces = shared::curvedSegmentPieces(v0, vMid, v1, tolerance);
         }
       }
       if (std::isfinite(v0) && std::isfinite(v1)) // NaN scalars are transparent

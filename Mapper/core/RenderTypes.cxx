@@ -1,5 +1,7 @@
 #include "RenderTypes.h"
 
+#include "SqCompositing.h"
+
 #include <algorithm>
 #include <cmath>
 #include <sstream>
@@ -61,15 +63,11 @@ bool parseIntegration(const std::string& text, Integration& integration)
 
 glm::vec3 Shading::apply(const glm::vec3& color, const glm::dvec3& gradient, const glm::vec3& viewDirection) const
 {
-  const double length = std::sqrt(gradient.x * gradient.x + gradient.y * gradient.y + gradient.z * gradient.z);
-  if (!(length > 0.0) || !std::isfinite(length))
-  {
-    return glm::clamp(ambient * color, 0.0f, 1.0f);
-  }
-  const glm::vec3 n(gradient / length);
-  const float facing = std::abs(n.x * viewDirection.x + n.y * viewDirection.y + n.z * viewDirection.z);
-  const glm::vec3 lit = color * (ambient + diffuse * facing) + glm::vec3(specular * std::pow(facing, specularPower));
-  return glm::clamp(lit, 0.0f, 1.0f);
+  // The unit gradient in double (a tiny or huge gradient normalizes), the light in
+  // Shaders/SqCompositing.h, shared with the shaders.
+  const double length = glm::length(gradient);
+  const glm::vec3 normal = length > 0.0 && std::isfinite(length) ? glm::vec3(gradient / length) : glm::vec3(0.0f);
+  return shared::shadeColor(color, normal, viewDirection, glm::vec4(ambient, diffuse, specular, specularPower));
 }
 
 std::string RenderRequest::validate() const

@@ -14,6 +14,8 @@
 #include <glm/vec3.hpp>
 #include <glm/vec4.hpp>
 
+#include "SqCompositing.h"
+
 namespace sq
 {
 
@@ -53,12 +55,9 @@ public:
   /// table entries.
   glm::vec4 lookup(double value) const
   {
-    double x = (value - rangeMin_) * scale_;
-    x = x < 0.0 ? 0.0 : (x > last_ ? last_ : x);
-    const int i = static_cast<int>(x);
-    const int j = i + 1 < size_ ? i + 1 : i;
-    const float f = static_cast<float>(x - i);
-    return entries_[i] + f * (entries_[j] - entries_[i]);
+    // Shaders/SqCompositing.h, shared with the shaders.
+    const double x = shared::tableCoordinate(value, rangeMin_, scale_, last_);
+    return shared::lookupStepTable(entries_.data(), x, size_ - 1);
   }
 
   /// The entries, the scalar at entry 0 and entries per scalar unit (for the GPU's copy).

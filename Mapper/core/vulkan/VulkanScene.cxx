@@ -243,12 +243,7 @@ void Scene::prepare(const RenderRequest& request)
   if (exact && knotsDirty_)
   {
     const PiecewiseLinearTransfer transfer(transferFunction_);
-    std::vector<gpu::TransferKnot> knots(transfer.knots().size());
-    for (std::size_t i = 0; i < knots.size(); ++i)
-    {
-      knots[i].value = transfer.values()[i];
-      knots[i].position = gpu::vec4(transfer.knots()[i], 0.0f, 0.0f, 0.0f);
-    }
+    const std::vector<gpu::TransferKnot>& knots = transfer.knots();
     context_.waitIdle();
     transferKnots_ = Buffer{}; // freed before their successors are allocated
     transferIntervals_ = Buffer{};

@@ -1,0 +1,97 @@
+// One sample's way into the pixel: the step table lookup, the opacity of an optical depth,
+// gradient shading, front-to-back compositing, and adaptive sampling's macrocell stepping. One
+// definition for the CPU (RayTraversal.h, TransferFunction.h, Macrocells.cxx, RenderTypes.cxx)
+// and the GPU (Traversal.glsl).
+#ifndef SQ_COMPOSITING_H
+#define SQ_COMPOSITING_H
+
+#include "SqLanguage.h"
+
+SQ_SHARED_BEGIN
+
+/// Where `value` falls in a table whose entry 0 is scalarMin: the fractional entry index,
+/// clamped to [0, lastEntry] (outside the range the table holds its end values).
+SQ_REAL_FUNCTION Real tableCoordinate(Real value, Real scalarMin, Real entriesPerUnit, Real lastEntry)
+{
+  return min(max((value - scalarMin) * entriesPerUnit, Real(0)), lastEntry);
+}
+
+/// The step table (StepTable of TransferFunction.h) at fractional entry x: rgb (not
+/// premultiplied) and the opacity (or optical depth) of one step, linear between entries.
+SQ_REAL_FUNCTION vec4 lookupStepTable(SQ_BUFFER(vec4, stepTable) Real x, int lastEntry)
+{
+  const int i = int(x);
+  const int j = min(i + 1, lastEntry);
+  return mix(stepTable[i], stepTable[j], float(x - Real(i)));
+}
+
+/// 1 - exp(-depth), the opacity of an optical depth, without the cancellation of small depths:
+/// below 0.1 the Taylor series to the 5th power in Horner form (the first term left out is
+/// depth^6 / 720, under 1.4e-8 of the result there), above it float's 1 - exp(-depth), whose
+/// rounding is at most 1.2e-6 of the result.
+SQ_FUNCTION float opacityOfDepth(float depth)
+{
+  if (depth < 0.1f)
+    return depth * (1.0f - depth * (0.5f - depth * (1.0f / 6.0f - depth * (1.0f / 24.0f - depth / 120.0f))));
+  return 1.0f - exp(-depth);
+}
+
+/// Gradient shading (Shading of RenderTypes.h): a white headlight, two-sided, k = (ambient,
+/// diffuse, specular, specular power); `normal` is the unit gradient, or zero where the gradient
+/// is zero or not finite (ambient light only).
+SQ_FUNCTION vec3 shadeColor(vec3 c, vec3 normal, vec3 viewDirection, vec4 k)
+{
+  if (!(dot(normal, normal) > 0.0f))
+    return clamp(k.x * c, 0.0f, 1.0f);
+  const float facing = abs(dot(normal, viewDirection));
+  return clamp(c * (k.x + k.y * facing) + vec3(k.z * pow(facing, k.w)), 0.0f, 1.0f);
+}
+
+/// Front-to-back compositing: a sample of colour rgb and opacity alpha behind the premultiplied
+/// colour `gathered` so far.
+SQ_FUNCTION vec4 compositeBehind(vec4 gathered, vec3 rgb, float alpha)
+{
+  const float weight = (1.0f - gathered.a) * alpha;
+  return gathered + vec4(weight * rgb, weight);
+}
+
+/// Adaptive sampling (Macrocells.h): the macrocell holding p, clamped into the grid of `dims`
+/// macrocells of `size` from `lower`, as whole-number coordinates.
+SQ_REAL_FUNCTION SqVec3 macrocellOf(SqVec3 p, SqVec3 lower, SqVec3 size, SqVec3 dims)
+{
+  SqVec3 c;
+  for (int axis = 0; axis < 3; ++axis)
+    c[axis] = min(max(floor((p[axis] - lower[axis]) / size[axis]), Real(0)), dims[axis] - Real(1));
+  return c;
+}
+
+/// Where the ray origin + t direction leaves macrocell c (not before t, the ray's distance at
+/// the point that found c).
+SQ_REAL_FUNCTION Real macrocellExit(SqVec3 origin, SqVec3 direction, SqVec3 lower, SqVec3 size, SqVec3 c, Real t)
+{
+  Real exit = SQ_REAL_MAX;
+  for (int axis = 0; axis < 3; ++axis)
+  {
+    const Real d = direction[axis];
+    if (d != Real(0))
+    {
+      const Real bound = lower[axis] + (c[axis] + (d > Real(0) ? Real(1) : Real(0))) * size[axis];
+      exit = min(exit, (bound - origin[axis]) / d);
+    }
+  }
+  return max(exit, t);
+}
+
+/// Exact integration of a curved cell (RayTraversal.h traceRayExact): how many linear pieces its
+/// segment needs. The midpoint's distance d from the straight line between the end values, for
+/// a quadratic, shrinks to d / n^2 on n equal pieces; n is chosen so that d / n^2 <= tolerance,
+/// at most 16.
+SQ_FUNCTION int curvedSegmentPieces(float v0, float vMid, float v1, float tolerance)
+{
+  const float d = abs(vMid - 0.5f * (v0 + v1));
+  return d > tolerance ? int(min(16.0f, ceil(sqrt(d / tolerance)))) : 1;
+}
+
+SQ_SHARED_END
+
+#endif // SQ_COMPOSITING_H

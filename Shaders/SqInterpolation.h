@@ -1,0 +1,97 @@
+// Interpolation inside one linear cell: the cell's map and its Jacobian, Newton's inversion of
+// the map, the interpolated value and its gradient. One definition for the CPU (CellGeometry.cxx,
+// CellSampler.h, in double) and the GPU (Traversal.glsl, in float); the tolerances are the
+// caller's (double and float need different ones, CellGeometry.h and Traversal.glsl say which).
+#ifndef SQ_INTERPOLATION_H
+#define SQ_INTERPOLATION_H
+
+#include "SqCellShapes.h"
+
+SQ_SHARED_BEGIN
+
+/// The Jacobian of the cell's map x(pc) = sum_i N_i(pc) x_i, columns dx/dr, dx/ds, dx/dt, from
+/// the shape functions' derivatives at pc (shapeDerivatives).
+SQ_REAL_FUNCTION SqMat3 cellJacobian(int shape, SQ_IN_ARRAY(SqVec3, vertices, 8), SQ_IN_ARRAY(SqVec3, derivatives, 8))
+{
+  SqMat3 jacobian = SqMat3(Real(0));
+  for (int i = 0; i < vertexCount(shape); ++i)
+  {
+    jacobian[0] += derivatives[i].x * vertices[i];
+    jacobian[1] += derivatives[i].y * vertices[i];
+    jacobian[2] += derivatives[i].z * vertices[i];
+  }
+  return jacobian;
+}
+
+/// Newton's iteration for the parametric point of p, from `start`. Stops when the update falls
+/// under `tolerance` (parametric units, so relative to the cell size: `converged`), after
+/// `maxIterations`, or where the Jacobian is singular, |det J| <= singular * the product of its
+/// columns' lengths (a pyramid's apex, a collapsed cell: the clamped estimate still interpolates
+/// a bounded value). The iterate stays within [-0.5, 1.5]^3 so that a poor start cannot diverge;
+/// the result is clamped into the parametric domain.
+SQ_REAL_FUNCTION SqVec3 invertCellMap(int shape, SQ_IN_ARRAY(SqVec3, vertices, 8), SqVec3 p, SqVec3 start,
+  Real tolerance, Real singular, int maxIterations, SQ_OUT(int) iterations, SQ_OUT(bool) converged)
+{
+  SqVec3 pc = start;
+  iterations = 0;
+  converged = false;
+  for (int it = 0; it < maxIterations && !converged; ++it)
+  {
+    Real w[8];
+    SqVec3 d[8];
+    shapeFunctions(shape, pc, w);
+    shapeDerivatives(shape, pc, d);
+    SqVec3 x = SqVec3(Real(0));
+    for (int i = 0; i < vertexCount(shape); ++i)
+      x += w[i] * vertices[i];
+    const SqMat3 jacobian = cellJacobian(shape, vertices, d);
+    iterations = it + 1;
+    const Real scale = length(jacobian[0]) * length(jacobian[1]) * length(jacobian[2]);
+    if (!(abs(determinant(jacobian)) > singular * scale))
+      break;
+    const SqVec3 update = inverse(jacobian) * (p - x);
+    pc = clamp(pc + update, SqVec3(Real(-0.5)), SqVec3(Real(1.5)));
+    converged = max(abs(update.x), max(abs(update.y), abs(update.z))) < tolerance;
+  }
+  return clampToParametricDomain(shape, pc);
+}
+
+/// The interpolated value sum_i N_i(pc) f_i.
+SQ_REAL_FUNCTION Real interpolate(int shape, SQ_IN_ARRAY(Real, values, 8), SqVec3 pc)
+{
+  Real w[8];
+  shapeFunctions(shape, pc, w);
+  Real v = Real(0);
+  for (int i = 0; i < vertexCount(shape); ++i)
+    v += w[i] * values[i];
+  return v;
+}
+
+/// The constant gradient g of a tetrahedron's linear interpolant: E^T g = (f1 - f0, f2 - f0,
+/// f3 - f0) with the edge matrix E = [x1 - x0, x2 - x0, x3 - x0] (invertible: FaceSet drops
+/// zero-volume cells).
+SQ_REAL_FUNCTION SqVec3 tetrahedronGradient(SQ_IN_ARRAY(SqVec3, v, 8), SQ_IN_ARRAY(Real, f, 8))
+{
+  const SqMat3 edges = SqMat3(v[1] - v[0], v[2] - v[0], v[3] - v[0]);
+  return inverse(transpose(edges)) * SqVec3(f[1] - f[0], f[2] - f[0], f[3] - f[0]);
+}
+
+/// The interpolant's gradient at parametric point pc: J^-T times the parametric gradient (the
+/// chain rule on f(x(r, s, t))); zero where J is singular (a pyramid's apex).
+SQ_REAL_FUNCTION SqVec3 interpolantGradient(int shape, SQ_IN_ARRAY(SqVec3, vertices, 8),
+  SQ_IN_ARRAY(Real, values, 8), SqVec3 pc)
+{
+  SqVec3 d[8];
+  shapeDerivatives(shape, pc, d);
+  SqVec3 parametric = SqVec3(Real(0));
+  for (int i = 0; i < vertexCount(shape); ++i)
+    parametric += values[i] * d[i];
+  const SqMat3 jacobian = cellJacobian(shape, vertices, d);
+  if (!(abs(determinant(jacobian)) > Real(0)))
+    return SqVec3(Real(0));
+  return inverse(transpose(jacobian)) * parametric;
+}
+
+SQ_SHARED_END
+
+#endif // SQ_INTERPOLATION_H
