@@ -46,6 +46,7 @@ public:
   std::shared_ptr<const sq::MeshGeometry> Geometry;
   std::vector<vtkIdType> SourceCells;
   vtkIdType SourceCellCount = 0;
+  vtkIdType InputCells = 0; // of the last frame's input grid, before any tessellation
   vtkUnstructuredGrid* GeometryGrid = nullptr; // identity only, never dereferenced
   vtkMTimeType GeometryPointsTime = 0;
   vtkMTimeType GeometryCellsTime = 0;
@@ -136,7 +137,16 @@ vtkImageData* vtkSegmentQueryVolumeMapper::GetLastImage()
 
 std::string vtkSegmentQueryVolumeMapper::GetLastRenderStatisticsJSON()
 {
-  return this->Internals->Stats.toJson("ours");
+  std::string json = this->Internals->Stats.toJson("ours");
+  // The adapter's own figures beside the core's: the cells of the input grid (before any
+  // tessellation) and the face-structure builds of this mapper so far.
+  const std::size_t end = json.rfind("\n}");
+  if (end != std::string::npos)
+  {
+    json.insert(end, ",\n  \"input_cells\": " + std::to_string(this->Internals->InputCells) +
+        ",\n  \"geometry_builds\": " + std::to_string(this->GeometryBuildCount));
+  }
+  return json;
 }
 
 const sq::RenderStats& vtkSegmentQueryVolumeMapper::GetLastRenderStatistics() const
@@ -301,6 +311,7 @@ vtkUnstructuredGrid* vtkSegmentQueryVolumeMapper::vtkFrame::Input()
       " points, " + std::to_string(input->GetNumberOfCells()) + " cells)");
     return nullptr;
   }
+  this->In.InputCells = input->GetNumberOfCells();
   return input;
 }
 

@@ -80,6 +80,13 @@
         <IntRangeDomain name="range" min="0" max="1024"/>
         <Documentation>Embree worker threads; 0: every hardware thread.</Documentation>
       </IntVectorProperty>
+      <StringVectorProperty name="SegmentQueryStatistics" command="GetSegmentQueryStatistics"
+        information_only="1" number_of_elements="1" panel_visibility="never">
+        <SimpleStringInformationHelper/>
+        <Documentation>The last frame's statistics as JSON (the mapper's, with
+          geometry_builds and input_cells); rank 0's in MPI; in client-server the client's,
+          which does not render volumes (zeros).</Documentation>
+      </StringVectorProperty>
     </RepresentationProxy>
 
     <Extension name="UnstructuredGridRepresentation">
@@ -107,6 +114,7 @@
             <Property name="SegmentQueryVulkanDevice"/>
             <Property name="SegmentQueryThreads"/>
           </PropertyGroup>
+          <Property name="SegmentQueryStatistics"/>
         </ExposedProperties>
       </SubProxy>
     </Extension>

@@ -2,13 +2,25 @@
 // representation (color map, opacity editor, parallel redistribution and ordered compositing
 // all as in its "Volume" representation) with vtkSegmentQueryVolumeMapper as the only mapper,
 // and the mapper's options as properties (Plugin/SegmentQueryVolume.xml).
+//
+// Unlike ParaView's Volume representation it hands the mapper the grid's own cells: blocks
+// are selected and merged and ghost cells removed as there, but nothing is tetrahedralized
+// (the mapper renders hexahedra, wedges and pyramids natively and tessellates only the cells
+// it does not take).
 #ifndef vtkSegmentQueryVolumeRepresentation_h
 #define vtkSegmentQueryVolumeRepresentation_h
 
 #include "sqSegmentQueryRepresentationModule.h" // for the export macro
+#include "vtkNew.h"                             // for vtkNew
+#include "vtkSmartPointer.h"                    // for vtkSmartPointer
 #include "vtkUnstructuredGridVolumeRepresentation.h"
 
+#include <string> // for the statistics
+
+class vtkDataObject;
+class vtkExtractBlockUsingDataAssembly;
 class vtkSegmentQueryVolumeMapper;
+class vtkUnstructuredGrid;
 
 class SQSEGMENTQUERYREPRESENTATION_EXPORT vtkSegmentQueryVolumeRepresentation
   : public vtkUnstructuredGridVolumeRepresentation
@@ -21,8 +33,19 @@ public:
   /// The mapper is always ours, whatever "SelectMapper" the shared Volume properties carry.
   void SetActiveVolumeMapper(const char* name) override;
 
+  int ProcessViewRequest(vtkInformationRequestKey* requestType, vtkInformation* inInfo,
+    vtkInformation* outInfo) override;
+
   ///@{
-  /// Forwarded to vtkSegmentQueryVolumeMapper (see its header for what each does).
+  /// Which blocks of a composite dataset are rendered (as in the Volume representation).
+  void SetActiveAssembly(const char* name);
+  void AddBlockSelector(const char* selector);
+  void RemoveAllBlockSelectors();
+  ///@}
+
+  ///@{
+  /// Forwarded to vtkSegmentQueryVolumeMapper (see its header for what each does). Render
+  /// settings: they change the next frame, never the data (no pipeline update).
   void SetTraversalMethod(int method);
   void SetBackend(int backend);
   void SetVulkanDevice(const char* device);
@@ -35,6 +58,14 @@ public:
   void SetNumberOfThreads(int threads);
   ///@}
 
+  /// The last frame's statistics as JSON (vtkSegmentQueryVolumeMapper::
+  /// GetLastRenderStatisticsJSON, with "geometry_builds" and "input_cells"; zeros before the
+  /// first frame): the information-only property SegmentQueryStatistics. In MPI (pvbatch) it
+  /// is rank 0's figures. In client-server ParaView reads information properties from the
+  /// client's object, while the server renders volumes: the property then shows the client's
+  /// zeros (not solved yet: it needs the figures gathered from the render server).
+  const char* GetSegmentQueryStatistics();
+
   /// The mapper (for scripts that want its statistics).
   vtkSegmentQueryVolumeMapper* GetSegmentQueryMapper();
 
@@ -42,11 +73,20 @@ protected:
   vtkSegmentQueryVolumeRepresentation();
   ~vtkSegmentQueryVolumeRepresentation() override;
 
+  int RequestData(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
+  void UpdateMapperParameters() override;
+
 private:
   vtkSegmentQueryVolumeRepresentation(const vtkSegmentQueryVolumeRepresentation&) = delete;
   void operator=(const vtkSegmentQueryVolumeRepresentation&) = delete;
 
+  /// The grid the mapper renders: one dataset (selected blocks merged), ghost cells removed.
+  vtkSmartPointer<vtkUnstructuredGrid> PrepareGrid(vtkDataObject* input);
+
   vtkSegmentQueryVolumeMapper* Mapper;
+  vtkNew<vtkExtractBlockUsingDataAssembly> BlockExtractor;
+  vtkSmartPointer<vtkUnstructuredGrid> Grid;
+  std::string Statistics;
 };
 
 #endif

@@ -49,8 +49,29 @@ add_test(NAME paraview.client_server
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/RunClientServer.sh ${SQ_PVSERVER} ${SQ_PVPYTHON}
     ${sq_render_script} ${sq_plugin_file} ${sq_pv_mesh} Density ${sq_pv_out}/client_server.png
     ${sq_pv_compare})
-set_tests_properties(paraview.pvbatch paraview.pvpython paraview.mpi_2_ranks paraview.client_server
-  PROPERTIES TIMEOUT 300 ENVIRONMENT "${sq_pv_environment}")
+
+# Native cells and one geometry for a time series (Testing/ParaView/TimeSeriesWithPlugin.py):
+# a hexahedral and a hexahedra-and-wedges series written by the test, in each way ParaView runs.
+set(sq_series_script "${CMAKE_CURRENT_SOURCE_DIR}/TimeSeriesWithPlugin.py")
+add_test(NAME paraview.series_hex.pvbatch
+  COMMAND ${SQ_PVBATCH} ${sq_series_script} ${sq_plugin_file} hex ${sq_pv_out}/series_hex_pvbatch)
+add_test(NAME paraview.series_mixed.pvbatch
+  COMMAND ${SQ_PVBATCH} ${sq_series_script} ${sq_plugin_file} mixed ${sq_pv_out}/series_mixed_pvbatch)
+add_test(NAME paraview.series_hex.pvpython
+  COMMAND ${SQ_PVPYTHON} ${sq_series_script} ${sq_plugin_file} hex ${sq_pv_out}/series_hex_pvpython)
+add_test(NAME paraview.series_mixed.mpi_2_ranks
+  COMMAND ${SQ_MPIEXEC} --timeout 120 --report-state-on-timeout -n 2
+    ${SQ_PVBATCH} ${sq_series_script} ${sq_plugin_file} mixed ${sq_pv_out}/series_mixed_mpi --expect-ranks 2)
+add_test(NAME paraview.series_hex.client_server
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/RunClientServer.sh ${SQ_PVSERVER} ${SQ_PVPYTHON}
+    ${sq_series_script} ${sq_plugin_file} hex ${sq_pv_out}/series_hex_client_server)
+
+set(sq_pv_tests paraview.pvbatch paraview.pvpython paraview.mpi_2_ranks paraview.client_server
+  paraview.series_hex.pvbatch paraview.series_mixed.pvbatch paraview.series_hex.pvpython
+  paraview.series_mixed.mpi_2_ranks paraview.series_hex.client_server)
+set_tests_properties(${sq_pv_tests} PROPERTIES TIMEOUT 300 ENVIRONMENT "${sq_pv_environment}")
 # OpenMPI refuses to start as root unless told; CI runs as root.
-set_property(TEST paraview.mpi_2_ranks APPEND PROPERTY ENVIRONMENT
-  "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_rmaps_base_oversubscribe=1")
+foreach(sq_mpi_test paraview.mpi_2_ranks paraview.series_mixed.mpi_2_ranks)
+  set_property(TEST ${sq_mpi_test} APPEND PROPERTY ENVIRONMENT
+    "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_rmaps_base_oversubscribe=1")
+endforeach()

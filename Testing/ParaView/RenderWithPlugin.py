@@ -73,21 +73,26 @@ def check_every_process_renders():
                                                           os.environ.get("DISPLAY", "")))
 
 
-def main(argv):
-    if len(argv) < 5:
-        fail(__doc__)
-    plugin, mesh, array, out = argv[1:5]
-    options = dict(zip(argv[5::2], argv[6::2]))
-    if "--server" in options:
-        host, port = options["--server"].split(":")
+def load_plugin(plugin, server=None):
+    """Loads the plugin as users do; with server (HOST:PORT), connects to that pvserver first."""
+    if server:
+        host, port = server.split(":")
         if not Connect(host, int(port)):
-            fail("cannot connect to pvserver at " + options["--server"])
+            fail("cannot connect to pvserver at " + server)
         # The representation lives on the client too (processes="client|renderserver|
         # dataserver"): loaded on both sides, the client first.
         LoadPlugin(plugin, remote=False, ns=globals())
         LoadPlugin(plugin, remote=True, ns=globals())
     else:
         LoadPlugin(plugin, ns=globals())
+
+
+def main(argv):
+    if len(argv) < 5:
+        fail(__doc__)
+    plugin, mesh, array, out = argv[1:5]
+    options = dict(zip(argv[5::2], argv[6::2]))
+    load_plugin(plugin, options.get("--server"))
     check_every_process_renders()
     reader = XMLUnstructuredGridReader(FileName=[mesh]) if mesh.endswith(".vtu") else LegacyVTKReader(FileNames=[mesh])
     view = GetActiveViewOrCreate("RenderView")
