@@ -367,6 +367,40 @@ bool ConvertScalars(vtkDataArray* array, bool cellData, const GridConversion& gr
   return true;
 }
 
+std::string UnhonouredSettings(vtkVolumeProperty* property)
+{
+  std::vector<std::string> names;
+  vtkPiecewiseFunction* gradient = property->GetStoredGradientOpacity(0); // never creates one
+  if (gradient && !property->GetDisableGradientOpacity(0))
+  {
+    double node[4];
+    bool constantOne = true;
+    for (int i = 0; i < gradient->GetSize() && constantOne; ++i)
+    {
+      gradient->GetNodeValue(i, node);
+      constantOne = node[1] == 1.0;
+    }
+    if (!constantOne)
+    {
+      names.emplace_back("gradient opacity");
+    }
+  }
+  if (property->GetInterpolationType() == VTK_NEAREST_INTERPOLATION)
+  {
+    names.emplace_back("nearest interpolation (cells are interpolated linearly)");
+  }
+  if (property->GetTransferFunctionMode() == vtkVolumeProperty::TF_2D)
+  {
+    names.emplace_back("the 2D transfer function (the 1D color and opacity functions are used)");
+  }
+  std::string list;
+  for (const std::string& name : names)
+  {
+    list += (list.empty() ? "" : ", ") + name;
+  }
+  return list.empty() ? list : "vtkVolumeProperty settings not honoured: " + list;
+}
+
 sq::TransferFunction ConvertTransferFunction(
   vtkVolumeProperty* property, const double range[2], int tableSize)
 {

@@ -93,6 +93,13 @@ SQSEGMENTQUERYVOLUMEMAPPER_EXPORT bool ConvertForCore(vtkUnstructuredGrid* grid,
 SQSEGMENTQUERYVOLUMEMAPPER_EXPORT sq::TransferFunction ConvertTransferFunction(
   vtkVolumeProperty* property, const double range[2], int tableSize = 1024);
 
+/// The settings of `property` the mapper does not honour, named for one warning (empty when it
+/// honours all that are set): gradient opacity (a gradient opacity function other than 1
+/// everywhere, not disabled), nearest interpolation (cells are always interpolated linearly), a
+/// 2D transfer function, independent components beyond the first. Shade and its coefficients,
+/// the color (RGB or gray) and scalar opacity functions and the unit distance are honoured.
+SQSEGMENTQUERYVOLUMEMAPPER_EXPORT std::string UnhonouredSettings(vtkVolumeProperty* property);
+
 /// vtkMatrix4x4 (row-major, column vectors) to GLM (column-major).
 SQSEGMENTQUERYVOLUMEMAPPER_EXPORT glm::dmat4 ToGlm(vtkMatrix4x4* matrix);
 

@@ -8,6 +8,8 @@
 #include "vtkLogger.h"
 #include "vtkMatrix4x4.h"
 #include "vtkObjectFactory.h"
+#include "vtkPlane.h"
+#include "vtkPlaneCollection.h"
 #include "vtkPointData.h"
 #include "vtkPoints.h"
 #include "vtkRenderWindow.h"
@@ -22,6 +24,7 @@
 #include "Backend.h"
 #include "MeshGeometry.h"
 #include "RenderTypes.h"
+#include "SqShared.h"
 #include "vtkSegmentQueryConversion.h"
 #include "vtkSegmentQueryImageDisplay.h"
 
@@ -246,6 +249,7 @@ private:
   void EnsureBackend();
   bool ImageSize();
   void Camera();
+  bool ClippingPlanes();
   void Shading(vtkVolumeProperty* property);
   void OpaqueDepth();
 
@@ -507,11 +511,16 @@ bool vtkSegmentQueryVolumeMapper::vtkFrame::TransferFunction()
     this->Fail("cannot use the volume property: " + problem);
     return false;
   }
-  in.PropertyWarning.clear();
+  // Said once per change of the property (this step runs only then).
+  in.PropertyWarning = vtkSegmentQueryConversion::UnhonouredSettings(property);
   if (std::all_of(tf.table.begin(), tf.table.end(), [](const glm::vec4& e) { return !(e.a > 0.0f); }))
   {
-    in.PropertyWarning = "the scalar opacity is zero over the whole scalar range [" +
-      std::to_string(range[0]) + ", " + std::to_string(range[1]) + "]: the volume is invisible";
+    in.PropertyWarning += std::string(in.PropertyWarning.empty() ? "" : "; ") +
+      "the scalar opacity is zero over the whole scalar range [" + std::to_string(range[0]) +
+      ", " + std::to_string(range[1]) + "]: the volume is invisible";
+  }
+  if (!in.PropertyWarning.empty())
+  {
     vtkWarningWithObjectMacro(&this->Mapper, << in.PropertyWarning);
   }
   in.Backend->setTransferFunction(tf);
@@ -561,6 +570,36 @@ void vtkSegmentQueryVolumeMapper::vtkFrame::Camera()
   const glm::dmat4 localToData = glm::translate(glm::dmat4(1.0), this->In.Geometry->mesh.origin);
   this->Frame.camera =
     sq::Camera::fromLocalToNdc(worldToNdc * dataToWorld * localToData, this->Width, this->Height);
+}
+
+// vtkAbstractMapper's clipping planes (world coordinates; the side the normal points to is
+// kept) in the mesh's local frame: x_world = A x_local + b gives the local plane
+// (A^T n) . x_local + n . (b - o) >= 0 for the plane through o with normal n.
+bool vtkSegmentQueryVolumeMapper::vtkFrame::ClippingPlanes()
+{
+  std::vector<glm::dvec4>& planes = this->Frame.clipPlanes;
+  planes.clear();
+  vtkPlaneCollection* collection = this->Mapper.GetClippingPlanes();
+  const int count = collection ? collection->GetNumberOfItems() : 0;
+  if (count > SQ_MAX_CLIP_PLANES)
+  {
+    this->Fail(std::to_string(count) + " clipping planes are set; the mapper clips with at most " +
+      std::to_string(SQ_MAX_CLIP_PLANES));
+    return false;
+  }
+  const glm::dmat4 localToWorld = vtkSegmentQueryConversion::ToGlm(this->Volume->GetMatrix()) *
+    glm::translate(glm::dmat4(1.0), this->In.Geometry->mesh.origin);
+  const glm::dmat3 linear(localToWorld);
+  const glm::dvec3 shift(localToWorld[3]);
+  for (int i = 0; i < count; ++i)
+  {
+    vtkPlane* plane = collection->GetItem(i);
+    glm::dvec3 normal, origin;
+    plane->GetNormal(&normal.x);
+    plane->GetOrigin(&origin.x);
+    planes.emplace_back(glm::transpose(linear) * normal, glm::dot(normal, shift - origin));
+  }
+  return true;
 }
 
 // Shading: the property's Shade and lighting coefficients (component 0, as VTK's volume
@@ -625,6 +664,10 @@ bool vtkSegmentQueryVolumeMapper::vtkFrame::Request()
     return false;
   }
   this->Camera();
+  if (!this->ClippingPlanes())
+  {
+    return false;
+  }
   request.method = m.TraversalMethod == POINT_QUERY ? sq::TraversalMethod::Point
                                                     : sq::TraversalMethod::Segment;
   m.LastSampleDistance = m.SampleDistance > 0.0

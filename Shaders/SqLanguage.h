@@ -8,7 +8,7 @@
 //   SQ_FUNCTION        before a float-only function: `inline` in C++, nothing in GLSL; such a
 //                      function is written in GLSL's words (vec3, vec4, mix, clamp, 1.0f), which
 //                      sq::shared maps onto GLM and std in C++
-//   SQ_OUT(T)          an out parameter: T& in C++, out T in GLSL
+//   SQ_OUT(T), SQ_INOUT(T)  an out or in-out parameter: T& in C++, out T / inout T in GLSL
 //   SQ_OUT_ARRAY(T, name, n)  an out array parameter
 //   SQ_IN_ARRAY(T, name, n)   an array argument: a pointer in C++, an array of n in GLSL
 //   SQ_BUFFER(T, name) a table the function reads: a first parameter `const T* name` in C++; in
@@ -37,6 +37,7 @@
 #define SqVec3 glm::vec<3, Real>
 #define SqMat3 glm::mat<3, 3, Real>
 #define SQ_OUT(T) T&
+#define SQ_INOUT(T) T&
 #define SQ_OUT_ARRAY(T, name, n) T (&name)[n]
 #define SQ_IN_ARRAY(T, name, n) const T* name
 #define SQ_BUFFER(T, name) const T* name,
@@ -70,6 +71,7 @@
 #define SqVec3 vec3
 #define SqMat3 mat3
 #define SQ_OUT(T) out T
+#define SQ_INOUT(T) inout T
 #define SQ_OUT_ARRAY(T, name, n) out T name[n]
 #define SQ_IN_ARRAY(T, name, n) T name[n]
 #define SQ_BUFFER(T, name)

@@ -1,5 +1,6 @@
-// Where a ray meets an axis-aligned box (the slab test): one definition for the CPU
-// (RayTraversal.h clipRayToBox, in double) and the GPU (Traversal.glsl, in float).
+// Where a ray meets an axis-aligned box (the slab test) and a clipping plane's half-space: one
+// definition for the CPU (RayTraversal.h clipRayToMesh, in double) and the GPU (Traversal.glsl,
+// in float).
 #ifndef SQ_RAY_BOX_H
 #define SQ_RAY_BOX_H
 
@@ -34,6 +35,24 @@ SQ_REAL_FUNCTION bool clipToBox(SqVec3 origin, SqVec3 direction, SqVec3 lower, S
     tEnter = max(tEnter, t0);
     tExit = min(tExit, t1);
   }
+  return tEnter <= tExit;
+}
+
+/// Cuts [tEnter, tExit] of the ray origin + t direction to the half-space dot(normal, x) +
+/// offset >= 0 (a clipping plane keeps the side its normal points to, as in VTK); false when
+/// nothing of the ray is left. A ray parallel to the plane is kept or dropped whole.
+SQ_REAL_FUNCTION bool clipToHalfSpace(SqVec3 origin, SqVec3 direction, SqVec3 normal, Real offset,
+  SQ_INOUT(Real) tEnter, SQ_INOUT(Real) tExit)
+{
+  const Real along = dot(normal, direction);
+  const Real height = dot(normal, origin) + offset; // where the origin is: >= 0 kept
+  if (along == Real(0))
+    return height >= Real(0) && tEnter <= tExit;
+  const Real t = -height / along;
+  if (along > Real(0))
+    tEnter = max(tEnter, t);
+  else
+    tExit = min(tExit, t);
   return tEnter <= tExit;
 }
 

@@ -48,7 +48,10 @@ using uint = std::uint32_t;
 #define SQ_SPEC_SAMPLING 4      // 0 fixed step, 1 adaptive (macrocells)
 #define SQ_SPEC_INTEGRATION 5   // 0 sampled, 1 exact (segment query, fixed sampling only)
 #define SQ_SPEC_SHADING 6       // 1: gradient shading (point data, sampled integration)
-#define SQ_SPEC_COUNT 7
+#define SQ_SPEC_CLIP_PLANES 7   // number of clipping planes, 0 to SQ_MAX_CLIP_PLANES
+#define SQ_SPEC_COUNT 8
+
+#define SQ_MAX_CLIP_PLANES 6    // as VTK's mappers (vtkOpenGLPolyDataMapper, the GPU ray cast)
 
 #define SQ_PREINTEGRATION_SIZE 256 // PreIntegrationTable::Size
 
@@ -77,7 +80,8 @@ struct TransferKnot
 
 struct PixelCounts
 {
-  uvec4 counts;     // x: queries, y: samples, z: cells crossed, w: bit 0 reached the mesh, bit 1 lost
+  uvec4 counts;     // x: queries, y: samples, z: cells crossed, w: bit 0 reached the mesh, bit 1 lost,
+                    // bits 8-31 tie-rule queries (RenderStats::tieRuleQueries)
 };
 
 // Per-frame parameters (std140 uniform block).
@@ -119,6 +123,8 @@ struct FrameParams
   float transferLastEntry;
   float curvedSegmentTolerance;
   vec4 shading;             // ambient, diffuse, specular, specular power (Shading of RenderTypes.h)
+  // The clipping planes (RenderRequest::clipPlanes), local frame: xyz . p + w >= 0 is kept.
+  vec4 clipPlanes[SQ_MAX_CLIP_PLANES];
 };
 
 #ifdef __cplusplus
@@ -126,11 +132,11 @@ static_assert(sizeof(TriangleRecord) == 32, "std430 layout of TriangleRecord");
 static_assert(sizeof(FaceRecord) == 16, "std430 layout of FaceRecord");
 static_assert(sizeof(PixelCounts) == 16, "std430 layout of PixelCounts");
 static_assert(sizeof(TransferKnot) == 32, "std430 layout of TransferKnot");
-static_assert(sizeof(FrameParams) == 64 + 16 * 16, "std140 layout of FrameParams");
+static_assert(sizeof(FrameParams) == 64 + 22 * 16, "std140 layout of FrameParams");
 // std140 packs the eight scalars after pointQueryDirection into two 16-byte slots.
 static_assert(offsetof(FrameParams, tableScalarMin) == 112 && offsetof(FrameParams, height) == 140 &&
     offsetof(FrameParams, nearCorner) == 144 && offsetof(FrameParams, transferScalarMin) == 288 &&
-    offsetof(FrameParams, shading) == 304,
+    offsetof(FrameParams, shading) == 304 && offsetof(FrameParams, clipPlanes) == 320,
   "std140 offsets of FrameParams");
 } // namespace sq::gpu
 #endif

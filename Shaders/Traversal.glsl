@@ -12,6 +12,9 @@ struct QueryHit
 
 QueryHit closestFace(vec3 origin, vec3 direction);
 
+// Queries of this ray asked again with the tie rule (closestFace counts them).
+uint tieRuleQueries = 0u;
+
 // ---- the math shared with C++: cells, interpolation, compositing, pre-integration ----
 
 #include "SqCellShapes.h"
@@ -408,9 +411,14 @@ vec4 traceExact(vec3 origin, vec3 direction, float tEnter, float tExit, inout uv
 
 #include "SqRayBox.h"
 
+// clipRayToMesh of RayTraversal.h: the bounding box, then each clipping plane (none compiled
+// in where the frame has none).
 bool clipRayToBox(vec3 origin, vec3 direction, out float tEnter, out float tExit)
 {
-  return clipToBox(origin, direction, frame.boundsLower.xyz, frame.boundsUpper.xyz, tEnter, tExit);
+  bool kept = clipToBox(origin, direction, frame.boundsLower.xyz, frame.boundsUpper.xyz, tEnter, tExit);
+  for (int i = 0; i < ClipPlanes && kept; ++i)
+    kept = clipToHalfSpace(origin, direction, frame.clipPlanes[i].xyz, frame.clipPlanes[i].w, tEnter, tExit);
+  return kept;
 }
 
 vec3 unproject(vec2 ndc, float z)
@@ -533,5 +541,6 @@ void tracePixel(uvec2 pixelXY)
     }
   }
   color[pixel] = result;
+  counts.w |= tieRuleQueries << 8;
   pixelCounts[pixel].counts = counts;
 }

@@ -1,5 +1,6 @@
 #version 460
-// Closest-hit shader of the pipeline variant: the nearest accepted (exit) face.
+// Closest-hit shader of the pipeline variant: the nearest face of an opaque trace, the nearest
+// accepted (exit) face of a tie-rule trace.
 #extension GL_EXT_ray_tracing : require
 #extension GL_GOOGLE_include_directive : require
 

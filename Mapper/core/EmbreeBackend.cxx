@@ -1,6 +1,7 @@
 #include "EmbreeBackend.h"
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstring>
@@ -80,6 +81,7 @@ struct EmbreeClosestHit
   RTCScene scene;
   const FaceSet* faces;
   float tieTolerance;
+  std::atomic<std::uint64_t>* tieRuleQueries; ///< counted (rare: outside the mesh, cracks)
 
   QueryHit operator()(const glm::dvec3& origin, const glm::vec3& direction) const
   {
@@ -90,6 +92,7 @@ struct EmbreeClosestHit
     QueryHit hit = trace(origin, direction, nullptr);
     if (hit.hit && faces->crossing(hit.triangle, direction).cellBefore < 0)
     {
+      tieRuleQueries->fetch_add(1, std::memory_order_relaxed);
       ClosestHitContext filtered;
       const QueryHit exit = trace(origin, direction, &filtered);
       if (exit.hit && !(filtered.entryHit && filtered.entryDistance < exit.distance - tieTolerance))
@@ -282,7 +285,9 @@ std::int32_t EmbreeBackend::findCell(const glm::dvec3& localPoint) const
     return -1;
   }
   const glm::vec3 direction = pointQueryDirection();
-  const QueryHit hit = EmbreeClosestHit{ scene_, &geometry_->faces, static_cast<float>(geometry_->faceTolerance()) }(localPoint, direction);
+  std::atomic<std::uint64_t> tieRuleQueries{ 0 };
+  const QueryHit hit = EmbreeClosestHit{ scene_, &geometry_->faces, static_cast<float>(geometry_->faceTolerance()),
+    &tieRuleQueries }(localPoint, direction);
   return hit.hit ? geometry_->faces.crossing(hit.triangle, direction).cellBefore : -1;
 }
 
@@ -355,8 +360,10 @@ void EmbreeBackend::renderTiles(const RenderRequest& request, RenderResult& resu
   context.step = request.step;
   context.earlyTerminationOpacity = request.earlyTerminationOpacity;
   context.shading = request.shading;
+  context.clipPlanes = request.clipPlanes.empty() ? nullptr : &request.clipPlanes;
   context.faceTolerance = geometry_->faceTolerance();
-  const EmbreeClosestHit query{ scene_, &geometry_->faces, static_cast<float>(context.faceTolerance) };
+  std::atomic<std::uint64_t> tieRuleQueries{ 0 };
+  const EmbreeClosestHit query{ scene_, &geometry_->faces, static_cast<float>(context.faceTolerance), &tieRuleQueries };
 
   int threadCount = request.threads > 0 ? request.threads
                                         : static_cast<int>(std::thread::hardware_concurrency());
@@ -402,6 +409,7 @@ void EmbreeBackend::renderTiles(const RenderRequest& request, RenderResult& resu
   {
     c.addTo(result.stats);
   }
+  result.stats.tieRuleQueries = tieRuleQueries.load();
 }
 
 } // namespace sq

@@ -12,6 +12,7 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <vector>
 
 #include <glm/geometric.hpp>
 #include <glm/vec3.hpp>
@@ -63,6 +64,8 @@ struct TraversalContext
   const PiecewiseLinearTransfer* transfer = nullptr;
   /// Used where the kernel is compiled with Shade.
   Shading shading;
+  /// RenderRequest::clipPlanes, or null where there are none (no work per ray then).
+  const std::vector<glm::dvec4>* clipPlanes = nullptr;
   float earlyTerminationOpacity = 0.99f;
   /// MeshGeometry::faceTolerance(): a query hit closer than this is on the face it hit.
   double faceTolerance = 0.0;
@@ -96,13 +99,25 @@ inline bool clipRayToBox(const Ray& ray, const glm::dvec3& lower, const glm::dve
 /// The stretch of the ray inside the mesh's bounding box and before `maxDistance` (the far plane
 /// or opaque geometry); false when there is none.
 inline bool clipRayToMesh(
-  const MeshGeometry& geometry, const Ray& ray, double maxDistance, double& tEnter, double& tExit)
+  const TraversalContext& context, const Ray& ray, double maxDistance, double& tEnter, double& tExit)
 {
+  const MeshGeometry& geometry = *context.geometry;
   if (!clipRayToBox(ray, geometry.boundsLower, geometry.boundsUpper, tEnter, tExit))
   {
     return false;
   }
   tExit = std::min(tExit, maxDistance);
+  // The clipping planes (Shaders/SqRayBox.h, shared with the shaders): none is a null list.
+  if (context.clipPlanes)
+  {
+    for (const glm::dvec4& plane : *context.clipPlanes)
+    {
+      if (!shared::clipToHalfSpace(ray.origin, ray.direction, glm::dvec3(plane), plane.w, tEnter, tExit))
+      {
+        return false;
+      }
+    }
+  }
   return tEnter <= tExit;
 }
 
@@ -525,7 +540,7 @@ SQ_HOT_LOOP inline RayOutcome traceRay(const TraversalContext& context, const Qu
 {
   RayOutcome outcome;
   double tEnter, tExit;
-  if (!clipRayToMesh(*context.geometry, ray, maxDistance, tEnter, tExit))
+  if (!clipRayToMesh(context, ray, maxDistance, tEnter, tExit))
   {
     return outcome;
   }
@@ -614,7 +629,7 @@ SQ_HOT_LOOP inline RayOutcome traceRayExact(const TraversalContext& context, con
   RayOutcome outcome;
   const MeshGeometry& geometry = *context.geometry;
   double tEnter, tExit;
-  if (!clipRayToMesh(geometry, ray, maxDistance, tEnter, tExit))
+  if (!clipRayToMesh(context, ray, maxDistance, tEnter, tExit))
   {
     return outcome;
   }

@@ -1,6 +1,7 @@
 #include "RenderTypes.h"
 
 #include "SqCompositing.h"
+#include "SqShared.h"
 
 #include <algorithm>
 #include <cmath>
@@ -96,6 +97,17 @@ std::string RenderRequest::validate() const
     why << "shading needs sampled integration (exact integration composites whole segments, "
            "not shaded samples)";
   }
+  else if (clipPlanes.size() > SQ_MAX_CLIP_PLANES)
+  {
+    why << clipPlanes.size() << " clipping planes; at most " << SQ_MAX_CLIP_PLANES << " are supported";
+  }
+  else if (std::any_of(clipPlanes.begin(), clipPlanes.end(), [](const glm::dvec4& p) {
+             return !std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z) ||
+               !std::isfinite(p.w) || (p.x == 0.0 && p.y == 0.0 && p.z == 0.0);
+           }))
+  {
+    why << "a clipping plane has a zero or non-finite normal or offset";
+  }
   else if (shading.enabled &&
     !(shading.ambient >= 0.0f && shading.diffuse >= 0.0f && shading.specular >= 0.0f &&
       shading.specularPower >= 0.0f && std::isfinite(shading.specularPower)))
@@ -134,6 +146,7 @@ std::string RenderStats::toJson(const std::string& mapperName) const
        << "  \"samples_total\": " << samplesTotal << ",\n"
        << "  \"cells_crossed\": " << cellsCrossed << ",\n"
        << "  \"lost_rays\": " << lostRays << ",\n"
+       << "  \"tie_rule_queries\": " << tieRuleQueries << ",\n"
        << "  \"nan_pixels\": " << nanPixels << ",\n"
        << "  \"acceleration_structure_bytes\": " << accelerationStructureBytes << ",\n"
        << "  \"bytes_per_cell\": "

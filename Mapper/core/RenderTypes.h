@@ -90,6 +90,10 @@ struct RenderRequest
   std::vector<float> depthNdc;
   /// Also return the number of queries each pixel's ray made.
   bool queryCounts = false;
+  /// Clipping planes, local frame: the half-space dot(xyz, p) + w >= 0 of each is kept (the
+  /// side the normal points to, as VTK's AddClippingPlane); at most SQ_MAX_CLIP_PLANES (6).
+  /// Only the ray's interval changes: the samples stay where they are without planes.
+  std::vector<glm::dvec4> clipPlanes;
   /// Worker threads; 0 uses every hardware thread.
   int threads = 0;
 
@@ -119,6 +123,10 @@ struct RenderStats
   /// Rays on which a query found no face although the ray was inside the mesh (found by
   /// walking from the last cell crossed); every such query is recovered by that walk.
   std::uint64_t lostRays = 0;
+  /// Queries whose first answer, the plain closest face, was an entry face (outside the mesh,
+  /// or a crack) and which were asked again with the tie rule that holds entry faces back: the
+  /// only queries that run the per-candidate filter (Embree) or any-hit shader (Vulkan).
+  std::uint64_t tieRuleQueries = 0;
   std::uint64_t nanPixels = 0; ///< pixels whose computed color was not finite (written as 0)
   std::uint64_t accelerationStructureBytes = 0;
   std::uint64_t renderedCells = 0;

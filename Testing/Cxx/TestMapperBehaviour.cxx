@@ -25,6 +25,7 @@
 #include "vtkFloatArray.h"
 #include "vtkImageData.h"
 #include "vtkPiecewiseFunction.h"
+#include "vtkPlane.h"
 #include "vtkPointData.h"
 #include "vtkPoints.h"
 #include "vtkPolyDataMapper.h"
@@ -738,6 +739,128 @@ TEST(Mapper, ShadeLightsPointDataAndWarnsForCellData)
   EXPECT_NE(std::string(mapper->GetLastWarningMessage()).find("cell data has no gradient"), std::string::npos)
     << mapper->GetLastWarningMessage();
   EXPECT_STREQ(mapper->GetLastErrorMessage(), "");
+}
+
+} // namespace
+
+namespace
+{
+
+// Every vtkVolumeProperty setting the mapper does not honour is named in one warning, and the
+// image is the one without it (the setting is ignored, not half applied); a property that
+// sets none of them gives no warning.
+TEST(Mapper, NamesTheVolumePropertySettingsItDoesNotHonour)
+{
+  vtkNew<vtkSegmentQueryVolumeMapper> mapper;
+  mapper->SetInputData(sqtest::toVtkGrid(sqtest::boxOfHexahedra(4, glm::dvec3(0), glm::dvec3(1)),
+    [](const glm::dvec3& p) { return p.x + p.y; }));
+  sqtest::VolumeScene scene;
+  const double range[2] = { 0.0, 2.0 };
+  scene.setUp(mapper, range, 0.5, 48, 48, 20.0, 10.0);
+  const std::vector<unsigned char> plain = scene.renderPixels();
+  EXPECT_STREQ(mapper->GetLastWarningMessage(), "");
+
+  // A default gradient opacity (1 everywhere) is honoured by definition: no warning.
+  scene.property->GetGradientOpacity();
+  scene.property->Modified();
+  scene.renderPixels();
+  EXPECT_STREQ(mapper->GetLastWarningMessage(), "");
+
+  vtkNew<vtkPiecewiseFunction> gradient;
+  gradient->AddPoint(0.0, 0.0);
+  gradient->AddPoint(1.0, 1.0);
+  scene.property->SetGradientOpacity(gradient);
+  scene.property->SetInterpolationTypeToNearest();
+  const std::vector<unsigned char> ignored = scene.renderPixels();
+  const std::string warning = mapper->GetLastWarningMessage();
+  EXPECT_NE(warning.find("gradient opacity"), std::string::npos) << warning;
+  EXPECT_NE(warning.find("nearest interpolation"), std::string::npos) << warning;
+  EXPECT_EQ(sqtest::compareImages(plain, ignored, 0).maximum, 0);
+
+  scene.property->DisableGradientOpacityOn();
+  scene.property->SetInterpolationTypeToLinear();
+  scene.renderPixels();
+  EXPECT_STREQ(mapper->GetLastWarningMessage(), "");
+}
+
+} // namespace
+
+namespace
+{
+
+// AddClippingPlane on both backends against the analytic answer: a unit cube of constant
+// extinction tau seen head-on through a parallel projection; every ray crosses depth 1, so exact
+// integration gives opacity 1 - exp(-tau) on the kept side of the plane (x >= 0.5: the side the
+// normal points to, as in VTK) and 0 on the other. The volume is also moved (vtkVolume
+// SetPosition) with the plane moved along, which checks the plane's way into the mesh's frame.
+// Tolerance 1e-4 of opacity: float rounding of exp and of the compositing (~1e-7 each); pixels
+// within two pixels of the plane's or the cube's edge are not judged (a pixel there straddles
+// the edge).
+TEST(Mapper, ClippingPlanesCutTheVolumeAsTheAnalyticHalfSpace)
+{
+  const double tau = 0.5;
+  for (int backend : { vtkSegmentQueryVolumeMapper::BACKEND_EMBREE, vtkSegmentQueryVolumeMapper::BACKEND_VULKAN })
+  {
+    for (double shift : { 0.0, 10.0 })
+    {
+      SCOPED_TRACE(std::string(backend == vtkSegmentQueryVolumeMapper::BACKEND_EMBREE ? "embree" : "vulkan") +
+        ", volume moved by " + std::to_string(shift));
+      vtkNew<vtkSegmentQueryVolumeMapper> mapper;
+      mapper->SetBackend(backend);
+      mapper->SetIntegrationToExact();
+      mapper->SetInputData(sqtest::toVtkGrid(
+        sqtest::boxOfHexahedra(4, glm::dvec3(0), glm::dvec3(1)), [](const glm::dvec3&) { return 1.0; }));
+      sqtest::VolumeScene scene;
+      const double range[2] = { 0.0, 2.0 };
+      scene.setUp(mapper, range, 1.0, 64, 64, 0.0, 0.0);
+      vtkNew<vtkPiecewiseFunction> opacity;
+      opacity->AddPoint(0.0, tau);
+      opacity->AddPoint(2.0, tau);
+      scene.property->SetScalarOpacity(opacity);
+      scene.volume->SetPosition(shift, 0.0, 0.0);
+      vtkCamera* camera = scene.renderer->GetActiveCamera();
+      camera->ParallelProjectionOn();
+      scene.renderer->ResetCamera();
+      vtkNew<vtkPlane> plane;
+      plane->SetOrigin(shift + 0.5, 0.0, 0.0);
+      plane->SetNormal(1.0, 0.0, 0.0);
+      mapper->AddClippingPlane(plane);
+      scene.renderPixels();
+      ASSERT_STREQ(mapper->GetLastErrorMessage(), "");
+      vtkImageData* image = mapper->GetLastImage();
+      ASSERT_NE(image, nullptr);
+      int dims[3];
+      image->GetDimensions(dims);
+      vtkDataArray* rgba = image->GetPointData()->GetScalars();
+      const double margin = 2.0 / dims[0]; // two pixels, in the cube's units (the cube fills about half the view)
+      int kept = 0, clipped = 0;
+      for (int y = 0; y < dims[1]; ++y)
+      {
+        for (int x = 0; x < dims[0]; ++x)
+        {
+          double world[4];
+          scene.renderer->SetDisplayPoint(x + 0.5, y + 0.5, 0.5);
+          scene.renderer->DisplayToWorld();
+          scene.renderer->GetWorldPoint(world);
+          const double u = world[0] / world[3] - shift, v = world[1] / world[3];
+          const double alpha = rgba->GetComponent(y * dims[0] + x, 3);
+          const bool insideCube = u > 2 * margin && u < 1 - 2 * margin && v > 2 * margin && v < 1 - 2 * margin;
+          if (insideCube && u > 0.5 + 2 * margin)
+          {
+            EXPECT_NEAR(alpha, 1.0 - std::exp(-tau), 1e-4) << "pixel " << x << ", " << y;
+            ++kept;
+          }
+          else if (u < 0.5 - 2 * margin || !(u > -2 * margin && u < 1 + 2 * margin && v > -2 * margin && v < 1 + 2 * margin))
+          {
+            EXPECT_LT(alpha, 1e-6) << "pixel " << x << ", " << y;
+            ++clipped;
+          }
+        }
+      }
+      EXPECT_GT(kept, 100);
+      EXPECT_GT(clipped, 100);
+    }
+  }
 }
 
 } // namespace

@@ -48,6 +48,7 @@ RenderResult Frame::render(const RenderRequest& request, const Scene& scene, Pip
   key.adaptive = adaptive ? 1 : 0;
   key.exact = exact ? 1 : 0;
   key.shade = request.shading.enabled && !cellData ? 1 : 0;
+  key.clipPlanes = static_cast<int>(request.clipPlanes.size());
   const Pipeline& pipeline = pipelines.pipelineFor(key);
 
   const auto start = std::chrono::steady_clock::now();
@@ -109,6 +110,10 @@ gpu::FrameParams Frame::params(const RenderRequest& request, const Scene& scene)
   }
   params.shading = gpu::vec4(request.shading.ambient, request.shading.diffuse, request.shading.specular,
     request.shading.specularPower);
+  for (std::size_t i = 0; i < request.clipPlanes.size() && i < SQ_MAX_CLIP_PLANES; ++i)
+  {
+    params.clipPlanes[i] = glm::vec4(request.clipPlanes[i]);
+  }
   return params;
 }
 
@@ -201,6 +206,7 @@ RenderResult Frame::readBack(const RenderRequest& request) const
     const glm::uvec4 c = pixelCounts[i].counts;
     stats.rays += c.w & 1u;
     stats.lostRays += (c.w >> 1) & 1u;
+    stats.tieRuleQueries += c.w >> 8;
     stats.queriesTotal += c.x;
     stats.queriesPerRayMax = std::max<std::uint64_t>(stats.queriesPerRayMax, c.x);
     stats.samplesTotal += c.y;

@@ -86,23 +86,25 @@ Pipelines::Pipelines(const Context& context)
 /// sampling, integration and shading.
 const Pipeline& Pipelines::pipelineFor(const PipelineKey& k)
 {
-const int method = k.method, cellData = k.cellData, hasDepth = k.hasDepth, shapes = k.shapes,
-  adaptive = k.adaptive, exact = k.exact, shade = k.shade;
-const std::uint32_t key = method | (cellData << 1) | (hasDepth << 2) | (shapes << 3) | (adaptive << 7) |
-    (exact << 8) | (shade << 9);
+  const int method = k.method, cellData = k.cellData, hasDepth = k.hasDepth, shapes = k.shapes,
+    adaptive = k.adaptive, exact = k.exact, shade = k.shade, clipPlanes = k.clipPlanes;
+  const std::uint32_t key = method | (cellData << 1) | (hasDepth << 2) | (shapes << 3) | (adaptive << 7) |
+    (exact << 8) | (shade << 9) | (clipPlanes << 10);
   auto found = pipelines_.find(key);
   if (found != pipelines_.end())
   {
     return found->second;
   }
-  const std::int32_t values[SQ_SPEC_COUNT] = { method, cellData, hasDepth, shapes, adaptive, exact, shade };
+  const std::int32_t values[SQ_SPEC_COUNT] = { method, cellData, hasDepth, shapes, adaptive, exact, shade,
+    clipPlanes };
   VkSpecializationMapEntry entries[SQ_SPEC_COUNT];
   for (std::uint32_t i = 0; i < SQ_SPEC_COUNT; ++i)
   {
     entries[i] = { i, static_cast<std::uint32_t>(i * sizeof(std::int32_t)), sizeof(std::int32_t) };
   }
   static_assert(SQ_SPEC_METHOD == 0 && SQ_SPEC_CELL_DATA == 1 && SQ_SPEC_DEPTH == 2 &&
-      SQ_SPEC_SHAPES == 3 && SQ_SPEC_SAMPLING == 4 && SQ_SPEC_INTEGRATION == 5 && SQ_SPEC_SHADING == 6,
+      SQ_SPEC_SHAPES == 3 && SQ_SPEC_SAMPLING == 4 && SQ_SPEC_INTEGRATION == 5 && SQ_SPEC_SHADING == 6 &&
+      SQ_SPEC_CLIP_PLANES == 7,
     "specialization constant ids are the indices of `values`");
   VkSpecializationInfo specialization{ SQ_SPEC_COUNT, entries, sizeof(values), values };
   Pipeline p;

@@ -21,6 +21,7 @@ struct PipelineKey
   int adaptive = 0; ///< 1: adaptive sampling
   int exact = 0;    ///< 1: exact integration
   int shade = 0;    ///< 1: gradient shading
+  int clipPlanes = 0; ///< number of clipping planes
 };
 
 struct Pipeline
