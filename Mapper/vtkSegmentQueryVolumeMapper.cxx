@@ -5,6 +5,8 @@
 #include "vtkDataArray.h"
 #include "vtkFloatArray.h"
 #include "vtkImageData.h"
+#include "vtkLight.h"
+#include "vtkLightCollection.h"
 #include "vtkLogger.h"
 #include "vtkMatrix4x4.h"
 #include "vtkObjectFactory.h"
@@ -29,6 +31,7 @@
 #include "vtkSegmentQueryImageDisplay.h"
 
 #include <glm/ext/matrix_transform.hpp>
+#include <glm/gtc/type_ptr.hpp>
 
 #include <algorithm>
 #include <cmath>
@@ -81,6 +84,7 @@ public:
   std::string PropertyWarning; // about the current transfer function, empty when none
   std::string ShadingWarning;  // why Shade is not applied this frame, empty when it is or is off
   std::string LastShadingWarning; // said once until it changes
+  bool SaidPositionalLights = false;
 
   sq::RenderStats Stats;
   std::string LastError;
@@ -251,6 +255,7 @@ private:
   void Camera();
   bool ClippingPlanes();
   void Shading(vtkVolumeProperty* property);
+  std::vector<sq::Light> SceneLights();
   void OpaqueDepth();
 
   vtkSegmentQueryVolumeMapper& Mapper;
@@ -622,11 +627,63 @@ void vtkSegmentQueryVolumeMapper::vtkFrame::Shading(vtkVolumeProperty* property)
       request.shading.diffuse = static_cast<float>(property->GetDiffuse());
       request.shading.specular = static_cast<float>(property->GetSpecular());
       request.shading.specularPower = static_cast<float>(property->GetSpecularPower());
+      request.shading.lights = this->SceneLights();
     }
     if (!in.ShadingWarning.empty() && in.ShadingWarning != in.LastShadingWarning)
       vtkWarningWithObjectMacro(&this->Mapper, << in.ShadingWarning);
   }
   in.LastShadingWarning = in.ShadingWarning;
+}
+
+// The renderer's lights that are on, as VTK's volume mappers take them: a headlight follows
+// each ray back to the viewer; a camera or scene light shines from its (transformed) position
+// towards its focal point, mapped into the mesh's local frame (directions by the inverse of
+// the volume matrix's linear part). Colours are times the intensity. A positional light is
+// taken as a directional one along the same line (said once). None on: ambient light only.
+std::vector<sq::Light> vtkSegmentQueryVolumeMapper::vtkFrame::SceneLights()
+{
+  std::vector<sq::Light> lights;
+  bool positional = false;
+  const glm::dmat3 worldToLocal =
+    glm::inverse(glm::dmat3(vtkSegmentQueryConversion::ToGlm(this->Volume->GetMatrix())));
+  vtkLightCollection* collection = this->Renderer->GetLights();
+  vtkCollectionSimpleIterator it;
+  collection->InitTraversal(it);
+  while (vtkLight* light = collection->GetNextLight(it))
+  {
+    if (!light->GetSwitch() || light->GetIntensity() <= 0.0 || lights.size() == SQ_MAX_LIGHTS)
+      continue;
+    sq::Light l;
+    const double intensity = light->GetIntensity();
+    l.diffuse = glm::vec3(glm::make_vec3(light->GetDiffuseColor()) * intensity);
+    l.specular = glm::vec3(glm::make_vec3(light->GetSpecularColor()) * intensity);
+    l.headlight = light->LightTypeIsHeadlight() != 0;
+    if (!l.headlight)
+    {
+      glm::dvec3 position, focal;
+      light->GetTransformedPosition(&position.x);
+      light->GetTransformedFocalPoint(&focal.x);
+      const glm::dvec3 toLight = worldToLocal * (position - focal);
+      if (!(glm::length(toLight) > 0.0))
+        continue; // no direction: VTK's shading skips it too
+      l.direction = glm::vec3(glm::normalize(toLight));
+      positional = positional || light->GetPositional();
+    }
+    lights.push_back(l);
+  }
+  if (lights.empty())
+  {
+    sq::Light dark; // ambient light only
+    dark.diffuse = dark.specular = glm::vec3(0.0f);
+    lights.push_back(dark);
+  }
+  if (positional && !this->In.SaidPositionalLights)
+  {
+    vtkWarningWithObjectMacro(&this->Mapper, << "positional lights are shaded as directional lights "
+                                                "from their position towards their focal point");
+  }
+  this->In.SaidPositionalLights = this->In.SaidPositionalLights || positional;
+  return lights;
 }
 
 // Opaque geometry: the depth buffer, read only when something was rendered before the volume.

@@ -14,8 +14,10 @@
  * It reads the vtkVolumeProperty's color and scalar-opacity transfer functions and its
  * ScalarOpacityUnitDistance (opacity / unit distance is the attenuation per unit length, as in
  * vtkUnstructuredGridVolumeRayCastMapper), point or cell scalars chosen as for any
- * vtkAbstractVolumeMapper (ScalarMode, SelectScalarArray), and opaque geometry in the scene
- * through the depth buffer. The face structure is rebuilt only when the content of the grid's
+ * vtkAbstractVolumeMapper (ScalarMode, SelectScalarArray), opaque geometry in the scene
+ * through the depth buffer, the clipping planes (AddClippingPlane, up to 6) and, with the
+ * property's Shade, the renderer's lights (up to 8). Property settings it does not honour
+ * (gradient opacity, nearest interpolation, a 2D transfer function) are named in a warning. The face structure is rebuilt only when the content of the grid's
  * points or cells changes (a fingerprint of the arrays, not their identity or MTime); new
  * scalars or transfer functions alone do not rebuild it.
  *

@@ -36,15 +36,25 @@ SQ_FUNCTION float opacityOfDepth(float depth)
   return 1.0f - exp(-depth);
 }
 
-/// Gradient shading (Shading of RenderTypes.h): a white headlight, two-sided, k = (ambient,
-/// diffuse, specular, specular power); `normal` is the unit gradient, or zero where the gradient
-/// is zero or not finite (ambient light only).
-SQ_FUNCTION vec3 shadeColor(vec3 c, vec3 normal, vec3 viewDirection, vec4 k)
+/// Gradient shading (Shading of RenderTypes.h), k = (ambient, diffuse, specular, specular
+/// power): the lit colour of a sample of colour c is ambientLight + the sum of lightTerm over
+/// the lights, clamped to [0, 1]. Where the gradient is zero or not finite, ambient light only.
+SQ_FUNCTION vec3 ambientLight(vec3 c, vec4 k)
 {
-  if (!(dot(normal, normal) > 0.0f))
-    return clamp(k.x * c, 0.0f, 1.0f);
-  const float facing = abs(dot(normal, viewDirection));
-  return clamp(c * (k.x + k.y * facing) + vec3(k.z * pow(facing, k.w)), 0.0f, 1.0f);
+  return k.x * c;
+}
+
+/// One light's part, two-sided as VTK's volume shading (the gradient's sign is no side of a
+/// surface): diffuse k.y |n . L| times the light's diffuse colour times c, and specular
+/// k.z |n . H|^k.w times its specular colour (Blinn-Phong), with n the unit gradient, L the
+/// unit direction to the light, V the unit direction to the viewer and H the half vector of L
+/// and V. A headlight has L = V, so |n . H| = |n . V|.
+SQ_FUNCTION vec3 lightTerm(vec3 c, vec3 normal, vec3 toViewer, vec3 toLight, vec3 diffuse, vec3 specular, vec4 k)
+{
+  const vec3 halfway = toLight + toViewer;
+  const float span = length(halfway);
+  const float facing = span > 0.0f ? abs(dot(normal, halfway)) / span : 0.0f;
+  return k.y * abs(dot(normal, toLight)) * diffuse * c + k.z * pow(facing, k.w) * specular;
 }
 
 /// Front-to-back compositing: a sample of colour rgb and opacity alpha behind the premultiplied

@@ -52,6 +52,7 @@ using uint = std::uint32_t;
 #define SQ_SPEC_COUNT 8
 
 #define SQ_MAX_CLIP_PLANES 6    // as VTK's mappers (vtkOpenGLPolyDataMapper, the GPU ray cast)
+#define SQ_MAX_LIGHTS 8         // as OpenGL's fixed-function lights, which VTK's light kit fits
 
 #define SQ_PREINTEGRATION_SIZE 256 // PreIntegrationTable::Size
 
@@ -125,6 +126,11 @@ struct FrameParams
   vec4 shading;             // ambient, diffuse, specular, specular power (Shading of RenderTypes.h)
   // The clipping planes (RenderRequest::clipPlanes), local frame: xyz . p + w >= 0 is kept.
   vec4 clipPlanes[SQ_MAX_CLIP_PLANES];
+  // Shading's lights (Shading::lights of RenderTypes.h; a white headlight where it has none).
+  vec4 lightDirections[SQ_MAX_LIGHTS]; // xyz: unit, towards the light, local frame; w 1: headlight
+  vec4 lightDiffuse[SQ_MAX_LIGHTS];    // rgb: colour times intensity
+  vec4 lightSpecular[SQ_MAX_LIGHTS];
+  uvec4 lightCount;                    // x: the lights in use
 };
 
 #ifdef __cplusplus
@@ -132,11 +138,12 @@ static_assert(sizeof(TriangleRecord) == 32, "std430 layout of TriangleRecord");
 static_assert(sizeof(FaceRecord) == 16, "std430 layout of FaceRecord");
 static_assert(sizeof(PixelCounts) == 16, "std430 layout of PixelCounts");
 static_assert(sizeof(TransferKnot) == 32, "std430 layout of TransferKnot");
-static_assert(sizeof(FrameParams) == 64 + 22 * 16, "std140 layout of FrameParams");
+static_assert(sizeof(FrameParams) == 64 + 47 * 16, "std140 layout of FrameParams");
 // std140 packs the eight scalars after pointQueryDirection into two 16-byte slots.
 static_assert(offsetof(FrameParams, tableScalarMin) == 112 && offsetof(FrameParams, height) == 140 &&
     offsetof(FrameParams, nearCorner) == 144 && offsetof(FrameParams, transferScalarMin) == 288 &&
-    offsetof(FrameParams, shading) == 304 && offsetof(FrameParams, clipPlanes) == 320,
+    offsetof(FrameParams, shading) == 304 && offsetof(FrameParams, clipPlanes) == 320 &&
+    offsetof(FrameParams, lightDirections) == 416 && offsetof(FrameParams, lightCount) == 800,
   "std140 offsets of FrameParams");
 } // namespace sq::gpu
 #endif

@@ -107,8 +107,17 @@ vec3 sampleGradientAt()
 // Shading::apply// Shading::apply of RenderTypes.h, in float.
 vec3 shadeSample(vec3 c, vec3 gradient, vec3 viewDirection)
 {
+  vec3 lit = ambientLight(c, frame.shading);
   const float len = length(gradient);
-  return shadeColor(c, len > 0.0 && !isinf(len) ? gradient / len : vec3(0.0), viewDirection, frame.shading);
+  if (!(len > 0.0) || isinf(len))
+    return clamp(lit, 0.0, 1.0);
+  const vec3 normal = gradient / len, toViewer = -viewDirection;
+  for (uint i = 0u; i < frame.lightCount.x; ++i)
+  {
+    const vec3 toLight = frame.lightDirections[i].w != 0.0 ? toViewer : frame.lightDirections[i].xyz;
+    lit += lightTerm(c, normal, toViewer, toLight, frame.lightDiffuse[i].rgb, frame.lightSpecular[i].rgb, frame.shading);
+  }
+  return clamp(lit, 0.0, 1.0);
 }
 
 // ---- walking from cell to cell, to check a query that says "outside" (RayTraversal.h) ----

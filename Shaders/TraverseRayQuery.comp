@@ -12,7 +12,8 @@ layout(local_size_x = SQ_WORKGROUP_SIZE, local_size_y = SQ_WORKGROUP_SIZE) in;
 // The closest face, with the tie rule of the Embree backend (EmbreeBackend.cxx,
 // EmbreeClosestHit): first an opaque query (the hardware's closest hit, no candidate comes to
 // the shader); from inside a cell that is the cell's exit face and the query is done. Only an
-// entry face (an answer "outside the mesh") is checked again with the tie rule, where every
+// entry face (an answer "outside the mesh") is checked again with the tie rule (up to the face
+// tolerance beyond the entry face), where every
 // candidate comes here: exit faces are committed at once, entry faces are held back and win
 // only when closer than the nearest exit face by more than the face tolerance.
 QueryHit closestFace(vec3 origin, vec3 direction)
@@ -28,8 +29,11 @@ QueryHit closestFace(vec3 origin, vec3 direction)
     rayQueryGetIntersectionPrimitiveIndexEXT(query, true));
   if (crossing(closest.triangle, direction).x >= 0)
     return closest;
+  // The tie-rule query reaches only the tolerance beyond the entry face: a farther exit face
+  // loses to it anyway.
   ++tieRuleQueries;
-  rayQueryInitializeEXT(query, faceStructure, gl_RayFlagsNoOpaqueEXT, 0xFF, origin, 0.0, direction, 3.0e38);
+  rayQueryInitializeEXT(query, faceStructure, gl_RayFlagsNoOpaqueEXT, 0xFF, origin, 0.0, direction,
+    closest.distance + frame.faceTolerance);
   bool entryHit = false;
   float entryDistance = 0.0;
   uint entryTriangle = 0u;

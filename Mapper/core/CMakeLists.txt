@@ -46,8 +46,14 @@ if(SQ_ENABLE_VULKAN)
       VERBATIM)
     list(APPEND sq_shader_headers "${header}")
   endforeach()
-  target_sources(sq_core PRIVATE VulkanBackend.cxx vulkan/VulkanContext.cxx vulkan/VulkanPipelines.cxx
-    vulkan/VulkanScene.cxx vulkan/VulkanFrame.cxx ${sq_shader_headers})
+  set(sq_vulkan_sources VulkanBackend.cxx vulkan/VulkanContext.cxx vulkan/VulkanPipelines.cxx
+    vulkan/VulkanScene.cxx vulkan/VulkanFrame.cxx)
+  target_sources(sq_core PRIVATE ${sq_vulkan_sources} ${sq_shader_headers})
+  if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
+    # The Vulkan idiom `VkXxxCreateInfo info{ VK_STRUCTURE_TYPE_XXX }` names the sType and lets
+    # the language zero the other members; -Wextra would warn about each of them.
+    set_source_files_properties(${sq_vulkan_sources} PROPERTIES COMPILE_OPTIONS -Wno-missing-field-initializers)
+  endif()
   target_include_directories(sq_core PRIVATE "${sq_shader_out}" "${sq_shader_dir}" "${CMAKE_CURRENT_SOURCE_DIR}/vulkan")
   target_compile_definitions(sq_core PUBLIC SQ_HAVE_VULKAN)
   target_link_libraries(sq_core PUBLIC Vulkan::Vulkan)

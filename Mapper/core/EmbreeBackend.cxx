@@ -88,13 +88,15 @@ struct EmbreeClosestHit
     // First the plain closest hit. From inside a cell it is normally that cell's exit face,
     // and the query is done; only an entry face (an answer "outside the mesh") is checked
     // again with the filter that holds entry faces back, so the tie rule costs a second query
-    // only where the ray is outside the mesh or at a crack.
-    QueryHit hit = trace(origin, direction, nullptr);
+    // only where the ray is outside the mesh or at a crack. That query reaches only the tie
+    // tolerance beyond the entry face: the entry face is the closest face, so an exit face
+    // farther than that loses to it anyway.
+    QueryHit hit = trace(origin, direction, nullptr, std::numeric_limits<float>::infinity());
     if (hit.hit && faces->crossing(hit.triangle, direction).cellBefore < 0)
     {
       tieRuleQueries->fetch_add(1, std::memory_order_relaxed);
       ClosestHitContext filtered;
-      const QueryHit exit = trace(origin, direction, &filtered);
+      const QueryHit exit = trace(origin, direction, &filtered, hit.distance + tieTolerance);
       if (exit.hit && !(filtered.entryHit && filtered.entryDistance < exit.distance - tieTolerance))
       {
         hit = exit;
@@ -103,7 +105,8 @@ struct EmbreeClosestHit
     return hit;
   }
 
-  QueryHit trace(const glm::dvec3& origin, const glm::vec3& direction, ClosestHitContext* filtered) const
+  QueryHit trace(
+    const glm::dvec3& origin, const glm::vec3& direction, ClosestHitContext* filtered, float reach) const
   {
     ClosestHitContext plain;
     ClosestHitContext& context = filtered ? *filtered : plain;
@@ -118,7 +121,7 @@ struct EmbreeClosestHit
     rayHit.ray.dir_y = direction.y;
     rayHit.ray.dir_z = direction.z;
     rayHit.ray.tnear = 0.0f;
-    rayHit.ray.tfar = std::numeric_limits<float>::infinity();
+    rayHit.ray.tfar = reach;
     rayHit.ray.time = 0.0f;
     rayHit.ray.mask = 0xFFFFFFFFu;
     rayHit.ray.id = 0;

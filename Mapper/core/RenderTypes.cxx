@@ -67,8 +67,24 @@ glm::vec3 Shading::apply(const glm::vec3& color, const glm::dvec3& gradient, con
   // The unit gradient in double (a tiny or huge gradient normalizes), the light in
   // Shaders/SqCompositing.h, shared with the shaders.
   const double length = glm::length(gradient);
-  const glm::vec3 normal = length > 0.0 && std::isfinite(length) ? glm::vec3(gradient / length) : glm::vec3(0.0f);
-  return shared::shadeColor(color, normal, viewDirection, glm::vec4(ambient, diffuse, specular, specularPower));
+  const glm::vec4 k(ambient, diffuse, specular, specularPower);
+  glm::vec3 lit = shared::ambientLight(color, k);
+  if (!(length > 0.0) || !std::isfinite(length))
+  {
+    return glm::clamp(lit, 0.0f, 1.0f);
+  }
+  const glm::vec3 normal(gradient / length);
+  const glm::vec3 toViewer = -viewDirection;
+  if (lights.empty())
+  {
+    lit += shared::lightTerm(color, normal, toViewer, toViewer, glm::vec3(1.0f), glm::vec3(1.0f), k);
+  }
+  for (const Light& light : lights)
+  {
+    lit += shared::lightTerm(color, normal, toViewer, light.headlight ? toViewer : light.direction,
+      light.diffuse, light.specular, k);
+  }
+  return glm::clamp(lit, 0.0f, 1.0f);
 }
 
 std::string RenderRequest::validate() const
@@ -100,6 +116,18 @@ std::string RenderRequest::validate() const
   else if (clipPlanes.size() > SQ_MAX_CLIP_PLANES)
   {
     why << clipPlanes.size() << " clipping planes; at most " << SQ_MAX_CLIP_PLANES << " are supported";
+  }
+  else if (shading.enabled && shading.lights.size() > SQ_MAX_LIGHTS)
+  {
+    why << shading.lights.size() << " lights; at most " << SQ_MAX_LIGHTS << " are supported";
+  }
+  else if (shading.enabled && std::any_of(shading.lights.begin(), shading.lights.end(), [](const Light& l) {
+             const float sum = l.direction.x + l.direction.y + l.direction.z + l.diffuse.r + l.diffuse.g +
+               l.diffuse.b + l.specular.r + l.specular.g + l.specular.b;
+             return !std::isfinite(sum) || (!l.headlight && !(glm::length(l.direction) > 0.5f));
+           }))
+  {
+    why << "a light has a non-finite colour or direction, or no direction";
   }
   else if (std::any_of(clipPlanes.begin(), clipPlanes.end(), [](const glm::dvec4& p) {
              return !std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z) ||

@@ -56,11 +56,24 @@ const char* integrationName(Integration integration);
 bool parseSampling(const std::string& text, Sampling& sampling);
 bool parseIntegration(const std::string& text, Integration& integration);
 
-/// Gradient shading of the samples (vtkVolumeProperty's Shade with its ambient, diffuse,
-/// specular and specular power), lit by a white headlight (VTK's default light): with n the
-/// unit gradient and v the direction to the eye, a sample of colour c becomes
-/// c (ambient + diffuse |n.v|) + specular |n.v|^power, clamped to [0, 1] (two-sided, as VTK's
-/// volume shading). Where the gradient vanishes only the ambient term remains. Point data only.
+/// A light of the scene (VTK's vtkLight): a headlight sits at the camera, so its direction is
+/// each ray's own way back to the viewer; any other light shines from `direction` (unit,
+/// towards the light, mesh's local frame) onto every sample alike.
+struct Light
+{
+  bool headlight = true;
+  glm::vec3 direction{ 0.0f, 0.0f, 1.0f };
+  glm::vec3 diffuse{ 1.0f };  ///< colour times intensity
+  glm::vec3 specular{ 1.0f }; ///< colour times intensity
+};
+
+/// Gradient shading (vtkVolumeProperty's Shade with its ambient, diffuse, specular and
+/// specular power): with n the unit gradient, v the direction to the viewer and for each light
+/// l the direction to it and h the half vector of l and v, a sample of colour c becomes
+/// ambient c + sum over the lights of (diffuse |n.l| D_l c + specular |n.h|^power S_l), clamped to
+/// [0, 1] (two-sided, as VTK's volume shading; D_l, S_l the light's diffuse and specular
+/// colours; Shaders/SqCompositing.h). Where the gradient vanishes only the ambient term remains.
+/// No lights: one white headlight (VTK's default light). Point data only.
 struct Shading
 {
   bool enabled = false;
@@ -68,6 +81,7 @@ struct Shading
   float diffuse = 0.7f;
   float specular = 0.2f;
   float specularPower = 10.0f;
+  std::vector<Light> lights; ///< at most SQ_MAX_LIGHTS (8); empty: a white headlight
 
   glm::vec3 apply(const glm::vec3& color, const glm::dvec3& gradient, const glm::vec3& viewDirection) const;
 };

@@ -127,6 +127,61 @@ TEST(Shading, HeadlightOnALinearFieldMatchesTheClosedForm)
       }
 }
 
+// Two directional lights (not headlights) on the field z, whose unit gradient is n = (0, 0, 1)
+// everywhere: light i shines from L_i with diffuse colour D_i and specular colour S_i, and with
+// V the direction to the viewer and H_i the half vector of L_i and V, a sample of colour c
+// becomes a c + sum_i (d |n.L_i| D_i c + s |n.H_i|^p S_i): per channel k affine in c, so the
+// shaded image is (a + d sum_i |n.L_i| D_ik) times the unshaded premultiplied colour plus
+// s sum_i |n.H_i|^p S_ik times its alpha (coefficients chosen so that nothing clamps; float
+// rounding, 1e-5, as above).
+TEST(Shading, TwoDirectionalLightsOnALinearFieldMatchTheClosedForm)
+{
+  for (sq::BackendKind kind : sqtest::backendsHere())
+    for (bool tetrahedra : { true, false })
+    {
+      SCOPED_TRACE(std::string(sq::backendKindName(kind)) + (tetrahedra ? " tetrahedra" : " hexahedra"));
+      const double degrees = 30.0;
+      ShadingScene scene(kind, tetrahedra, degrees, sq::ScalarCentering::Point);
+      const sq::RenderResult plain = scene.backend->render(scene.request);
+      sq::Shading& shading = scene.request.shading;
+      shading.enabled = true;
+      shading.ambient = 0.2f;
+      shading.diffuse = 0.4f;
+      shading.specular = 0.2f;
+      shading.specularPower = 6.0f;
+      sq::Light key, fill;
+      key.headlight = fill.headlight = false;
+      key.direction = glm::normalize(glm::vec3(1.0f, 0.0f, 1.0f));
+      key.diffuse = glm::vec3(1.0f, 0.2f, 0.2f);
+      key.specular = glm::vec3(0.5f);
+      fill.direction = glm::normalize(glm::vec3(0.0f, 0.6f, 0.8f));
+      fill.diffuse = glm::vec3(0.1f, 0.3f, 1.0f);
+      fill.specular = glm::vec3(0.2f, 0.2f, 0.0f);
+      shading.lights = { key, fill };
+      const sq::RenderResult shaded = scene.backend->render(scene.request);
+      const double angle = degrees * M_PI / 180.0;
+      const glm::dvec3 n(0, 0, 1), toViewer(std::sin(angle), 0.0, std::cos(angle));
+      glm::dvec3 scale(shading.ambient), highlight(0.0);
+      for (const sq::Light& light : shading.lights)
+      {
+        const glm::dvec3 l(light.direction), h = glm::normalize(l + toViewer);
+        scale += double(shading.diffuse) * std::abs(glm::dot(n, l)) * glm::dvec3(light.diffuse);
+        highlight += double(shading.specular) * std::pow(std::abs(glm::dot(n, h)), double(shading.specularPower)) *
+          glm::dvec3(light.specular);
+      }
+      int covered = 0;
+      for (std::size_t i = 0; i < plain.rgba.size(); ++i)
+      {
+        const glm::vec4 p = plain.rgba[i], s = shaded.rgba[i];
+        ASSERT_NEAR(s.a, p.a, 1e-6);
+        for (int k = 0; k < 3; ++k)
+          ASSERT_NEAR(s[k], scale[k] * p[k] + highlight[k] * p.a, 1e-5) << "pixel " << i << " channel " << k;
+        covered += p.a > 0.1f ? 1 : 0;
+      }
+      EXPECT_GT(covered, 100);
+    }
+}
+
 TEST(Shading, IsRefusedWithCellDataAndWithExactIntegration)
 {
   ShadingScene scene(sq::BackendKind::Embree, true, 0.0, sq::ScalarCentering::Cell);

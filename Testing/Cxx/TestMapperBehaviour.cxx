@@ -1,6 +1,7 @@
 // vtkSegmentQueryVolumeMapper in real VTK pipelines and render windows: traversal methods on
 // every bundled mesh, agreement with VTK's own ray cast mapper, what is rebuilt when, errors.
 #include <gtest/gtest.h>
+#include <glm/gtc/type_ptr.hpp>
 
 #include "SceneSetup.h"
 #include "VtkTestScenes.h"
@@ -24,6 +25,7 @@
 #include "vtkDataArray.h"
 #include "vtkFloatArray.h"
 #include "vtkImageData.h"
+#include "vtkLight.h"
 #include "vtkPiecewiseFunction.h"
 #include "vtkPlane.h"
 #include "vtkPointData.h"
@@ -860,6 +862,89 @@ TEST(Mapper, ClippingPlanesCutTheVolumeAsTheAnalyticHalfSpace)
       EXPECT_GT(kept, 100);
       EXPECT_GT(clipped, 100);
     }
+  }
+}
+
+} // namespace
+
+namespace
+{
+
+// The renderer's lights shade the volume (not one fixed headlight): two scene lights on the
+// field z of a unit cube (unit gradient n = (0, 0, 1)), a parallel projection (V, the direction
+// to the viewer, the same for every ray). Per channel k the shaded float image is
+// (a + d sum_i |n.L_i| D_ik) times the unshaded one plus s sum_i |n.H_i|^p S_ik times its alpha
+// (Testing/Core/TestShading.cxx derives it; D, S the lights' colours times their intensities);
+// tolerance 1e-5, float rounding over the samples. A switched-off light adds nothing.
+TEST(Mapper, SceneLightsShadeTheVolumeAsTheClosedForm)
+{
+  for (int backend : { vtkSegmentQueryVolumeMapper::BACKEND_EMBREE, vtkSegmentQueryVolumeMapper::BACKEND_VULKAN })
+  {
+    SCOPED_TRACE(backend == vtkSegmentQueryVolumeMapper::BACKEND_EMBREE ? "embree" : "vulkan");
+    vtkNew<vtkSegmentQueryVolumeMapper> mapper;
+    mapper->SetBackend(backend);
+    mapper->SetInputData(sqtest::toVtkGrid(
+      sqtest::boxOfHexahedra(4, glm::dvec3(0), glm::dvec3(1)), [](const glm::dvec3& p) { return p.z; }));
+    sqtest::VolumeScene scene;
+    const double range[2] = { 0.0, 1.0 };
+    scene.setUp(mapper, range, 0.5, 48, 48, 0.0, 30.0);
+    vtkCamera* camera = scene.renderer->GetActiveCamera();
+    camera->ParallelProjectionOn();
+    scene.renderer->ResetCamera();
+    scene.renderer->AutomaticLightCreationOff();
+    scene.renderer->RemoveAllLights();
+    const double directions[2][3] = { { 1.0, 0.0, 1.0 }, { 0.0, 0.6, 0.8 } };
+    const double colors[2][3] = { { 1.0, 0.3, 0.2 }, { 0.2, 0.4, 1.0 } };
+    const double intensities[2] = { 0.8, 0.5 };
+    for (int i = 0; i < 3; ++i)
+    {
+      vtkNew<vtkLight> light;
+      light->SetLightTypeToSceneLight();
+      light->SetFocalPoint(0.0, 0.0, 0.0);
+      light->SetPosition(directions[i % 2]);
+      light->SetColor(colors[i % 2][0], colors[i % 2][1], colors[i % 2][2]);
+      light->SetIntensity(intensities[i % 2]);
+      light->SetSwitch(i < 2); // the third is off
+      scene.renderer->AddLight(light);
+    }
+    auto floatImage = [&]() {
+      scene.renderPixels();
+      vtkDataArray* rgba = mapper->GetLastImage()->GetPointData()->GetScalars();
+      std::vector<glm::vec4> image(rgba->GetNumberOfTuples());
+      for (vtkIdType i = 0; i < rgba->GetNumberOfTuples(); ++i)
+        for (int k = 0; k < 4; ++k)
+          image[i][k] = static_cast<float>(rgba->GetComponent(i, k));
+      return image;
+    };
+    const std::vector<glm::vec4> plain = floatImage();
+    scene.property->ShadeOn();
+    scene.property->SetAmbient(0.2);
+    scene.property->SetDiffuse(0.4);
+    scene.property->SetSpecular(0.2);
+    scene.property->SetSpecularPower(6.0);
+    const std::vector<glm::vec4> shaded = floatImage();
+    ASSERT_STREQ(mapper->GetLastErrorMessage(), "");
+    ASSERT_TRUE(mapper->GetLastRenderStatistics().shaded);
+    const glm::dvec3 n(0, 0, 1), toViewer = -glm::normalize(glm::make_vec3(camera->GetDirectionOfProjection()));
+    glm::dvec3 scale(0.2), highlight(0.0);
+    for (int i = 0; i < 2; ++i)
+    {
+      const glm::dvec3 l = glm::normalize(glm::make_vec3(directions[i])), h = glm::normalize(l + toViewer);
+      const glm::dvec3 color = glm::make_vec3(colors[i]) * intensities[i];
+      scale += 0.4 * std::abs(glm::dot(n, l)) * color;
+      highlight += 0.2 * std::pow(std::abs(glm::dot(n, h)), 6.0) * color;
+    }
+    ASSERT_EQ(plain.size(), shaded.size());
+    int covered = 0;
+    for (std::size_t i = 0; i < plain.size(); ++i)
+    {
+      ASSERT_NEAR(shaded[i].a, plain[i].a, 1e-6);
+      for (int k = 0; k < 3; ++k)
+        ASSERT_NEAR(shaded[i][k], scale[k] * plain[i][k] + highlight[k] * plain[i].a, 1e-5)
+          << "pixel " << i << " channel " << k;
+      covered += plain[i].a > 0.1f ? 1 : 0;
+    }
+    EXPECT_GT(covered, 100);
   }
 }
 

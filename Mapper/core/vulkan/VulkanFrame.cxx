@@ -110,6 +110,14 @@ gpu::FrameParams Frame::params(const RenderRequest& request, const Scene& scene)
   }
   params.shading = gpu::vec4(request.shading.ambient, request.shading.diffuse, request.shading.specular,
     request.shading.specularPower);
+  const std::vector<Light> lights = request.shading.lights.empty() ? std::vector<Light>(1) : request.shading.lights;
+  params.lightCount = gpu::uvec4(static_cast<gpu::uint>(std::min<std::size_t>(lights.size(), SQ_MAX_LIGHTS)), 0u, 0u, 0u);
+  for (gpu::uint i = 0; i < params.lightCount.x; ++i)
+  {
+    params.lightDirections[i] = glm::vec4(lights[i].direction, lights[i].headlight ? 1.0f : 0.0f);
+    params.lightDiffuse[i] = glm::vec4(lights[i].diffuse, 0.0f);
+    params.lightSpecular[i] = glm::vec4(lights[i].specular, 0.0f);
+  }
   for (std::size_t i = 0; i < request.clipPlanes.size() && i < SQ_MAX_CLIP_PLANES; ++i)
   {
     params.clipPlanes[i] = glm::vec4(request.clipPlanes[i]);
