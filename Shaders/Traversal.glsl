@@ -22,7 +22,6 @@ uint tieRuleQueries = 0u;
 #include "SqCompositing.h"
 #include "SqPreIntegration.h"
 
-const int ShapeTet = SQ_SHAPE_TETRAHEDRON, ShapeHex = SQ_SHAPE_HEXAHEDRON, ShapeWedge = SQ_SHAPE_WEDGE;
 
 // ---- the sampler of one cell (CellSampler.h) ----
 
@@ -42,7 +41,7 @@ void prepareCell(int cell)
     return;
   }
   const uvec4 c = cells[cell];
-  sampleShape = (Shapes == 1) ? ShapeTet : int(c.y & 0xFFu);
+  sampleShape = (Shapes == 1) ? SQ_SHAPE_TETRAHEDRON : int(c.y & 0xFFu);
   const int n = vertexCount(sampleShape);
   sampleLow = 1e38;
   sampleHigh = -1e38;
@@ -56,22 +55,12 @@ void prepareCell(int cell)
     sampleHigh = max(sampleHigh, sampleValues[i]);
     sampleFinite = sampleFinite && !isnan(sampleValues[i]) && !isinf(sampleValues[i]);
   }
-  if (sampleShape == ShapeTet)
+  if (sampleShape == SQ_SHAPE_TETRAHEDRON)
     sampleGradient = tetrahedronGradient(sampleVertices, sampleValues);
   else
   {
     samplePcoords = parametricCenter(sampleShape);
   }
-}
-
-// Newton's iteration (SqInterpolation.h), warm-started from the previous sample. Float
-// precision: updates under 1e-5 parametric units (the float counterpart of the CPU's 1e-10 in
-// double), singular below 1e-7 of the columns' lengths, at most 12 iterations.
-vec3 parametricCoordinates(vec3 p)
-{
-  int iterations;
-  bool converged;
-  return invertCellMap(sampleShape, sampleVertices, p, samplePcoords, 1e-5, 1e-7, 12, iterations, converged);
 }
 
 float sampleValue(vec3 p)
@@ -80,17 +69,15 @@ float sampleValue(vec3 p)
     return sampleConstant;
   if (!sampleFinite)
     return uintBitsToFloat(0x7fc00000u); // NaN: a non-finite vertex value, skipped
-  float v;
-  if (sampleShape == ShapeTet)
-  {
-    v = sampleValues[0] + dot(sampleGradient, p - sampleVertices[0]);
-  }
-  else
-  {
-    samplePcoords = parametricCoordinates(p);
-    v = interpolate(sampleShape, sampleValues, samplePcoords);
-  }
-  return clamp(v, sampleLow, sampleHigh);
+  if (sampleShape == SQ_SHAPE_TETRAHEDRON)
+    return clamp(sampleValues[0] + dot(sampleGradient, p - sampleVertices[0]), sampleLow, sampleHigh);
+  // Newton's iteration (SqInterpolation.h), warm-started from the previous sample. Float
+  // precision: updates under 1e-5 parametric units (the float counterpart of the CPU's 1e-10 in
+  // double), singular below 1e-7 of the columns' lengths, at most 12 iterations.
+  int iterations;
+  bool converged;
+  samplePcoords = invertCellMap(sampleShape, sampleVertices, p, samplePcoords, 1e-5, 1e-7, 12, iterations, converged);
+  return clamp(interpolate(sampleShape, sampleValues, samplePcoords), sampleLow, sampleHigh);
 }
 
 // The interpolant's gradient at the last sampleValue point (CellSampler::gradient): constant in
@@ -99,7 +86,7 @@ vec3 sampleGradientAt()
 {
   if (CellData != 0)
     return vec3(0.0);
-  if (sampleShape == ShapeTet)
+  if (sampleShape == SQ_SHAPE_TETRAHEDRON)
     return sampleGradient;
   return interpolantGradient(sampleShape, sampleVertices, sampleValues, samplePcoords);
 }
@@ -112,11 +99,9 @@ vec3 shadeSample(vec3 c, vec3 gradient, vec3 viewDirection)
   if (!(len > 0.0) || isinf(len))
     return clamp(lit, 0.0, 1.0);
   const vec3 normal = gradient / len, toViewer = -viewDirection;
-  for (uint i = 0u; i < frame.lightCount.x; ++i)
-  {
-    const vec3 toLight = frame.lightDirections[i].w != 0.0 ? toViewer : frame.lightDirections[i].xyz;
-    lit += lightTerm(c, normal, toViewer, toLight, frame.lightDiffuse[i].rgb, frame.lightSpecular[i].rgb, frame.shading);
-  }
+  for (uint i = 0u; i < frame.lightCount.x; ++i) // a headlight (w != 0) shines from the viewer
+    lit += lightTerm(c, normal, toViewer, frame.lightDirections[i].w != 0.0 ? toViewer : frame.lightDirections[i].xyz,
+      frame.lightDiffuse[i].rgb, frame.lightSpecular[i].rgb, frame.shading);
   return clamp(lit, 0.0, 1.0);
 }
 
@@ -394,7 +379,7 @@ vec4 traceExact(vec3 origin, vec3 direction, float tEnter, float tExit, inout uv
       const float v0 = sampleValue(origin + from * direction);
       const float v1 = sampleValue(origin + to * direction);
       int pieces = 1;
-      if (CellData == 0 && Shapes != 1 && sampleShape != ShapeTet)
+      if (CellData == 0 && Shapes != 1 && sampleShape != SQ_SHAPE_TETRAHEDRON)
         pieces = curvedSegmentPieces(v0, sampleValue(origin + 0.5 * (from + to) * direction), v1, frame.curvedSegmentTolerance);
       if (!isnan(v0) && !isinf(v0) && !isnan(v1) && !isinf(v1))
       {
