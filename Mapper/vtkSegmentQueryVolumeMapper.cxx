@@ -252,6 +252,7 @@ private:
   vtkUnstructuredGrid* NativeGrid(vtkUnstructuredGrid* input);
   void EnsureBackend();
   bool ImageSize();
+  glm::dmat4 LocalToWorld() const;
   void Camera();
   bool ClippingPlanes();
   void Shading(vtkVolumeProperty* property);
@@ -566,15 +567,20 @@ bool vtkSegmentQueryVolumeMapper::vtkFrame::ImageSize()
 }
 
 // The camera: data (local frame) -> world -> normalized device coordinates.
+// The mesh's local frame (points relative to its origin) -> data -> world (the volume's matrix):
+// the camera, the clipping planes and the lights go through it.
+glm::dmat4 vtkSegmentQueryVolumeMapper::vtkFrame::LocalToWorld() const
+{
+  return vtkSegmentQueryConversion::ToGlm(this->Volume->GetMatrix()) *
+    glm::translate(glm::dmat4(1.0), this->In.Geometry->mesh.origin);
+}
+
 void vtkSegmentQueryVolumeMapper::vtkFrame::Camera()
 {
   vtkCamera* camera = this->Renderer->GetActiveCamera();
   const glm::dmat4 worldToNdc = vtkSegmentQueryConversion::ToGlm(
     camera->GetCompositeProjectionTransformMatrix(this->Renderer->GetTiledAspectRatio(), -1.0, 1.0));
-  const glm::dmat4 dataToWorld = vtkSegmentQueryConversion::ToGlm(this->Volume->GetMatrix());
-  const glm::dmat4 localToData = glm::translate(glm::dmat4(1.0), this->In.Geometry->mesh.origin);
-  this->Frame.camera =
-    sq::Camera::fromLocalToNdc(worldToNdc * dataToWorld * localToData, this->Width, this->Height);
+  this->Frame.camera = sq::Camera::fromLocalToNdc(worldToNdc * this->LocalToWorld(), this->Width, this->Height);
 }
 
 // vtkAbstractMapper's clipping planes (world coordinates; the side the normal points to is
@@ -592,8 +598,7 @@ bool vtkSegmentQueryVolumeMapper::vtkFrame::ClippingPlanes()
       std::to_string(SQ_MAX_CLIP_PLANES));
     return false;
   }
-  const glm::dmat4 localToWorld = vtkSegmentQueryConversion::ToGlm(this->Volume->GetMatrix()) *
-    glm::translate(glm::dmat4(1.0), this->In.Geometry->mesh.origin);
+  const glm::dmat4 localToWorld = this->LocalToWorld();
   const glm::dmat3 linear(localToWorld);
   const glm::dvec3 shift(localToWorld[3]);
   for (int i = 0; i < count; ++i)
@@ -644,8 +649,7 @@ std::vector<sq::Light> vtkSegmentQueryVolumeMapper::vtkFrame::SceneLights()
 {
   std::vector<sq::Light> lights;
   bool positional = false;
-  const glm::dmat3 worldToLocal =
-    glm::inverse(glm::dmat3(vtkSegmentQueryConversion::ToGlm(this->Volume->GetMatrix())));
+  const glm::dmat3 worldToLocal = glm::inverse(glm::dmat3(this->LocalToWorld()));
   vtkLightCollection* collection = this->Renderer->GetLights();
   vtkCollectionSimpleIterator it;
   collection->InitTraversal(it);

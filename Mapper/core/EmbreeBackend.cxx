@@ -81,7 +81,7 @@ struct EmbreeClosestHit
   RTCScene scene;
   const FaceSet* faces;
   float tieTolerance;
-  std::atomic<std::uint64_t>* tieRuleQueries; ///< counted (rare: outside the mesh, cracks)
+  std::atomic<std::uint64_t>* tieRuleQueries = nullptr; ///< counted where given (rare: outside the mesh, cracks)
 
   QueryHit operator()(const glm::dvec3& origin, const glm::vec3& direction) const
   {
@@ -94,7 +94,10 @@ struct EmbreeClosestHit
     QueryHit hit = trace(origin, direction, nullptr, std::numeric_limits<float>::infinity());
     if (hit.hit && faces->crossing(hit.triangle, direction).cellBefore < 0)
     {
-      tieRuleQueries->fetch_add(1, std::memory_order_relaxed);
+      if (tieRuleQueries)
+      {
+        tieRuleQueries->fetch_add(1, std::memory_order_relaxed);
+      }
       ClosestHitContext filtered;
       const QueryHit exit = trace(origin, direction, &filtered, hit.distance + tieTolerance);
       if (exit.hit && !(filtered.entryHit && filtered.entryDistance < exit.distance - tieTolerance))
@@ -288,9 +291,8 @@ std::int32_t EmbreeBackend::findCell(const glm::dvec3& localPoint) const
     return -1;
   }
   const glm::vec3 direction = pointQueryDirection();
-  std::atomic<std::uint64_t> tieRuleQueries{ 0 };
-  const QueryHit hit = EmbreeClosestHit{ scene_, &geometry_->faces, static_cast<float>(geometry_->faceTolerance()),
-    &tieRuleQueries }(localPoint, direction);
+  const QueryHit hit = EmbreeClosestHit{ scene_, &geometry_->faces, static_cast<float>(geometry_->faceTolerance()) }(
+    localPoint, direction);
   return hit.hit ? geometry_->faces.crossing(hit.triangle, direction).cellBefore : -1;
 }
 

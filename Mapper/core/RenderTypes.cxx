@@ -62,6 +62,12 @@ bool parseIntegration(const std::string& text, Integration& integration)
   return true;
 }
 
+const std::vector<Light>& Shading::shiningLights() const
+{
+  static const std::vector<Light> headlight(1); // a default Light is a white headlight
+  return lights.empty() ? headlight : lights;
+}
+
 glm::vec3 Shading::apply(const glm::vec3& color, const glm::dvec3& gradient, const glm::vec3& viewDirection) const
 {
   // The unit gradient in double (a tiny or huge gradient normalizes), the light in
@@ -75,11 +81,7 @@ glm::vec3 Shading::apply(const glm::vec3& color, const glm::dvec3& gradient, con
   }
   const glm::vec3 normal(gradient / length);
   const glm::vec3 toViewer = -viewDirection;
-  if (lights.empty())
-  {
-    lit += shared::lightTerm(color, normal, toViewer, toViewer, glm::vec3(1.0f), glm::vec3(1.0f), k);
-  }
-  for (const Light& light : lights)
+  for (const Light& light : shiningLights())
   {
     lit += shared::lightTerm(color, normal, toViewer, light.headlight ? toViewer : light.direction,
       light.diffuse, light.specular, k);

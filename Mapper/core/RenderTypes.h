@@ -83,6 +83,8 @@ struct Shading
   float specularPower = 10.0f;
   std::vector<Light> lights; ///< at most SQ_MAX_LIGHTS (8); empty: a white headlight
 
+  /// The lights that shine: `lights`, or where it is empty the one white headlight.
+  const std::vector<Light>& shiningLights() const;
   glm::vec3 apply(const glm::vec3& color, const glm::dvec3& gradient, const glm::vec3& viewDirection) const;
 };
 

@@ -110,7 +110,7 @@ gpu::FrameParams Frame::params(const RenderRequest& request, const Scene& scene)
   }
   params.shading = gpu::vec4(request.shading.ambient, request.shading.diffuse, request.shading.specular,
     request.shading.specularPower);
-  const std::vector<Light> lights = request.shading.lights.empty() ? std::vector<Light>(1) : request.shading.lights;
+  const std::vector<Light>& lights = request.shading.shiningLights();
   params.lightCount = gpu::uvec4(static_cast<gpu::uint>(std::min<std::size_t>(lights.size(), SQ_MAX_LIGHTS)), 0u, 0u, 0u);
   for (gpu::uint i = 0; i < params.lightCount.x; ++i)
   {
