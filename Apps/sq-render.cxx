@@ -12,6 +12,7 @@
 #include "vtkSegmentQueryVolumeMapper.h"
 
 #include "vtkAbstractVolumeMapper.h"
+#include "vtkCommand.h"
 #include "vtkImageData.h"
 #include "vtkNew.h"
 #include "vtkPNGWriter.h"
@@ -69,6 +70,8 @@ the frame's statistics.
   --out image.png            rendered image (default sq-render.png)
   --stats stats.json         statistics file (default: none; they are printed anyway)
   --query-image q.png        queries-per-pixel image (blue 0 to red max; ours only)
+  --progress                 print the build's progress (the mapper's ProgressEvent) on stderr:
+                             each tenth reached, with the seconds since the build began
   --export-core-mesh F       also write the mesh and array as the core sees them (the input
                              of sq-core-bench, which runs without VTK)
 )";
@@ -98,6 +101,36 @@ struct Options
   std::string out = "sq-render.png";
   std::string stats;
   std::string queryImage;
+  bool progress = false;
+};
+
+// --progress: one line per tenth of the build reached, timed from the build's first report.
+struct ProgressPrinter
+{
+  vtkNew<vtkTimerLog> Clock;
+  int NextTenth = 0;
+  void Print(vtkObject* caller, unsigned long, void* data)
+  {
+    const char* text = vtkAlgorithm::SafeDownCast(caller)->GetProgressText();
+    if (!text)
+    {
+      return; // the mapper's own pipeline pass (0 and 1 around its RequestData), not a build
+    }
+    const double fraction = *static_cast<double*>(data);
+    if (fraction == 0.0)
+    {
+      this->Clock->StartTimer();
+      this->NextTenth = 0;
+    }
+    if (fraction * 10.0 + 1e-9 < this->NextTenth)
+    {
+      return;
+    }
+    this->Clock->StopTimer();
+    std::fprintf(stderr, "sq-render: %s: %3.0f%% at %.3f s\n", text,
+      100.0 * fraction, this->Clock->GetElapsedTime());
+    this->NextTenth = static_cast<int>(fraction * 10.0 + 1e-9) + 1;
+  }
 };
 
 [[noreturn]] void badArguments(const std::string& message)
@@ -171,6 +204,7 @@ Options parseArguments(int argc, char* argv[])
     else if (arg == "--out") o.out = value();
     else if (arg == "--stats") o.stats = value();
     else if (arg == "--query-image") o.queryImage = value();
+    else if (arg == "--progress") o.progress = true;
     else if (!arg.empty() && arg[0] == '-') badArguments("unknown option " + arg);
     else if (o.input.empty()) o.input = arg;
     else badArguments("more than one input file: '" + o.input + "' and '" + arg + "'");
@@ -278,6 +312,7 @@ int main(int argc, char* argv[])
 
   vtkSmartPointer<vtkAbstractVolumeMapper> mapper;
   vtkNew<vtkSegmentQueryVolumeMapper> ours;
+  ProgressPrinter progressPrinter;
   if (o.mapper == "ours")
   {
     ours->SetInputData(grid);
@@ -297,6 +332,8 @@ int main(int argc, char* argv[])
     if (o.integration == "exact")
       ours->SetIntegrationToExact();
     ours->SetGenerateQueryCountImage(!o.queryImage.empty());
+    if (o.progress)
+      ours->AddObserver(vtkCommand::ProgressEvent, &progressPrinter, &ProgressPrinter::Print);
     mapper = ours;
   }
   else

@@ -237,6 +237,7 @@ public:
 
   vtkUnstructuredGrid* Input();
   bool Geometry(vtkUnstructuredGrid* input);
+  bool BuildGeometry();
   bool Field();
   bool TransferFunction();
   bool Request();
@@ -274,6 +275,7 @@ void vtkSegmentQueryVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
   vtkNew<vtkTimerLog> wholeRender;
   wholeRender->StartTimer();
   this->Internals->LastError.clear();
+  this->Internals->Stats = sq::RenderStats(); // a frame that draws nothing reports nothing
   vtkFrame frame(*this, ren, vol);
   try
   {
@@ -415,18 +417,10 @@ bool vtkSegmentQueryVolumeMapper::vtkFrame::Geometry(vtkUnstructuredGrid* input)
     in.GeometryCellsTime = cellsTime;
     return true;
   }
-  vtkSegmentQueryConversion::GridConversion conversion =
-    vtkSegmentQueryConversion::ConvertGrid(this->Grid);
-  if (!conversion.error.empty())
+  if (!this->BuildGeometry())
   {
-    in.Geometry.reset();
-    this->Fail("cannot render the input grid: " + conversion.error);
     return false;
   }
-  in.SourceCells = std::move(conversion.sourceCells);
-  in.SourceCellCount = conversion.sourceCellCount;
-  in.Geometry = sq::MeshGeometry::build(std::move(conversion.mesh));
-  in.Backend->setGeometry(in.Geometry);
   in.GeometryGrid = input;
   in.GeometryPointsTime = pointsTime;
   in.GeometryCellsTime = cellsTime;
@@ -434,6 +428,57 @@ bool vtkSegmentQueryVolumeMapper::vtkFrame::Geometry(vtkUnstructuredGrid* input)
   in.GeometryFingerprint = fingerprint;
   ++in.GeometryStamp;
   ++this->Mapper.GeometryBuildCount;
+  return true;
+}
+
+// The build itself, reported as VTK algorithms do (vtkDemandDrivenPipeline::ExecuteDataStart and
+// ExecuteDataEnd): AbortExecute cleared, ProgressEvent from 0 to 1, AbortExecute honoured
+// between reports; an aborted build keeps nothing and draws nothing.
+bool vtkSegmentQueryVolumeMapper::vtkFrame::BuildGeometry()
+{
+  vtkSegmentQueryVolumeMapper& m = this->Mapper;
+  vtkInternals& in = this->In;
+  in.Geometry.reset();
+  m.SetAbortExecute(0);
+  struct ProgressTextWhileBuilding // named in ParaView's progress bar, cleared however we leave
+  {
+    vtkAlgorithm& Algorithm;
+    ~ProgressTextWhileBuilding() { this->Algorithm.SetProgressText(nullptr); }
+  } text{ m };
+  m.SetProgressText("Segment query: faces and BVH");
+  auto reached = std::make_shared<double>(0.0);
+  const sq::BuildProgress progress([&m, reached](double fraction) {
+    *reached = std::max(*reached, fraction); // the steps' estimates never go back
+    m.UpdateProgress(*reached);
+    return m.GetAbortExecute() == 0;
+  });
+  try
+  {
+    // Shares of the build's time measured with `sq-render --progress` on generated 1M-cell
+    // meshes, Embree: conversion 7%, face set 72% (tetrahedra) and 63% (mixed), BVH the rest.
+    constexpr double ConversionEnd = 0.07, FaceSetEnd = 0.75;
+    progress.report(0.0);
+    vtkSegmentQueryConversion::GridConversion conversion =
+      vtkSegmentQueryConversion::ConvertGrid(this->Grid);
+    if (!conversion.error.empty())
+    {
+      this->Fail("cannot render the input grid: " + conversion.error);
+      return false;
+    }
+    progress.report(ConversionEnd);
+    in.SourceCells = std::move(conversion.sourceCells);
+    in.SourceCellCount = conversion.sourceCellCount;
+    auto geometry = sq::MeshGeometry::build(
+      std::move(conversion.mesh), progress.part(ConversionEnd, FaceSetEnd));
+    in.Backend->setGeometry(geometry, progress.part(FaceSetEnd, 1.0));
+    in.Geometry = std::move(geometry);
+  }
+  catch (const sq::BuildAborted& aborted)
+  {
+    in.LastError = aborted.what();
+    vtkLog(INFO, "vtkSegmentQueryVolumeMapper: " << aborted.what() << " (AbortExecute); nothing drawn");
+    return false;
+  }
   return true;
 }
 

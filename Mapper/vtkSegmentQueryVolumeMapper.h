@@ -17,9 +17,12 @@
  * vtkAbstractVolumeMapper (ScalarMode, SelectScalarArray), opaque geometry in the scene
  * through the depth buffer, the clipping planes (AddClippingPlane, up to 6) and, with the
  * property's Shade, the renderer's lights (up to 8). Property settings it does not honour
- * (gradient opacity, nearest interpolation, a 2D transfer function) are named in a warning. The face structure is rebuilt only when the content of the grid's
- * points or cells changes (a fingerprint of the arrays, not their identity or MTime); new
- * scalars or transfer functions alone do not rebuild it.
+ * (gradient opacity, nearest interpolation, a 2D transfer function) are named in a warning.
+ * The face structure is rebuilt only when the content of the grid's points or cells changes (a
+ * fingerprint of the arrays, not their identity or MTime); new scalars or transfer functions
+ * alone do not rebuild it. A build reports ProgressEvent from 0 to 1 (progress text "Segment
+ * query: faces and BVH") and stops when AbortExecute is set from an observer: the frame then
+ * draws nothing, GetLastErrorMessage says so, and the next render builds again.
  *
  * @sa vtkUnstructuredGridVolumeRayCastMapper vtkUnstructuredGridVolumeZSweepMapper
  * vtkProjectedTetrahedraMapper
@@ -207,7 +210,8 @@ public:
   /// image to 8 bits.
   vtkImageData* GetLastImage();
 
-  /// The last frame's statistics as JSON (keys of sq-render's stats file).
+  /// The last frame's statistics as JSON (keys of sq-render's stats file); zeros after a frame
+  /// that drew nothing (an error or an aborted build).
   std::string GetLastRenderStatisticsJSON();
 
   /// The last frame's statistics (core type, see RenderTypes.h).

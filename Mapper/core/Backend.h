@@ -7,6 +7,7 @@
 #include <string>
 #include <type_traits>
 
+#include "BuildProgress.h"
 #include "MeshGeometry.h"
 #include "RenderTypes.h"
 #include "TransferFunction.h"
@@ -31,8 +32,14 @@ public:
   virtual BackendKind kind() const = 0;
 
   /// Builds the acceleration structure over the geometry's faces. Called only when the mesh's
-  /// points or cells change.
-  virtual void setGeometry(std::shared_ptr<const MeshGeometry> geometry) = 0;
+  /// points or cells change. Reports to `progress`; when it says stop, throws BuildAborted and
+  /// holds no geometry (as after release()).
+  virtual void setGeometry(
+    std::shared_ptr<const MeshGeometry> geometry, const BuildProgress& progress) = 0;
+  void setGeometry(std::shared_ptr<const MeshGeometry> geometry)
+  {
+    setGeometry(std::move(geometry), BuildProgress());
+  }
   /// New scalars on the same geometry (a time step): no rebuild of the acceleration structure.
   virtual void setScalars(std::shared_ptr<const ScalarField> field) = 0;
   virtual void setTransferFunction(const TransferFunction& transferFunction) = 0;

@@ -203,6 +203,33 @@ void runOnThreads(int threadCount, const Work& work)
   }
 }
 
+// Embree's build progress (rtcSetSceneProgressMonitorFunction) may come from any of its
+// threads at once; only the thread that commits the scene passes it on, the others learn
+// whether to stop.
+struct EmbreeBuildMonitor
+{
+  BuildProgress progress;
+  std::thread::id committer;
+  std::atomic<bool> stopped{ false };
+};
+
+bool monitorEmbreeBuild(void* data, double fraction)
+{
+  auto& monitor = *static_cast<EmbreeBuildMonitor*>(data);
+  if (std::this_thread::get_id() == monitor.committer && !monitor.stopped.load())
+  {
+    try
+    {
+      monitor.progress.report(std::min(1.0, std::max(0.0, fraction)));
+    }
+    catch (const BuildAborted&)
+    {
+      monitor.stopped = true;
+    }
+  }
+  return !monitor.stopped.load(); // false cancels the build (RTC_ERROR_CANCELLED)
+}
+
 } // namespace
 
 EmbreeBackend::EmbreeBackend()
@@ -234,9 +261,11 @@ void EmbreeBackend::release()
   bvhBytes_ = 0;
 }
 
-void EmbreeBackend::setGeometry(std::shared_ptr<const MeshGeometry> geometry)
+void EmbreeBackend::setGeometry(
+  std::shared_ptr<const MeshGeometry> geometry, const BuildProgress& progress)
 {
   release();
+  progress.report(0.0);
   const auto start = std::chrono::steady_clock::now();
   lastError_.clear();
   const std::ptrdiff_t bytesBefore = bytesInUse_.load();
@@ -270,11 +299,29 @@ void EmbreeBackend::setGeometry(std::shared_ptr<const MeshGeometry> geometry)
   rtcCommitGeometry(triangles);
   rtcAttachGeometry(scene, triangles);
   rtcReleaseGeometry(triangles);
+  // Copying the buffers is about a tenth of the time, Embree's BVH build the rest.
+  EmbreeBuildMonitor monitor{ progress.part(0.1, 1.0), std::this_thread::get_id() };
+  rtcSetSceneProgressMonitorFunction(scene, monitorEmbreeBuild, &monitor);
   rtcCommitScene(scene);
+  rtcSetSceneProgressMonitorFunction(scene, nullptr, nullptr);
+  if (monitor.stopped.load())
+  {
+    rtcReleaseScene(scene);
+    throw BuildAborted();
+  }
   if (!lastError_.empty())
   {
     rtcReleaseScene(scene);
     throw std::runtime_error("could not build the Embree BVH: " + lastError_);
+  }
+  try
+  {
+    progress.report(1.0); // a stop here still keeps nothing
+  }
+  catch (const BuildAborted&)
+  {
+    rtcReleaseScene(scene);
+    throw;
   }
   scene_ = scene;
   geometry_ = std::move(geometry);

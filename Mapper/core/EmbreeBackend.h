@@ -21,7 +21,9 @@ public:
   EmbreeBackend& operator=(const EmbreeBackend&) = delete;
 
   BackendKind kind() const override { return BackendKind::Embree; }
-  void setGeometry(std::shared_ptr<const MeshGeometry> geometry) override;
+  using Backend::setGeometry;
+  void setGeometry(
+    std::shared_ptr<const MeshGeometry> geometry, const BuildProgress& progress) override;
   void setScalars(std::shared_ptr<const ScalarField> field) override;
   void setTransferFunction(const TransferFunction& transferFunction) override;
   RenderResult render(const RenderRequest& request) override;

@@ -68,7 +68,7 @@ struct CellFace
 };
 
 // 1. Classify cells (dropped, inverted, rendered), one record per face of each rendered cell.
-std::vector<FaceRecord> faceRecords(const Mesh& mesh, FaceSet& set)
+std::vector<FaceRecord> faceRecords(const Mesh& mesh, FaceSet& set, const BuildProgress& progress)
 {
   const std::size_t cellCount = mesh.cellCount();
   std::vector<FaceRecord> records;
@@ -76,6 +76,7 @@ std::vector<FaceRecord> faceRecords(const Mesh& mesh, FaceSet& set)
   glm::dvec3 vertices[8];
   for (std::size_t c = 0; c < cellCount; ++c)
   {
+    progress.item(c, cellCount);
     const CellShape shape = mesh.cellShapes[c];
     const std::int32_t* ids = mesh.cellVertices(c);
     const int n = vertexCount(shape);
@@ -117,13 +118,19 @@ std::vector<FaceRecord> faceRecords(const Mesh& mesh, FaceSet& set)
 
 // 2. Match the records of each face: its inner and outer cell, and each cell's side of it.
 std::vector<CellFace> matchFaces(const Mesh& mesh, std::vector<FaceRecord>& records, FaceSet& set,
-  std::vector<std::uint32_t>& facesPerCell)
+  std::vector<std::uint32_t>& facesPerCell, const BuildProgress& sorting, const BuildProgress& matching)
 {
   std::vector<CellFace> cellFacePairs;
   cellFacePairs.reserve(records.size());
+  sorting.report(0.0);
   std::sort(records.begin(), records.end());
+  sorting.report(1.0);
   for (std::size_t begin = 0; begin < records.size();)
   {
+    if ((set.faces.size() & 0xFFFF) == 0) // a face takes one or two records
+    {
+      matching.report(static_cast<double>(begin) / static_cast<double>(records.size()));
+    }
     std::size_t end = begin + 1;
     while (end < records.size() && records[end].key == records[begin].key)
     {
@@ -163,11 +170,12 @@ std::vector<CellFace> matchFaces(const Mesh& mesh, std::vector<FaceRecord>& reco
 // 3. Triangulate. A quad is split along the diagonal through its smallest global vertex id, a
 // choice both of its cells agree on because it depends on the ids alone
 // (Documentation/ARCHITECTURE.md, "The face set's orientation").
-void triangulate(const Mesh& mesh, FaceSet& set)
+void triangulate(const Mesh& mesh, FaceSet& set, const BuildProgress& progress)
 {
   set.triangles.reserve(set.faces.size() * 2);
   for (std::size_t f = 0; f < set.faces.size(); ++f)
   {
+    progress.item(f, set.faces.size());
     Face& face = set.faces[f];
     face.firstTriangle = static_cast<std::uint32_t>(set.triangles.size());
     const int n = face.vertexCount;
@@ -223,13 +231,14 @@ void listCellFaces(std::size_t cellCount, const std::vector<std::uint32_t>& face
 
 // 5. Convexity, against the triangles' planes in double precision; 1e-9 of the cell's size
 // forgives the rounding of planar faces, not a warp.
-void classifyConvexity(const Mesh& mesh, FaceSet& set)
+void classifyConvexity(const Mesh& mesh, FaceSet& set, const BuildProgress& progress)
 {
   const std::size_t cellCount = mesh.cellCount();
   glm::dvec3 vertices[8];
   set.cellConvex.assign(cellCount, 0);
   for (std::size_t c = 0; c < cellCount; ++c)
   {
+    progress.item(c, cellCount);
     if (!set.cellRendered[c])
     {
       continue;
@@ -272,20 +281,27 @@ std::size_t faceSetBytes(const FaceSet& set)
 
 } // namespace
 
-FaceSet FaceSet::build(const Mesh& mesh)
+FaceSet FaceSet::build(const Mesh& mesh, const BuildProgress& progress)
 {
+  // The steps' shares of the build's time, measured with `sq-render --progress` on a generated
+  // 1M-cell tetrahedral mesh (records 17%, sort 29%, matching 32%, triangles 12%, the rest 10%).
+  constexpr double RecordsEnd = 0.17, SortEnd = 0.46, MatchEnd = 0.78, TriangulateEnd = 0.9,
+                   CellFacesEnd = 0.93;
   FaceSet set;
   const std::size_t cellCount = mesh.cellCount();
   set.statistics.inputCells = cellCount;
   set.cellRendered.assign(cellCount, 0);
-  std::vector<FaceRecord> records = faceRecords(mesh, set);
+  std::vector<FaceRecord> records = faceRecords(mesh, set, progress.part(0.0, RecordsEnd));
   std::vector<std::uint32_t> facesPerCell(cellCount, 0);
-  const std::vector<CellFace> cellFacePairs = matchFaces(mesh, records, set, facesPerCell);
+  const std::vector<CellFace> cellFacePairs = matchFaces(mesh, records, set, facesPerCell,
+    progress.part(RecordsEnd, SortEnd), progress.part(SortEnd, MatchEnd));
   records.clear();
   records.shrink_to_fit();
-  triangulate(mesh, set);
+  triangulate(mesh, set, progress.part(MatchEnd, TriangulateEnd));
   listCellFaces(cellCount, facesPerCell, cellFacePairs, set);
-  classifyConvexity(mesh, set);
+  progress.report(CellFacesEnd);
+  classifyConvexity(mesh, set, progress.part(CellFacesEnd, 1.0));
+  progress.report(1.0);
   set.statistics.bytes = faceSetBytes(set);
   return set;
 }

@@ -9,6 +9,7 @@
 
 #include <glm/vec3.hpp>
 
+#include "BuildProgress.h"
 #include "Mesh.h"
 
 namespace sq
@@ -58,7 +59,8 @@ public:
   /// Builds the unique faces of `mesh`. A cell whose |volume| is at most 1e-12 times the cube
   /// of its longest vertex distance (the relative precision of a double-precision determinant
   /// of O(1) entries, with margin) is treated as zero-volume and dropped.
-  static FaceSet build(const Mesh& mesh);
+  /// Reports to `progress` as it goes; throws BuildAborted when it says stop.
+  static FaceSet build(const Mesh& mesh, const BuildProgress& progress = BuildProgress());
 
   std::vector<Face> faces;
   /// Triangles in local point ids, wound like their face.

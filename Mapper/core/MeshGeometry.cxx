@@ -11,7 +11,7 @@
 namespace sq
 {
 
-std::shared_ptr<const MeshGeometry> MeshGeometry::build(Mesh mesh)
+std::shared_ptr<const MeshGeometry> MeshGeometry::build(Mesh mesh, const BuildProgress& progress)
 {
   const std::string problem = mesh.validate();
   if (!problem.empty())
@@ -36,7 +36,7 @@ std::shared_ptr<const MeshGeometry> MeshGeometry::build(Mesh mesh)
   }
   const auto start = std::chrono::steady_clock::now();
   auto geometry = std::make_shared<MeshGeometry>();
-  geometry->faces = FaceSet::build(mesh);
+  geometry->faces = FaceSet::build(mesh, progress);
   const auto stop = std::chrono::steady_clock::now();
   geometry->faceSetSeconds = std::chrono::duration<double>(stop - start).count();
 

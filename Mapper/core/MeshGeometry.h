@@ -31,8 +31,10 @@ struct MeshGeometry
 
   /// Validates `mesh` and builds its faces. Throws std::invalid_argument naming the problem
   /// when the mesh is invalid, has no renderable cell, or spans more than 1e18 or less than
-  /// 1e-18 (what single-precision ray tracing holds).
-  static std::shared_ptr<const MeshGeometry> build(Mesh mesh);
+  /// 1e-18 (what single-precision ray tracing holds). Reports to `progress` (the face set);
+  /// throws BuildAborted when it says stop.
+  static std::shared_ptr<const MeshGeometry> build(
+    Mesh mesh, const BuildProgress& progress = BuildProgress());
 };
 
 } // namespace sq

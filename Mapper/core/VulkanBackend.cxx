@@ -50,9 +50,10 @@ VulkanBackend::VulkanBackend(const VulkanOptions& options)
 
 VulkanBackend::~VulkanBackend() = default;
 
-void VulkanBackend::setGeometry(std::shared_ptr<const MeshGeometry> geometry)
+void VulkanBackend::setGeometry(
+  std::shared_ptr<const MeshGeometry> geometry, const BuildProgress& progress)
 {
-  impl_->scene.setGeometry(std::move(geometry));
+  impl_->scene.setGeometry(std::move(geometry), progress);
 }
 
 void VulkanBackend::setScalars(std::shared_ptr<const ScalarField> field)

@@ -63,7 +63,9 @@ public:
   VulkanBackend& operator=(const VulkanBackend&) = delete;
 
   BackendKind kind() const override { return BackendKind::Vulkan; }
-  void setGeometry(std::shared_ptr<const MeshGeometry> geometry) override;
+  using Backend::setGeometry;
+  void setGeometry(
+    std::shared_ptr<const MeshGeometry> geometry, const BuildProgress& progress) override;
   void setScalars(std::shared_ptr<const ScalarField> field) override;
   void setTransferFunction(const TransferFunction& transferFunction) override;
   RenderResult render(const RenderRequest& request) override;

@@ -3,6 +3,7 @@ add_executable(sq_core_tests
   TestAdaptiveAndExact.cxx
   TestAnalyticImages.cxx
   TestBadInput.cxx
+  TestBuildProgress.cxx
   TestCellInterpolation.cxx
   TestFaceSet.cxx
   TestShading.cxx

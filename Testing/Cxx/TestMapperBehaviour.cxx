@@ -20,6 +20,7 @@
 #include "vtkCamera.h"
 #include "vtkCellArray.h"
 #include "vtkCellData.h"
+#include "vtkCommand.h"
 #include "vtkColorTransferFunction.h"
 #include "vtkCubeSource.h"
 #include "vtkDataArray.h"
@@ -349,6 +350,76 @@ TEST(Mapper, RebuildsTheFaceStructureOnlyWhenPointsOrCellsChange)
   scene.renderPixels();
   EXPECT_EQ(mapper->GetGeometryBuildCount(), 3);
   EXPECT_STREQ(mapper->GetLastErrorMessage(), "");
+}
+
+// What an observer of the mapper's ProgressEvent sees during builds (VTK's pipeline pass of the
+// mapper itself reports 0 and 1 without a progress text; those are left out), and an abort.
+struct BuildObserver
+{
+  vtkSegmentQueryVolumeMapper* Mapper = nullptr;
+  std::vector<double> Fractions;
+  double AbortAt = 2.0; // sets AbortExecute at the first report at or past it
+  void OnProgress(vtkObject*, unsigned long, void* data)
+  {
+    const char* text = this->Mapper->GetProgressText();
+    if (!text)
+    {
+      return;
+    }
+    EXPECT_STREQ(text, "Segment query: faces and BVH");
+    this->Fractions.push_back(*static_cast<double*>(data));
+    if (this->Fractions.back() >= this->AbortAt)
+    {
+      this->Mapper->SetAbortExecute(1);
+    }
+  }
+};
+
+TEST(Mapper, ReportsTheBuildsProgressAndStopsItOnAbortExecute)
+{
+  vtkSmartPointer<vtkUnstructuredGrid> grid = smallGrid();
+  vtkNew<vtkSegmentQueryVolumeMapper> mapper;
+  mapper->SetInputData(grid);
+  BuildObserver observer;
+  observer.Mapper = mapper;
+  mapper->AddObserver(vtkCommand::ProgressEvent, &observer, &BuildObserver::OnProgress);
+  sqtest::VolumeScene scene;
+  const double range[2] = { 0.0, 5.0 };
+  scene.setUp(mapper, range, 1.0, 48, 48, 20.0, 10.0);
+
+  scene.renderPixels();
+  ASSERT_GE(observer.Fractions.size(), 5u); // the conversion, the face set's steps, the BVH
+  EXPECT_EQ(observer.Fractions.front(), 0.0);
+  EXPECT_EQ(observer.Fractions.back(), 1.0);
+  EXPECT_TRUE(std::is_sorted(observer.Fractions.begin(), observer.Fractions.end()));
+  // No build, no report.
+  observer.Fractions.clear();
+  scene.renderPixels();
+  EXPECT_TRUE(observer.Fractions.empty());
+
+  // Moved points rebuild; the observer aborts halfway: nothing drawn, no build counted.
+  double p[3];
+  grid->GetPoints()->GetPoint(0, p);
+  grid->GetPoints()->SetPoint(0, p[0] - 0.1, p[1], p[2]);
+  grid->GetPoints()->Modified();
+  observer.AbortAt = 0.5;
+  const std::vector<unsigned char> aborted = scene.renderPixels();
+  EXPECT_LT(observer.Fractions.back(), 1.0);
+  EXPECT_EQ(*std::max_element(aborted.begin(), aborted.end()), 0); // the black background only
+  EXPECT_EQ(mapper->GetGeometryBuildCount(), 1);
+  EXPECT_NE(std::string(mapper->GetLastErrorMessage()).find("aborted"), std::string::npos);
+
+  // The next render builds again (AbortExecute is cleared at a build's start, as VTK's
+  // executives do) and draws what a mapper that never aborted draws.
+  observer.AbortAt = 2.0;
+  const std::vector<unsigned char> after = scene.renderPixels();
+  EXPECT_EQ(mapper->GetGeometryBuildCount(), 2);
+  EXPECT_STREQ(mapper->GetLastErrorMessage(), "");
+  EXPECT_GT(*std::max_element(after.begin(), after.end()), 0);
+  vtkNew<vtkSegmentQueryVolumeMapper> fresh; // same scene and camera
+  fresh->SetInputData(grid);
+  scene.volume->SetMapper(fresh);
+  EXPECT_EQ(after, scene.renderPixels());
 }
 
 // The face structure is keyed by content: a new grid object, new point and cell arrays, or a

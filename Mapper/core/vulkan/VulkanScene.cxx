@@ -65,9 +65,10 @@ DeviceObject<VkAccelerationStructureKHR> Scene::buildStructure(VkAccelerationStr
   return structure;
 }
 
-void Scene::setGeometry(std::shared_ptr<const MeshGeometry> g)
+void Scene::setGeometry(std::shared_ptr<const MeshGeometry> g, const BuildProgress& progress)
 {
   releaseGeometry();
+  progress.report(0.0);
   const auto start = std::chrono::steady_clock::now();
   const FaceSet& fs = g->faces;
   const Mesh& mesh = g->mesh;
@@ -112,6 +113,7 @@ void Scene::setGeometry(std::shared_ptr<const MeshGeometry> g)
     cellFaceData[k] = fs.cellFaceOutward[k] > 0 ? id : -id - 1;
   }
 
+  progress.report(0.2);
   try
   {
     points_ = context_.upload(pointData.data(), pointData.size() * sizeof(glm::vec4), storage | buildInput);
@@ -121,8 +123,9 @@ void Scene::setGeometry(std::shared_ptr<const MeshGeometry> g)
     cells_ = context_.upload(cellData.data(), cellData.size() * sizeof(glm::uvec4), storage);
     connectivity_ = context_.upload(mesh.connectivity.data(), mesh.connectivity.size() * sizeof(std::int32_t), storage);
     cellFaces_ = context_.upload(cellFaceData.data(), cellFaceData.size() * sizeof(std::int32_t), storage);
-
+    progress.report(0.4);
     buildStructures(static_cast<std::uint32_t>(mesh.pointCount()), static_cast<std::uint32_t>(fs.triangles.size()));
+    progress.report(1.0); // a stop here still keeps nothing
   }
   catch (...)
   {

@@ -26,7 +26,9 @@ public:
   Scene& operator=(const Scene&) = delete;
 
   /// Builds the buffers and acceleration structures of `geometry`.
-  void setGeometry(std::shared_ptr<const MeshGeometry> geometry);
+  /// Reports to `progress`: the host-side arrays, the uploads, the acceleration structures
+  /// (one GPU command, reported when done); throws BuildAborted when it says stop.
+  void setGeometry(std::shared_ptr<const MeshGeometry> geometry, const BuildProgress& progress);
   void setScalars(std::shared_ptr<const ScalarField> field);
   void setTransferFunction(const TransferFunction& transferFunction);
   /// Frees the geometry's buffers and acceleration structures; setGeometry must come again.
