@@ -1,6 +1,6 @@
 <ServerManagerConfiguration>
   <ProxyGroup name="representations">
-    <RepresentationProxy name="SegmentQueryVolumeRepresentation"
+    <SegmentQueryVolumeRepresentationProxy name="SegmentQueryVolumeRepresentation"
       class="vtkSegmentQueryVolumeRepresentation"
       processes="client|renderserver|dataserver"
       base_proxygroup="representations"
@@ -84,10 +84,10 @@
         information_only="1" number_of_elements="1" panel_visibility="never">
         <SimpleStringInformationHelper/>
         <Documentation>The last frame's statistics as JSON (the mapper's, with
-          geometry_builds and input_cells); rank 0's in MPI; in client-server the client's,
-          which does not render volumes (zeros).</Documentation>
+          geometry_builds and input_cells), fetched from the render server (rank 0's in
+          MPI).</Documentation>
       </StringVectorProperty>
-    </RepresentationProxy>
+    </SegmentQueryVolumeRepresentationProxy>
 
     <Extension name="UnstructuredGridRepresentation">
       <Documentation>Adds "Segment Query Volume" to the representations of unstructured grids.</Documentation>

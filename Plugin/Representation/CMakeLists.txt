@@ -1,2 +1,3 @@
 vtk_module_add_module(SQ::SegmentQueryRepresentation
-  CLASSES vtkSegmentQueryVolumeRepresentation)
+  CLASSES vtkSegmentQueryVolumeRepresentation vtkSegmentQueryStatisticsInformation
+    vtkSMSegmentQueryVolumeRepresentationProxy)

@@ -3,6 +3,7 @@
 #include "vtkAlgorithm.h"
 #include "vtkAlgorithmOutput.h"
 #include "vtkColorTransferFunction.h"
+#include "vtkCommand.h"
 #include "vtkCompositeDataSet.h"
 #include "vtkExtractBlockUsingDataAssembly.h"
 #include "vtkInformation.h"
@@ -32,6 +33,8 @@ vtkSegmentQueryVolumeRepresentation::vtkSegmentQueryVolumeRepresentation()
 {
   this->AddVolumeMapper(MapperName, this->Mapper);
   this->Superclass::SetActiveVolumeMapper(MapperName);
+  this->Mapper->AddObserver(
+    vtkCommand::ProgressEvent, this, &vtkSegmentQueryVolumeRepresentation::ForwardBuildProgress);
   // The Volume representation's preprocessor (which tetrahedralizes) never runs: RequestData
   // and ProcessViewRequest replace the parts of that class that use it.
 }
@@ -44,6 +47,29 @@ vtkSegmentQueryVolumeRepresentation::~vtkSegmentQueryVolumeRepresentation()
 void vtkSegmentQueryVolumeRepresentation::SetActiveVolumeMapper(const char*)
 {
   this->Superclass::SetActiveVolumeMapper(MapperName);
+}
+
+// ParaView registers each proxy's VTK object with its progress handler (vtkPVProgressHandler),
+// which reads the progress text of the object that reports: ours, during the event.
+void vtkSegmentQueryVolumeRepresentation::ForwardBuildProgress(vtkObject*, unsigned long, void* fraction)
+{
+  const char* text = this->Mapper->GetProgressText();
+  if (!text)
+  {
+    return; // the pipeline pass of the mapper itself, not a build
+  }
+  const double done = *static_cast<double*>(fraction);
+  if (done == 0.0)
+  {
+    this->SetAbortExecute(0); // a build starts: cleared as VTK's executives clear it
+  }
+  this->SetProgressText(text);
+  this->UpdateProgress(done);
+  this->SetProgressText(nullptr);
+  if (this->GetAbortExecute())
+  {
+    this->Mapper->SetAbortExecute(1); // seen by the build as soon as this event returns
+  }
 }
 
 vtkSegmentQueryVolumeMapper* vtkSegmentQueryVolumeRepresentation::GetSegmentQueryMapper()

@@ -6,7 +6,10 @@
 // Unlike ParaView's Volume representation it hands the mapper the grid's own cells: blocks
 // are selected and merged and ghost cells removed as there, but nothing is tetrahedralized
 // (the mapper renders hexahedra, wedges and pyramids natively and tessellates only the cells
-// it does not take).
+// it does not take). The mapper builds its face structure when it first renders a grid (in
+// MPI, after ParaView has redistributed the pieces): the build's progress is reported as this
+// representation's, the algorithm ParaView's progress handler listens to, so the progress bar
+// shows "Segment query: faces and BVH" during the render that builds.
 #ifndef vtkSegmentQueryVolumeRepresentation_h
 #define vtkSegmentQueryVolumeRepresentation_h
 
@@ -60,10 +63,9 @@ public:
 
   /// The last frame's statistics as JSON (vtkSegmentQueryVolumeMapper::
   /// GetLastRenderStatisticsJSON, with "geometry_builds" and "input_cells"; zeros before the
-  /// first frame): the information-only property SegmentQueryStatistics. In MPI (pvbatch) it
-  /// is rank 0's figures. In client-server ParaView reads information properties from the
-  /// client's object, while the server renders volumes: the property then shows the client's
-  /// zeros (not solved yet: it needs the figures gathered from the render server).
+  /// first frame): the information-only property SegmentQueryStatistics, which
+  /// vtkSMSegmentQueryVolumeRepresentationProxy fetches from the render server's root (rank 0's
+  /// figures in MPI; in client-server the server's, which renders).
   const char* GetSegmentQueryStatistics();
 
   /// The mapper (for scripts that want its statistics).
@@ -82,6 +84,9 @@ private:
 
   /// The grid the mapper renders: one dataset (selected blocks merged), ghost cells removed.
   vtkSmartPointer<vtkUnstructuredGrid> PrepareGrid(vtkDataObject* input);
+  /// The mapper's build progress reported as this representation's, and this
+  /// representation's AbortExecute passed on to the build.
+  void ForwardBuildProgress(vtkObject* mapper, unsigned long event, void* fraction);
 
   vtkSegmentQueryVolumeMapper* Mapper;
   vtkNew<vtkExtractBlockUsingDataAssembly> BlockExtractor;

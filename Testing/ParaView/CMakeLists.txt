@@ -66,7 +66,15 @@ add_test(NAME paraview.series_hex.client_server
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/RunClientServer.sh ${SQ_PVSERVER} ${SQ_PVPYTHON}
     ${sq_series_script} ${sq_plugin_file} hex ${sq_pv_out}/series_hex_client_server)
 
-set(sq_pv_tests paraview.pvbatch paraview.pvpython paraview.mpi_2_ranks paraview.client_server
+# The build's progress in ParaView's progress handler and an abort (BuildProgressWithPlugin.py).
+set(sq_progress_script "${CMAKE_CURRENT_SOURCE_DIR}/BuildProgressWithPlugin.py")
+add_test(NAME paraview.build_progress.pvbatch
+  COMMAND ${SQ_PVBATCH} ${sq_progress_script} ${sq_plugin_file})
+add_test(NAME paraview.build_progress.client_server
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/RunClientServer.sh ${SQ_PVSERVER} ${SQ_PVPYTHON}
+    ${sq_progress_script} ${sq_plugin_file})
+
+set(sq_pv_tests paraview.build_progress.pvbatch paraview.build_progress.client_server paraview.pvbatch paraview.pvpython paraview.mpi_2_ranks paraview.client_server
   paraview.series_hex.pvbatch paraview.series_mixed.pvbatch paraview.series_hex.pvpython
   paraview.series_mixed.mpi_2_ranks paraview.series_hex.client_server)
 set_tests_properties(${sq_pv_tests} PROPERTIES TIMEOUT 300 ENVIRONMENT "${sq_pv_environment}")

@@ -10,7 +10,7 @@ change and a Segment Query property edit, the statistics property SegmentQuerySt
   - input_cells is the series' cell count (the grid reached the mapper untetrahedralized; with
     MPI ranks, rank 0's share: more than none, fewer than all),
   - geometry_builds stays 1 (one face structure for the whole series),
-  (not in client-server, where the client's object, which does not render, answers),
+  (in client-server as well: the property comes from the server, which renders),
 and that each image equals the image of the same step tetrahedralized by ParaView's
 Tetrahedralize filter and rendered by the same representation: both fields are linear in
 space, which trilinear hexahedra, wedges and linear tetrahedra all interpolate exactly, and the
@@ -136,10 +136,9 @@ def main(argv):
     options = dict(zip(argv[4::2], argv[5::2]))
     load_plugin(plugin, options.get("--server"))
     check_every_process_renders()
-    # In client-server the server renders volumes, while ParaView reads information
-    # properties from the client's object: its statistics stay zero, so only the images are
-    # checked there (a known gap of SegmentQueryStatistics, vtkSegmentQueryVolumeRepresentation.h).
-    with_statistics = "--server" not in options
+    # In client-server too: the property is fetched from the render server
+    # (vtkSMSegmentQueryVolumeRepresentationProxy).
+    with_statistics = True
     ranks = int(options.get("--expect-ranks", "1"))
     os.makedirs(workdir, exist_ok=True)
     files, cells = write_series(kind, workdir)
