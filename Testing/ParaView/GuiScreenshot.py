@@ -32,4 +32,7 @@ camera = view.GetActiveCamera()
 camera.Azimuth(30)
 camera.Elevation(20)
 view.ResetCamera()
-Render()
+if not mesh.startswith("wavelet:"):
+    Render()
+# The 10M-cell grid is built when the GUI first paints the view, so that the window (and its
+# progress bar) is on screen during the build.
