@@ -97,8 +97,13 @@ std::vector<PaperTableRow> runPaperTable(sq::Backend& backend, const std::string
     row.cells = geometry->mesh.cellCount();
     row.minStep = minStep;
     request.step = minStep * geometry->meanCellSize;
-    for (const sq::TraversalMethod method : { sq::TraversalMethod::Point, sq::TraversalMethod::Segment })
+    for (const sq::TraversalMethod method :
+      { sq::TraversalMethod::Point, sq::TraversalMethod::Segment, sq::TraversalMethod::Hybrid })
     {
+      if (method == sq::TraversalMethod::Hybrid && backend.kind() != sq::BackendKind::Embree)
+      {
+        continue; // Embree only so far
+      }
       progress << "sq-bench: " << meshName << ": " << row.backend << ", " << sq::traversalMethodName(method)
                << " query, minimum step " << minStep << "\n";
       progress.flush();
@@ -111,6 +116,11 @@ std::vector<PaperTableRow> runPaperTable(sq::Backend& backend, const std::string
       {
         row.fpsPoint = fps;
         row.queriesPerRayPoint = stats.queriesPerRayMean;
+      }
+      else if (method == sq::TraversalMethod::Hybrid)
+      {
+        row.fpsHybrid = fps;
+        row.queriesPerRayHybrid = stats.queriesPerRayMean;
       }
       else
       {
@@ -157,18 +167,29 @@ std::string paperTableMarkdown(const std::vector<PaperTableRow>& rows)
     md << "**" << first.mesh << "** (" << first.cells << " cells, " << first.centering << "), "
        << first.backend << " on " << first.device << "\n\n"
        << "| minimum adaptive step (mean cells) | segment query fps | point query fps | speed-up | "
-          "queries/ray segment | queries/ray point | samples/ray | cells/ray | queries per cell crossed, segment |\n"
-       << "|---|---|---|---|---|---|---|---|---|\n";
+          "queries/ray segment | queries/ray point | samples/ray | cells/ray | queries per cell crossed, segment | "
+          "hybrid fps | hybrid / point | queries/ray hybrid |\n"
+       << "|---|---|---|---|---|---|---|---|---|---|---|---|\n";
     double best = 0.0, bestStep = 0.0;
     for (std::size_t r = i; r < end; ++r)
     {
       const PaperTableRow& row = rows[r];
       char line[512];
-      std::snprintf(line, sizeof line, "| %g | %.3f | %.3f | %.2fx | %.1f | %.1f | %.1f | %.1f | %.2f |\n",
+      std::snprintf(line, sizeof line, "| %g | %.3f | %.3f | %.2fx | %.1f | %.1f | %.1f | %.1f | %.2f | ",
         row.minStep, row.fpsSegment, row.fpsPoint, row.speedUp(), row.queriesPerRaySegment,
         row.queriesPerRayPoint, row.samplesPerRay, row.cellsPerRay,
         row.cellsPerRay > 0.0 ? row.queriesPerRaySegment / row.cellsPerRay : 0.0);
       md << line;
+      if (row.fpsHybrid > 0.0)
+      {
+        std::snprintf(line, sizeof line, "%.3f | %.2fx | %.1f |\n", row.fpsHybrid,
+          row.fpsPoint > 0.0 ? row.fpsHybrid / row.fpsPoint : 0.0, row.queriesPerRayHybrid);
+        md << line;
+      }
+      else
+      {
+        md << "- | - | - |\n";
+      }
       if (row.speedUp() > best)
       {
         best = row.speedUp();
@@ -176,7 +197,7 @@ std::string paperTableMarkdown(const std::vector<PaperTableRow>& rows)
       }
     }
     char line[256];
-    std::snprintf(line, sizeof line, "| highest speed-up | | | **%.2fx** (minimum step %g) | | | | | |\n\n", best, bestStep);
+    std::snprintf(line, sizeof line, "| highest speed-up | | | **%.2fx** (minimum step %g) | | | | | | | | |\n\n", best, bestStep);
     md << line;
     i = end;
   }

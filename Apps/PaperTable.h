@@ -39,6 +39,8 @@ struct PaperTableRow
   double minStep = 0.0;
   double fpsSegment = 0.0, fpsPoint = 0.0;
   double queriesPerRaySegment = 0.0, queriesPerRayPoint = 0.0;
+  /// The hybrid method beside the paper's two (0 where the backend does not run it).
+  double fpsHybrid = 0.0, queriesPerRayHybrid = 0.0;
   double samplesPerRay = 0.0;
   double cellsPerRay = 0.0;
   double speedUp() const { return fpsPoint > 0.0 ? fpsSegment / fpsPoint : 0.0; }

@@ -238,9 +238,14 @@ int main(int argc, char* argv[])
       for (double factor : stepFactors)
       {
         request.step = factor * geometry->meanCellSize;
-        double fps[2] = { 0.0, 0.0 };
-        for (sq::TraversalMethod method : { sq::TraversalMethod::Point, sq::TraversalMethod::Segment })
+        double fps[3] = { 0.0, 0.0, 0.0 };
+        for (sq::TraversalMethod method :
+          { sq::TraversalMethod::Point, sq::TraversalMethod::Segment, sq::TraversalMethod::Hybrid })
         {
+          if (method == sq::TraversalMethod::Hybrid && kind != sq::BackendKind::Embree)
+          {
+            continue; // Embree only so far
+          }
           request.method = method;
           backend->render(request); // warm-up: pipelines, buffers
           std::vector<double> seconds;
@@ -253,14 +258,14 @@ int main(int argc, char* argv[])
           }
           std::sort(seconds.begin(), seconds.end());
           const double median = seconds[seconds.size() / 2];
-          const int m = method == sq::TraversalMethod::Segment ? 1 : 0;
+          const int m = method == sq::TraversalMethod::Point ? 0 : method == sq::TraversalMethod::Segment ? 1 : 2;
           fps[m] = median > 0.0 ? 1.0 / median : 0.0;
           std::cout << "| " << path.substr(path.find_last_of('/') + 1) << " | " << cells << " | " << name
                     << " | " << device << " | " << sq::traversalMethodName(method) << " | " << factor
                     << " | " << width << "x" << height << " | " << stats.buildSeconds << " | " << fps[m]
                     << " | " << stats.queriesPerRayMean << " | "
                     << (stats.rays ? double(stats.samplesTotal) / stats.rays : 0.0) << " | "
-                    << (m == 1 && fps[0] > 0.0 ? std::to_string(fps[1] / fps[0]) : std::string("")) << " |\n";
+                    << (m >= 1 && fps[0] > 0.0 ? std::to_string(fps[m] / fps[0]) : std::string("")) << " |\n";
           std::cout.flush();
         }
       }

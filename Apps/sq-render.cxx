@@ -44,7 +44,9 @@ the frame's statistics.
                              point array, else the first cell array; a mesh with no arrays
                              gets a generated DistanceToCenter point array); vectors by magnitude
   --association point|cell   where --array lives (default: either, point first)
-  --method segment|point     segment query (default) or point query
+  --method segment|point|hybrid
+                             segment query (default), point query, or hybrid: segment query
+                             where needed, else walking from cell to cell (Embree only)
   --backend embree|vulkan|auto
                              ray-tracing core (default embree); auto: Vulkan on a GPU with
                              ray tracing, else Embree
@@ -60,7 +62,7 @@ the frame's statistics.
                              times it. Not with --step.
   --integration sampled|exact
                              point samples (default) or each cell's segment integrated in
-                             closed form (needs --method segment; no step)
+                             closed form (needs --method segment or hybrid; no step)
   --azimuth DEG, --elevation DEG, --zoom F
                              camera: VTK's ResetCamera view, then these (defaults 0, 0, 1)
   --opacity A                opacity at the top of the range (default 1; linear ramp from 0)
@@ -210,8 +212,8 @@ Options parseArguments(int argc, char* argv[])
     else badArguments("more than one input file: '" + o.input + "' and '" + arg + "'");
   }
   if (o.input.empty()) badArguments("no input file");
-  if (o.method != "segment" && o.method != "point")
-    badArguments("--method must be segment or point, got '" + o.method + "'");
+  if (o.method != "segment" && o.method != "point" && o.method != "hybrid")
+    badArguments("--method must be segment, point or hybrid, got '" + o.method + "'");
   if (o.backend != "embree" && o.backend != "vulkan" && o.backend != "auto")
     badArguments("--backend must be embree, vulkan or auto, got '" + o.backend + "'");
   if (o.mapper != "ours" && o.mapper != "vtk-raycast" && o.mapper != "vtk-zsweep" &&
@@ -223,8 +225,8 @@ Options parseArguments(int argc, char* argv[])
     badArguments("--min-step (adaptive, in mean cell sizes) and --step (fixed, in mesh units) exclude each other");
   if (o.integration != "sampled" && o.integration != "exact")
     badArguments("--integration must be sampled or exact, got '" + o.integration + "'");
-  if (o.integration == "exact" && o.method != "segment")
-    badArguments("--integration exact needs --method segment (a point query does not tell where a cell ends)");
+  if (o.integration == "exact" && o.method == "point")
+    badArguments("--integration exact needs --method segment or hybrid (a point query does not tell where a cell ends)");
   if (o.integration == "exact" && o.minStep > 0.0)
     badArguments("--integration exact takes every cell's whole segment; --min-step does not apply");
   if ((o.minStep > 0.0 || o.integration == "exact") && o.mapper != "ours")
@@ -317,6 +319,7 @@ int main(int argc, char* argv[])
   {
     ours->SetInputData(grid);
     ours->SetTraversalMethod(o.method == "point" ? vtkSegmentQueryVolumeMapper::POINT_QUERY
+        : o.method == "hybrid"                   ? vtkSegmentQueryVolumeMapper::HYBRID
                                                  : vtkSegmentQueryVolumeMapper::SEGMENT_QUERY);
     ours->SetBackend(o.backend == "vulkan" ? vtkSegmentQueryVolumeMapper::BACKEND_VULKAN
         : o.backend == "auto"              ? vtkSegmentQueryVolumeMapper::BACKEND_AUTO

@@ -775,7 +775,8 @@ bool vtkSegmentQueryVolumeMapper::vtkFrame::Request()
     return false;
   }
   request.method = m.TraversalMethod == POINT_QUERY ? sq::TraversalMethod::Point
-                                                    : sq::TraversalMethod::Segment;
+    : m.TraversalMethod == HYBRID                    ? sq::TraversalMethod::Hybrid
+                                                     : sq::TraversalMethod::Segment;
   m.LastSampleDistance = m.SampleDistance > 0.0
     ? m.SampleDistance
     : m.AutomaticSampleDistanceFactor * this->In.Geometry->meanCellSize;
@@ -837,7 +838,10 @@ void vtkSegmentQueryVolumeMapper::PrintSelf(ostream& os, vtkIndent indent)
 {
   this->Superclass::PrintSelf(os, indent);
   os << indent << "TraversalMethod: "
-     << (this->TraversalMethod == POINT_QUERY ? "point query" : "segment query") << "\n";
+     << (this->TraversalMethod == POINT_QUERY ? "point query"
+            : this->TraversalMethod == HYBRID ? "hybrid"
+                                              : "segment query")
+     << "\n";
   os << indent << "Sampling: " << (this->Sampling == ADAPTIVE_SAMPLING ? "adaptive" : "fixed") << "\n";
   os << indent << "Integration: " << (this->Integration == EXACT_INTEGRATION ? "exact" : "sampled")
      << "\n";

@@ -56,14 +56,18 @@ public:
   {
     SEGMENT_QUERY = 0, ///< the paper's method (default)
     POINT_QUERY = 1, ///< one query per sample, the baseline
+    /// segment query where needed, else a walk from cell to cell through the exit faces
+    /// (Embree only so far; RenderTypes.h, TraversalMethod::Hybrid)
+    HYBRID = 2,
   };
 
   ///@{
   /// How the cell holding each sample is found.
-  vtkSetClampMacro(TraversalMethod, int, SEGMENT_QUERY, POINT_QUERY);
+  vtkSetClampMacro(TraversalMethod, int, SEGMENT_QUERY, HYBRID);
   vtkGetMacro(TraversalMethod, int);
   void SetTraversalMethodToSegmentQuery() { this->SetTraversalMethod(SEGMENT_QUERY); }
   void SetTraversalMethodToPointQuery() { this->SetTraversalMethod(POINT_QUERY); }
+  void SetTraversalMethodToHybrid() { this->SetTraversalMethod(HYBRID); }
   ///@}
 
   enum Backends

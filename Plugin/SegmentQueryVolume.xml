@@ -15,9 +15,11 @@
         <EnumerationDomain name="enum">
           <Entry value="0" text="Segment Query"/>
           <Entry value="1" text="Point Query"/>
+          <Entry value="2" text="Hybrid"/>
         </EnumerationDomain>
         <Documentation>Segment query: one ray query per cell crossed. Point query: one per
-          sample (the baseline).</Documentation>
+          sample (the baseline). Hybrid: segment query where needed, else a walk from cell to
+          cell through the exit faces (Embree backend only so far).</Documentation>
       </IntVectorProperty>
       <IntVectorProperty name="SegmentQueryBackend" label="Backend"
         command="SetBackend" number_of_elements="1" default_values="0">

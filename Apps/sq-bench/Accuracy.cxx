@@ -111,35 +111,36 @@ void plot(const std::vector<Row>& rows, const std::string& title, const std::str
   chart->GetAxis(vtkAxis::BOTTOM)->SetLogScale(true);
   chart->GetAxis(vtkAxis::LEFT)->SetLogScale(true);
   const std::vector<bool> front = paretoFront(rows);
-  struct Series
-  {
-    std::string name;
-    unsigned char color[3];
+  // One series per configuration of ours (method and sampling, or exact integration) and per
+  // VTK mapper, each named in the legend; the Pareto front last, as a line.
+  std::vector<std::string> names;
+  auto seriesOf = [](const Row& r) {
+    return r.mapper != "ours" ? r.mapper
+      : r.mode == "exact"     ? "ours, " + r.method + ", exact integration"
+                              : "ours, " + r.method + ", " + r.mode;
   };
-  const Series series[] = { { "ours, segment query", { 200, 40, 40 } }, { "ours, point query", { 40, 90, 200 } },
-    { "ours, segment query, adaptive", { 240, 140, 30 } }, { "ours, point query, adaptive", { 130, 60, 200 } },
-    { "ours, exact integration", { 0, 170, 170 } }, { "VTK mappers", { 40, 150, 40 } }, { "Pareto front", { 0, 0, 0 } } };
-  constexpr int SeriesCount = 7;
-  for (int s = 0; s < SeriesCount; ++s)
+  for (const Row& r : rows)
+    if (std::find(names.begin(), names.end(), seriesOf(r)) == names.end())
+      names.push_back(seriesOf(r));
+  names.push_back("Pareto front");
+  const unsigned char palette[][3] = { { 200, 40, 40 }, { 40, 90, 200 }, { 240, 140, 30 },
+    { 130, 60, 200 }, { 0, 170, 170 }, { 40, 150, 40 }, { 150, 100, 40 }, { 220, 80, 160 },
+    { 90, 90, 90 }, { 120, 180, 40 }, { 40, 40, 120 }, { 200, 170, 0 } };
+  constexpr int PaletteSize = sizeof(palette) / sizeof(palette[0]);
+  const int seriesCount = static_cast<int>(names.size());
+  for (int s = 0; s < seriesCount; ++s)
   {
+    const bool isFront = s == seriesCount - 1;
     vtkNew<vtkTable> table;
     vtkNew<vtkFloatArray> x, y;
     x->SetName("seconds");
-    y->SetName(series[s].name.c_str());
+    y->SetName(names[s].c_str());
     table->AddColumn(x);
     table->AddColumn(y);
     std::vector<std::pair<double, double>> points;
     for (std::size_t i = 0; i < rows.size(); ++i)
     {
-      const Row& r = rows[i];
-      const bool ours = r.mapper == "ours";
-      const bool in = s == 0 ? (ours && r.method == "segment" && r.mode == "fixed")
-        : s == 1             ? (ours && r.method == "point" && r.mode == "fixed")
-        : s == 2             ? (ours && r.method == "segment" && r.mode == "adaptive")
-        : s == 3             ? (ours && r.method == "point" && r.mode == "adaptive")
-        : s == 4             ? (ours && r.mode == "exact")
-        : s == 5             ? !ours
-                             : static_cast<bool>(front[i]);
+      const bool in = isFront ? static_cast<bool>(front[i]) : seriesOf(rows[i]) == names[s];
       if (in && rows[i].rmse > 0.0)
         points.emplace_back(rows[i].seconds, rows[i].rmse);
     }
@@ -152,10 +153,12 @@ void plot(const std::vector<Row>& rows, const std::string& title, const std::str
       table->SetValue(static_cast<vtkIdType>(i), 0, points[i].first);
       table->SetValue(static_cast<vtkIdType>(i), 1, points[i].second);
     }
-    vtkPlot* p = chart->AddPlot(s == SeriesCount - 1 ? vtkChart::LINE : vtkChart::POINTS);
+    vtkPlot* p = chart->AddPlot(isFront ? vtkChart::LINE : vtkChart::POINTS);
     p->SetInputData(table, 0, 1);
-    p->SetColor(series[s].color[0], series[s].color[1], series[s].color[2], 255);
-    p->SetWidth(s == SeriesCount - 1 ? 1.5f : 4.0f);
+    const unsigned char black[3] = { 0, 0, 0 };
+    const unsigned char* color = isFront ? black : palette[s % PaletteSize];
+    p->SetColor(color[0], color[1], color[2], 255);
+    p->SetWidth(isFront ? 1.5f : 4.0f);
   }
   view->GetRenderWindow()->Render();
   vtkNew<vtkWindowToImageFilter> capture;
@@ -227,8 +230,9 @@ bool accuracyOf(const Options& o, const std::string& path, std::vector<Row>& row
       referenceRgb[3 * i + k] = std::clamp(reference.rgba[i][k], 0.0, 1.0);
 
   auto measureOurs = [&](const char* method, const char* mode, double factor) {
-    std::cerr << "sq-bench: " << name << ": ours, " << method << " query, " << mode << ", step " << factor << "\n";
+    std::cerr << "sq-bench: " << name << ": ours, " << method << ", " << mode << ", step " << factor << "\n";
     ours->SetTraversalMethod(std::string(method) == "point" ? vtkSegmentQueryVolumeMapper::POINT_QUERY
+        : std::string(method) == "hybrid"                   ? vtkSegmentQueryVolumeMapper::HYBRID
                                                             : vtkSegmentQueryVolumeMapper::SEGMENT_QUERY);
     ours->SetSampling(std::string(mode) == "adaptive" ? vtkSegmentQueryVolumeMapper::ADAPTIVE_SAMPLING
                                                       : vtkSegmentQueryVolumeMapper::FIXED_SAMPLING);
@@ -243,9 +247,10 @@ bool accuracyOf(const Options& o, const std::string& path, std::vector<Row>& row
   };
   for (const char* mode : { "fixed", "adaptive" })
     for (const double factor : o.stepFactors)
-      for (const char* method : { "segment", "point" })
+      for (const char* method : { "segment", "point", "hybrid" })
         measureOurs(method, mode, factor);
   measureOurs("segment", "exact", 1.0);
+  measureOurs("hybrid", "exact", 1.0);
   ours->SetIntegrationToSampled();
   ours->SetSamplingToFixed();
   vtkSmartPointer<vtkUnstructuredGrid> tetrahedra = sqapp::Tetrahedralize(grid);

@@ -68,8 +68,8 @@ void finishRenderStats(RenderStats& stats, BackendKind kind, const RenderRequest
 /// Calls kernel(centering, method, sampling, integration, shade) with std::integral_constant
 /// tags for the combination `request` and the scalars' centering ask for: each combination is
 /// its own compiled kernel that does only its work. Exact integration exists only with segment
-/// query and fixed sampling, shading only with point data and sampled integration
-/// (RenderRequest::validate and checkRenderInputs refuse the rest).
+/// query or the hybrid method and fixed sampling, shading only with point data and sampled
+/// integration (RenderRequest::validate and checkRenderInputs refuse the rest).
 template <class Kernel>
 void dispatchKernel(const RenderRequest& request, ScalarCentering centering, Kernel&& kernel)
 {
@@ -80,8 +80,14 @@ void dispatchKernel(const RenderRequest& request, ScalarCentering centering, Ker
   auto withCentering = [&](auto centeringTag) {
     if (request.integration == I::Exact)
     {
-      kernel(centeringTag, std::integral_constant<M, M::Segment>{}, std::integral_constant<S, S::Fixed>{},
-        std::integral_constant<I, I::Exact>{}, std::false_type{});
+      auto exact = [&](auto methodTag) {
+        kernel(centeringTag, methodTag, std::integral_constant<S, S::Fixed>{},
+          std::integral_constant<I, I::Exact>{}, std::false_type{});
+      };
+      if (request.method == M::Hybrid)
+        exact(std::integral_constant<M, M::Hybrid>{});
+      else
+        exact(std::integral_constant<M, M::Segment>{});
       return;
     }
     auto withShade = [&](auto methodTag, auto samplingTag) {
@@ -103,6 +109,8 @@ void dispatchKernel(const RenderRequest& request, ScalarCentering centering, Ker
     };
     if (request.method == M::Segment)
       withMethod(std::integral_constant<M, M::Segment>{});
+    else if (request.method == M::Hybrid)
+      withMethod(std::integral_constant<M, M::Hybrid>{});
     else
       withMethod(std::integral_constant<M, M::Point>{});
   };

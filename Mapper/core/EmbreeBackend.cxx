@@ -148,6 +148,7 @@ struct TileCounters
   std::uint64_t queriesMax = 0;
   std::uint64_t samples = 0;
   std::uint64_t cells = 0;
+  std::uint64_t walked = 0;
   std::uint64_t lost = 0;
   std::uint64_t nan = 0;
 
@@ -172,6 +173,7 @@ struct TileCounters
     queriesMax = std::max<std::uint64_t>(queriesMax, outcome.queries);
     samples += outcome.samples;
     cells += outcome.cellsCrossed;
+    walked += outcome.walkedCells;
     lost += outcome.lost ? 1 : 0;
   }
 
@@ -182,6 +184,7 @@ struct TileCounters
     stats.queriesPerRayMax = std::max(stats.queriesPerRayMax, queriesMax);
     stats.samplesTotal += samples;
     stats.cellsCrossed += cells;
+    stats.walkedCells += walked;
     stats.lostRays += lost;
     stats.nanPixels += nan;
   }
@@ -445,7 +448,7 @@ void EmbreeBackend::renderTiles(const RenderRequest& request, RenderResult& resu
           RayOutcome outcome;
           if constexpr (Integrate == Integration::Exact)
           {
-            outcome = traceRayExact<Centering>(context, query, ray, maxDistance, sampler);
+            outcome = traceRayExact<Centering, Method>(context, query, ray, maxDistance, sampler);
           }
           else
           {

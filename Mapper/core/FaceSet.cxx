@@ -156,6 +156,7 @@ std::vector<CellFace> matchFaces(const Mesh& mesh, std::vector<FaceRecord>& reco
       outwardVertices(mesh, records[begin + 1], other);
       const bool sameWinding = sameCyclicOrder(face.vertices, other, face.vertexCount);
       set.statistics.foldedFaces += sameWinding ? 1 : 0;
+      face.folded = sameWinding ? 1 : 0;
       cellFacePairs.push_back(
         { static_cast<std::uint32_t>(face.outerCell), faceIndex, std::int8_t(sameWinding ? 1 : -1) });
       ++facesPerCell[face.outerCell];

@@ -21,6 +21,9 @@ struct Face
 {
   std::int32_t vertices[4];
   std::uint8_t vertexCount;
+  /// Both cells lie on the same side of the face (an inverted cell folded over its
+  /// neighbour): crossing it does not lead from one to the other.
+  std::uint8_t folded;
   /// The cell the face's normal points out of (always a valid cell).
   std::int32_t innerCell;
   /// The cell on the side the normal points into; -1 where the face is on the boundary.

@@ -77,6 +77,7 @@ struct RayOutcome
   std::uint32_t queries = 0;
   std::uint32_t samples = 0;
   std::uint32_t cellsCrossed = 0;
+  std::uint32_t walkedCells = 0;
   bool reachedMesh = false;
   bool lost = false;
 };
@@ -127,17 +128,26 @@ struct CellExit
 {
   double distance = 0.0;
   std::int32_t cellAfter = -1;
+  /// A walk may follow this exit (hybrid traversal): the nearest face is nearer than every
+  /// other face by more than `tolerance` (no tie at an edge or vertex), it lies beyond the
+  /// entry by more than `tolerance` (the ray does not merely touch the cell, and the planes
+  /// came in float order), and it is not folded.
+  bool clear = false;
 };
 
-inline CellExit exitCell(
-  const MeshGeometry& geometry, std::int32_t cell, const Ray& ray, double entry)
+inline CellExit exitCell(const MeshGeometry& geometry, std::int32_t cell, const Ray& ray,
+  double entry, double tolerance = 0.0)
 {
   const FaceSet& faces = geometry.faces;
   const Mesh& mesh = geometry.mesh;
-  CellExit exit{ std::numeric_limits<double>::max(), -1 };
+  constexpr double Far = std::numeric_limits<double>::max();
+  CellExit exit{ Far, -1 };
+  double runnerUp = Far; // the nearest exit plane of another face
+  std::uint32_t nearestFace = ~0u;
   for (std::uint32_t k = faces.cellFaceOffsets[cell]; k < faces.cellFaceOffsets[cell + 1]; ++k)
   {
-    const Face& face = faces.faces[faces.cellFaces[k]];
+    const std::uint32_t f = faces.cellFaces[k];
+    const Face& face = faces.faces[f];
     const double sign = faces.cellFaceOutward[k];
     for (std::uint32_t t = face.firstTriangle; t < face.firstTriangle + face.triangleCount; ++t)
     {
@@ -151,11 +161,19 @@ inline CellExit exitCell(
       const double distance = glm::dot(normal, a - ray.origin) / along;
       if (distance < exit.distance)
       {
+        runnerUp = f == nearestFace ? runnerUp : exit.distance;
         exit.distance = distance;
         exit.cellAfter = face.innerCell == cell ? face.outerCell : face.innerCell;
+        nearestFace = f;
+      }
+      else if (f != nearestFace)
+      {
+        runnerUp = std::min(runnerUp, distance);
       }
     }
   }
+  exit.clear = nearestFace != ~0u && runnerUp - exit.distance > tolerance &&
+    exit.distance - entry > tolerance && !faces.faces[nearestFace].folded;
   exit.distance = std::max(exit.distance, entry);
   return exit;
 }
@@ -319,6 +337,9 @@ struct SegmentState
   /// when the sample was outside.
   std::int32_t cellAfter = -1;
   double cellAfterEntry = 0.0;
+  /// Hybrid traversal: `cell` is convex and its exit (end, cellAfter) comes from its own planes
+  /// and is clear (CellExit::clear), so a walk may follow it; false after a query.
+  bool exitClear = false;
 };
 
 enum class SegmentFound
@@ -413,7 +434,66 @@ SQ_HOT_LOOP inline SegmentFound locateSegment(const TraversalContext& context, c
     state.end = hitDistance;
     state.cellAfter = crossing.cellAfter;
     state.cellAfterEntry = hitDistance;
+    state.exitClear = false;
     return SegmentFound::InCell;
+}
+
+/// Hybrid traversal: from the current cell's exit, the cells behind the exit faces in turn, each
+/// exit from the cell's own planes, until the cell holding the sample at distance t (true: state
+/// as locateSegment leaves it). False, with state describing the last face crossed (what a
+/// segment query from the sample then checks its answer against), where the walk cannot be
+/// trusted: a non-convex cell, an exit that is not clear, the mesh's boundary (a non-convex
+/// mesh may be re-entered, a crack may hide an unconnected neighbour), or a cell reached after a
+/// query whose planes do not confirm the query's exit.
+template <ScalarCentering Centering>
+SQ_HOT_LOOP inline bool walkToSample(const TraversalContext& context, const Ray& ray, double t,
+  SegmentState& state, CellSampler<Centering>& sampler, RayOutcome& outcome)
+{
+  const MeshGeometry& geometry = *context.geometry;
+  const std::vector<std::uint8_t>& convex = geometry.faces.cellConvex;
+  if (state.cell < 0 || state.cellAfter < 0 || !convex[state.cell])
+  {
+    return false;
+  }
+  if (!state.exitClear)
+  {
+    // The exit came from a query: the cell's own planes must name the same face, clearly.
+    const CellExit exit = exitCell(geometry, state.cell, ray, -std::numeric_limits<double>::max(), context.faceTolerance);
+    if (!exit.clear || exit.cellAfter != state.cellAfter ||
+      std::abs(exit.distance - state.end) > context.faceTolerance)
+    {
+      return false;
+    }
+  }
+  // A long walk crosses cells no sample lands in (adaptive sampling's long strides): a query is
+  // then cheaper than the walk's plane tests.
+  constexpr int MaxWalk = 64;
+  for (int i = 0; i < MaxWalk; ++i)
+  {
+    const std::int32_t next = state.cellAfter;
+    if (next < 0 || !convex[next])
+    {
+      return false;
+    }
+    const CellExit exit = exitCell(geometry, next, ray, state.end, context.faceTolerance);
+    if (!exit.clear)
+    {
+      return false;
+    }
+    ++outcome.walkedCells;
+    state.cell = next;
+    state.end = exit.distance;
+    state.cellAfter = exit.cellAfter;
+    state.cellAfterEntry = exit.distance;
+    state.exitClear = true;
+    if (exit.distance > t)
+    {
+      ++outcome.cellsCrossed;
+      sampler.prepare(next);
+      return true;
+    }
+  }
+  return false;
 }
 
 /// The macrocell a ray is in and where the ray leaves it.
@@ -549,7 +629,7 @@ SQ_HOT_LOOP inline RayOutcome traceRay(const TraversalContext& context, const Qu
   const double step = context.step;
   const glm::vec3 direction(ray.direction);
   const glm::vec3 queryDirection =
-    Method == TraversalMethod::Segment ? direction : pointQueryDirection();
+    Method == TraversalMethod::Point ? pointQueryDirection() : direction;
   // Samples sit at whole multiples of the step from the ray origin, so that the sample
   // positions do not depend on where the ray meets the bounding box. A sample up to
   // BoundarySlack steps outside the box is still taken to the query: a sample on a boundary face
@@ -582,9 +662,11 @@ SQ_HOT_LOOP inline RayOutcome traceRay(const TraversalContext& context, const Qu
         continue;
       }
     }
-    if constexpr (Method == TraversalMethod::Segment)
+    if constexpr (Method != TraversalMethod::Point)
     {
-      if (segment.cell < 0 || t >= segment.end)
+      const bool walked = Method == TraversalMethod::Hybrid && segment.cell >= 0 && t >= segment.end &&
+        walkToSample<Centering>(context, ray, t, segment, sampler, outcome);
+      if (!walked && (segment.cell < 0 || t >= segment.end))
       {
         const SegmentFound found = locateSegment<Centering>(context, query, ray, t, p, direction, segment, sampler, outcome);
         if (found == SegmentFound::NothingAhead)
@@ -619,10 +701,11 @@ SQ_HOT_LOOP inline RayOutcome traceRay(const TraversalContext& context, const Qu
   return outcome;
 }
 
-/// Integration::Exact along one ray (segment query only): one query per cell crossed, from just
-/// beyond the last exit; each cell's segment, from where the ray entered it to its exit, is
-/// integrated in closed form (PreIntegration.h). No samples, no step.
-template <ScalarCentering Centering, class Query>
+/// Integration::Exact along one ray (segment query or hybrid): one query per cell crossed (the
+/// hybrid method walks where it can), from just beyond the last exit; each cell's segment, from
+/// where the ray entered it to its exit, is integrated in closed form (PreIntegration.h). No
+/// samples, no step.
+template <ScalarCentering Centering, TraversalMethod Method, class Query>
 SQ_HOT_LOOP inline RayOutcome traceRayExact(const TraversalContext& context, const Query& query,
   const Ray& ray, double maxDistance, CellSampler<Centering>& sampler)
 {
@@ -647,8 +730,11 @@ SQ_HOT_LOOP inline RayOutcome traceRayExact(const TraversalContext& context, con
   while (t <= tExit)
   {
     const glm::dvec3 p = ray.origin + t * ray.direction;
-    const SegmentFound found =
-      locateSegment<Centering>(context, query, ray, t, p, direction, segment, sampler, outcome);
+    const bool walked = Method == TraversalMethod::Hybrid &&
+      walkToSample<Centering>(context, ray, t, segment, sampler, outcome);
+    const SegmentFound found = walked
+      ? SegmentFound::InCell
+      : locateSegment<Centering>(context, query, ray, t, p, direction, segment, sampler, outcome);
     if (found == SegmentFound::NothingAhead)
     {
       break;

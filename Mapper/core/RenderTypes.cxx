@@ -14,7 +14,9 @@ namespace sq
 
 const char* traversalMethodName(TraversalMethod method)
 {
-  return method == TraversalMethod::Segment ? "segment" : "point";
+  return method == TraversalMethod::Segment ? "segment"
+    : method == TraversalMethod::Point      ? "point"
+                                            : "hybrid";
 }
 
 bool parseTraversalMethod(const std::string& text, TraversalMethod& method)
@@ -27,6 +29,11 @@ bool parseTraversalMethod(const std::string& text, TraversalMethod& method)
   if (text == "point")
   {
     method = TraversalMethod::Point;
+    return true;
+  }
+  if (text == "hybrid")
+  {
+    method = TraversalMethod::Hybrid;
     return true;
   }
   return false;
@@ -100,10 +107,10 @@ std::string RenderRequest::validate() const
   {
     why << "the sampling step is " << step << ", it must be a positive finite distance";
   }
-  else if (integration == Integration::Exact && method != TraversalMethod::Segment)
+  else if (integration == Integration::Exact && method == TraversalMethod::Point)
   {
-    why << "exact integration needs segment query (a point query does not tell where a cell "
-           "ends)";
+    why << "exact integration needs segment query or the hybrid method (a point query does not "
+           "tell where a cell ends)";
   }
   else if (integration == Integration::Exact && sampling == Sampling::Adaptive)
   {
@@ -175,6 +182,7 @@ std::string RenderStats::toJson(const std::string& mapperName) const
        << "  \"queries_per_ray_max\": " << queriesPerRayMax << ",\n"
        << "  \"samples_total\": " << samplesTotal << ",\n"
        << "  \"cells_crossed\": " << cellsCrossed << ",\n"
+       << "  \"walked_cells\": " << walkedCells << ",\n"
        << "  \"lost_rays\": " << lostRays << ",\n"
        << "  \"tie_rule_queries\": " << tieRuleQueries << ",\n"
        << "  \"nan_pixels\": " << nanPixels << ",\n"

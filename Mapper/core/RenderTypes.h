@@ -23,10 +23,17 @@ enum class TraversalMethod : std::uint8_t
   /// Point query (Wald et al. HPG 2019; Morrical et al. TVCG 2022): from every sample a ray in
   /// one fixed direction; the closest face, front or back, names the cell.
   Point = 1,
+  /// Segment query where the ray cannot be followed otherwise, and elsewhere a walk from cell to
+  /// cell through the exit face (Bunyk et al. 1997; Viskores' ConnectivityTracer): a segment query
+  /// finds the first cell and every re-entry; from there the next cell is the one behind the
+  /// exit face and its exit comes from its own planes, until walking cannot be trusted (a
+  /// non-convex or folded cell, a tie at an edge or vertex, a cell the ray only touches, the
+  /// mesh's boundary). Documentation/ARCHITECTURE.md, "The traversal methods".
+  Hybrid = 2,
 };
 
 const char* traversalMethodName(TraversalMethod method);
-/// Parses "segment" or "point"; false for anything else.
+/// Parses "segment", "point" or "hybrid"; false for anything else.
 bool parseTraversalMethod(const std::string& text, TraversalMethod& method);
 
 /// Where samples are taken along a ray.
@@ -136,6 +143,9 @@ struct RenderStats
   std::uint64_t queriesPerRayMax = 0;
   std::uint64_t samplesTotal = 0;
   std::uint64_t cellsCrossed = 0; ///< segments of a ray spent in one cell, summed over rays
+  /// Hybrid traversal: cells entered by walking through an exit face instead of by a query
+  /// (including cells passed between two samples); 0 for the other methods.
+  std::uint64_t walkedCells = 0;
   /// Rays on which a query found no face although the ray was inside the mesh (found by
   /// walking from the last cell crossed); every such query is recovered by that walk.
   std::uint64_t lostRays = 0;

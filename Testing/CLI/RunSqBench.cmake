@@ -1,5 +1,6 @@
 # Runs sq-bench accuracy on one small mesh and checks what it wrote: a CSV row for each of ours
-# (2 methods x 2 steps, fixed and adaptive, and exact integration) and each of VTK's three
+# (3 methods x 2 steps, fixed and adaptive, and exact integration by segment query and by the
+# hybrid method) and each of VTK's three
 # mappers, finite errors, ours converging towards the reference as the step shrinks, exact
 # integration at the reference to float precision, the markdown and the plot.
 # -D SQ_BENCH=<exe> -D INPUT=<mesh> -D OUTPUT_DIR=<dir>
@@ -20,8 +21,8 @@ foreach(f accuracy.csv accuracy.md accuracy_${name}.png)
 endforeach()
 file(STRINGS "${OUTPUT_DIR}/accuracy.csv" lines)
 list(LENGTH lines count)
-if(NOT count EQUAL 13) # header + 4 fixed + 4 adaptive + 1 exact of ours + 3 of VTK's
-  message(FATAL_ERROR "accuracy.csv has ${count} lines, expected 13:\n${lines}")
+if(NOT count EQUAL 18) # header + 6 fixed + 6 adaptive + 2 exact of ours + 3 of VTK's
+  message(FATAL_ERROR "accuracy.csv has ${count} lines, expected 18:\n${lines}")
 endif()
 foreach(line IN LISTS lines)
   if(line MATCHES "^mesh,")
@@ -40,7 +41,7 @@ foreach(line IN LISTS lines)
   if(mapper STREQUAL "ours")
     set(rmse_${method}_${mode}_${factor} ${rmse_float})
     if(mode STREQUAL "exact")
-      set(rmse_exact ${rmse_float})
+      set(rmse_exact_${method} ${rmse_float})
     endif()
   endif()
 endforeach()
@@ -53,7 +54,19 @@ endforeach()
 # Exact integration against the exact reference: the pre-integration table's error (< 1e-5 for
 # pieces of depth below 1, PreIntegration.TableLookupIsWithinItsInterpolationBound) and float;
 # 1e-4 leaves a margin of ten.
-if(NOT rmse_exact LESS 1e-4)
-  message(FATAL_ERROR "exact integration is ${rmse_exact} RMSE from the exact reference")
-endif()
+foreach(method segment hybrid)
+  if(NOT rmse_exact_${method} LESS 1e-4)
+    message(FATAL_ERROR "exact integration (${method}) is ${rmse_exact_${method}} RMSE from the exact reference")
+  endif()
+endforeach()
+# The hybrid method takes segment query's samples in the same cells, so the same image: the
+# same error to the six digits the CSV holds.
+foreach(mode fixed adaptive)
+  foreach(factor 1 0.25)
+    if(NOT rmse_hybrid_${mode}_${factor} STREQUAL rmse_segment_${mode}_${factor})
+      message(FATAL_ERROR "hybrid (${rmse_hybrid_${mode}_${factor}}) and segment query "
+        "(${rmse_segment_${mode}_${factor}}) differ, ${mode} step ${factor}")
+    endif()
+  endforeach()
+endforeach()
 message(STATUS "sq-bench accuracy:\n${out}")

@@ -444,12 +444,23 @@ TEST(ExactIntegration, MatchesTheExactReferenceOnMixedAndTetrahedralMeshes)
       request.step = 0.1;
       request.earlyTerminationOpacity = 1.0f;
       request.integration = sq::Integration::Exact;
-      const sq::RenderResult exact = backend->render(request);
       const sq::ReferenceImage reference = sq::renderExactReference(geometry->mesh, *field, tf, request);
-      const sq::RgbaDifference d = sq::compareRgba(exact.rgba, reference.rgba, 0.0);
-      EXPECT_LT(d.maxAbs, mixed ? 2e-3 : 2e-4);
-      EXPECT_EQ(d.nonFinite, 0u);
-      EXPECT_EQ(exact.stats.lostRays, 0u);
+      for (const sq::TraversalMethod method : { sq::TraversalMethod::Segment, sq::TraversalMethod::Hybrid })
+      {
+        if (method == sq::TraversalMethod::Hybrid && kind != sq::BackendKind::Embree)
+          continue; // Embree only so far
+        SCOPED_TRACE(sq::traversalMethodName(method));
+        request.method = method;
+        const sq::RenderResult exact = backend->render(request);
+        const sq::RgbaDifference d = sq::compareRgba(exact.rgba, reference.rgba, 0.0);
+        EXPECT_LT(d.maxAbs, mixed ? 2e-3 : 2e-4);
+        EXPECT_EQ(d.nonFinite, 0u);
+        EXPECT_EQ(exact.stats.lostRays, 0u);
+        if (method == sq::TraversalMethod::Hybrid)
+        {
+          EXPECT_GT(exact.stats.walkedCells, 0u);
+        }
+      }
     }
 }
 
@@ -461,6 +472,8 @@ TEST(ExactIntegration, IsRefusedWherePointQueryOrAdaptiveSamplingIsAsked)
   request.integration = sq::Integration::Exact;
   request.method = sq::TraversalMethod::Point;
   EXPECT_NE(request.validate().find("needs segment query"), std::string::npos);
+  request.method = sq::TraversalMethod::Hybrid;
+  EXPECT_EQ(request.validate(), "");
   request.method = sq::TraversalMethod::Segment;
   request.sampling = sq::Sampling::Adaptive;
   EXPECT_NE(request.validate().find("adaptive"), std::string::npos);

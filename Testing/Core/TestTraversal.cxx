@@ -74,21 +74,37 @@ void setUp(Scene& scene, sq::Mesh mesh, double stepFraction)
 // to float rounding of positions right at faces, where a sample may be given to either of the
 // two cells (same value for point data, to 1e-6). The largest difference allowed, 1e-4, is two
 // orders above what that rounding can change in an opacity-weighted sum of ~100 samples.
-TEST(Traversal, SegmentAndPointQueryGiveTheSameImage)
+TEST(Traversal, SegmentPointAndHybridGiveTheSameImage)
 {
   for (int which = 0; which < 3; ++which)
   {
-    Scene segment, point;
+    Scene segment, point, hybrid;
     auto make = [&]() {
       return which == 0 ? sqtest::mixedCells(3) : which == 1 ? sqtest::uShape(3)
                                                             : sqtest::boxOfTetrahedra(5, glm::dvec3(0), glm::dvec3(1));
     };
     setUp(segment, make(), 0.25);
     setUp(point, make(), 0.25);
+    setUp(hybrid, make(), 0.25);
     segment.request.method = sq::TraversalMethod::Segment;
     point.request.method = sq::TraversalMethod::Point;
+    hybrid.request.method = sq::TraversalMethod::Hybrid;
     const sq::RenderResult a = segment.backend.render(segment.request);
     const sq::RenderResult b = point.backend.render(point.request);
+    const sq::RenderResult h = hybrid.backend.render(hybrid.request);
+    // The hybrid method takes the same samples in the same cells as segment query (a walked
+    // exit is the plane the query's face lies in): the same image to float rounding, fewer
+    // queries, and every cell crossed either queried or walked into.
+    double largestToHybrid = 0.0;
+    for (std::size_t i = 0; i < a.rgba.size(); ++i)
+      for (int k = 0; k < 4; ++k)
+        largestToHybrid = std::max(largestToHybrid, double(std::abs(a.rgba[i][k] - h.rgba[i][k])));
+    EXPECT_LT(largestToHybrid, 1e-4) << "mesh " << which;
+    EXPECT_EQ(h.stats.samplesTotal, a.stats.samplesTotal) << "mesh " << which;
+    EXPECT_EQ(h.stats.cellsCrossed, a.stats.cellsCrossed) << "mesh " << which;
+    EXPECT_LT(h.stats.queriesTotal, a.stats.queriesTotal) << "mesh " << which;
+    EXPECT_GT(h.stats.walkedCells, 0u) << "mesh " << which;
+    EXPECT_EQ(h.stats.lostRays, 0u);
     double largest = 0.0;
     for (std::size_t i = 0; i < a.rgba.size(); ++i)
       for (int k = 0; k < 4; ++k)
@@ -113,7 +129,8 @@ TEST(Traversal, CracksBetweenUnconnectedCellsAreNotHoles)
       : sqtest::boxOfTetrahedra(4, glm::dvec3(0), glm::dvec3(1));
     // Detach every other cell: cracks everywhere, in all three axis directions.
     const sq::Mesh cracked = sqtest::detachCells(connected, [](std::size_t c) { return c % 2 == 1; });
-    for (sq::TraversalMethod method : { sq::TraversalMethod::Segment, sq::TraversalMethod::Point })
+    for (sq::TraversalMethod method :
+      { sq::TraversalMethod::Segment, sq::TraversalMethod::Point, sq::TraversalMethod::Hybrid })
     {
       Scene reference, scene;
       setUp(reference, connected, 0.25);
@@ -150,7 +167,9 @@ TEST(Traversal, RaysReEnterNonConvexMeshes)
   sq::TransferFunction tf = sq::TransferFunction::ramp(0, 1, glm::vec3(1), glm::vec3(1), 1.0f, 1.0f);
   tf.unitDistance = 1.0 / tau;
   backend.setTransferFunction(tf);
-  for (const sq::TraversalMethod method : { sq::TraversalMethod::Segment, sq::TraversalMethod::Point })
+  std::uint64_t segmentQueries = 0;
+  for (const sq::TraversalMethod method :
+    { sq::TraversalMethod::Segment, sq::TraversalMethod::Point, sq::TraversalMethod::Hybrid })
   {
     sq::RenderRequest request;
     // Look along +x through y = 2.1 (the notch spans 1 < x < 2 there), z = 0.3: off the
@@ -164,10 +183,21 @@ TEST(Traversal, RaysReEnterNonConvexMeshes)
     const sq::RenderResult result = backend.render(request);
     // Sampled length within one step per arm of the exact 2 (see the constant-block test).
     EXPECT_NEAR(result.rgba[0].a, 1.0 - std::exp(-2.0 * tau), 2.0 * tau * request.step);
-    if (method == sq::TraversalMethod::Segment)
+    if (method != sq::TraversalMethod::Point)
     {
       EXPECT_EQ(result.stats.cellsCrossed, 4u); // 2 cells per arm
       EXPECT_EQ(result.stats.lostRays, 0u);
+    }
+    if (method == sq::TraversalMethod::Segment)
+    {
+      segmentQueries = result.stats.queriesTotal;
+    }
+    if (method == sq::TraversalMethod::Hybrid)
+    {
+      // Each arm's second cell is walked into (a boundary face is never walked through: the
+      // ray leaves each arm by a query), and each walk saves segment query's query there.
+      EXPECT_EQ(result.stats.walkedCells, 2u);
+      EXPECT_LE(result.stats.queriesTotal + result.stats.walkedCells, segmentQueries);
     }
   }
 }
@@ -192,7 +222,8 @@ TEST(Traversal, CameraInsideTheMesh)
     1e-3, 10.0, 16, 16);
   request.step = 1.0 / 256.0;
   request.earlyTerminationOpacity = 1.0f;
-  for (const sq::TraversalMethod method : { sq::TraversalMethod::Segment, sq::TraversalMethod::Point })
+  for (const sq::TraversalMethod method :
+    { sq::TraversalMethod::Segment, sq::TraversalMethod::Point, sq::TraversalMethod::Hybrid })
   {
     request.method = method;
     const sq::RenderResult result = backend.render(request);

@@ -163,6 +163,34 @@ TEST(BundledMeshes, SegmentAndPointQueryAgreeAndSegmentQueriesLess)
   }
 }
 
+// The hybrid method against segment query on every bundled mesh (step as above): the same
+// samples in the same cells, so the same image to float rounding of the sample values
+// (tolerance 1e-4, as Traversal.SegmentPointAndHybridGiveTheSameImage), and fewer queries: a
+// walk replaces segment query's query wherever the exit face leads into a convex cell and
+// nothing is ambiguous.
+TEST(BundledMeshes, HybridRendersWhatSegmentQueryRendersWithFewerQueries)
+{
+  for (const char* name : BundledMeshes)
+  {
+    CoreScene scene;
+    ASSERT_TRUE(loadCoreScene(name, scene, 64)) << name;
+    scene.request.step = scene.geometry->meanCellSize / 8.0;
+    scene.request.method = sq::TraversalMethod::Segment;
+    const sq::RenderResult segment = scene.backend.render(scene.request);
+    scene.request.method = sq::TraversalMethod::Hybrid;
+    const sq::RenderResult hybrid = scene.backend.render(scene.request);
+    const ResultDifference d = compareResults(segment, hybrid, 1e-4);
+    EXPECT_EQ(d.over, 0u) << name;
+    EXPECT_EQ(hybrid.stats.samplesTotal, segment.stats.samplesTotal) << name;
+    EXPECT_EQ(hybrid.stats.lostRays, 0u) << name;
+    EXPECT_EQ(hybrid.stats.nanPixels, 0u) << name;
+    EXPECT_LE(hybrid.stats.queriesTotal, segment.stats.queriesTotal) << name;
+    std::cout << name << ": hybrid queries " << hybrid.stats.queriesTotal << " (segment "
+              << segment.stats.queriesTotal << "), walked cells " << hybrid.stats.walkedCells
+              << ", cells crossed " << hybrid.stats.cellsCrossed << "\n";
+  }
+}
+
 #ifdef SQ_HAVE_VULKAN
 // The Vulkan core against the Embree core on every bundled mesh, both methods, with the
 // validation layer on: same images, same query counts, and no validation message.

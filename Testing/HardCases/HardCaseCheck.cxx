@@ -151,8 +151,13 @@ void checkHardCase(const HardCase& c, sq::BackendKind kind)
   const sq::ReferenceImage& jitteredReference = referenceOf(c, shift);
   ASSERT_GT(reference.samples, 0u) << "the camera sees nothing of the mesh";
 
-  for (const sq::TraversalMethod method : { sq::TraversalMethod::Segment, sq::TraversalMethod::Point })
+  for (const sq::TraversalMethod method :
+    { sq::TraversalMethod::Segment, sq::TraversalMethod::Point, sq::TraversalMethod::Hybrid })
   {
+    if (method == sq::TraversalMethod::Hybrid && kind != sq::BackendKind::Embree)
+    {
+      continue; // the hybrid method runs on Embree only so far (VulkanBackend refuses it)
+    }
     SCOPED_TRACE(std::string(sq::traversalMethodName(method)) + " query");
     std::vector<glm::vec4> cleanImage;
     if (c.clean)
