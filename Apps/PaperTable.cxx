@@ -100,10 +100,6 @@ std::vector<PaperTableRow> runPaperTable(sq::Backend& backend, const std::string
     for (const sq::TraversalMethod method :
       { sq::TraversalMethod::Point, sq::TraversalMethod::Segment, sq::TraversalMethod::Hybrid })
     {
-      if (method == sq::TraversalMethod::Hybrid && backend.kind() != sq::BackendKind::Embree)
-      {
-        continue; // Embree only so far
-      }
       progress << "sq-bench: " << meshName << ": " << row.backend << ", " << sq::traversalMethodName(method)
                << " query, minimum step " << minStep << "\n";
       progress.flush();

@@ -242,10 +242,6 @@ int main(int argc, char* argv[])
         for (sq::TraversalMethod method :
           { sq::TraversalMethod::Point, sq::TraversalMethod::Segment, sq::TraversalMethod::Hybrid })
         {
-          if (method == sq::TraversalMethod::Hybrid && kind != sq::BackendKind::Embree)
-          {
-            continue; // Embree only so far
-          }
           request.method = method;
           backend->render(request); // warm-up: pipelines, buffers
           std::vector<double> seconds;

@@ -46,7 +46,7 @@ the frame's statistics.
   --association point|cell   where --array lives (default: either, point first)
   --method segment|point|hybrid
                              segment query (default), point query, or hybrid: segment query
-                             where needed, else walking from cell to cell (Embree only)
+                             where needed, else walking from cell to cell
   --backend embree|vulkan|auto
                              ray-tracing core (default embree); auto: Vulkan on a GPU with
                              ray tracing, else Embree

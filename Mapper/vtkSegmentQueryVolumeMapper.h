@@ -57,7 +57,7 @@ public:
     SEGMENT_QUERY = 0, ///< the paper's method (default)
     POINT_QUERY = 1, ///< one query per sample, the baseline
     /// segment query where needed, else a walk from cell to cell through the exit faces
-    /// (Embree only so far; RenderTypes.h, TraversalMethod::Hybrid)
+    /// (RenderTypes.h, TraversalMethod::Hybrid)
     HYBRID = 2,
   };
 

@@ -19,7 +19,7 @@
         </EnumerationDomain>
         <Documentation>Segment query: one ray query per cell crossed. Point query: one per
           sample (the baseline). Hybrid: segment query where needed, else a walk from cell to
-          cell through the exit faces (Embree backend only so far).</Documentation>
+          cell through the exit faces.</Documentation>
       </IntVectorProperty>
       <IntVectorProperty name="SegmentQueryBackend" label="Backend"
         command="SetBackend" number_of_elements="1" default_values="0">

@@ -41,7 +41,7 @@ using uint = std::uint32_t;
 #define SQ_BINDING_END 17            // one past the last binding
 
 // Specialization constants: the kernel compiles to only the work the scene needs.
-#define SQ_SPEC_METHOD 0        // 0 segment query, 1 point query
+#define SQ_SPEC_METHOD 0        // 0 segment query, 1 point query, 2 hybrid
 #define SQ_SPEC_CELL_DATA 1     // 1: cell-centred scalars (no interpolation)
 #define SQ_SPEC_DEPTH 2         // 1: opaque geometry clips rays (depth buffer read)
 #define SQ_SPEC_SHAPES 3        // bit mask of the cell shapes present: 1 tet, 2 hex, 4 wedge, 8 pyramid
@@ -63,7 +63,8 @@ using uint = std::uint32_t;
 struct TriangleRecord
 {
   vec4 normal;      // xyz: unit normal; w: 0
-  ivec4 face;       // x: face index, y: first vertex id (a point on the triangle's plane), zw: 0
+  ivec4 face;       // x: face index, y: first vertex id (a point on the triangle's plane),
+                    // z: 1 where the face is folded (Face::folded), w: 0
 };
 
 // One unique face: the cells on its two sides (-1: outside the mesh) and its triangles.
@@ -82,7 +83,8 @@ struct TransferKnot
 struct PixelCounts
 {
   uvec4 counts;     // x: queries, y: samples, z: cells crossed, w: bit 0 reached the mesh, bit 1 lost,
-                    // bits 8-31 tie-rule queries (RenderStats::tieRuleQueries)
+                    // bits 2-15 tie-rule queries (RenderStats::tieRuleQueries, at most 16383),
+                    // bits 16-31 cells walked into (RenderStats::walkedCells, at most 65535)
 };
 
 // Per-frame parameters (std140 uniform block).

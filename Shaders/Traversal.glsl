@@ -12,8 +12,10 @@ struct QueryHit
 
 QueryHit closestFace(vec3 origin, vec3 direction);
 
-// Queries of this ray asked again with the tie rule (closestFace counts them).
+// Queries of this ray asked again with the tie rule (closestFace counts them), and cells the
+// hybrid method walked into.
 uint tieRuleQueries = 0u;
+uint walkedCells = 0u;
 
 // ---- the math shared with C++: cells, interpolation, compositing, pre-integration ----
 
@@ -111,6 +113,7 @@ struct CellExit
 {
   float distance;
   int cellAfter;
+  bool clear; // CellExit::clear of RayTraversal.h: a walk may follow it
 };
 
 // Entry k of the cell-face list (SQ_BINDING_CELL_FACES): the face's record (inner cell, outer
@@ -123,9 +126,13 @@ ivec4 cellFace(uint k, out float outward)
   return faces[code >= 0 ? code : -code - 1].cells;
 }
 
-CellExit exitCell(int cell, vec3 origin, vec3 direction, float entry)
+// exitCell of RayTraversal.h, with `clear` judged against `tolerance`.
+CellExit exitCell(int cell, vec3 origin, vec3 direction, float entry, float tolerance)
 {
-  CellExit exit = CellExit(3.0e38, -1);
+  CellExit exit = CellExit(3.0e38, -1, false);
+  float runnerUp = 3.0e38; // the nearest exit plane of another face
+  uint nearest = 0xFFFFFFFFu; // its cell-face entry
+  bool folded = false;
   const uvec4 c = cells[cell];
   for (uint k = c.z; k < c.z + c.w; ++k)
   {
@@ -141,11 +148,18 @@ CellExit exitCell(int cell, vec3 origin, vec3 direction, float entry)
       const float distance = dot(normal, onPlane - origin) / along;
       if (distance < exit.distance)
       {
+        runnerUp = k == nearest ? runnerUp : exit.distance;
         exit.distance = distance;
         exit.cellAfter = face.x == cell ? face.y : face.x;
+        nearest = k;
+        folded = triangles[t].face.z != 0;
       }
+      else if (k != nearest)
+        runnerUp = min(runnerUp, distance);
     }
   }
+  exit.clear = nearest != 0xFFFFFFFFu && runnerUp - exit.distance > tolerance &&
+    exit.distance - entry > tolerance && !folded;
   exit.distance = max(exit.distance, entry);
   return exit;
 }
@@ -179,7 +193,7 @@ int stepBackToPoint(int cell, vec3 p, vec3 direction, float tolerance)
     if (cellContains(cell, p, tolerance))
       return cell;
     // Where the line enters the cell is where the reversed line leaves it.
-    cell = exitCell(cell, p, -direction, -3.0e38).cellAfter;
+    cell = exitCell(cell, p, -direction, -3.0e38, 0.0).cellAfter;
   }
   return -1;
 }
@@ -237,7 +251,7 @@ int walkToDistance(int cell, float entry, vec3 origin, vec3 direction, float tar
 {
   for (int i = 0; i < 4096 && cell >= 0; ++i)
   {
-    exit = exitCell(cell, origin, direction, entry);
+    exit = exitCell(cell, origin, direction, entry, 0.0);
     if (target < exit.distance)
       return cellContains(cell, origin + target * direction, tolerance) ? cell : -1;
     entry = exit.distance;
@@ -255,6 +269,7 @@ int segmentCell = -1;
 float segmentEnd = -3.0e38;
 int segmentCellAfter = -1;
 float segmentCellAfterEntry = 0.0;
+bool segmentExitClear = false; // hybrid: the exit came from the cell's own planes, clear
 
 int locateSegment(float t, vec3 p, vec3 origin, vec3 direction, float faceTolerance, inout uvec4 counts)
 {
@@ -270,7 +285,7 @@ int locateSegment(float t, vec3 p, vec3 origin, vec3 direction, float faceTolera
   if (crossed.x < 0 && crossed.y >= 0 && hit.distance <= faceTolerance)
   {
     // On a face where the ray enters the mesh: the sample belongs to the cell behind.
-    const CellExit exit = exitCell(crossed.y, origin, direction, t);
+    const CellExit exit = exitCell(crossed.y, origin, direction, t, 0.0);
     crossed = ivec2(crossed.y, exit.cellAfter);
     hitDistance = exit.distance;
   }
@@ -283,7 +298,7 @@ int locateSegment(float t, vec3 p, vec3 origin, vec3 direction, float faceTolera
     crossed = ivec2(-1, -1);
     if (found >= 0)
     {
-      const CellExit exit = exitCell(found, origin, direction, t);
+      const CellExit exit = exitCell(found, origin, direction, t, 0.0);
       crossed = ivec2(found, exit.cellAfter);
       hitDistance = exit.distance;
     }
@@ -321,7 +336,44 @@ int locateSegment(float t, vec3 p, vec3 origin, vec3 direction, float faceTolera
   segmentEnd = hitDistance;
   segmentCellAfter = crossed.y;
   segmentCellAfterEntry = hitDistance;
+  segmentExitClear = false;
   return FoundInCell;
+}
+
+// walkToSample of RayTraversal.h (hybrid): through the exit faces to the cell holding distance
+// t; false, with the state at the last face crossed, where the walk cannot be trusted.
+bool walkToSample(float t, vec3 origin, vec3 direction, float faceTolerance, inout uvec4 counts)
+{
+  if (segmentCell < 0 || segmentCellAfter < 0 || !cellConvex(segmentCell))
+    return false;
+  if (!segmentExitClear)
+  {
+    const CellExit exit = exitCell(segmentCell, origin, direction, -3.0e38, faceTolerance);
+    if (!exit.clear || exit.cellAfter != segmentCellAfter || abs(exit.distance - segmentEnd) > faceTolerance)
+      return false;
+  }
+  for (int i = 0; i < 64; ++i) // MaxWalk of RayTraversal.h
+  {
+    const int next = segmentCellAfter;
+    if (next < 0 || !cellConvex(next))
+      return false;
+    const CellExit exit = exitCell(next, origin, direction, segmentEnd, faceTolerance);
+    if (!exit.clear)
+      return false;
+    ++walkedCells;
+    segmentCell = next;
+    segmentEnd = exit.distance;
+    segmentCellAfter = exit.cellAfter;
+    segmentCellAfterEntry = exit.distance;
+    segmentExitClear = true;
+    if (exit.distance > t)
+    {
+      ++counts.z;
+      prepareCell(next);
+      return true;
+    }
+  }
+  return false;
 }
 
 // ---- adaptive sampling (Macrocells.h) ----
@@ -364,7 +416,14 @@ vec4 traceExact(vec3 origin, vec3 direction, float tEnter, float tExit, inout uv
   for (int guard = 0; guard < 1000000 && t <= tExit; ++guard)
   {
     const vec3 p = origin + t * direction;
-    const int found = locateSegment(t, p, origin, direction, faceTolerance, counts);
+    // The calls with side effects stay out of && and ?: (explicit branches, whatever the
+    // compiler makes of short-circuit evaluation).
+    bool walked = false;
+    if (Method == 2)
+      walked = walkToSample(t, origin, direction, faceTolerance, counts);
+    int found = FoundInCell;
+    if (!walked)
+      found = locateSegment(t, p, origin, direction, faceTolerance, counts);
     if (found == FoundNothingAhead)
       break;
     if (found == FoundOutside)
@@ -452,7 +511,7 @@ void tracePixel(uvec2 pixelXY)
     {
       const float step = frame.step;
       const float faceTolerance = frame.faceTolerance;
-      const vec3 queryDirection = Method == 0 ? direction : frame.pointQueryDirection.xyz;
+      const vec3 queryDirection = Method == 1 ? frame.pointQueryDirection.xyz : direction;
       // BoundarySlack of RayTraversal.h: samples within 1e-3 steps outside the box are tried.
       int k = int(ceil(tEnter / step - 1e-3));
       // The next sample's index; adaptive sampling takes the macrocell's stride (RayTraversal.h).
@@ -481,9 +540,12 @@ void tracePixel(uvec2 pixelXY)
           if (float(nextK) * step > macrocellExitDistance)
             nextK = max(k + 1, exitK);
         }
-        if (Method == 0)
+        if (Method != 1)
         {
-          if (segmentCell < 0 || t >= segmentEnd)
+          bool walked = false;
+          if (Method == 2 && segmentCell >= 0 && t >= segmentEnd)
+            walked = walkToSample(t, origin, direction, faceTolerance, counts);
+          if (!walked && (segmentCell < 0 || t >= segmentEnd))
           {
             const int found = locateSegment(t, p, origin, direction, faceTolerance, counts);
             if (found == FoundNothingAhead)
@@ -535,6 +597,8 @@ void tracePixel(uvec2 pixelXY)
     }
   }
   color[pixel] = result;
-  counts.w |= tieRuleQueries << 8;
+  // PixelCounts.w (SqShared.h): tie-rule queries in bits 2-15, walked cells in bits 16-31,
+  // each saturating.
+  counts.w |= min(tieRuleQueries, 0x3FFFu) << 2 | min(walkedCells, 0xFFFFu) << 16;
   pixelCounts[pixel].counts = counts;
 }

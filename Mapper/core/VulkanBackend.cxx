@@ -72,11 +72,7 @@ RenderResult VulkanBackend::render(const RenderRequest& request)
 {
   vulkan::Scene& scene = impl_->scene;
   checkRenderInputs(request, scene.geometry(), scene.field(), scene.transferFunction());
-  if (request.method == TraversalMethod::Hybrid)
-  {
-    throw std::invalid_argument("the hybrid traversal method runs on the Embree backend only so "
-                                "far; use segment or point query with Vulkan");
-  }
+
   scene.prepare(request);
   return impl_->frame.render(request, scene, impl_->pipelines);
 }

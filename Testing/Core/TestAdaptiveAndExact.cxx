@@ -447,8 +447,6 @@ TEST(ExactIntegration, MatchesTheExactReferenceOnMixedAndTetrahedralMeshes)
       const sq::ReferenceImage reference = sq::renderExactReference(geometry->mesh, *field, tf, request);
       for (const sq::TraversalMethod method : { sq::TraversalMethod::Segment, sq::TraversalMethod::Hybrid })
       {
-        if (method == sq::TraversalMethod::Hybrid && kind != sq::BackendKind::Embree)
-          continue; // Embree only so far
         SCOPED_TRACE(sq::traversalMethodName(method));
         request.method = method;
         const sq::RenderResult exact = backend->render(request);

@@ -8,7 +8,6 @@
 #include <new>
 #include <stdexcept>
 
-#include "Backend.h"
 #include "EmbreeBackend.h"
 #include "MeshGeometry.h"
 #include "TestMeshes.h"
@@ -92,35 +91,6 @@ TEST(BadInput, ScalarsThatDoNotFitAreRefused)
   catch (const std::invalid_argument& e)
   {
     EXPECT_NE(std::string(e.what()).find("2 values, the mesh has 5 points"), std::string::npos) << e.what();
-  }
-}
-
-// The hybrid method where a backend does not have it yet (Vulkan): a clear refusal naming it.
-TEST(BadInput, TheHybridMethodIsRefusedWhereItDoesNotRun)
-{
-  for (const sq::BackendKind kind : sqtest::backendsHere())
-  {
-    if (kind == sq::BackendKind::Embree)
-      continue;
-    std::unique_ptr<sq::Backend> backend = sq::createBackend(kind);
-    backend->setGeometry(sq::MeshGeometry::build(sqtest::twoTetrahedra()));
-    auto field = std::make_shared<sq::ScalarField>();
-    field->setValues(sq::ScalarCentering::Point, { 0.f, 1.f, 2.f, 3.f, 4.f });
-    backend->setScalars(field);
-    backend->setTransferFunction(sq::TransferFunction::ramp(0, 4, glm::vec3(1), glm::vec3(1), 0.5f, 0.5f));
-    sq::RenderRequest request;
-    request.camera = sq::Camera::lookAt(glm::dvec3(3), glm::dvec3(0), glm::dvec3(0, 0, 1), 30, 0, 0.1, 10, 8, 8);
-    request.step = 0.1;
-    request.method = sq::TraversalMethod::Hybrid;
-    try
-    {
-      backend->render(request);
-      ADD_FAILURE() << sq::backendKindName(kind) << " rendered the hybrid method";
-    }
-    catch (const std::invalid_argument& e)
-    {
-      EXPECT_NE(std::string(e.what()).find("hybrid"), std::string::npos) << e.what();
-    }
   }
 }
 

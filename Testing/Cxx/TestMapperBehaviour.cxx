@@ -221,11 +221,19 @@ TEST(VulkanBackend, MatchesEmbreeOnEveryBundledMesh)
     vulkan->setScalars(scene.field);
     vulkan->setTransferFunction(scene.transferFunction);
     scene.request.step = scene.geometry->meanCellSize / 2.0;
-    for (sq::TraversalMethod method : { sq::TraversalMethod::Segment, sq::TraversalMethod::Point })
+    for (sq::TraversalMethod method :
+      { sq::TraversalMethod::Segment, sq::TraversalMethod::Point, sq::TraversalMethod::Hybrid })
     {
       scene.request.method = method;
       const sq::RenderResult cpu = scene.backend.render(scene.request);
       const sq::RenderResult gpu = vulkan->render(scene.request);
+      if (method == sq::TraversalMethod::Hybrid)
+      {
+        // Walks and queries are decided alike (the GPU's float planes against the CPU's
+        // doubles may tip an exit's clearness): the same split to 1% of the cells crossed.
+        EXPECT_NEAR(double(gpu.stats.walkedCells), double(cpu.stats.walkedCells),
+          0.01 * double(cpu.stats.cellsCrossed) + 2) << name;
+      }
       const ResultDifference d = compareResults(cpu, gpu, 8.0 / 255.0);
       const std::string what = std::string(name) + " " + sq::traversalMethodName(method);
       EXPECT_LT(d.mean, 0.5 / 255.0) << what;

@@ -154,10 +154,6 @@ void checkHardCase(const HardCase& c, sq::BackendKind kind)
   for (const sq::TraversalMethod method :
     { sq::TraversalMethod::Segment, sq::TraversalMethod::Point, sq::TraversalMethod::Hybrid })
   {
-    if (method == sq::TraversalMethod::Hybrid && kind != sq::BackendKind::Embree)
-    {
-      continue; // the hybrid method runs on Embree only so far (VulkanBackend refuses it)
-    }
     SCOPED_TRACE(std::string(sq::traversalMethodName(method)) + " query");
     std::vector<glm::vec4> cleanImage;
     if (c.clean)

@@ -41,7 +41,9 @@ RenderResult Frame::render(const RenderRequest& request, const Scene& scene, Pip
 
   const int cellData = scene.field()->centering == ScalarCentering::Cell ? 1 : 0;
   PipelineKey key;
-  key.method = request.method == TraversalMethod::Point ? 1 : 0;
+  key.method = static_cast<int>(request.method); // SQ_SPEC_METHOD: 0 segment, 1 point, 2 hybrid
+  static_assert(static_cast<int>(TraversalMethod::Segment) == 0 &&
+    static_cast<int>(TraversalMethod::Point) == 1 && static_cast<int>(TraversalMethod::Hybrid) == 2);
   key.cellData = cellData;
   key.hasDepth = hasDepth ? 1 : 0;
   key.shapes = static_cast<int>(scene.shapeMask());
@@ -214,7 +216,8 @@ RenderResult Frame::readBack(const RenderRequest& request) const
     const glm::uvec4 c = pixelCounts[i].counts;
     stats.rays += c.w & 1u;
     stats.lostRays += (c.w >> 1) & 1u;
-    stats.tieRuleQueries += c.w >> 8;
+    stats.tieRuleQueries += (c.w >> 2) & 0x3FFFu;
+    stats.walkedCells += c.w >> 16;
     stats.queriesTotal += c.x;
     stats.queriesPerRayMax = std::max<std::uint64_t>(stats.queriesPerRayMax, c.x);
     stats.samplesTotal += c.y;

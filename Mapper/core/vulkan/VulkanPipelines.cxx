@@ -88,8 +88,10 @@ const Pipeline& Pipelines::pipelineFor(const PipelineKey& k)
 {
   const int method = k.method, cellData = k.cellData, hasDepth = k.hasDepth, shapes = k.shapes,
     adaptive = k.adaptive, exact = k.exact, shade = k.shade, clipPlanes = k.clipPlanes;
-  const std::uint32_t key = method | (cellData << 1) | (hasDepth << 2) | (shapes << 3) | (adaptive << 7) |
-    (exact << 8) | (shade << 9) | (clipPlanes << 10);
+  // Bits: method 0-1 (0, 1, 2), cell data 2, depth 3, shapes 4-7, adaptive 8, exact 9, shade 10,
+  // clipping planes 11-13 (at most SQ_MAX_CLIP_PLANES = 6).
+  const std::uint32_t key = method | (cellData << 2) | (hasDepth << 3) | (shapes << 4) | (adaptive << 8) |
+    (exact << 9) | (shade << 10) | (clipPlanes << 11);
   auto found = pipelines_.find(key);
   if (found != pipelines_.end())
   {

@@ -14,7 +14,7 @@ namespace sq::vulkan
 /// The specialization constants of one frame (SQ_SPEC_* of SqShared.h).
 struct PipelineKey
 {
-  int method = 0;   ///< 0 segment query, 1 point query
+  int method = 0;   ///< 0 segment query, 1 point query, 2 hybrid
   int cellData = 0; ///< 1: cell-centred scalars
   int hasDepth = 0; ///< 1: the opaque geometry's depth is read
   int shapes = 1;   ///< bit mask of the cell shapes present

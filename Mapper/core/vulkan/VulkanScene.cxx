@@ -84,7 +84,8 @@ void Scene::setGeometry(std::shared_ptr<const MeshGeometry> g, const BuildProgre
   for (std::size_t t = 0; t < fs.triangles.size(); ++t)
   {
     triangleData[t].normal = glm::vec4(fs.triangleNormals[t], 0.0f);
-    triangleData[t].face = glm::ivec4(static_cast<int>(fs.triangleFace[t]), static_cast<int>(fs.triangles[t].x), 0, 0);
+    triangleData[t].face = glm::ivec4(static_cast<int>(fs.triangleFace[t]), static_cast<int>(fs.triangles[t].x),
+      fs.faces[fs.triangleFace[t]].folded, 0);
   }
   std::vector<gpu::FaceRecord> faceData(fs.faces.size());
   for (std::size_t f = 0; f < fs.faces.size(); ++f)
