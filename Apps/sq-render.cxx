@@ -44,9 +44,9 @@ the frame's statistics.
                              point array, else the first cell array; a mesh with no arrays
                              gets a generated DistanceToCenter point array); vectors by magnitude
   --association point|cell   where --array lives (default: either, point first)
-  --method segment|point|hybrid
-                             segment query (default), point query, or hybrid: segment query
-                             where needed, else walking from cell to cell
+  --method hybrid|segment|point
+                             hybrid (default): segment query where needed, else walking from
+                             cell to cell; segment query; point query
   --backend embree|vulkan|auto
                              ray-tracing core (default embree); auto: Vulkan on a GPU with
                              ray tracing, else Embree
@@ -83,7 +83,7 @@ struct Options
   std::string input;
   std::string array;
   std::string association;
-  std::string method = "segment";
+  std::string method = "hybrid";
   std::string integration = "sampled";
   double minStep = 0.0;
   std::string backend = "embree";

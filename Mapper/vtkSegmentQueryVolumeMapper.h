@@ -54,10 +54,12 @@ public:
 
   enum TraversalMethods
   {
-    SEGMENT_QUERY = 0, ///< the paper's method (default)
+    SEGMENT_QUERY = 0, ///< the paper's method
     POINT_QUERY = 1, ///< one query per sample, the baseline
     /// segment query where needed, else a walk from cell to cell through the exit faces
-    /// (RenderTypes.h, TraversalMethod::Hybrid)
+    /// (RenderTypes.h, TraversalMethod::Hybrid). The default: segment query's image (the same
+    /// samples in the same cells) with fewer queries, faster on every mesh measured
+    /// (Bench/RESULTS.md, "The hybrid method").
     HYBRID = 2,
   };
 
@@ -248,7 +250,7 @@ protected:
   vtkSegmentQueryVolumeMapper();
   ~vtkSegmentQueryVolumeMapper() override;
 
-  int TraversalMethod = SEGMENT_QUERY;
+  int TraversalMethod = HYBRID;
   int Sampling = FIXED_SAMPLING;
   int Integration = SAMPLED_INTEGRATION;
   int Backend = BACKEND_AUTO;

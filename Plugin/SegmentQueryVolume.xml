@@ -11,7 +11,7 @@
         ordered compositing as the Volume representation.
       </Documentation>
       <IntVectorProperty name="SegmentQueryMethod" label="Traversal Method"
-        command="SetTraversalMethod" number_of_elements="1" default_values="0">
+        command="SetTraversalMethod" number_of_elements="1" default_values="2">
         <EnumerationDomain name="enum">
           <Entry value="0" text="Segment Query"/>
           <Entry value="1" text="Point Query"/>

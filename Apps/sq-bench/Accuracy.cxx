@@ -254,8 +254,9 @@ bool accuracyOf(const Options& o, const std::string& path, std::vector<Row>& row
   ours->SetIntegrationToSampled();
   ours->SetSamplingToFixed();
   vtkSmartPointer<vtkUnstructuredGrid> tetrahedra = sqapp::Tetrahedralize(grid);
-  for (const char* vtkName : { "vtk-raycast", "vtk-zsweep", "vtk-projected" })
+  for (const std::string& mapperName : o.vtkMappers)
   {
+    const char* vtkName = mapperName.c_str();
     std::cerr << "sq-bench: " << name << ": " << vtkName << "\n";
     vtkSmartPointer<vtkAbstractVolumeMapper> mapper = sqapp::CreateVtkMapper(vtkName);
     vtkUnstructuredGridVolumeMapper::SafeDownCast(mapper)->SetInputData(tetrahedra);

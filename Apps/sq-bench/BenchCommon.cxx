@@ -21,15 +21,17 @@ namespace
 
 const char* Usage = R"(usage: sq-bench accuracy MESH... [--out DIR] [--size WxH] [--frames N]
                 [--step-factors 1,0.5,0.25,0.125] [--azimuth DEG] [--elevation DEG]
-                [--early-termination A]
+                [--early-termination A] [--vtk-mappers vtk-raycast,vtk-zsweep,vtk-projected]
        sq-bench paper-table MESH... [--out DIR] [--size WxH] [--frames N] [--backends embree,vulkan]
                 [--min-steps 0.005,0.05,0.1,0.2,0.4,0.8,1.0] [--figure-step 0.1]
        sq-bench effects MESH [--out DIR] [--size WxH] [--frames N] [--azimuth DEG] [--elevation DEG]
 
 accuracy: for each mesh, one scene (its first point array, sq-render's default transfer
-function and camera), rendered by ours (Embree; segment and point query at each step factor x
-the mean cell size with fixed steps, the same with adaptive sampling at that minimum step, and
-exact integration) and by vtk-raycast, vtk-zsweep and vtk-projected; each against the exact
+function and camera), rendered by ours (Embree; segment query, point query and the hybrid
+method at each step factor x the mean cell size with fixed steps, the same with adaptive
+sampling at that minimum step, and exact integration by segment query and by hybrid) and by
+vtk-raycast, vtk-zsweep and vtk-projected (--vtk-mappers: a subset, e.g. without vtk-zsweep,
+whose frames take minutes on millions of cells); each against the exact
 double-precision reference (per-cell segments integrated in closed form). Writes DIR/accuracy.csv,
 DIR/accuracy.md and DIR/accuracy_<mesh>.png (error against time, log-log, Pareto front), and
 the markdown to stdout. Time: the median of N frames (default 3) after one warm-up frame.
@@ -114,6 +116,17 @@ Options parse(int argc, char** argv)
       }
       else if (arg == "--step-factors")
         o.stepFactors = parseFactors(value(), arg);
+      else if (arg == "--vtk-mappers")
+      {
+        o.vtkMappers.clear();
+        std::stringstream list(value());
+        for (std::string item; std::getline(list, item, ',');)
+        {
+          if (item != "vtk-raycast" && item != "vtk-zsweep" && item != "vtk-projected")
+            bad("--vtk-mappers takes vtk-raycast, vtk-zsweep and vtk-projected, got '" + item + "'");
+          o.vtkMappers.push_back(item);
+        }
+      }
       else if (arg == "--min-steps")
         o.minSteps = parseFactors(value(), arg);
       else if (arg == "--figure-step")

@@ -30,6 +30,7 @@ struct Options
   double elevation = 20.0;
   double earlyTermination = 0.99;
   std::vector<std::string> backends{ "embree", "vulkan" };
+  std::vector<std::string> vtkMappers{ "vtk-raycast", "vtk-zsweep", "vtk-projected" };
   std::vector<double> minSteps{ 0.005, 0.05, 0.1, 0.2, 0.4, 0.8, 1.0 };
   double figureStep = 0.1;
 };

@@ -12,7 +12,7 @@ if(SQ_ENABLE_VULKAN)
   list(APPEND sq_cli_backends vulkan)
 endif()
 foreach(backend IN LISTS sq_cli_backends)
-  foreach(method segment point)
+  foreach(method hybrid segment point)
     file(MAKE_DIRECTORY "${sq_cli_out}/${backend}_${method}")
     foreach(mesh IN LISTS sq_bundled_meshes)
       add_test(NAME cli.render.${backend}.${method}.${mesh}

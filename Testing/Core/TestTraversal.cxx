@@ -70,6 +70,16 @@ void setUp(Scene& scene, sq::Mesh mesh, double stepFraction)
   scene.request.step = stepFraction * scene.geometry->meanCellSize;
 }
 
+// The largest difference over RGBA of two images of one size.
+double largestDifference(const sq::RenderResult& a, const sq::RenderResult& b)
+{
+  double largest = 0.0;
+  for (std::size_t i = 0; i < a.rgba.size(); ++i)
+    for (int k = 0; k < 4; ++k)
+      largest = std::max(largest, double(std::abs(a.rgba[i][k] - b.rgba[i][k])));
+  return largest;
+}
+
 // Segment and point query sample the same positions in the same cells: their images agree up
 // to float rounding of positions right at faces, where a sample may be given to either of the
 // two cells (same value for point data, to 1e-6). The largest difference allowed, 1e-4, is two
@@ -95,21 +105,13 @@ TEST(Traversal, SegmentPointAndHybridGiveTheSameImage)
     // The hybrid method takes the same samples in the same cells as segment query (a walked
     // exit is the plane the query's face lies in): the same image to float rounding, fewer
     // queries, and every cell crossed either queried or walked into.
-    double largestToHybrid = 0.0;
-    for (std::size_t i = 0; i < a.rgba.size(); ++i)
-      for (int k = 0; k < 4; ++k)
-        largestToHybrid = std::max(largestToHybrid, double(std::abs(a.rgba[i][k] - h.rgba[i][k])));
-    EXPECT_LT(largestToHybrid, 1e-4) << "mesh " << which;
+    EXPECT_LT(largestDifference(a, h), 1e-4) << "mesh " << which;
     EXPECT_EQ(h.stats.samplesTotal, a.stats.samplesTotal) << "mesh " << which;
     EXPECT_EQ(h.stats.cellsCrossed, a.stats.cellsCrossed) << "mesh " << which;
     EXPECT_LT(h.stats.queriesTotal, a.stats.queriesTotal) << "mesh " << which;
     EXPECT_GT(h.stats.walkedCells, 0u) << "mesh " << which;
     EXPECT_EQ(h.stats.lostRays, 0u);
-    double largest = 0.0;
-    for (std::size_t i = 0; i < a.rgba.size(); ++i)
-      for (int k = 0; k < 4; ++k)
-        largest = std::max(largest, double(std::abs(a.rgba[i][k] - b.rgba[i][k])));
-    EXPECT_LT(largest, 1e-4) << "mesh " << which;
+    EXPECT_LT(largestDifference(a, b), 1e-4) << "mesh " << which;
     EXPECT_EQ(a.stats.samplesTotal, b.stats.samplesTotal) << "mesh " << which;
     EXPECT_EQ(a.stats.lostRays, 0u);
     // One query per cell crossed (plus re-entries) instead of one per sample.
@@ -138,13 +140,9 @@ TEST(Traversal, CracksBetweenUnconnectedCellsAreNotHoles)
       reference.request.method = scene.request.method = method;
       const sq::RenderResult a = reference.backend.render(reference.request);
       const sq::RenderResult b = scene.backend.render(scene.request);
-      double largest = 0.0;
-      for (std::size_t i = 0; i < a.rgba.size(); ++i)
-        for (int k = 0; k < 4; ++k)
-          largest = std::max(largest, double(std::abs(a.rgba[i][k] - b.rgba[i][k])));
-      // The same tolerance as SegmentAndPointQueryGiveTheSameImage: only samples right at the
+      // The same tolerance as SegmentPointAndHybridGiveTheSameImage: only samples right at the
       // coincident faces may go to the other cell, with the same (continuous) value.
-      EXPECT_LT(largest, 1e-4) << "shape " << shape << " method " << int(method);
+      EXPECT_LT(largestDifference(a, b), 1e-4) << "shape " << shape << " method " << int(method);
       EXPECT_EQ(a.stats.samplesTotal, b.stats.samplesTotal) << "shape " << shape;
       EXPECT_EQ(b.stats.lostRays, 0u);
     }

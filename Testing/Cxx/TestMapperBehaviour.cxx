@@ -132,7 +132,7 @@ bool loadCoreScene(const std::string& name, CoreScene& scene, int size)
 // where two cells meet, and there point data is continuous. Differences come from samples on
 // coincident faces of unconnected cells (cracks, non-conforming interfaces), which point query
 // may count as outside: they are bounded here by 2/255 in the mean and 1% of pixels over 8/255.
-TEST(BundledMeshes, SegmentAndPointQueryAgreeAndSegmentQueriesLess)
+TEST(BundledMeshes, SegmentPointAndHybridAgreeAndQueryLessInThatOrder)
 {
   for (const char* name : BundledMeshes)
   {
@@ -160,34 +160,20 @@ TEST(BundledMeshes, SegmentAndPointQueryAgreeAndSegmentQueriesLess)
     EXPECT_LT(ratio, 1.0 / 3.0) << name << ": segment " << segment.stats.queriesTotal
                                 << " vs point " << point.stats.queriesTotal;
     std::cout << name << ": mean diff " << mean * 255.0 << "/255, query ratio " << ratio << "\n";
-  }
-}
 
-// The hybrid method against segment query on every bundled mesh (step as above): the same
-// samples in the same cells, so the same image to float rounding of the sample values
-// (tolerance 1e-4, as Traversal.SegmentPointAndHybridGiveTheSameImage), and fewer queries: a
-// walk replaces segment query's query wherever the exit face leads into a convex cell and
-// nothing is ambiguous.
-TEST(BundledMeshes, HybridRendersWhatSegmentQueryRendersWithFewerQueries)
-{
-  for (const char* name : BundledMeshes)
-  {
-    CoreScene scene;
-    ASSERT_TRUE(loadCoreScene(name, scene, 64)) << name;
-    scene.request.step = scene.geometry->meanCellSize / 8.0;
-    scene.request.method = sq::TraversalMethod::Segment;
-    const sq::RenderResult segment = scene.backend.render(scene.request);
+    // The hybrid method: segment query's samples in the same cells, so the same image to float
+    // rounding of the sample values (1e-4, as Traversal.SegmentPointAndHybridGiveTheSameImage),
+    // and fewer queries: a walk replaces a query wherever the exit face leads into a convex
+    // cell and nothing is ambiguous.
     scene.request.method = sq::TraversalMethod::Hybrid;
     const sq::RenderResult hybrid = scene.backend.render(scene.request);
-    const ResultDifference d = compareResults(segment, hybrid, 1e-4);
-    EXPECT_EQ(d.over, 0u) << name;
+    EXPECT_EQ(compareResults(segment, hybrid, 1e-4).over, 0u) << name;
     EXPECT_EQ(hybrid.stats.samplesTotal, segment.stats.samplesTotal) << name;
     EXPECT_EQ(hybrid.stats.lostRays, 0u) << name;
     EXPECT_EQ(hybrid.stats.nanPixels, 0u) << name;
     EXPECT_LE(hybrid.stats.queriesTotal, segment.stats.queriesTotal) << name;
-    std::cout << name << ": hybrid queries " << hybrid.stats.queriesTotal << " (segment "
-              << segment.stats.queriesTotal << "), walked cells " << hybrid.stats.walkedCells
-              << ", cells crossed " << hybrid.stats.cellsCrossed << "\n";
+    std::cout << name << ": hybrid queries " << hybrid.stats.queriesTotal << ", walked cells "
+              << hybrid.stats.walkedCells << " of " << hybrid.stats.cellsCrossed << " crossed\n";
   }
 }
 
