@@ -230,10 +230,14 @@ void listCellFaces(std::size_t cellCount, const std::vector<std::uint32_t>& face
   }
 }
 
-// 5. Convexity, against the triangles' planes in double precision; 1e-9 of the cell's size
-// forgives the rounding of planar faces, not a warp.
+// 5. Convexity, against the triangles' planes in double precision. A vertex may stand beyond a
+// plane by the traversal's face tolerance, 1e-6 of the mesh's diagonal (MeshGeometry::
+// faceTolerance): what float32 point coordinates round to (6e-8 of their magnitude) is far
+// below it, so the planar faces of a mesh stored in float still count as planar, while a warp
+// the traversal could see is not forgiven.
 void classifyConvexity(const Mesh& mesh, FaceSet& set, const BuildProgress& progress)
 {
+  const double planarTolerance = 1e-6 * mesh.diagonal();
   const std::size_t cellCount = mesh.cellCount();
   glm::dvec3 vertices[8];
   set.cellConvex.assign(cellCount, 0);
@@ -250,7 +254,6 @@ void classifyConvexity(const Mesh& mesh, FaceSet& set, const BuildProgress& prog
     {
       vertices[i] = mesh.points[ids[i]];
     }
-    const double tolerance = 1e-9 * cellLengthScale(mesh.cellShapes[c], vertices);
     bool convex = true;
     for (std::uint32_t k = set.cellFaceOffsets[c]; k < set.cellFaceOffsets[c + 1] && convex; ++k)
     {
@@ -262,7 +265,7 @@ void classifyConvexity(const Mesh& mesh, FaceSet& set, const BuildProgress& prog
           glm::normalize(glm::cross(mesh.points[set.triangles[t].y] - a, mesh.points[set.triangles[t].z] - a));
         for (int i = 0; i < n && convex; ++i)
         {
-          convex = glm::dot(normal, vertices[i] - a) <= tolerance;
+          convex = glm::dot(normal, vertices[i] - a) <= planarTolerance;
         }
       }
     }
