@@ -70,6 +70,18 @@ struct ShadingScene
     request.step = geometry->meanCellSize / 4.0;
     request.earlyTerminationOpacity = 1.0f;
   }
+
+  /// Turns shading on with these coefficients; returns the request's shading.
+  sq::Shading& shadeWith(float ambient, float diffuse, float specular, float specularPower)
+  {
+    sq::Shading& shading = request.shading;
+    shading.enabled = true;
+    shading.ambient = ambient;
+    shading.diffuse = diffuse;
+    shading.specular = specular;
+    shading.specularPower = specularPower;
+    return shading;
+  }
 };
 
 TEST(Shading, OffLeavesTheImageUnchanged)
@@ -103,12 +115,7 @@ TEST(Shading, HeadlightOnALinearFieldMatchesTheClosedForm)
           std::to_string(degrees));
         ShadingScene scene(kind, tetrahedra, degrees, sq::ScalarCentering::Point);
         const sq::RenderResult plain = scene.backend->render(scene.request);
-        sq::Shading& shading = scene.request.shading;
-        shading.enabled = true;
-        shading.ambient = 0.2f;
-        shading.diffuse = 0.5f;
-        shading.specular = 0.3f;
-        shading.specularPower = 4.0f;
+        const sq::Shading& shading = scene.shadeWith(0.2f, 0.5f, 0.3f, 4.0f);
         const sq::RenderResult shaded = scene.backend->render(scene.request);
         EXPECT_TRUE(shaded.stats.shaded);
         const double facing = std::cos(degrees * M_PI / 180.0);
@@ -143,12 +150,7 @@ TEST(Shading, TwoDirectionalLightsOnALinearFieldMatchTheClosedForm)
       const double degrees = 30.0;
       ShadingScene scene(kind, tetrahedra, degrees, sq::ScalarCentering::Point);
       const sq::RenderResult plain = scene.backend->render(scene.request);
-      sq::Shading& shading = scene.request.shading;
-      shading.enabled = true;
-      shading.ambient = 0.2f;
-      shading.diffuse = 0.4f;
-      shading.specular = 0.2f;
-      shading.specularPower = 6.0f;
+      sq::Shading& shading = scene.shadeWith(0.2f, 0.4f, 0.2f, 6.0f);
       sq::Light key, fill;
       key.headlight = fill.headlight = false;
       key.direction = glm::normalize(glm::vec3(1.0f, 0.0f, 1.0f));
