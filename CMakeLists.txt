@@ -49,6 +49,8 @@ endif()
 find_package(Threads REQUIRED)
 find_package(glm REQUIRED)
 find_package(embree 3.13 REQUIRED)
+# TBB: the thread pool of the core's parallel loops, the one Embree itself runs on (Mapper/core/Parallel.h).
+find_package(TBB REQUIRED)
 if(SQ_ENABLE_VULKAN)
   find_package(Vulkan REQUIRED)
   find_program(SQ_GLSLANG_VALIDATOR glslangValidator REQUIRED)

@@ -9,6 +9,11 @@
 //                 (sq-bench paper-table's tables, PaperTable.h; Figure 3 as PPM into DIR)
 //   A mesh may be generate:tet:CELLS or generate:mixed:CELLS: sq-generate-mesh's benchmark mesh,
 //   made in this process (hosts without VTK need no mesh file).
+//   sq-core-bench --scale MESH... [--size WxH] [--frames N] [--backends ...]
+//                 one row per mesh and backend: build seconds (face set, acceleration structure),
+//                 bytes per cell, peak resident memory of the process, frame seconds of the
+//                 default method (hybrid); Bench/scale.sh runs one process per mesh size, so that
+//                 each peak is that mesh's.
 //   sq-core-bench --list-devices     (the Vulkan devices and their ray-tracing extensions)
 //
 // The camera looks at the mesh's centre from the direction (0.9, -1.3, 0.8), 30 degree view
@@ -23,6 +28,8 @@
 #include <sstream>
 #include <string>
 #include <vector>
+
+#include <sys/resource.h>
 
 #include <glm/geometric.hpp>
 
@@ -48,6 +55,40 @@ std::vector<std::string> split(const std::string& text)
   return parts;
 }
 
+// The process's peak resident memory so far, in MiB (Linux reports kilobytes).
+double peakResidentMiB()
+{
+  rusage usage{};
+  getrusage(RUSAGE_SELF, &usage);
+  return static_cast<double>(usage.ru_maxrss) / 1024.0;
+}
+
+// One row of --scale: what the build cost and what a frame of the default method costs.
+void printScaleRow(const std::string& mesh, const std::string& backendName, sq::Backend& backend,
+  const sq::MeshGeometry& geometry, const sq::RenderRequest& request, int frames, std::size_t meshBytes)
+{
+  backend.render(request); // warm-up
+  std::vector<double> seconds;
+  sq::RenderStats stats;
+  for (int f = 0; f < frames; ++f)
+  {
+    const sq::RenderResult result = backend.render(request);
+    seconds.push_back(result.stats.renderSeconds);
+    stats = result.stats;
+  }
+  std::sort(seconds.begin(), seconds.end());
+  const double cells = static_cast<double>(geometry.faces.statistics.inputCells);
+  const double faceSetBytes = static_cast<double>(geometry.faces.statistics.bytes);
+  const double structureBytes = static_cast<double>(stats.accelerationStructureBytes) - faceSetBytes;
+  std::cout << "| " << mesh << " | " << geometry.faces.statistics.inputCells << " | " << backendName << " | "
+            << geometry.faceSetSeconds << " | " << stats.buildSeconds - geometry.faceSetSeconds << " | "
+            << stats.buildSeconds / (cells / 1e6) << " | " << faceSetBytes / cells << " | "
+            << structureBytes / cells << " | " << (faceSetBytes + structureBytes) / cells << " | "
+            << static_cast<double>(meshBytes) / cells << " | " << peakResidentMiB() << " | "
+            << seconds[seconds.size() / 2] << " |\n";
+  std::cout.flush();
+}
+
 int usage(const std::string& why)
 {
   std::cerr << "sq-core-bench: " << why
@@ -69,7 +110,7 @@ int main(int argc, char* argv[])
 #endif
   std::vector<double> stepFactors = { 0.5, 0.125 };
   std::string vulkanDevice;
-  bool paperTable = false;
+  bool paperTable = false, scale = false;
   sqapp::PaperTableOptions paperOptions;
   std::vector<sqapp::PaperTableRow> paperRows;
   std::string out;
@@ -96,6 +137,8 @@ int main(int argc, char* argv[])
       vulkanDevice = value();
     else if (arg == "--paper-table")
       paperTable = true;
+    else if (arg == "--scale")
+      scale = true;
     else if (arg == "--min-steps")
     {
       paperOptions.minSteps.clear();
@@ -137,7 +180,12 @@ int main(int argc, char* argv[])
   paperOptions.height = height;
   paperOptions.frames = frames;
 
-  if (!paperTable)
+  if (scale)
+    std::cout << "| mesh | cells | backend | face set s | acceleration structure s | build s per 1M cells "
+                 "| face set bytes/cell | acceleration structure bytes/cell | bytes/cell | mesh bytes/cell "
+                 "| peak resident MiB | frame s (hybrid, " << width << "x" << height << ") |\n"
+                 "|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+  else if (!paperTable)
     std::cout << "| mesh | cells | backend | device | method | step / mean cell | image | build s | fps "
                  "| queries/ray | samples/ray | speed-up of segment |\n"
                  "|---|---|---|---|---|---|---|---|---|---|---|---|\n";
@@ -172,6 +220,7 @@ int main(int argc, char* argv[])
       return 2;
     }
     const std::size_t cells = mesh.cellCount();
+    const std::size_t meshBytes = mesh.bytes();
     std::shared_ptr<const sq::MeshGeometry> geometry;
     try
     {
@@ -229,6 +278,13 @@ int main(int argc, char* argv[])
         backend->setGeometry(geometry);
         backend->setScalars(field);
         backend->setTransferFunction(tf);
+        if (scale)
+        {
+          request.step = 0.5 * geometry->meanCellSize; // the mapper's default step
+          request.method = sq::TraversalMethod::Hybrid;
+          printScaleRow(path.substr(path.find_last_of('/') + 1), name, *backend, *geometry, request, frames, meshBytes);
+          continue;
+        }
       }
       catch (const std::exception& e)
       {

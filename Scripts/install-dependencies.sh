@@ -17,6 +17,7 @@ packages=(
   python3-vtk9 python3-dev # VTK's Python, against which the mapper is wrapped
   python3-numpy          # vtkmodules.util.numpy_support (Testing/Python, Testing/ParaView)
   libembree-dev          # Embree 3.13: the CPU ray-tracing core
+  libtbb-dev             # oneTBB: the thread pool of the core (and of Embree)
   libglm-dev             # GLM: vector math shared by the cores
   libgtest-dev           # GoogleTest: unit tests of the core
   xvfb xauth             # offscreen X server for VTK's OpenGL render windows

@@ -19,7 +19,7 @@ target_compile_features(sq_core PUBLIC cxx_std_17)
 target_include_directories(sq_core PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/SegmentQueryVolumeMapper/core>)
-target_link_libraries(sq_core PUBLIC glm::glm embree Threads::Threads)
+target_link_libraries(sq_core PUBLIC glm::glm embree TBB::tbb Threads::Threads)
 # The math shared with the shaders (Shaders/SqCellShapes.h, SqRayBox.h and their language
 # bridge SqLanguage.h): public, since RayTraversal.h includes it; installed beside the core's headers.
 set(sq_shared_math_headers "${PROJECT_SOURCE_DIR}/Shaders/SqLanguage.h"

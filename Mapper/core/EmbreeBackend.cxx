@@ -279,14 +279,19 @@ void EmbreeBackend::setGeometry(
   // Robust mode: watertight triangle tests, so rays through shared edges and vertices of the
   // face triangulation cannot slip between triangles (Embree's RTC_SCENE_FLAG_ROBUST).
   // Context filter functions: the tie rule's second query passes one (EmbreeClosestHit).
-  rtcSetSceneFlags(scene, RTC_SCENE_FLAG_ROBUST | RTC_SCENE_FLAG_CONTEXT_FILTER_FUNCTION);
-  rtcSetSceneBuildQuality(scene, RTC_BUILD_QUALITY_MEDIUM);
+  // Compact layout and the low-quality build: on a generated 1M-tetrahedron mesh the
+  // BVH takes 59 instead of 120 bytes per cell and builds in the same time; hybrid frames take
+  // the same time (few queries), segment-query frames about 10% longer (Bench/RESULTS.md,
+  // "Scale").
+  rtcSetSceneFlags(scene, RTC_SCENE_FLAG_ROBUST | RTC_SCENE_FLAG_CONTEXT_FILTER_FUNCTION | RTC_SCENE_FLAG_COMPACT);
+  rtcSetSceneBuildQuality(scene, RTC_BUILD_QUALITY_LOW);
   RTCGeometry triangles = rtcNewGeometry(device_, RTC_GEOMETRY_TYPE_TRIANGLE);
   auto* vertices = static_cast<float*>(rtcSetNewGeometryBuffer(triangles, RTC_BUFFER_TYPE_VERTEX,
     0, RTC_FORMAT_FLOAT3, 3 * sizeof(float), mesh.pointCount()));
-  auto* indices = static_cast<std::uint32_t*>(rtcSetNewGeometryBuffer(triangles,
-    RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, 3 * sizeof(std::uint32_t), faces.triangles.size()));
-  if (!vertices || !indices)
+  // The index buffer is the face set's own (the geometry outlives the scene: geometry_).
+  rtcSetSharedGeometryBuffer(triangles, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3,
+    faces.triangles.data(), 0, sizeof(glm::u32vec3), faces.triangles.size());
+  if (!vertices || !lastError_.empty())
   {
     rtcReleaseGeometry(triangles);
     rtcReleaseScene(scene);
@@ -298,7 +303,6 @@ void EmbreeBackend::setGeometry(
     vertices[3 * i + 1] = static_cast<float>(mesh.points[i].y);
     vertices[3 * i + 2] = static_cast<float>(mesh.points[i].z);
   }
-  std::memcpy(indices, faces.triangles.data(), faces.triangles.size() * sizeof(glm::u32vec3));
   rtcCommitGeometry(triangles);
   rtcAttachGeometry(scene, triangles);
   rtcReleaseGeometry(triangles);

@@ -2,12 +2,15 @@
 
 #include <algorithm>
 #include <array>
+#include <atomic>
 #include <cmath>
 #include <limits>
+#include <utility>
 
 #include <glm/geometric.hpp>
 
 #include "CellGeometry.h"
+#include "Parallel.h"
 
 namespace sq
 {
@@ -15,35 +18,56 @@ namespace sq
 namespace
 {
 
-constexpr std::uint32_t NoVertex = std::numeric_limits<std::uint32_t>::max();
+// Cells, faces and vertices are handled in chunks of this many, in parallel (Parallel.h).
+constexpr std::size_t Grain = std::size_t(1) << 16;
 
-// One face as seen from one cell. Faces of different cells are matched by sorting these
-// records on `key` (the sorted global vertex ids), which keeps the build deterministic and
-// memory-bounded: no hash table.
-struct FaceRecord
+enum CellFlags : std::uint8_t
 {
-  std::array<std::uint32_t, 4> key;
-  std::int32_t cell;
-  std::uint8_t localFace;
-  std::uint8_t reversed; // the cell is inverted: its table face order points inwards
-
-  bool operator<(const FaceRecord& other) const
-  {
-    return key != other.key ? key < other.key : cell < other.cell;
-  }
+  CellRendered = 1,
+  CellInverted = 2, // negative volume: the cell's table faces point inwards
 };
 
-// The face's global vertex ids as seen from `record`'s cell, wound outwards from that cell.
-int outwardVertices(const Mesh& mesh, const FaceRecord& record, std::int32_t* out)
+// A face of a cell as (cell << 3) | local face: what the buckets of the matching sort.
+using FaceRecord = std::uint64_t;
+inline FaceRecord faceRecord(std::size_t cell, int localFace)
 {
-  const CellShape shape = mesh.cellShapes[record.cell];
-  const CellFaceTable& table = cellFaceTable(shape);
-  const std::int32_t* ids = mesh.cellVertices(record.cell);
-  const int size = table.faceSize[record.localFace];
+  return (static_cast<FaceRecord>(cell) << 3) | static_cast<FaceRecord>(localFace);
+}
+inline std::int32_t recordCell(FaceRecord r) { return static_cast<std::int32_t>(r >> 3); }
+inline int recordFace(FaceRecord r) { return static_cast<int>(r & 7); }
+
+using FaceKey = std::array<std::uint32_t, 4>;
+constexpr std::uint32_t NoVertex = std::numeric_limits<std::uint32_t>::max();
+
+// The face's global vertex ids, sorted; unused slots hold NoVertex, the largest id, so they stay
+// last. Two cells share a face exactly when their keys are equal.
+FaceKey faceKey(const Mesh& mesh, FaceRecord record)
+{
+  const std::int32_t cell = recordCell(record);
+  const CellFaceTable& table = cellFaceTable(mesh.cellShapes[cell]);
+  const std::int32_t* ids = mesh.cellVertices(cell);
+  const int f = recordFace(record);
+  FaceKey key = { NoVertex, NoVertex, NoVertex, NoVertex };
+  for (int k = 0; k < table.faceSize[f]; ++k)
+  {
+    key[k] = static_cast<std::uint32_t>(ids[table.faces[f][k]]);
+  }
+  std::sort(key.begin(), key.end());
+  return key;
+}
+
+// The face's global vertex ids as seen from `record`'s cell, wound outwards from that cell.
+int outwardVertices(const Mesh& mesh, const std::vector<std::uint8_t>& flags, FaceRecord record, std::int32_t* out)
+{
+  const std::int32_t cell = recordCell(record);
+  const CellFaceTable& table = cellFaceTable(mesh.cellShapes[cell]);
+  const std::int32_t* ids = mesh.cellVertices(cell);
+  const int f = recordFace(record);
+  const bool reversed = (flags[cell] & CellInverted) != 0;
+  const int size = table.faceSize[f];
   for (int k = 0; k < size; ++k)
   {
-    const int local = table.faces[record.localFace][record.reversed ? size - 1 - k : k];
-    out[k] = ids[local];
+    out[k] = ids[table.faces[f][reversed ? size - 1 - k : k]];
   }
   return size;
 }
@@ -59,178 +83,318 @@ bool sameCyclicOrder(const std::int32_t* a, const std::int32_t* b, int n)
   return start < n && a[(start + 1) % n] == b[1];
 }
 
-// Where a cell's faces are listed: one entry per (cell, face), with the orientation.
-struct CellFace
+// The triangles of a face with `n` outward vertices: a fan from vertex `first`, which for a quad
+// is its smallest global id, so that both of its cells agree on the diagonal
+// (Documentation/ARCHITECTURE.md, "The face set's orientation"). Triangle k (1 <= k <= n - 2) is
+// (first, first + k, first + k + 1).
+int fanStart(const std::int32_t* vertices, int n)
 {
-  std::uint32_t cell;
-  std::uint32_t face;
-  std::int8_t outward;
-};
-
-// 1. Classify cells (dropped, inverted, rendered), one record per face of each rendered cell.
-std::vector<FaceRecord> faceRecords(const Mesh& mesh, FaceSet& set, const BuildProgress& progress)
-{
-  const std::size_t cellCount = mesh.cellCount();
-  std::vector<FaceRecord> records;
-  records.reserve(cellCount * 5);
-  glm::dvec3 vertices[8];
-  for (std::size_t c = 0; c < cellCount; ++c)
+  int first = 0;
+  for (int k = 1; k < n; ++k)
   {
-    progress.item(c, cellCount);
-    const CellShape shape = mesh.cellShapes[c];
-    const std::int32_t* ids = mesh.cellVertices(c);
-    const int n = vertexCount(shape);
-    for (int i = 0; i < n; ++i)
-    {
-      vertices[i] = mesh.points[ids[i]];
-    }
-    const double volume = signedCellVolume(shape, vertices);
-    const double length = cellLengthScale(shape, vertices);
-    if (!(std::abs(volume) > 1e-12 * length * length * length))
-    {
-      ++set.statistics.degenerateCellsDropped;
-      continue;
-    }
-    const bool inverted = volume < 0.0;
-    set.statistics.invertedCellsReoriented += inverted ? 1 : 0;
-    set.cellRendered[c] = 1;
-    set.statistics.renderedVolume += std::abs(volume);
-
-    const CellFaceTable& table = cellFaceTable(shape);
-    for (int f = 0; f < table.faceCount; ++f)
-    {
-      FaceRecord record;
-      record.key = { NoVertex, NoVertex, NoVertex, NoVertex };
-      for (int k = 0; k < table.faceSize[f]; ++k)
-      {
-        record.key[k] = static_cast<std::uint32_t>(ids[table.faces[f][k]]);
-      }
-      // Unused slots hold NoVertex, the largest id, so they stay last.
-      std::sort(record.key.begin(), record.key.end());
-      record.cell = static_cast<std::int32_t>(c);
-      record.localFace = static_cast<std::uint8_t>(f);
-      record.reversed = inverted ? 1 : 0;
-      records.push_back(record);
-    }
+    first = vertices[k] < vertices[first] ? k : first;
   }
-  return records;
+  return n == 4 ? first : 0;
 }
 
-// 2. Match the records of each face: its inner and outer cell, and each cell's side of it.
-std::vector<CellFace> matchFaces(const Mesh& mesh, std::vector<FaceRecord>& records, FaceSet& set,
-  std::vector<std::uint32_t>& facesPerCell, const BuildProgress& sorting, const BuildProgress& matching)
+glm::u32vec3 fanTriangle(const std::int32_t* vertices, int n, int first, int k)
 {
-  std::vector<CellFace> cellFacePairs;
-  cellFacePairs.reserve(records.size());
-  sorting.report(0.0);
-  std::sort(records.begin(), records.end());
-  sorting.report(1.0);
-  for (std::size_t begin = 0; begin < records.size();)
+  return glm::u32vec3(static_cast<std::uint32_t>(vertices[first]),
+    static_cast<std::uint32_t>(vertices[(first + k) % n]), static_cast<std::uint32_t>(vertices[(first + k + 1) % n]));
+}
+
+// The unnormalised normal of a triangle by the right-hand rule.
+glm::dvec3 triangleCross(const Mesh& mesh, const glm::u32vec3& t)
+{
+  return glm::cross(mesh.points[t.y] - mesh.points[t.x], mesh.points[t.z] - mesh.points[t.x]);
+}
+
+// Per chunk of cells: what the classification counted.
+struct CellTotals
+{
+  std::size_t dropped = 0, inverted = 0;
+  double volume = 0.0;
+};
+
+// 1. Classify cells (dropped, inverted, rendered).
+std::vector<std::uint8_t> classifyCells(const Mesh& mesh, FaceSet& set, const BuildProgress& progress)
+{
+  const std::size_t cellCount = mesh.cellCount();
+  std::vector<std::uint8_t> flags(cellCount, 0);
+  std::vector<CellTotals> totals(chunkCount(cellCount, Grain));
+  forEachChunk(cellCount, Grain, progress, [&](std::size_t chunk, std::size_t begin, std::size_t end) {
+    glm::dvec3 vertices[8];
+    CellTotals& t = totals[chunk];
+    for (std::size_t c = begin; c < end; ++c)
+    {
+      const CellShape shape = mesh.cellShapes[c];
+      const std::int32_t* ids = mesh.cellVertices(c);
+      for (int i = 0; i < vertexCount(shape); ++i)
+      {
+        vertices[i] = mesh.points[ids[i]];
+      }
+      const double volume = signedCellVolume(shape, vertices);
+      const double length = cellLengthScale(shape, vertices);
+      if (!(std::abs(volume) > 1e-12 * length * length * length))
+      {
+        ++t.dropped;
+        continue;
+      }
+      flags[c] = CellRendered | (volume < 0.0 ? CellInverted : 0);
+      t.inverted += volume < 0.0 ? 1 : 0;
+      t.volume += std::abs(volume);
+    }
+  });
+  for (const CellTotals& t : totals) // in chunk order: the same sum on every machine
   {
-    if ((set.faces.size() & 0xFFFF) == 0) // a face takes one or two records
+    set.statistics.degenerateCellsDropped += t.dropped;
+    set.statistics.invertedCellsReoriented += t.inverted;
+    set.statistics.renderedVolume += t.volume;
+  }
+  set.cellRendered.resize(cellCount);
+  std::transform(flags.begin(), flags.end(), set.cellRendered.begin(),
+    [](std::uint8_t f) { return static_cast<std::uint8_t>(f & CellRendered); });
+  return flags;
+}
+
+// 2. The face records of the rendered cells, bucketed by their face's smallest vertex id (a
+// counting sort: two faces can only be equal within one bucket, so matching needs no hash table
+// and no global sort). records[offsets[v] .. offsets[v + 1]) is vertex v's bucket.
+struct FaceBuckets
+{
+  std::vector<std::size_t> offsets;
+  std::vector<FaceRecord> records;
+};
+
+std::uint32_t smallestFaceVertex(const std::int32_t* ids, const CellFaceTable& table, int f)
+{
+  std::int32_t smallest = ids[table.faces[f][0]];
+  for (int k = 1; k < table.faceSize[f]; ++k)
+  {
+    smallest = std::min(smallest, ids[table.faces[f][k]]);
+  }
+  return static_cast<std::uint32_t>(smallest);
+}
+
+FaceBuckets bucketFaces(const Mesh& mesh, const std::vector<std::uint8_t>& flags, const BuildProgress& progress)
+{
+  const std::size_t cellCount = mesh.cellCount();
+  std::vector<std::atomic<std::uint32_t>> fill(mesh.pointCount());
+  for (std::atomic<std::uint32_t>& f : fill)
+  {
+    f.store(0, std::memory_order_relaxed);
+  }
+  auto forEachFace = [&](const BuildProgress& pass, auto&& visit) {
+    forEachChunk(cellCount, Grain, pass, [&](std::size_t, std::size_t begin, std::size_t end) {
+      for (std::size_t c = begin; c < end; ++c)
+      {
+        if (flags[c] & CellRendered)
+        {
+          const CellFaceTable& table = cellFaceTable(mesh.cellShapes[c]);
+          const std::int32_t* ids = mesh.cellVertices(c);
+          for (int f = 0; f < table.faceCount; ++f)
+          {
+            visit(smallestFaceVertex(ids, table, f), faceRecord(c, f));
+          }
+        }
+      }
+    });
+  };
+  forEachFace(progress.part(0.0, 0.4), [&](std::uint32_t vertex, FaceRecord) {
+    fill[vertex].fetch_add(1, std::memory_order_relaxed);
+  });
+  FaceBuckets buckets;
+  buckets.offsets.resize(mesh.pointCount() + 1);
+  buckets.offsets[0] = 0;
+  for (std::size_t v = 0; v < mesh.pointCount(); ++v)
+  {
+    buckets.offsets[v + 1] = buckets.offsets[v] + fill[v].exchange(0, std::memory_order_relaxed);
+  }
+  buckets.records.resize(buckets.offsets.back());
+  // The order within a bucket depends on the threads; matching sorts each bucket first.
+  forEachFace(progress.part(0.4, 1.0), [&](std::uint32_t vertex, FaceRecord record) {
+    buckets.records[buckets.offsets[vertex] + fill[vertex].fetch_add(1, std::memory_order_relaxed)] = record;
+  });
+  return buckets;
+}
+
+// A face found by matching, before it gets its place in the face set.
+struct MatchedFace
+{
+  FaceRecord inner; // the record of the cell with the smallest id
+  std::int32_t outerCell; // -1 on the boundary
+  std::uint8_t outerFace; // the outer cell's local face
+  std::uint8_t folded;
+};
+
+// Per chunk of vertices: the faces whose smallest vertex lies in it, and what they count.
+struct MatchedChunk
+{
+  std::vector<MatchedFace> faces;
+  std::size_t triangles = 0, boundary = 0, interior = 0, nonManifold = 0, folded = 0;
+};
+
+// Matches the records of one bucket: equal keys are one face, the cell of smallest id inside.
+void matchBucket(const Mesh& mesh, const std::vector<std::uint8_t>& flags, FaceRecord* begin,
+  FaceRecord* end, std::vector<std::pair<FaceKey, FaceRecord>>& keyed, MatchedChunk& out)
+{
+  keyed.clear();
+  for (FaceRecord* r = begin; r != end; ++r)
+  {
+    keyed.emplace_back(faceKey(mesh, *r), *r);
+  }
+  std::sort(keyed.begin(), keyed.end());
+  for (std::size_t first = 0; first < keyed.size();)
+  {
+    std::size_t last = first + 1;
+    while (last < keyed.size() && keyed[last].first == keyed[first].first)
     {
-      matching.report(static_cast<double>(begin) / static_cast<double>(records.size()));
+      ++last;
     }
-    std::size_t end = begin + 1;
-    while (end < records.size() && records[end].key == records[begin].key)
+    MatchedFace face{ keyed[first].second, -1, 0, 0 };
+    std::int32_t vertices[4];
+    const int n = outwardVertices(mesh, flags, face.inner, vertices);
+    const int fan = fanStart(vertices, n);
+    for (int k = 1; k + 1 < n; ++k)
     {
-      ++end;
+      // A zero-area triangle (a collapsed quad corner) is left out: no ray can cross it.
+      out.triangles += glm::length(triangleCross(mesh, fanTriangle(vertices, n, fan, k))) > 0.0 ? 1 : 0;
     }
-    Face face{};
-    face.vertexCount =
-      static_cast<std::uint8_t>(outwardVertices(mesh, records[begin], face.vertices));
-    face.innerCell = records[begin].cell;
-    face.outerCell = end - begin >= 2 ? records[begin + 1].cell : -1;
-    if (end - begin > 2)
+    if (last - first >= 2)
     {
-      set.statistics.nonManifoldFaces += 1;
-    }
-    const std::uint32_t faceIndex = static_cast<std::uint32_t>(set.faces.size());
-    cellFacePairs.push_back({ static_cast<std::uint32_t>(records[begin].cell), faceIndex, 1 });
-    ++facesPerCell[records[begin].cell];
-    if (face.outerCell >= 0)
-    {
+      const FaceRecord outer = keyed[first + 1].second;
+      face.outerCell = recordCell(outer);
+      face.outerFace = static_cast<std::uint8_t>(recordFace(outer));
       // The outer cell normally winds the face the other way round; the same way means the two
       // cells lie on the same side of it.
       std::int32_t other[4];
-      outwardVertices(mesh, records[begin + 1], other);
-      const bool sameWinding = sameCyclicOrder(face.vertices, other, face.vertexCount);
-      set.statistics.foldedFaces += sameWinding ? 1 : 0;
-      face.folded = sameWinding ? 1 : 0;
-      cellFacePairs.push_back(
-        { static_cast<std::uint32_t>(face.outerCell), faceIndex, std::int8_t(sameWinding ? 1 : -1) });
-      ++facesPerCell[face.outerCell];
+      outwardVertices(mesh, flags, outer, other);
+      face.folded = sameCyclicOrder(vertices, other, n) ? 1 : 0;
+      out.folded += face.folded;
+      out.nonManifold += last - first > 2 ? 1 : 0; // a third cell is ignored
     }
-    (face.outerCell < 0 ? set.statistics.boundaryFaces : set.statistics.interiorFaces) += 1;
-    set.faces.push_back(face);
-    begin = end;
-  }
-  return cellFacePairs;
-}
-
-// 3. Triangulate. A quad is split along the diagonal through its smallest global vertex id, a
-// choice both of its cells agree on because it depends on the ids alone
-// (Documentation/ARCHITECTURE.md, "The face set's orientation").
-void triangulate(const Mesh& mesh, FaceSet& set, const BuildProgress& progress)
-{
-  set.triangles.reserve(set.faces.size() * 2);
-  for (std::size_t f = 0; f < set.faces.size(); ++f)
-  {
-    progress.item(f, set.faces.size());
-    Face& face = set.faces[f];
-    face.firstTriangle = static_cast<std::uint32_t>(set.triangles.size());
-    const int n = face.vertexCount;
-    int first = 0;
-    if (n == 4)
-    {
-      for (int k = 1; k < 4; ++k)
-      {
-        if (face.vertices[k] < face.vertices[first])
-        {
-          first = k;
-        }
-      }
-    }
-    for (int k = 1; k + 1 < n; ++k)
-    {
-      const std::uint32_t a = static_cast<std::uint32_t>(face.vertices[first]);
-      const std::uint32_t b = static_cast<std::uint32_t>(face.vertices[(first + k) % n]);
-      const std::uint32_t c = static_cast<std::uint32_t>(face.vertices[(first + k + 1) % n]);
-      const glm::dvec3 normal =
-        glm::cross(mesh.points[b] - mesh.points[a], mesh.points[c] - mesh.points[a]);
-      const double length = glm::length(normal);
-      if (!(length > 0.0))
-      {
-        continue; // zero-area triangle (a collapsed quad corner): no ray can cross it
-      }
-      set.triangles.emplace_back(a, b, c);
-      set.triangleFace.push_back(static_cast<std::uint32_t>(f));
-      set.triangleNormals.emplace_back(glm::vec3(normal / length));
-    }
-    face.triangleCount = static_cast<std::uint8_t>(set.triangles.size() - face.firstTriangle);
+    (face.outerCell < 0 ? out.boundary : out.interior) += 1;
+    out.faces.push_back(face);
+    first = last;
   }
 }
 
-// 4. The faces of each cell (for walking from cell to cell when a query needs checking).
-void listCellFaces(std::size_t cellCount, const std::vector<std::uint32_t>& facesPerCell,
-  const std::vector<CellFace>& cellFacePairs, FaceSet& set)
+std::vector<MatchedChunk> matchFaces(const Mesh& mesh, const std::vector<std::uint8_t>& flags,
+  FaceBuckets& buckets, const BuildProgress& progress)
 {
+  const std::size_t pointCount = mesh.pointCount();
+  // Vertex chunks a quarter of the cell chunks: a vertex has about four faces of smallest id.
+  constexpr std::size_t VertexGrain = Grain / 4;
+  std::vector<MatchedChunk> chunks(chunkCount(pointCount, VertexGrain));
+  forEachChunk(pointCount, VertexGrain, progress, [&](std::size_t chunk, std::size_t begin, std::size_t end) {
+    std::vector<std::pair<FaceKey, FaceRecord>> keyed;
+    MatchedChunk& out = chunks[chunk];
+    out.faces.reserve(buckets.offsets[end] - buckets.offsets[begin]);
+    for (std::size_t v = begin; v < end; ++v)
+    {
+      matchBucket(mesh, flags, buckets.records.data() + buckets.offsets[v],
+        buckets.records.data() + buckets.offsets[v + 1], keyed, out);
+    }
+    out.faces.shrink_to_fit();
+  });
+  return chunks;
+}
+
+// 3. The face set's arrays: faces in chunk order, their triangles, each cell's faces.
+void assembleFaces(const Mesh& mesh, const std::vector<std::uint8_t>& flags,
+  std::vector<MatchedChunk>& chunks, FaceSet& set, const BuildProgress& progress)
+{
+  const std::size_t cellCount = mesh.cellCount();
   set.cellFaceOffsets.assign(cellCount + 1, 0);
   for (std::size_t c = 0; c < cellCount; ++c)
   {
-    set.cellFaceOffsets[c + 1] = set.cellFaceOffsets[c] + facesPerCell[c];
+    const int faces = flags[c] & CellRendered ? cellFaceTable(mesh.cellShapes[c]).faceCount : 0;
+    set.cellFaceOffsets[c + 1] = set.cellFaceOffsets[c] + static_cast<std::uint32_t>(faces);
   }
-  set.cellFaces.resize(set.cellFaceOffsets.back());
-  set.cellFaceOutward.resize(set.cellFaceOffsets.back());
-  std::vector<std::uint32_t> fill(set.cellFaceOffsets.begin(), set.cellFaceOffsets.end() - 1);
-  for (const CellFace& entry : cellFacePairs)
+  // Slots of a third cell on a non-manifold face stay NoVertex until compactCellFaces.
+  set.cellFaces.assign(set.cellFaceOffsets.back(), NoVertex);
+  set.cellFaceOutward.assign(set.cellFaceOffsets.back(), 0);
+  std::vector<std::size_t> faceBase(chunks.size() + 1, 0), triangleBase(chunks.size() + 1, 0);
+  for (std::size_t i = 0; i < chunks.size(); ++i)
   {
-    set.cellFaceOutward[fill[entry.cell]] = entry.outward;
-    set.cellFaces[fill[entry.cell]++] = entry.face;
+    faceBase[i + 1] = faceBase[i] + chunks[i].faces.size();
+    triangleBase[i + 1] = triangleBase[i] + chunks[i].triangles;
+    FaceSetStatistics& s = set.statistics;
+    s.boundaryFaces += chunks[i].boundary;
+    s.interiorFaces += chunks[i].interior;
+    s.nonManifoldFaces += chunks[i].nonManifold;
+    s.foldedFaces += chunks[i].folded;
   }
+  set.faces.resize(faceBase.back());
+  set.triangles.resize(triangleBase.back());
+  set.triangleFace.resize(triangleBase.back());
+  set.triangleNormals.resize(triangleBase.back());
+  forEachChunk(chunks.size(), 1, progress, [&](std::size_t chunk, std::size_t, std::size_t) {
+    std::size_t t = triangleBase[chunk];
+    for (std::size_t i = 0; i < chunks[chunk].faces.size(); ++i)
+    {
+      const MatchedFace& matched = chunks[chunk].faces[i];
+      const std::size_t f = faceBase[chunk] + i;
+      std::int32_t vertices[4];
+      const int n = outwardVertices(mesh, flags, matched.inner, vertices);
+      const int fan = fanStart(vertices, n);
+      Face& face = set.faces[f];
+      face.innerCell = recordCell(matched.inner);
+      face.outerCell = matched.outerCell;
+      face.firstTriangle = static_cast<std::uint32_t>(t);
+      face.vertexCount = static_cast<std::uint8_t>(n);
+      face.folded = matched.folded;
+      for (int k = 1; k + 1 < n; ++k)
+      {
+        const glm::u32vec3 triangle = fanTriangle(vertices, n, fan, k);
+        const glm::dvec3 normal = triangleCross(mesh, triangle);
+        const double length = glm::length(normal);
+        if (length > 0.0)
+        {
+          set.triangles[t] = triangle;
+          set.triangleFace[t] = static_cast<std::uint32_t>(f);
+          set.triangleNormals[t++] = glm::vec3(normal / length);
+        }
+      }
+      face.triangleCount = static_cast<std::uint8_t>(t - face.firstTriangle);
+      const std::size_t innerSlot = set.cellFaceOffsets[face.innerCell] + recordFace(matched.inner);
+      set.cellFaces[innerSlot] = static_cast<std::uint32_t>(f);
+      set.cellFaceOutward[innerSlot] = 1;
+      if (face.outerCell >= 0)
+      {
+        const std::size_t outerSlot = set.cellFaceOffsets[face.outerCell] + matched.outerFace;
+        set.cellFaces[outerSlot] = static_cast<std::uint32_t>(f);
+        set.cellFaceOutward[outerSlot] = face.folded ? 1 : -1;
+      }
+    }
+    chunks[chunk].faces = std::vector<MatchedFace>();
+  });
 }
 
-// 5. Convexity, against the triangles' planes in double precision. A vertex may stand beyond a
+// A cell on a non-manifold face beyond the first two does not have that face: its slot is
+// removed from its list.
+void compactCellFaces(FaceSet& set)
+{
+  std::size_t kept = 0;
+  for (std::size_t c = 0; c + 1 < set.cellFaceOffsets.size(); ++c)
+  {
+    const std::size_t begin = set.cellFaceOffsets[c], end = set.cellFaceOffsets[c + 1];
+    set.cellFaceOffsets[c] = static_cast<std::uint32_t>(kept);
+    for (std::size_t k = begin; k < end; ++k)
+    {
+      if (set.cellFaces[k] != NoVertex)
+      {
+        set.cellFaceOutward[kept] = set.cellFaceOutward[k];
+        set.cellFaces[kept++] = set.cellFaces[k];
+      }
+    }
+  }
+  set.cellFaceOffsets.back() = static_cast<std::uint32_t>(kept);
+  set.cellFaces.resize(kept);
+  set.cellFaceOutward.resize(kept);
+}
+
+// 4. Convexity, against the triangles' planes in double precision. A vertex may stand beyond a
 // plane by the traversal's face tolerance, 1e-6 of the mesh's diagonal (MeshGeometry::
 // faceTolerance): what float32 point coordinates round to (6e-8 of their magnitude) is far
 // below it, so the planar faces of a mesh stored in float still count as planar, while a warp
@@ -239,38 +403,39 @@ void classifyConvexity(const Mesh& mesh, FaceSet& set, const BuildProgress& prog
 {
   const double planarTolerance = 1e-6 * mesh.diagonal();
   const std::size_t cellCount = mesh.cellCount();
-  glm::dvec3 vertices[8];
   set.cellConvex.assign(cellCount, 0);
-  for (std::size_t c = 0; c < cellCount; ++c)
-  {
-    progress.item(c, cellCount);
-    if (!set.cellRendered[c])
+  forEachChunk(cellCount, Grain, progress, [&](std::size_t, std::size_t begin, std::size_t end) {
+    glm::dvec3 vertices[8];
+    for (std::size_t c = begin; c < end; ++c)
     {
-      continue;
-    }
-    const std::int32_t* ids = mesh.cellVertices(c);
-    const int n = vertexCount(mesh.cellShapes[c]);
-    for (int i = 0; i < n; ++i)
-    {
-      vertices[i] = mesh.points[ids[i]];
-    }
-    bool convex = true;
-    for (std::uint32_t k = set.cellFaceOffsets[c]; k < set.cellFaceOffsets[c + 1] && convex; ++k)
-    {
-      const Face& face = set.faces[set.cellFaces[k]];
-      for (std::uint32_t t = face.firstTriangle; t < face.firstTriangle + face.triangleCount && convex; ++t)
+      if (!set.cellRendered[c])
       {
-        const glm::dvec3& a = mesh.points[set.triangles[t].x];
-        const glm::dvec3 normal = static_cast<double>(set.cellFaceOutward[k]) *
-          glm::normalize(glm::cross(mesh.points[set.triangles[t].y] - a, mesh.points[set.triangles[t].z] - a));
-        for (int i = 0; i < n && convex; ++i)
+        continue;
+      }
+      const std::int32_t* ids = mesh.cellVertices(c);
+      const int n = vertexCount(mesh.cellShapes[c]);
+      for (int i = 0; i < n; ++i)
+      {
+        vertices[i] = mesh.points[ids[i]];
+      }
+      bool convex = true;
+      for (std::uint32_t k = set.cellFaceOffsets[c]; k < set.cellFaceOffsets[c + 1] && convex; ++k)
+      {
+        const Face& face = set.faces[set.cellFaces[k]];
+        for (std::uint32_t t = face.firstTriangle; t < face.firstTriangle + face.triangleCount && convex; ++t)
         {
-          convex = glm::dot(normal, vertices[i] - a) <= planarTolerance;
+          const glm::dvec3& a = mesh.points[set.triangles[t].x];
+          const glm::dvec3 normal =
+            static_cast<double>(set.cellFaceOutward[k]) * glm::normalize(triangleCross(mesh, set.triangles[t]));
+          for (int i = 0; i < n && convex; ++i)
+          {
+            convex = glm::dot(normal, vertices[i] - a) <= planarTolerance;
+          }
         }
       }
+      set.cellConvex[c] = convex ? 1 : 0;
     }
-    set.cellConvex[c] = convex ? 1 : 0;
-  }
+  });
 }
 
 // What the FaceSet's arrays hold, in bytes.
@@ -288,24 +453,22 @@ std::size_t faceSetBytes(const FaceSet& set)
 FaceSet FaceSet::build(const Mesh& mesh, const BuildProgress& progress)
 {
   // The steps' shares of the build's time, measured with `sq-render --progress` on a generated
-  // 1M-cell tetrahedral mesh (records 17%, sort 29%, matching 32%, triangles 12%, the rest 10%).
-  constexpr double RecordsEnd = 0.17, SortEnd = 0.46, MatchEnd = 0.78, TriangulateEnd = 0.9,
-                   CellFacesEnd = 0.93;
+  // 1M-cell tetrahedral mesh.
+  constexpr double ClassifyEnd = 0.15, BucketEnd = 0.4, MatchEnd = 0.75, AssembleEnd = 0.9;
   FaceSet set;
-  const std::size_t cellCount = mesh.cellCount();
-  set.statistics.inputCells = cellCount;
-  set.cellRendered.assign(cellCount, 0);
-  std::vector<FaceRecord> records = faceRecords(mesh, set, progress.part(0.0, RecordsEnd));
-  std::vector<std::uint32_t> facesPerCell(cellCount, 0);
-  const std::vector<CellFace> cellFacePairs = matchFaces(mesh, records, set, facesPerCell,
-    progress.part(RecordsEnd, SortEnd), progress.part(SortEnd, MatchEnd));
-  records.clear();
-  records.shrink_to_fit();
-  triangulate(mesh, set, progress.part(MatchEnd, TriangulateEnd));
-  listCellFaces(cellCount, facesPerCell, cellFacePairs, set);
-  progress.report(CellFacesEnd);
-  classifyConvexity(mesh, set, progress.part(CellFacesEnd, 1.0));
-  progress.report(1.0);
+  set.statistics.inputCells = mesh.cellCount();
+  const std::vector<std::uint8_t> flags = classifyCells(mesh, set, progress.part(0.0, ClassifyEnd));
+  std::vector<MatchedChunk> matched;
+  {
+    FaceBuckets buckets = bucketFaces(mesh, flags, progress.part(ClassifyEnd, BucketEnd));
+    matched = matchFaces(mesh, flags, buckets, progress.part(BucketEnd, MatchEnd));
+  }
+  assembleFaces(mesh, flags, matched, set, progress.part(MatchEnd, AssembleEnd));
+  if (set.statistics.nonManifoldFaces > 0)
+  {
+    compactCellFaces(set);
+  }
+  classifyConvexity(mesh, set, progress.part(AssembleEnd, 1.0));
   set.statistics.bytes = faceSetBytes(set);
   return set;
 }

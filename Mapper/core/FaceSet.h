@@ -17,13 +17,9 @@ namespace sq
 
 /// A face shared by at most two cells. Its vertex order defines its normal by the right-hand
 /// rule; the normal points out of `innerCell` and into `outerCell`.
+/// 16 bytes: its vertices are those of its triangles (the inner cell's face, wound outwards).
 struct Face
 {
-  std::int32_t vertices[4];
-  std::uint8_t vertexCount;
-  /// Both cells lie on the same side of the face (an inverted cell folded over its
-  /// neighbour): crossing it does not lead from one to the other.
-  std::uint8_t folded;
   /// The cell the face's normal points out of (always a valid cell).
   std::int32_t innerCell;
   /// The cell on the side the normal points into; -1 where the face is on the boundary.
@@ -31,7 +27,12 @@ struct Face
   /// The face's triangles are triangles[firstTriangle .. firstTriangle + triangleCount).
   std::uint32_t firstTriangle;
   std::uint8_t triangleCount;
+  std::uint8_t vertexCount; ///< 3 or 4
+  /// Both cells lie on the same side of the face (an inverted cell folded over its
+  /// neighbour): crossing it does not lead from one to the other.
+  std::uint8_t folded;
 };
+static_assert(sizeof(Face) == 16, "Face is kept at 16 bytes (Documentation/ARCHITECTURE.md, \"Memory\")");
 
 /// Counts and sizes reported with the build (RenderStats takes them over).
 struct FaceSetStatistics

@@ -67,6 +67,13 @@ struct Mesh
     return connectivity.data() + cellOffsets[cell];
   }
 
+  /// Memory held by the arrays, in bytes.
+  std::size_t bytes() const
+  {
+    return points.size() * sizeof(glm::dvec3) + cellShapes.size() * sizeof(CellShape) +
+      cellOffsets.size() * sizeof(std::int64_t) + connectivity.size() * sizeof(std::int32_t);
+  }
+
   /// Appends a cell given by point ids (no validation; see validate()).
   void addCell(CellShape shape, const std::int32_t* ids);
 

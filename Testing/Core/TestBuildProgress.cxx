@@ -29,7 +29,7 @@ TEST(BuildProgress, TheFaceSetReportsFromZeroToOneWithoutGoingBack)
   EXPECT_EQ(reports.front(), 0.0);
   EXPECT_EQ(reports.back(), 1.0);
   EXPECT_TRUE(std::is_sorted(reports.begin(), reports.end()));
-  // Each of the six steps reports at least at one end, the cell loops also inside.
+  // Each step reports at its ends, its chunked loops also inside.
   EXPECT_GE(reports.size(), 10u);
   // Reporting changes nothing of the result.
   const sq::FaceSet quiet = sq::FaceSet::build(mesh);

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <glm/geometric.hpp>
+#include <tbb/global_control.h>
 
 #include "CellGeometry.h"
 #include "FaceSet.h"
@@ -111,11 +112,18 @@ TEST(FaceSet, QuadDiagonalDependsOnGlobalIdsOnly)
   const sq::FaceSet faces = sq::FaceSet::build(mesh);
   for (const sq::Face& f : faces.faces)
   {
-    const std::int32_t smallest = std::min({ f.vertices[0], f.vertices[1], f.vertices[2], f.vertices[3] });
-    for (int k = 0; k < f.triangleCount; ++k)
+    // The quad's vertices are those of its two triangles.
+    ASSERT_EQ(f.triangleCount, 2);
+    std::uint32_t smallest = ~0u;
+    for (int k = 0; k < 2; ++k)
     {
       const glm::u32vec3 t = faces.triangles[f.firstTriangle + k];
-      EXPECT_TRUE(int(t.x) == smallest || int(t.y) == smallest || int(t.z) == smallest);
+      smallest = std::min({ smallest, t.x, t.y, t.z });
+    }
+    for (int k = 0; k < 2; ++k)
+    {
+      const glm::u32vec3 t = faces.triangles[f.firstTriangle + k];
+      EXPECT_TRUE(t.x == smallest || t.y == smallest || t.z == smallest);
     }
   }
   EXPECT_EQ(faces.statistics.interiorFaces, 12u); // 3 internal planes x 4 quads
@@ -143,6 +151,75 @@ TEST(FaceSet, ZeroVolumeCellsAreDroppedAndInvertedCellsReoriented)
       mesh.points[faces.triangles[t].y] + mesh.points[faces.triangles[t].z]) / 3.0;
     EXPECT_GT(glm::dot(glm::dvec3(faces.triangleNormals[t]), centre - centroid), 0.0);
   }
+}
+
+// Each cell lists exactly the faces that name it as their inner or outer cell, each once.
+void expectCellFaceListsMatchTheFaces(const sq::FaceSet& faces)
+{
+  std::vector<int> listed(faces.faces.size(), 0);
+  for (std::size_t c = 0; c + 1 < faces.cellFaceOffsets.size(); ++c)
+  {
+    for (std::uint32_t k = faces.cellFaceOffsets[c]; k < faces.cellFaceOffsets[c + 1]; ++k)
+    {
+      ASSERT_LT(faces.cellFaces[k], faces.faces.size()) << "cell " << c;
+      const sq::Face& face = faces.faces[faces.cellFaces[k]];
+      EXPECT_TRUE(face.innerCell == std::int32_t(c) || face.outerCell == std::int32_t(c)) << "cell " << c;
+      ++listed[faces.cellFaces[k]];
+    }
+  }
+  for (std::size_t f = 0; f < faces.faces.size(); ++f)
+  {
+    EXPECT_EQ(listed[f], faces.faces[f].outerCell >= 0 ? 2 : 1) << "face " << f;
+  }
+}
+
+// The build runs in parallel chunks whose bounds depend on the cell count alone: one thread and
+// all threads give the same arrays, bit for bit (82,944 tetrahedra make two chunks of cells and
+// several of vertices).
+TEST(FaceSet, TheBuildIsTheSameOnOneThreadAsOnAll)
+{
+  for (const sq::Mesh& mesh : { sqtest::boxOfTetrahedra(24, glm::dvec3(0), glm::dvec3(1)), sqtest::mixedCells(6) })
+  {
+    const sq::FaceSet all = sq::FaceSet::build(mesh);
+    sq::FaceSet one;
+    {
+      tbb::global_control single(tbb::global_control::max_allowed_parallelism, 1);
+      one = sq::FaceSet::build(mesh);
+    }
+    ASSERT_EQ(all.faces.size(), one.faces.size());
+    for (std::size_t f = 0; f < all.faces.size(); ++f)
+    {
+      EXPECT_EQ(all.faces[f].innerCell, one.faces[f].innerCell);
+      EXPECT_EQ(all.faces[f].outerCell, one.faces[f].outerCell);
+      EXPECT_EQ(all.faces[f].firstTriangle, one.faces[f].firstTriangle);
+    }
+    EXPECT_EQ(all.triangles, one.triangles);
+    EXPECT_EQ(all.triangleNormals, one.triangleNormals);
+    EXPECT_EQ(all.cellFaces, one.cellFaces);
+    EXPECT_EQ(all.cellFaceOutward, one.cellFaceOutward);
+    EXPECT_EQ(all.cellConvex, one.cellConvex);
+    EXPECT_EQ(all.statistics.renderedVolume, one.statistics.renderedVolume); // summed in chunk order
+    expectCellFaceListsMatchTheFaces(all);
+  }
+}
+
+// Three tetrahedra on one triangle (two on one side): the face keeps the first two cells (the
+// smallest ids), the third cell lists only its other three faces.
+TEST(FaceSet, AThirdCellOnAFaceIsLeftOutOfThatFace)
+{
+  sq::Mesh mesh;
+  mesh.setWorldPoints({ { 0, 0, 0 }, { 1, 0, 0 }, { 0, 1, 0 }, { 0, 0, 1 }, { 0, 0, -1 }, { 0.2, 0.2, 2 } });
+  const std::int32_t above[4] = { 0, 1, 2, 3 }, below[4] = { 0, 2, 1, 4 }, alsoAbove[4] = { 0, 1, 2, 5 };
+  mesh.addCell(sq::CellShape::Tetrahedron, above);
+  mesh.addCell(sq::CellShape::Tetrahedron, below);
+  mesh.addCell(sq::CellShape::Tetrahedron, alsoAbove);
+  const sq::FaceSet faces = sq::FaceSet::build(mesh);
+  EXPECT_EQ(faces.statistics.nonManifoldFaces, 1u);
+  EXPECT_EQ(faces.faces.size(), 10u); // 3 x 4 faces, the shared one counted once
+  EXPECT_EQ(faces.cellFaceOffsets[1] - faces.cellFaceOffsets[0], 4u);
+  EXPECT_EQ(faces.cellFaceOffsets[2] - faces.cellFaceOffsets[1], 4u);
+  EXPECT_EQ(faces.cellFaceOffsets[3] - faces.cellFaceOffsets[2], 3u);
+  expectCellFaceListsMatchTheFaces(faces);
 }
 
 TEST(CellGeometry, SignedVolumesOfReferenceCells)
