@@ -45,7 +45,7 @@ bool trackEmbreeMemory(void* userPtr, ssize_t bytes, bool /*post*/)
 struct ClosestHitContext
 {
   RTCIntersectContext embree; // first member: Embree hands the filter a pointer to it
-  const FaceSet* faces = nullptr;
+  const MeshGeometry* geometry = nullptr;
   bool entryHit = false;
   float entryDistance = 0.0f;
   std::uint32_t entryTriangle = 0;
@@ -62,7 +62,7 @@ void holdBackEntryFaces(const RTCFilterFunctionNArguments* args)
   const std::uint32_t triangle = RTCHitN_primID(args->hit, args->N, 0);
   const glm::vec3 direction(RTCRayN_dir_x(args->ray, args->N, 0),
     RTCRayN_dir_y(args->ray, args->N, 0), RTCRayN_dir_z(args->ray, args->N, 0));
-  if (context->faces->crossing(triangle, direction).cellBefore >= 0)
+  if (context->geometry->crossing(triangle, direction).cellBefore >= 0)
   {
     return; // an exit face: Embree keeps it as the closest hit so far
   }
@@ -79,7 +79,7 @@ void holdBackEntryFaces(const RTCFilterFunctionNArguments* args)
 struct EmbreeClosestHit
 {
   RTCScene scene;
-  const FaceSet* faces;
+  const MeshGeometry* geometry;
   float tieTolerance;
   std::atomic<std::uint64_t>* tieRuleQueries = nullptr; ///< counted where given (rare: outside the mesh, cracks)
 
@@ -92,7 +92,7 @@ struct EmbreeClosestHit
     // tolerance beyond the entry face: the entry face is the closest face, so an exit face
     // farther than that loses to it anyway.
     QueryHit hit = trace(origin, direction, nullptr, std::numeric_limits<float>::infinity());
-    if (hit.hit && faces->crossing(hit.triangle, direction).cellBefore < 0)
+    if (hit.hit && geometry->crossing(hit.triangle, direction).cellBefore < 0)
     {
       if (tieRuleQueries)
       {
@@ -115,7 +115,7 @@ struct EmbreeClosestHit
     ClosestHitContext& context = filtered ? *filtered : plain;
     rtcInitIntersectContext(&context.embree);
     context.embree.filter = filtered ? holdBackEntryFaces : nullptr;
-    context.faces = faces;
+    context.geometry = geometry;
     RTCRayHit rayHit;
     rayHit.ray.org_x = static_cast<float>(origin.x);
     rayHit.ray.org_y = static_cast<float>(origin.y);
@@ -345,9 +345,9 @@ std::int32_t EmbreeBackend::findCell(const glm::dvec3& localPoint) const
     return -1;
   }
   const glm::vec3 direction = pointQueryDirection();
-  const QueryHit hit = EmbreeClosestHit{ scene_, &geometry_->faces, static_cast<float>(geometry_->faceTolerance()) }(
+  const QueryHit hit = EmbreeClosestHit{ scene_, geometry_.get(), static_cast<float>(geometry_->faceTolerance()) }(
     localPoint, direction);
-  return hit.hit ? geometry_->faces.crossing(hit.triangle, direction).cellBefore : -1;
+  return hit.hit ? geometry_->crossing(hit.triangle, direction).cellBefore : -1;
 }
 
 void EmbreeBackend::setScalars(std::shared_ptr<const ScalarField> field)
@@ -422,7 +422,7 @@ void EmbreeBackend::renderTiles(const RenderRequest& request, RenderResult& resu
   context.clipPlanes = request.clipPlanes.empty() ? nullptr : &request.clipPlanes;
   context.faceTolerance = geometry_->faceTolerance();
   std::atomic<std::uint64_t> tieRuleQueries{ 0 };
-  const EmbreeClosestHit query{ scene_, &geometry_->faces, static_cast<float>(context.faceTolerance), &tieRuleQueries };
+  const EmbreeClosestHit query{ scene_, geometry_.get(), static_cast<float>(context.faceTolerance), &tieRuleQueries };
 
   int threadCount = request.threads > 0 ? request.threads
                                         : static_cast<int>(std::thread::hardware_concurrency());

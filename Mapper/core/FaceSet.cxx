@@ -328,7 +328,6 @@ void assembleFaces(const Mesh& mesh, const std::vector<std::uint8_t>& flags,
   set.faces.resize(faceBase.back());
   set.triangles.resize(triangleBase.back());
   set.triangleFace.resize(triangleBase.back());
-  set.triangleNormals.resize(triangleBase.back());
   forEachChunk(chunks.size(), 1, progress, [&](std::size_t chunk, std::size_t, std::size_t) {
     std::size_t t = triangleBase[chunk];
     for (std::size_t i = 0; i < chunks[chunk].faces.size(); ++i)
@@ -347,13 +346,10 @@ void assembleFaces(const Mesh& mesh, const std::vector<std::uint8_t>& flags,
       for (int k = 1; k + 1 < n; ++k)
       {
         const glm::u32vec3 triangle = fanTriangle(vertices, n, fan, k);
-        const glm::dvec3 normal = triangleCross(mesh, triangle);
-        const double length = glm::length(normal);
-        if (length > 0.0)
+        if (glm::length(triangleCross(mesh, triangle)) > 0.0)
         {
           set.triangles[t] = triangle;
-          set.triangleFace[t] = static_cast<std::uint32_t>(f);
-          set.triangleNormals[t++] = glm::vec3(normal / length);
+          set.triangleFace[t++] = static_cast<std::uint32_t>(f);
         }
       }
       face.triangleCount = static_cast<std::uint8_t>(t - face.firstTriangle);
@@ -442,7 +438,7 @@ void classifyConvexity(const Mesh& mesh, FaceSet& set, const BuildProgress& prog
 std::size_t faceSetBytes(const FaceSet& set)
 {
   return set.faces.size() * sizeof(Face) +
-  set.triangles.size() * (sizeof(glm::u32vec3) + sizeof(std::uint32_t) + sizeof(glm::vec3)) +
+  set.triangles.size() * (sizeof(glm::u32vec3) + sizeof(std::uint32_t)) +
   set.cellFaceOffsets.size() * sizeof(std::uint32_t) +
   set.cellFaces.size() * (sizeof(std::uint32_t) + 1) + set.cellRendered.size() +
   set.cellConvex.size();

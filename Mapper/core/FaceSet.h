@@ -67,12 +67,11 @@ public:
   static FaceSet build(const Mesh& mesh, const BuildProgress& progress = BuildProgress());
 
   std::vector<Face> faces;
-  /// Triangles in local point ids, wound like their face.
+  /// Triangles in local point ids, wound like their face: their normal by the right-hand rule
+  /// (MeshGeometry::triangleNormal, from the points in double precision) is the face's.
   std::vector<glm::u32vec3> triangles;
   /// triangleFace[i] is the face that triangle i belongs to.
   std::vector<std::uint32_t> triangleFace;
-  /// Unit normal of each triangle (the face's orientation), in the mesh's local frame.
-  std::vector<glm::vec3> triangleNormals;
   /// cellFaces[cellFaceOffsets[c] .. cellFaceOffsets[c+1]) are the faces of cell c; empty for
   /// dropped cells.
   std::vector<std::uint32_t> cellFaceOffsets;
@@ -89,15 +88,6 @@ public:
 
   FaceSetStatistics statistics;
 
-  /// The crossing of triangle `triangle` by a ray of direction `direction`.
-  FaceCrossing crossing(std::uint32_t triangle, const glm::vec3& direction) const
-  {
-    const Face& face = faces[triangleFace[triangle]];
-    const glm::vec3& n = triangleNormals[triangle];
-    const bool leavingInner = n.x * direction.x + n.y * direction.y + n.z * direction.z > 0.0f;
-    return leavingInner ? FaceCrossing{ face.innerCell, face.outerCell }
-                        : FaceCrossing{ face.outerCell, face.innerCell };
-  }
 };
 
 } // namespace sq

@@ -151,7 +151,8 @@ inline CellExit exitCell(const MeshGeometry& geometry, std::int32_t cell, const 
     const double sign = faces.cellFaceOutward[k];
     for (std::uint32_t t = face.firstTriangle; t < face.firstTriangle + face.triangleCount; ++t)
     {
-      const glm::dvec3 normal = sign * glm::dvec3(faces.triangleNormals[t]);
+      // Not normalised: the plane's distance along the ray is a ratio of two of its products.
+      const glm::dvec3 normal = sign * geometry.triangleNormal(t);
       const double along = glm::dot(normal, ray.direction);
       if (!(along > 0.0))
       {
@@ -190,8 +191,8 @@ inline bool cellContains(
     const double sign = faces.cellFaceOutward[k];
     for (std::uint32_t t = face.firstTriangle; t < face.firstTriangle + face.triangleCount; ++t)
     {
-      const glm::dvec3 normal = sign * glm::dvec3(faces.triangleNormals[t]);
-      if (glm::dot(normal, p - geometry.mesh.points[faces.triangles[t].x]) > tolerance)
+      const glm::dvec3 normal = sign * geometry.triangleNormal(t);
+      if (glm::dot(normal, p - geometry.mesh.points[faces.triangles[t].x]) > tolerance * glm::length(normal))
       {
         return false;
       }
@@ -320,7 +321,7 @@ SQ_COLD_PATH std::int32_t recoverCell(const TraversalContext& context, const Que
   {
     return -1;
   }
-  const FaceCrossing crossing = geometry.faces.crossing(hit.triangle, turned);
+  const FaceCrossing crossing = geometry.crossing(hit.triangle, turned);
   cell = crossing.cellBefore >= 0 || hit.distance > context.faceTolerance ? crossing.cellBefore
                                                                          : crossing.cellAfter;
   return stepBackToPoint(geometry, cell, p, glm::dvec3(turned), context.faceTolerance);
@@ -365,7 +366,7 @@ SQ_HOT_LOOP inline SegmentFound locateSegment(const TraversalContext& context, c
     double hitDistance = 0.0;
     if (hit.hit)
     {
-      crossing = faces.crossing(hit.triangle, direction);
+      crossing = geometry.crossing(hit.triangle, direction);
       hitDistance = t + hit.distance;
     }
     if (crossing.cellBefore < 0 && crossing.cellAfter >= 0 &&
@@ -561,7 +562,7 @@ SQ_HOT_LOOP inline std::int32_t pointQueryCell(const TraversalContext& context, 
   {
     return -1;
   }
-  const FaceCrossing crossing = faces.crossing(hit.triangle, queryDirection);
+  const FaceCrossing crossing = context.geometry->crossing(hit.triangle, queryDirection);
   // A sample on a boundary face belongs to the mesh (closed cells, as in segment query): the
   // face it lies on is where the query ray enters the mesh.
   std::int32_t sampleCell = crossing.cellBefore >= 0 || hit.distance > context.faceTolerance

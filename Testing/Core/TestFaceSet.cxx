@@ -12,6 +12,13 @@
 namespace
 {
 
+// The right-hand-rule normal of a face triangle (MeshGeometry::triangleNormal, without the geometry).
+glm::dvec3 triangleNormal(const sq::Mesh& mesh, const sq::FaceSet& faces, std::size_t t)
+{
+  const glm::u32vec3 v = faces.triangles[t];
+  return glm::cross(mesh.points[v.y] - mesh.points[v.x], mesh.points[v.z] - mesh.points[v.x]);
+}
+
 TEST(FaceSet, OneTetrahedronHasFourBoundaryFaces)
 {
   const sq::FaceSet faces = sq::FaceSet::build(sqtest::singleCell(sq::CellShape::Tetrahedron));
@@ -78,7 +85,7 @@ TEST(FaceSet, NormalsPointOutOfTheInnerCell)
       centroid /= double(n);
       const glm::dvec3 triangleCentre =
         (mesh.points[faces.triangles[t].x] + mesh.points[faces.triangles[t].y] + mesh.points[faces.triangles[t].z]) / 3.0;
-      EXPECT_GT(glm::dot(glm::dvec3(faces.triangleNormals[t]), triangleCentre - centroid), 0.0)
+      EXPECT_GT(glm::dot(triangleNormal(mesh, faces, t), triangleCentre - centroid), 0.0)
         << "triangle " << t;
     }
   }
@@ -149,7 +156,7 @@ TEST(FaceSet, ZeroVolumeCellsAreDroppedAndInvertedCellsReoriented)
   {
     const glm::dvec3 centre = (mesh.points[faces.triangles[t].x] +
       mesh.points[faces.triangles[t].y] + mesh.points[faces.triangles[t].z]) / 3.0;
-    EXPECT_GT(glm::dot(glm::dvec3(faces.triangleNormals[t]), centre - centroid), 0.0);
+    EXPECT_GT(glm::dot(triangleNormal(mesh, faces, t), centre - centroid), 0.0);
   }
 }
 
@@ -194,7 +201,6 @@ TEST(FaceSet, TheBuildIsTheSameOnOneThreadAsOnAll)
       EXPECT_EQ(all.faces[f].firstTriangle, one.faces[f].firstTriangle);
     }
     EXPECT_EQ(all.triangles, one.triangles);
-    EXPECT_EQ(all.triangleNormals, one.triangleNormals);
     EXPECT_EQ(all.cellFaces, one.cellFaces);
     EXPECT_EQ(all.cellFaceOutward, one.cellFaceOutward);
     EXPECT_EQ(all.cellConvex, one.cellConvex);

@@ -83,7 +83,8 @@ void Scene::setGeometry(std::shared_ptr<const MeshGeometry> g, const BuildProgre
   std::vector<gpu::TriangleRecord> triangleData(fs.triangles.size());
   for (std::size_t t = 0; t < fs.triangles.size(); ++t)
   {
-    triangleData[t].normal = glm::vec4(fs.triangleNormals[t], 0.0f);
+    // The unit normal in float: the shaders' planes (the CPU computes them in double from the points).
+    triangleData[t].normal = glm::vec4(glm::vec3(glm::normalize(g->triangleNormal(static_cast<std::uint32_t>(t)))), 0.0f);
     triangleData[t].face = glm::ivec4(static_cast<int>(fs.triangleFace[t]), static_cast<int>(fs.triangles[t].x),
       fs.faces[fs.triangleFace[t]].folded, 0);
   }
