@@ -30,7 +30,7 @@ layout(std430, set = 0, binding = SQ_BINDING_TRANSFER_KNOTS) readonly buffer Tra
 layout(std430, set = 0, binding = SQ_BINDING_TRANSFER_INTERVALS) readonly buffer TransferIntervals { int transferIntervals[]; };
 
 // How a ray of direction `d` crossing triangle `t` relates to the cells on its two sides
-// (FaceSet::crossing).
+// (MeshGeometry::crossing).
 ivec2 crossing(uint t, vec3 d)
 {
   const ivec4 face = faces[triangles[t].face.x].cells;

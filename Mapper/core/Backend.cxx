@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "EmbreeBackend.h"
+#include "Parallel.h"
 #ifdef SQ_HAVE_VULKAN
 #include "VulkanBackend.h"
 #endif
@@ -188,7 +189,7 @@ std::string backendDeviceName(const Backend& backend)
   }
 #endif
   (void)backend;
-  return "cpu (" + std::to_string(std::thread::hardware_concurrency()) + " threads)";
+  return "cpu (" + std::to_string(availableThreads()) + " threads)";
 }
 
 } // namespace sq

@@ -11,6 +11,7 @@
 #include <thread>
 #include <vector>
 
+#include "Parallel.h"
 #include "RayTraversal.h"
 
 namespace sq
@@ -189,22 +190,6 @@ struct TileCounters
     stats.nanPixels += nan;
   }
 };
-
-/// Runs work(0) .. work(threadCount - 1) at once, work(0) on the calling thread.
-template <class Work>
-void runOnThreads(int threadCount, const Work& work)
-{
-  std::vector<std::thread> workers;
-  for (int i = 1; i < threadCount; ++i)
-  {
-    workers.emplace_back(work, i);
-  }
-  work(0);
-  for (std::thread& worker : workers)
-  {
-    worker.join();
-  }
-}
 
 // Embree's build progress (rtcSetSceneProgressMonitorFunction) may come from any of its
 // threads at once; only the thread that commits the scene passes it on, the others learn
@@ -424,9 +409,12 @@ void EmbreeBackend::renderTiles(const RenderRequest& request, RenderResult& resu
   std::atomic<std::uint64_t> tieRuleQueries{ 0 };
   const EmbreeClosestHit query{ scene_, geometry_.get(), static_cast<float>(context.faceTolerance), &tieRuleQueries };
 
-  int threadCount = request.threads > 0 ? request.threads
-                                        : static_cast<int>(std::thread::hardware_concurrency());
+  int threadCount = request.threads > 0 ? request.threads : availableThreads();
   threadCount = std::clamp(threadCount, 1, std::max(1, tileCount));
+  if (!arena_ || arena_->max_concurrency() != threadCount)
+  {
+    arena_ = std::make_unique<tbb::task_arena>(threadCount);
+  }
   std::atomic<int> nextTile{ 0 };
   std::vector<TileCounters> counters(threadCount);
 
@@ -463,7 +451,7 @@ void EmbreeBackend::renderTiles(const RenderRequest& request, RenderResult& resu
       }
     }
   };
-  runOnThreads(threadCount, work);
+  runTeam(*arena_, threadCount, work);
   for (const TileCounters& c : counters)
   {
     c.addTo(result.stats);

@@ -1,10 +1,12 @@
 // The CPU core: an Embree BVH over the face triangles, traced with rtcIntersect1, multithreaded
-// over image tiles.
+// over image tiles on TBB's thread pool.
 #pragma once
 
 #include <atomic>
+#include <memory>
 
 #include <embree3/rtcore.h>
+#include <tbb/task_arena.h>
 
 #include "Backend.h"
 #include "Macrocells.h"
@@ -51,6 +53,8 @@ private:
   std::size_t bvhBytes_ = 0;
   std::string lastError_; // the last message of Embree's error callback
   std::atomic<std::ptrdiff_t> bytesInUse_{ 0 }; // kept by Embree's memory monitor
+  // The frame's threads: TBB's pool limited to the request's thread count, kept across frames.
+  std::unique_ptr<tbb::task_arena> arena_;
 };
 
 } // namespace sq

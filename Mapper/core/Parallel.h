@@ -8,7 +8,11 @@
 #include <cstddef>
 #include <thread>
 
+#include <tbb/blocked_range.h>
+#include <tbb/info.h>
 #include <tbb/parallel_for.h>
+#include <tbb/partitioner.h>
+#include <tbb/task_arena.h>
 
 #include "BuildProgress.h"
 
@@ -43,6 +47,31 @@ void forEachChunk(std::size_t count, std::size_t grain, const BuildProgress& pro
 inline std::size_t chunkCount(std::size_t count, std::size_t grain)
 {
   return (count + grain - 1) / grain;
+}
+
+/// The threads this process may run on: its CPU affinity mask honoured (taskset, a batch
+/// system's cpuset), unlike std::thread::hardware_concurrency.
+inline int availableThreads()
+{
+  return std::max(1, tbb::info::default_concurrency());
+}
+
+/// Runs work(0) .. work(teamSize - 1), each once and at most teamSize at a time, on the threads
+/// of `arena` (TBB's pool limited to the team's size; the caller keeps it across frames).
+template <class Work>
+void runTeam(tbb::task_arena& arena, int teamSize, const Work& work)
+{
+  arena.execute([&] {
+    tbb::parallel_for(
+      tbb::blocked_range<int>(0, teamSize, 1),
+      [&](const tbb::blocked_range<int>& members) {
+        for (int member = members.begin(); member != members.end(); ++member)
+        {
+          work(member);
+        }
+      },
+      tbb::simple_partitioner());
+  });
 }
 
 } // namespace sq

@@ -3,9 +3,12 @@
 
 #include <random>
 
+#include <sched.h>
+
 #include "CellGeometry.h"
 #include "EmbreeBackend.h"
 #include "MeshGeometry.h"
+#include "Parallel.h"
 #include "TestMeshes.h"
 
 namespace
@@ -116,6 +119,29 @@ TEST(Traversal, SegmentPointAndHybridGiveTheSameImage)
     EXPECT_EQ(a.stats.lostRays, 0u);
     // One query per cell crossed (plus re-entries) instead of one per sample.
     EXPECT_LT(a.stats.queriesTotal, b.stats.queriesTotal);
+  }
+}
+
+// A frame's rays are independent: one thread, two, and the threads this process may use (its
+// CPU affinity honoured) give the same image bit for bit and the same counts. The frames run on
+// TBB's pool; changing the thread count between frames changes the team, not the result.
+TEST(Traversal, TheThreadCountChangesNothingButTheTime)
+{
+  Scene scene;
+  setUp(scene, sqtest::mixedCells(3), 0.25);
+  cpu_set_t affinity;
+  ASSERT_EQ(sched_getaffinity(0, sizeof(affinity), &affinity), 0);
+  EXPECT_EQ(sq::availableThreads(), CPU_COUNT(&affinity));
+  scene.request.threads = 1;
+  const sq::RenderResult one = scene.backend.render(scene.request);
+  for (int threads : { 2, 0, 1 })
+  {
+    scene.request.threads = threads;
+    const sq::RenderResult other = scene.backend.render(scene.request);
+    EXPECT_EQ(largestDifference(one, other), 0.0) << threads << " threads";
+    EXPECT_EQ(other.stats.samplesTotal, one.stats.samplesTotal);
+    EXPECT_EQ(other.stats.queriesTotal, one.stats.queriesTotal);
+    EXPECT_EQ(other.stats.walkedCells, one.stats.walkedCells);
   }
 }
 
