@@ -162,8 +162,8 @@ std::vector<std::uint8_t> classifyCells(const Mesh& mesh, FaceSet& set, const Bu
 // and no global sort). records[offsets[v] .. offsets[v + 1]) is vertex v's bucket.
 struct FaceBuckets
 {
-  std::vector<std::size_t> offsets;
-  std::vector<FaceRecord> records;
+  BuildArray<std::size_t> offsets;
+  BuildArray<FaceRecord> records;
 };
 
 std::uint32_t smallestFaceVertex(const std::int32_t* ids, const CellFaceTable& table, int f)
@@ -295,7 +295,7 @@ std::vector<MatchedChunk> matchFaces(const Mesh& mesh, const std::vector<std::ui
       matchBucket(mesh, flags, buckets.records.data() + buckets.offsets[v],
         buckets.records.data() + buckets.offsets[v + 1], keyed, out);
     }
-    out.faces.shrink_to_fit();
+    // No shrink_to_fit: it would copy; the reserved tail is never touched, so never resident.
   });
   return chunks;
 }
@@ -399,13 +399,14 @@ void classifyConvexity(const Mesh& mesh, FaceSet& set, const BuildProgress& prog
 {
   const double planarTolerance = 1e-6 * mesh.diagonal();
   const std::size_t cellCount = mesh.cellCount();
-  set.cellConvex.assign(cellCount, 0);
+  set.cellConvex.resize(cellCount);
   forEachChunk(cellCount, Grain, progress, [&](std::size_t, std::size_t begin, std::size_t end) {
     glm::dvec3 vertices[8];
     for (std::size_t c = begin; c < end; ++c)
     {
       if (!set.cellRendered[c])
       {
+        set.cellConvex[c] = 0;
         continue;
       }
       const std::int32_t* ids = mesh.cellVertices(c);

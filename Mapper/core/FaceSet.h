@@ -9,6 +9,7 @@
 
 #include <glm/vec3.hpp>
 
+#include "BuildArray.h"
 #include "BuildProgress.h"
 #include "Mesh.h"
 
@@ -66,25 +67,25 @@ public:
   /// Reports to `progress` as it goes; throws BuildAborted when it says stop.
   static FaceSet build(const Mesh& mesh, const BuildProgress& progress = BuildProgress());
 
-  std::vector<Face> faces;
+  BuildArray<Face> faces;
   /// Triangles in local point ids, wound like their face: their normal by the right-hand rule
   /// (MeshGeometry::triangleNormal, from the points in double precision) is the face's.
-  std::vector<glm::u32vec3> triangles;
+  BuildArray<glm::u32vec3> triangles;
   /// triangleFace[i] is the face that triangle i belongs to.
-  std::vector<std::uint32_t> triangleFace;
+  BuildArray<std::uint32_t> triangleFace;
   /// cellFaces[cellFaceOffsets[c] .. cellFaceOffsets[c+1]) are the faces of cell c; empty for
   /// dropped cells.
-  std::vector<std::uint32_t> cellFaceOffsets;
-  std::vector<std::uint32_t> cellFaces;
+  BuildArray<std::uint32_t> cellFaceOffsets;
+  BuildArray<std::uint32_t> cellFaces;
   /// cellFaceOutward[k] is +1 where the normal of face cellFaces[k] points out of the cell, -1
   /// where it points in (each cell's own winding decides, also across folded faces).
-  std::vector<std::int8_t> cellFaceOutward;
+  BuildArray<std::int8_t> cellFaceOutward;
   /// false for cells dropped as degenerate.
-  std::vector<std::uint8_t> cellRendered;
+  BuildArray<std::uint8_t> cellRendered;
   /// true for rendered cells that are convex: every vertex lies on the inner side of the plane
   /// of each of the cell's face triangles (tetrahedra always; hexahedra with warped faces or
   /// folded corners not). For these alone does the plane test of cellContains decide.
-  std::vector<std::uint8_t> cellConvex;
+  BuildArray<std::uint8_t> cellConvex;
 
   FaceSetStatistics statistics;
 

@@ -451,7 +451,7 @@ SQ_HOT_LOOP inline bool walkToSample(const TraversalContext& context, const Ray&
   SegmentState& state, CellSampler<Centering>& sampler, RayOutcome& outcome)
 {
   const MeshGeometry& geometry = *context.geometry;
-  const std::vector<std::uint8_t>& convex = geometry.faces.cellConvex;
+  const BuildArray<std::uint8_t>& convex = geometry.faces.cellConvex;
   if (state.cell < 0 || state.cellAfter < 0 || !convex[state.cell])
   {
     return false;
