@@ -184,7 +184,7 @@ static bool addCells(vtkUnstructuredGrid* grid, vtkIdType pointCount, GridConver
   out.mesh.cellShapes.reserve(cellCount);
   out.mesh.connectivity.reserve(cellCount * 4);
   out.mesh.cellOffsets.reserve(cellCount + 1);
-  vtkNew<vtkIdList> ids;
+  vtkCellArray* cellArray = grid->GetCells();
   std::map<int, int> dimensionOfType;
   std::map<int, vtkIdType> unsupported;
   for (vtkIdType c = 0; c < cellCount; ++c)
@@ -208,18 +208,21 @@ static bool addCells(vtkUnstructuredGrid* grid, vtkIdType pointCount, GridConver
       }
       continue;
     }
-    grid->GetCellPoints(c, ids);
-    if (ids->GetNumberOfIds() != sq::vertexCount(shape))
+    // The cell array's own ids where its storage is vtkIdType (VTK's default), no copy: the
+    // conversion of a 50M-cell grid is one pass over its connectivity.
+    vtkIdType size = 0;
+    const vtkIdType* ids = nullptr;
+    cellArray->GetCellAtId(c, size, ids);
+    if (size != sq::vertexCount(shape))
     {
       out.error = "cell " + std::to_string(c) + " (" + cellTypeName(type) + ") has " +
-        std::to_string(ids->GetNumberOfIds()) + " points, expected " +
-        std::to_string(sq::vertexCount(shape));
+        std::to_string(size) + " points, expected " + std::to_string(sq::vertexCount(shape));
       return false;
     }
     std::int32_t v[8];
     for (int k = 0; k < sq::vertexCount(shape); ++k)
     {
-      const vtkIdType id = ids->GetId(k);
+      const vtkIdType id = ids[k];
       if (id < 0 || id >= pointCount)
       {
         out.error = "cell " + std::to_string(c) + " refers to point " + std::to_string(id) +
