@@ -177,19 +177,16 @@ private:
 
 } // namespace
 
-static bool addCells(vtkUnstructuredGrid* grid, vtkIdType pointCount, GridConversion& out)
+// One pass over the grid's raw arrays (types, offsets, connectivity in the cell array's own
+// 32- or 64-bit storage): no per-cell call, no copy of a cell's ids.
+template <class Id>
+static bool addCellsFrom(const unsigned char* types, const Id* offsets, const Id* connectivity,
+  vtkIdType cellCount, vtkIdType pointCount, GridConversion& out, std::map<int, vtkIdType>& unsupported)
 {
-  const vtkIdType cellCount = grid->GetNumberOfCells();
-  out.sourceCellCount = cellCount;
-  out.mesh.cellShapes.reserve(cellCount);
-  out.mesh.connectivity.reserve(cellCount * 4);
-  out.mesh.cellOffsets.reserve(cellCount + 1);
-  vtkCellArray* cellArray = grid->GetCells();
   std::map<int, int> dimensionOfType;
-  std::map<int, vtkIdType> unsupported;
   for (vtkIdType c = 0; c < cellCount; ++c)
   {
-    const int type = grid->GetCellType(c);
+    const int type = types[c];
     sq::CellShape shape;
     if (!nativeShape(type, shape))
     {
@@ -208,11 +205,8 @@ static bool addCells(vtkUnstructuredGrid* grid, vtkIdType pointCount, GridConver
       }
       continue;
     }
-    // The cell array's own ids where its storage is vtkIdType (VTK's default), no copy: the
-    // conversion of a 50M-cell grid is one pass over its connectivity.
-    vtkIdType size = 0;
-    const vtkIdType* ids = nullptr;
-    cellArray->GetCellAtId(c, size, ids);
+    const vtkIdType size = static_cast<vtkIdType>(offsets[c + 1] - offsets[c]);
+    const Id* ids = connectivity + offsets[c];
     if (size != sq::vertexCount(shape))
     {
       out.error = "cell " + std::to_string(c) + " (" + cellTypeName(type) + ") has " +
@@ -222,7 +216,7 @@ static bool addCells(vtkUnstructuredGrid* grid, vtkIdType pointCount, GridConver
     std::int32_t v[8];
     for (int k = 0; k < sq::vertexCount(shape); ++k)
     {
-      const vtkIdType id = ids[k];
+      const vtkIdType id = static_cast<vtkIdType>(ids[k]);
       if (id < 0 || id >= pointCount)
       {
         out.error = "cell " + std::to_string(c) + " refers to point " + std::to_string(id) +
@@ -239,6 +233,35 @@ static bool addCells(vtkUnstructuredGrid* grid, vtkIdType pointCount, GridConver
     }
     out.mesh.addCell(shape, v);
     out.sourceCells.push_back(c);
+  }
+  return true;
+}
+
+static bool addCells(vtkUnstructuredGrid* grid, vtkIdType pointCount, GridConversion& out)
+{
+  const vtkIdType cellCount = grid->GetNumberOfCells();
+  out.sourceCellCount = cellCount;
+  out.mesh.cellShapes.reserve(cellCount);
+  out.mesh.connectivity.reserve(cellCount * 4);
+  out.mesh.cellOffsets.reserve(cellCount + 1);
+  out.sourceCells.reserve(cellCount);
+  vtkCellArray* cells = grid->GetCells();
+  vtkUnsignedCharArray* types = grid->GetCellTypesArray();
+  std::map<int, vtkIdType> unsupported;
+  if (cellCount > 0 && (!cells || !types || types->GetNumberOfValues() < cellCount))
+  {
+    out.error = "the grid's cell array or cell types are missing";
+    return false;
+  }
+  const bool read = cellCount == 0 ||
+    (cells->IsStorage64Bit()
+        ? addCellsFrom(types->GetPointer(0), cells->GetOffsetsArray64()->GetPointer(0),
+            cells->GetConnectivityArray64()->GetPointer(0), cellCount, pointCount, out, unsupported)
+        : addCellsFrom(types->GetPointer(0), cells->GetOffsetsArray32()->GetPointer(0),
+            cells->GetConnectivityArray32()->GetPointer(0), cellCount, pointCount, out, unsupported));
+  if (!read)
+  {
+    return false;
   }
   if (!unsupported.empty())
   {

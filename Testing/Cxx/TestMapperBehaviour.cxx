@@ -513,6 +513,51 @@ TEST(Mapper, ReusesTheFaceStructureForTheSameContentInNewObjects)
   EXPECT_STREQ(fromFiles->GetLastErrorMessage(), "");
 }
 
+// The conversion reads the cell array in its own storage, 32- or 64-bit ids (VTK picks either:
+// readers of Int32 files, vtkCellArray::Use32BitStorage): both give the same core mesh.
+TEST(Conversion, ReadsCellArraysOf32And64BitIdsAlike)
+{
+  vtkSmartPointer<vtkUnstructuredGrid> grid = smallGrid();
+  vtkCellArray* cells = grid->GetCells();
+  vtkNew<vtkCellArray> narrow, wide;
+  narrow->Use32BitStorage();
+  wide->Use64BitStorage();
+  for (vtkCellArray* copy : { narrow.Get(), wide.Get() })
+  {
+    vtkIdType size;
+    const vtkIdType* ids;
+    for (vtkIdType c = 0; c < cells->GetNumberOfCells(); ++c)
+    {
+      cells->GetCellAtId(c, size, ids);
+      copy->InsertNextCell(size, ids);
+    }
+  }
+  ASSERT_FALSE(narrow->IsStorage64Bit());
+  ASSERT_TRUE(wide->IsStorage64Bit());
+  vtkNew<vtkUnstructuredGrid> narrowGrid, wideGrid;
+  narrowGrid->ShallowCopy(grid);
+  wideGrid->ShallowCopy(grid);
+  narrowGrid->SetCells(grid->GetCellTypesArray(), narrow);
+  wideGrid->SetCells(grid->GetCellTypesArray(), wide);
+  const auto a = vtkSegmentQueryConversion::ConvertGrid(narrowGrid);
+  const auto b = vtkSegmentQueryConversion::ConvertGrid(wideGrid);
+  ASSERT_EQ(a.error, "");
+  ASSERT_EQ(b.error, "");
+  EXPECT_EQ(a.mesh.cellCount(), static_cast<std::size_t>(grid->GetNumberOfCells()));
+  EXPECT_EQ(a.mesh.connectivity, b.mesh.connectivity);
+  EXPECT_EQ(a.mesh.cellOffsets, b.mesh.cellOffsets);
+  EXPECT_EQ(a.mesh.cellShapes, b.mesh.cellShapes);
+  EXPECT_EQ(a.sourceCells, b.sourceCells);
+  for (vtkIdType c = 0; c < grid->GetNumberOfCells(); ++c) // the grid's own ids, in order
+  {
+    vtkIdType size;
+    const vtkIdType* ids;
+    cells->GetCellAtId(c, size, ids);
+    for (vtkIdType k = 0; k < size; ++k)
+      EXPECT_EQ(a.mesh.cellVertices(c)[k], ids[k]);
+  }
+}
+
 TEST(Mapper, ImageSampleDistanceRendersFewerRays)
 {
   vtkNew<vtkSegmentQueryVolumeMapper> mapper;
