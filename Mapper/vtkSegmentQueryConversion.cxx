@@ -332,6 +332,13 @@ GridConversion ConvertGrid(vtkUnstructuredGrid* grid)
 bool ConvertScalars(vtkDataArray* array, bool cellData, const GridConversion& grid,
   int vectorMode, int vectorComponent, sq::ScalarField& field, std::string& error)
 {
+  return ConvertScalars(array, cellData, ScalarLayout{ &grid.sourceCells, grid.sourceCellCount, grid.mesh.pointCount() },
+    vectorMode, vectorComponent, field, error);
+}
+
+bool ConvertScalars(vtkDataArray* array, bool cellData, const ScalarLayout& grid,
+  int vectorMode, int vectorComponent, sq::ScalarField& field, std::string& error)
+{
   if (!array)
   {
     error = "no scalar array";
@@ -347,7 +354,7 @@ bool ConvertScalars(vtkDataArray* array, bool cellData, const GridConversion& gr
   }
   const vtkIdType tuples = array->GetNumberOfTuples();
   const vtkIdType expected =
-    cellData ? grid.sourceCellCount : static_cast<vtkIdType>(grid.mesh.pointCount());
+    cellData ? grid.sourceCellCount : static_cast<vtkIdType>(grid.pointCount);
   if (tuples != expected)
   {
     error = std::string(cellData ? "cell" : "point") + " array '" + name + "' has " +
@@ -374,15 +381,15 @@ bool ConvertScalars(vtkDataArray* array, bool cellData, const GridConversion& gr
   std::vector<float> values;
   if (cellData)
   {
-    values.resize(grid.sourceCells.size());
+    values.resize(grid.sourceCells->size());
     for (std::size_t i = 0; i < values.size(); ++i)
     {
-      values[i] = scalarOf(grid.sourceCells[i]);
+      values[i] = scalarOf((*grid.sourceCells)[i]);
     }
   }
   else
   {
-    values.resize(grid.mesh.pointCount());
+    values.resize(grid.pointCount);
     for (std::size_t i = 0; i < values.size(); ++i)
     {
       values[i] = scalarOf(static_cast<vtkIdType>(i));

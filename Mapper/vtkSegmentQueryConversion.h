@@ -75,8 +75,19 @@ enum VectorMode
   COMPONENT = 1,
 };
 
+/// What the scalars' conversion needs of a converted grid (a view: no copy of its arrays).
+struct ScalarLayout
+{
+  const std::vector<vtkIdType>* sourceCells = nullptr; ///< GridConversion::sourceCells
+  vtkIdType sourceCellCount = 0;                        ///< GridConversion::sourceCellCount
+  std::size_t pointCount = 0;                           ///< the mesh's points
+};
+
 /// Converts `array` (point data when cellData is false) for the converted grid. Returns false
 /// and sets `error` when the array does not fit the grid.
+SQSEGMENTQUERYVOLUMEMAPPER_EXPORT bool ConvertScalars(vtkDataArray* array, bool cellData,
+  const ScalarLayout& grid, int vectorMode, int vectorComponent, sq::ScalarField& field,
+  std::string& error);
 SQSEGMENTQUERYVOLUMEMAPPER_EXPORT bool ConvertScalars(vtkDataArray* array, bool cellData,
   const GridConversion& grid, int vectorMode, int vectorComponent, sq::ScalarField& field,
   std::string& error);

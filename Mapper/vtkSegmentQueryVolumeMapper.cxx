@@ -503,10 +503,8 @@ bool vtkSegmentQueryVolumeMapper::vtkFrame::Field()
   {
     return true;
   }
-  vtkSegmentQueryConversion::GridConversion cells; // only the cell mapping is needed
-  cells.sourceCells = in.SourceCells;
-  cells.sourceCellCount = in.SourceCellCount;
-  cells.mesh.points.resize(in.Geometry->mesh.pointCount());
+  const vtkSegmentQueryConversion::ScalarLayout cells{ &in.SourceCells, in.SourceCellCount,
+    in.Geometry->mesh.pointCount() };
   auto field = std::make_shared<sq::ScalarField>();
   std::string error;
   if (!vtkSegmentQueryConversion::ConvertScalars(
