@@ -67,13 +67,17 @@ SQ_REAL_FUNCTION Real interpolate(int shape, SQ_IN_ARRAY(Real, values, 8), SqVec
   return v;
 }
 
-/// The constant gradient g of a tetrahedron's linear interpolant: E^T g = (f1 - f0, f2 - f0,
-/// f3 - f0) with the edge matrix E = [x1 - x0, x2 - x0, x3 - x0] (invertible: FaceSet drops
-/// zero-volume cells).
+/// The constant gradient g of a tetrahedron's linear interpolant: the solution of
+/// e_i . g = f_i - f_0 (i = 1, 2, 3; edges e_i = x_i - x_0) by Cramer's rule,
+/// g = sum over cyclic (i, j, k) of (f_i - f_0) (e_j x e_k) / (e_1 . (e_2 x e_3)): three cross
+/// products, a third of the work of inverting the edge matrix, and once per cell a sample
+/// lands in. The determinant is six times the volume, non-zero since FaceSet drops zero-volume
+/// cells.
 SQ_REAL_FUNCTION SqVec3 tetrahedronGradient(SQ_IN_ARRAY(SqVec3, v, 8), SQ_IN_ARRAY(Real, f, 8))
 {
-  const SqMat3 edges = SqMat3(v[1] - v[0], v[2] - v[0], v[3] - v[0]);
-  return inverse(transpose(edges)) * SqVec3(f[1] - f[0], f[2] - f[0], f[3] - f[0]);
+  const SqVec3 e1 = v[1] - v[0], e2 = v[2] - v[0], e3 = v[3] - v[0];
+  const SqVec3 n1 = cross(e2, e3), n2 = cross(e3, e1), n3 = cross(e1, e2);
+  return ((f[1] - f[0]) * n1 + (f[2] - f[0]) * n2 + (f[3] - f[0]) * n3) / dot(e1, n1);
 }
 
 /// The interpolant's gradient at parametric point pc: J^-T times the parametric gradient (the
