@@ -78,8 +78,10 @@ void printScaleRow(const std::string& mesh, const std::string& backendName, sq::
   }
   std::sort(seconds.begin(), seconds.end());
   const double cells = static_cast<double>(geometry.faces.statistics.inputCells);
-  const double faceSetBytes = static_cast<double>(geometry.faces.statistics.bytes);
-  const double structureBytes = static_cast<double>(stats.accelerationStructureBytes) - faceSetBytes;
+  // Embree: its BVH beside the face set in host memory; Vulkan: everything on the device.
+  const double faceSetBytes = static_cast<double>(stats.faceSetBytes);
+  const double structureBytes = stats.deviceBytes > 0 ? static_cast<double>(stats.deviceBytes)
+                                                      : static_cast<double>(stats.accelerationStructureBytes) - faceSetBytes;
   std::cout << "| " << mesh << " | " << geometry.faces.statistics.inputCells << " | " << backendName << " | "
             << geometry.faceSetSeconds << " | " << stats.buildSeconds - geometry.faceSetSeconds << " | "
             << stats.buildSeconds / (cells / 1e6) << " | " << faceSetBytes / cells << " | "
@@ -182,7 +184,7 @@ int main(int argc, char* argv[])
 
   if (scale)
     std::cout << "| mesh | cells | backend | face set s | acceleration structure s | build s per 1M cells "
-                 "| face set bytes/cell | acceleration structure bytes/cell | bytes/cell | mesh bytes/cell "
+                 "| face set bytes/cell | acceleration structure bytes/cell (Embree: host, Vulkan: device) | bytes/cell | mesh bytes/cell "
                  "| peak resident MiB | frame s (hybrid, " << width << "x" << height << ") |\n"
                  "|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   else if (!paperTable)

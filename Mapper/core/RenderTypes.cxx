@@ -190,6 +190,8 @@ std::string RenderStats::toJson(const std::string& mapperName) const
        << "  \"bytes_per_cell\": "
        << (renderedCells ? static_cast<double>(accelerationStructureBytes) / renderedCells : 0.0)
        << ",\n"
+       << "  \"face_set_bytes\": " << faceSetBytes << ",\n"
+       << "  \"device_bytes\": " << deviceBytes << ",\n"
        << "  \"rendered_cells\": " << renderedCells << ",\n"
        << "  \"degenerate_cells_dropped\": " << degenerateCellsDropped << ",\n"
        << "  \"inverted_cells_reoriented\": " << invertedCellsReoriented << "\n"

@@ -154,7 +154,11 @@ struct RenderStats
   /// only queries that run the per-candidate filter (Embree) or any-hit shader (Vulkan).
   std::uint64_t tieRuleQueries = 0;
   std::uint64_t nanPixels = 0; ///< pixels whose computed color was not finite (written as 0)
+  /// What the backend keeps for the geometry: the face set and Embree's BVH (host memory) on
+  /// the CPU; the device buffers and acceleration structure (device memory) on the GPU.
   std::uint64_t accelerationStructureBytes = 0;
+  std::uint64_t faceSetBytes = 0; ///< the face set's arrays (host memory, both backends)
+  std::uint64_t deviceBytes = 0; ///< GPU memory of the geometry (0 on the CPU)
   std::uint64_t renderedCells = 0;
   std::uint64_t degenerateCellsDropped = 0;
   std::uint64_t invertedCellsReoriented = 0;

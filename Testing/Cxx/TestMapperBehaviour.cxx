@@ -258,6 +258,45 @@ TEST(VulkanBackend, UploadsOnlyWhatChanged)
   EXPECT_EQ(vulkan.accelerationStructureBuilds(), 1);
 }
 
+// What each backend keeps is reported apart: the face set (host memory, both backends), then
+// Embree's BVH beside it in host memory, or the Vulkan buffers and acceleration structure in
+// device memory. The face set's own count: each array's size times its element's.
+TEST(Backends, ReportHostAndDeviceBytesApart)
+{
+  CoreScene scene;
+  ASSERT_TRUE(loadCoreScene("tetraMesh.vtk", scene, 32));
+  const sq::FaceSet& faces = scene.geometry->faces;
+  const std::uint64_t faceSetBytes = faces.faces.size() * sizeof(sq::Face) +
+    faces.triangles.size() * (sizeof(glm::u32vec3) + sizeof(std::uint32_t)) +
+    faces.cellFaceOffsets.size() * sizeof(std::uint32_t) + faces.cellFaces.size() * (sizeof(std::uint32_t) + 1) +
+    faces.cellRendered.size() + faces.cellConvex.size();
+  scene.request.step = scene.geometry->meanCellSize / 2.0;
+  for (sq::BackendKind kind : { sq::BackendKind::Embree, sq::BackendKind::Vulkan })
+  {
+    std::unique_ptr<sq::Backend> backend = sq::createBackend(kind, "");
+    backend->setGeometry(scene.geometry);
+    backend->setScalars(scene.field);
+    backend->setTransferFunction(sq::TransferFunction::ramp(scene.field->rangeMin,
+      scene.field->rangeMax, glm::vec3(0.0f), glm::vec3(1.0f), 0.0f, 1.0f));
+    const sq::RenderStats stats = backend->render(scene.request).stats;
+    EXPECT_EQ(stats.faceSetBytes, faceSetBytes);
+    if (kind == sq::BackendKind::Embree)
+    {
+      EXPECT_EQ(stats.deviceBytes, 0u);
+      EXPECT_GT(stats.accelerationStructureBytes, stats.faceSetBytes); // the BVH on top
+    }
+    else
+    {
+      // At least the triangles' indices and the points went to the device.
+      EXPECT_GE(stats.deviceBytes, faces.triangles.size() * sizeof(glm::u32vec3));
+      EXPECT_EQ(stats.accelerationStructureBytes, stats.deviceBytes);
+    }
+    const std::string json = stats.toJson("ours");
+    EXPECT_NE(json.find("\"face_set_bytes\": " + std::to_string(stats.faceSetBytes)), std::string::npos);
+    EXPECT_NE(json.find("\"device_bytes\": " + std::to_string(stats.deviceBytes)), std::string::npos);
+  }
+}
+
 // A device that does not exist: a message naming it and listing what there is.
 TEST(VulkanBackend, UnknownDeviceIsAClearError)
 {
