@@ -15,6 +15,8 @@
 //                 default method (hybrid); Bench/scale.sh runs one process per mesh size, so that
 //                 each peak is that mesh's.
 //   sq-core-bench --list-devices     (the Vulkan devices and their ray-tracing extensions)
+// Exit status: 0 done, 1 bad arguments, 2 a mesh could not be read or built, 3 a backend could
+// not be set up (each named on stderr, out of memory included).
 //
 // The camera looks at the mesh's centre from the direction (0.9, -1.3, 0.8), 30 degree view
 // angle, the whole mesh in view; the transfer function is sq-render's default ramp; the step
@@ -25,6 +27,7 @@
 #include <cstdlib>
 #include <iostream>
 #include <memory>
+#include <new>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -91,6 +94,12 @@ void printScaleRow(const std::string& mesh, const std::string& backendName, sq::
   std::cout.flush();
 }
 
+// What went wrong, in words: std::bad_alloc's own what() is only its class name.
+std::string failure(const std::exception& e)
+{
+  return dynamic_cast<const std::bad_alloc*>(&e) ? "out of memory (" + std::string(e.what()) + ")" : e.what();
+}
+
 int usage(const std::string& why)
 {
   std::cerr << "sq-core-bench: " << why
@@ -113,6 +122,7 @@ int main(int argc, char* argv[])
   std::vector<double> stepFactors = { 0.5, 0.125 };
   std::string vulkanDevice;
   bool paperTable = false, scale = false;
+  bool failed = false; // a backend could not be set up: the exit status says so
   sqapp::PaperTableOptions paperOptions;
   std::vector<sqapp::PaperTableRow> paperRows;
   std::string out;
@@ -212,7 +222,7 @@ int main(int argc, char* argv[])
       }
       catch (const std::exception& e)
       {
-        std::cerr << "sq-core-bench: " << path << ": " << e.what() << "\n";
+        std::cerr << "sq-core-bench: " << path << ": " << failure(e) << "\n";
         return 2;
       }
     }
@@ -230,7 +240,7 @@ int main(int argc, char* argv[])
     }
     catch (const std::exception& e)
     {
-      std::cerr << "sq-core-bench: " << path << ": " << e.what() << "\n";
+      std::cerr << "sq-core-bench: " << path << ": " << failure(e) << "\n";
       return 2;
     }
     const glm::dvec3 lower = geometry->boundsLower, upper = geometry->boundsUpper;
@@ -290,7 +300,8 @@ int main(int argc, char* argv[])
       }
       catch (const std::exception& e)
       {
-        std::cerr << "sq-core-bench: " << name << ": " << e.what() << "\n";
+        std::cerr << "sq-core-bench: " << name << ": " << failure(e) << "\n";
+        failed = true;
         continue;
       }
       for (double factor : stepFactors)
@@ -331,5 +342,5 @@ int main(int argc, char* argv[])
       [](const sqapp::PaperTableRow& a, const sqapp::PaperTableRow& b) { return a.centering > b.centering; });
     std::cout << sqapp::paperTableMarkdown(paperRows);
   }
-  return 0;
+  return failed ? 3 : 0;
 }

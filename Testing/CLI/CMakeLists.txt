@@ -109,3 +109,9 @@ add_test(NAME cli.bench.paper_table
   COMMAND ${CMAKE_COMMAND} -D SQ_BENCH=$<TARGET_FILE:sq-bench>
     -D INPUT=${PROJECT_SOURCE_DIR}/Data/tetraMesh.vtk -D OUTPUT_DIR=${sq_cli_out}/bench_paper_table
     "-D BACKENDS=${sq_cli_backends}" -P ${CMAKE_CURRENT_SOURCE_DIR}/RunSqBenchPaperTable.cmake)
+
+# sq-core-bench --scale: the build's memory per cell within its documented budget
+# (RunSqCoreBenchScale.cmake says what is checked).
+add_test(NAME cli.core_bench.scale
+  COMMAND ${CMAKE_COMMAND} -D SQ_CORE_BENCH=$<TARGET_FILE:sq-core-bench>
+    -P ${CMAKE_CURRENT_SOURCE_DIR}/RunSqCoreBenchScale.cmake)
