@@ -16,6 +16,8 @@
 #include "vtkUnstructuredGrid.h"
 #include "vtkVolumeProperty.h"
 
+#include "Parallel.h"
+
 #include <cmath>
 #include <cstring>
 #include <limits>
@@ -177,63 +179,104 @@ private:
 
 } // namespace
 
-// One pass over the grid's raw arrays (types, offsets, connectivity in the cell array's own
-// 32- or 64-bit storage): no per-cell call, no copy of a cell's ids.
+// How each VTK cell type present in the grid is taken: as a core shape, skipped (lower
+// dimensional) or unsupported (a 3D type the core has no shape for).
+struct CellTypeTable
+{
+  bool native[256] = {};
+  sq::CellShape shape[256] = {};
+};
+
+// The cells of the grid from its raw arrays (types, offsets, connectivity in the cell array's own
+// 32- or 64-bit storage), in parallel chunks (sq::forEachChunk): a first pass checks each cell
+// and counts what it keeps, a second one writes each chunk's cells at its place. The first
+// problem in cell order is the one reported.
 template <class Id>
 static bool addCellsFrom(const unsigned char* types, const Id* offsets, const Id* connectivity,
-  vtkIdType cellCount, vtkIdType pointCount, GridConversion& out, std::map<int, vtkIdType>& unsupported)
+  vtkIdType cellCount, vtkIdType pointCount, const CellTypeTable& table, GridConversion& out)
 {
-  std::map<int, int> dimensionOfType;
-  for (vtkIdType c = 0; c < cellCount; ++c)
+  constexpr std::size_t Grain = std::size_t(1) << 16;
+  const std::size_t cells = static_cast<std::size_t>(cellCount);
+  struct Chunk
   {
-    const int type = types[c];
-    sq::CellShape shape;
-    if (!nativeShape(type, shape))
+    std::size_t cells = 0, ids = 0;
+    std::string error;
+  };
+  std::vector<Chunk> chunks(sq::chunkCount(cells, Grain));
+  sq::forEachChunk(cells, Grain, sq::BuildProgress(), [&](std::size_t chunk, std::size_t begin, std::size_t end) {
+    Chunk& c = chunks[chunk];
+    for (std::size_t i = begin; i < end && c.error.empty(); ++i)
     {
-      auto it = dimensionOfType.find(type);
-      if (it == dimensionOfType.end())
+      if (!table.native[types[i]])
       {
-        it = dimensionOfType.emplace(type, cellDimension(type)).first;
+        continue;
       }
-      if (it->second < 3)
+      const int n = sq::vertexCount(table.shape[types[i]]);
+      const vtkIdType size = static_cast<vtkIdType>(offsets[i + 1] - offsets[i]);
+      if (size != n)
       {
-        ++out.skippedLowerDimensionalCells;
+        c.error = "cell " + std::to_string(i) + " (" + cellTypeName(types[i]) + ") has " +
+          std::to_string(size) + " points, expected " + std::to_string(n);
+        break;
       }
-      else
+      for (int k = 0; k < n; ++k)
       {
-        ++unsupported[type];
+        const vtkIdType id = static_cast<vtkIdType>(connectivity[offsets[i] + k]);
+        if (id < 0 || id >= pointCount)
+        {
+          c.error = "cell " + std::to_string(i) + " refers to point " + std::to_string(id) +
+            ", but the grid has " + std::to_string(pointCount) + " points";
+          break;
+        }
       }
-      continue;
+      c.cells += 1;
+      c.ids += static_cast<std::size_t>(n);
     }
-    const vtkIdType size = static_cast<vtkIdType>(offsets[c + 1] - offsets[c]);
-    const Id* ids = connectivity + offsets[c];
-    if (size != sq::vertexCount(shape))
+  });
+  std::vector<std::size_t> firstCell(chunks.size() + 1, 0), firstId(chunks.size() + 1, 0);
+  for (std::size_t i = 0; i < chunks.size(); ++i)
+  {
+    if (!chunks[i].error.empty())
     {
-      out.error = "cell " + std::to_string(c) + " (" + cellTypeName(type) + ") has " +
-        std::to_string(size) + " points, expected " + std::to_string(sq::vertexCount(shape));
+      out.error = chunks[i].error;
       return false;
     }
-    std::int32_t v[8];
-    for (int k = 0; k < sq::vertexCount(shape); ++k)
-    {
-      const vtkIdType id = static_cast<vtkIdType>(ids[k]);
-      if (id < 0 || id >= pointCount)
-      {
-        out.error = "cell " + std::to_string(c) + " refers to point " + std::to_string(id) +
-          ", but the grid has " + std::to_string(pointCount) + " points";
-        return false;
-      }
-      v[k] = static_cast<std::int32_t>(id);
-    }
-    if (type == VTK_VOXEL)
-    {
-      // A voxel numbers its points in x, y, z order; a hexahedron goes around each face.
-      std::swap(v[2], v[3]);
-      std::swap(v[6], v[7]);
-    }
-    out.mesh.addCell(shape, v);
-    out.sourceCells.push_back(c);
+    firstCell[i + 1] = firstCell[i] + chunks[i].cells;
+    firstId[i + 1] = firstId[i] + chunks[i].ids;
   }
+  sq::Mesh& mesh = out.mesh;
+  mesh.cellShapes.resize(firstCell.back());
+  mesh.cellOffsets.resize(firstCell.back() + 1);
+  mesh.cellOffsets[0] = 0;
+  mesh.connectivity.resize(firstId.back());
+  out.sourceCells.resize(firstCell.back());
+  sq::forEachChunk(cells, Grain, sq::BuildProgress(), [&](std::size_t chunk, std::size_t begin, std::size_t end) {
+    std::size_t cell = firstCell[chunk], id = firstId[chunk];
+    for (std::size_t i = begin; i < end; ++i)
+    {
+      if (!table.native[types[i]])
+      {
+        continue;
+      }
+      const sq::CellShape shape = table.shape[types[i]];
+      const int n = sq::vertexCount(shape);
+      std::int32_t* v = mesh.connectivity.data() + id;
+      for (int k = 0; k < n; ++k)
+      {
+        v[k] = static_cast<std::int32_t>(connectivity[offsets[i] + k]);
+      }
+      if (types[i] == VTK_VOXEL)
+      {
+        // A voxel numbers its points in x, y, z order; a hexahedron goes around each face.
+        std::swap(v[2], v[3]);
+        std::swap(v[6], v[7]);
+      }
+      mesh.cellShapes[cell] = shape;
+      out.sourceCells[cell] = static_cast<vtkIdType>(i);
+      id += static_cast<std::size_t>(n);
+      mesh.cellOffsets[++cell] = static_cast<std::int64_t>(id);
+    }
+  });
   return true;
 }
 
@@ -241,27 +284,32 @@ static bool addCells(vtkUnstructuredGrid* grid, vtkIdType pointCount, GridConver
 {
   const vtkIdType cellCount = grid->GetNumberOfCells();
   out.sourceCellCount = cellCount;
-  out.mesh.cellShapes.reserve(cellCount);
-  out.mesh.connectivity.reserve(cellCount * 4);
-  out.mesh.cellOffsets.reserve(cellCount + 1);
-  out.sourceCells.reserve(cellCount);
   vtkCellArray* cells = grid->GetCells();
   vtkUnsignedCharArray* types = grid->GetCellTypesArray();
-  std::map<int, vtkIdType> unsupported;
   if (cellCount > 0 && (!cells || !types || types->GetNumberOfValues() < cellCount))
   {
     out.error = "the grid's cell array or cell types are missing";
     return false;
   }
-  const bool read = cellCount == 0 ||
-    (cells->IsStorage64Bit()
-        ? addCellsFrom(types->GetPointer(0), cells->GetOffsetsArray64()->GetPointer(0),
-            cells->GetConnectivityArray64()->GetPointer(0), cellCount, pointCount, out, unsupported)
-        : addCellsFrom(types->GetPointer(0), cells->GetOffsetsArray32()->GetPointer(0),
-            cells->GetConnectivityArray32()->GetPointer(0), cellCount, pointCount, out, unsupported));
-  if (!read)
+  // The types present, and how each is taken.
+  vtkIdType typeCounts[256] = {};
+  for (vtkIdType c = 0; c < cellCount; ++c)
   {
-    return false;
+    ++typeCounts[types->GetValue(c)];
+  }
+  CellTypeTable table;
+  std::map<int, vtkIdType> unsupported;
+  for (int type = 0; type < 256; ++type)
+  {
+    if (typeCounts[type] == 0)
+    {
+      continue;
+    }
+    table.native[type] = nativeShape(type, table.shape[type]);
+    if (!table.native[type])
+    {
+      (cellDimension(type) < 3 ? out.skippedLowerDimensionalCells : unsupported[type]) += typeCounts[type];
+    }
   }
   if (!unsupported.empty())
   {
@@ -273,6 +321,16 @@ static bool addCells(vtkUnstructuredGrid* grid, vtkIdType pointCount, GridConver
     }
     text << " (tessellate them into tetrahedra first)";
     out.error = text.str();
+    return false;
+  }
+  const bool read = cellCount == 0 ||
+    (cells->IsStorage64Bit()
+        ? addCellsFrom(types->GetPointer(0), cells->GetOffsetsArray64()->GetPointer(0),
+            cells->GetConnectivityArray64()->GetPointer(0), cellCount, pointCount, table, out)
+        : addCellsFrom(types->GetPointer(0), cells->GetOffsetsArray32()->GetPointer(0),
+            cells->GetConnectivityArray32()->GetPointer(0), cellCount, pointCount, table, out));
+  if (!read)
+  {
     return false;
   }
   if (out.mesh.cellCount() == 0)

@@ -1,6 +1,6 @@
-// The arrays a geometry build fills in parallel (the face set's): std::vector with an allocator
-// that leaves new elements of trivial types uninitialised and puts large blocks on transparent
-// huge pages (Documentation/ARCHITECTURE.md, "Memory").
+// The arrays a geometry build fills in parallel (the Mesh's and the face set's): std::vector
+// with an allocator that leaves new elements of trivial types uninitialised and puts large
+// blocks on transparent huge pages (Documentation/ARCHITECTURE.md, "Memory").
 #pragma once
 
 #include <cstddef>

@@ -12,6 +12,8 @@
 
 #include <glm/vec3.hpp>
 
+#include "BuildArray.h"
+
 namespace sq
 {
 
@@ -48,17 +50,18 @@ enum class ScalarCentering : std::uint8_t
   Cell = 1,
 };
 
+/// Its arrays are BuildArrays (filled in parallel, on huge pages where the kernel gives them).
 struct Mesh
 {
   /// World position of the local frame's origin (the centre of the bounding box).
   glm::dvec3 origin{ 0.0 };
   /// Point coordinates relative to `origin`.
-  std::vector<glm::dvec3> points;
+  BuildArray<glm::dvec3> points;
   /// One entry per cell.
-  std::vector<CellShape> cellShapes;
+  BuildArray<CellShape> cellShapes;
   /// cellOffsets[c] .. cellOffsets[c+1] index `connectivity` for cell c; size cells + 1.
-  std::vector<std::int64_t> cellOffsets{ 0 };
-  std::vector<std::int32_t> connectivity;
+  BuildArray<std::int64_t> cellOffsets{ 0 };
+  BuildArray<std::int32_t> connectivity;
 
   std::size_t cellCount() const { return cellShapes.size(); }
   std::size_t pointCount() const { return points.size(); }
