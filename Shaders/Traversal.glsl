@@ -118,7 +118,7 @@ struct CellExit
 
 // Entry k of the cell-face list (SQ_BINDING_CELL_FACES): the face's record (inner cell, outer
 // cell, first triangle, triangle count) and `outward`, the sign that turns its normal out of
-// the cell (FaceSet::cellFaceOutward).
+// the cell (FaceSet::cellFaceOutward; the buffer is FaceSet::cellFaces as it is).
 ivec4 cellFace(uint k, out float outward)
 {
   const int code = cellFaces[k];

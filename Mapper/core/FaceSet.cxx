@@ -5,6 +5,8 @@
 #include <atomic>
 #include <cmath>
 #include <limits>
+#include <stdexcept>
+#include <string>
 #include <utility>
 
 #include <glm/geometric.hpp>
@@ -38,6 +40,8 @@ inline int recordFace(FaceRecord r) { return static_cast<int>(r & 7); }
 
 using FaceKey = std::array<std::uint32_t, 4>;
 constexpr std::uint32_t NoVertex = std::numeric_limits<std::uint32_t>::max();
+// A cell-face slot with no face (a third cell on a non-manifold face), until compactCellFaces.
+constexpr std::int32_t NoFace = std::numeric_limits<std::int32_t>::min();
 
 // The face's global vertex ids, sorted; unused slots hold NoVertex, the largest id, so they stay
 // last. Two cells share a face exactly when their keys are equal.
@@ -311,9 +315,8 @@ void assembleFaces(const Mesh& mesh, const std::vector<std::uint8_t>& flags,
     const int faces = flags[c] & CellRendered ? cellFaceTable(mesh.cellShapes[c]).faceCount : 0;
     set.cellFaceOffsets[c + 1] = set.cellFaceOffsets[c] + static_cast<std::uint32_t>(faces);
   }
-  // Slots of a third cell on a non-manifold face stay NoVertex until compactCellFaces.
-  set.cellFaces.assign(set.cellFaceOffsets.back(), NoVertex);
-  set.cellFaceOutward.assign(set.cellFaceOffsets.back(), 0);
+  // Slots of a third cell on a non-manifold face stay NoFace until compactCellFaces.
+  set.cellFaces.assign(set.cellFaceOffsets.back(), NoFace);
   std::vector<std::size_t> faceBase(chunks.size() + 1, 0), triangleBase(chunks.size() + 1, 0);
   for (std::size_t i = 0; i < chunks.size(); ++i)
   {
@@ -324,6 +327,12 @@ void assembleFaces(const Mesh& mesh, const std::vector<std::uint8_t>& flags,
     s.interiorFaces += chunks[i].interior;
     s.nonManifoldFaces += chunks[i].nonManifold;
     s.foldedFaces += chunks[i].folded;
+  }
+  if (faceBase.back() > static_cast<std::size_t>(std::numeric_limits<std::int32_t>::max()))
+  {
+    // Face ids carry their orientation in their sign (FaceSet::cellFaces).
+    throw std::length_error("the mesh has " + std::to_string(faceBase.back()) +
+      " faces; the renderer takes up to 2^31 - 1 per piece (split it, e.g. across MPI ranks)");
   }
   set.faces.resize(faceBase.back());
   set.triangles.resize(triangleBase.back());
@@ -353,14 +362,11 @@ void assembleFaces(const Mesh& mesh, const std::vector<std::uint8_t>& flags,
         }
       }
       face.triangleCount = static_cast<std::uint8_t>(t - face.firstTriangle);
-      const std::size_t innerSlot = set.cellFaceOffsets[face.innerCell] + recordFace(matched.inner);
-      set.cellFaces[innerSlot] = static_cast<std::uint32_t>(f);
-      set.cellFaceOutward[innerSlot] = 1;
+      const std::int32_t id = static_cast<std::int32_t>(f);
+      set.cellFaces[set.cellFaceOffsets[face.innerCell] + recordFace(matched.inner)] = id; // out of it
       if (face.outerCell >= 0)
       {
-        const std::size_t outerSlot = set.cellFaceOffsets[face.outerCell] + matched.outerFace;
-        set.cellFaces[outerSlot] = static_cast<std::uint32_t>(f);
-        set.cellFaceOutward[outerSlot] = face.folded ? 1 : -1;
+        set.cellFaces[set.cellFaceOffsets[face.outerCell] + matched.outerFace] = face.folded ? id : ~id;
       }
     }
     chunks[chunk].faces = std::vector<MatchedFace>();
@@ -378,16 +384,14 @@ void compactCellFaces(FaceSet& set)
     set.cellFaceOffsets[c] = static_cast<std::uint32_t>(kept);
     for (std::size_t k = begin; k < end; ++k)
     {
-      if (set.cellFaces[k] != NoVertex)
+      if (set.cellFaces[k] != NoFace)
       {
-        set.cellFaceOutward[kept] = set.cellFaceOutward[k];
         set.cellFaces[kept++] = set.cellFaces[k];
       }
     }
   }
   set.cellFaceOffsets.back() = static_cast<std::uint32_t>(kept);
   set.cellFaces.resize(kept);
-  set.cellFaceOutward.resize(kept);
 }
 
 // 4. Convexity, against the triangles' planes in double precision. A vertex may stand beyond a
@@ -418,12 +422,11 @@ void classifyConvexity(const Mesh& mesh, FaceSet& set, const BuildProgress& prog
       bool convex = true;
       for (std::uint32_t k = set.cellFaceOffsets[c]; k < set.cellFaceOffsets[c + 1] && convex; ++k)
       {
-        const Face& face = set.faces[set.cellFaces[k]];
+        const Face& face = set.faces[set.cellFace(k)];
         for (std::uint32_t t = face.firstTriangle; t < face.firstTriangle + face.triangleCount && convex; ++t)
         {
           const glm::dvec3& a = mesh.points[set.triangles[t].x];
-          const glm::dvec3 normal =
-            static_cast<double>(set.cellFaceOutward[k]) * glm::normalize(triangleCross(mesh, set.triangles[t]));
+          const glm::dvec3 normal = set.cellFaceOutward(k) * glm::normalize(triangleCross(mesh, set.triangles[t]));
           for (int i = 0; i < n && convex; ++i)
           {
             convex = glm::dot(normal, vertices[i] - a) <= planarTolerance;
@@ -441,7 +444,7 @@ std::size_t faceSetBytes(const FaceSet& set)
   return set.faces.size() * sizeof(Face) +
   set.triangles.size() * (sizeof(glm::u32vec3) + sizeof(std::uint32_t)) +
   set.cellFaceOffsets.size() * sizeof(std::uint32_t) +
-  set.cellFaces.size() * (sizeof(std::uint32_t) + 1) + set.cellRendered.size() +
+  set.cellFaces.size() * sizeof(std::int32_t) + set.cellRendered.size() +
   set.cellConvex.size();
 }
 

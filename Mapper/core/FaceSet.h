@@ -45,7 +45,7 @@ struct FaceSetStatistics
   std::size_t interiorFaces = 0;
   std::size_t nonManifoldFaces = 0; ///< a third or later cell on one face; ignored
   /// Interior faces whose two cells lie on the same side (an inverted cell folded over its
-  /// neighbour); the outer cell's own orientation is kept in cellFaceOutward.
+  /// neighbour); the outer cell's own orientation is kept in cellFaces.
   std::size_t foldedFaces = 0;
   double renderedVolume = 0.0; ///< sum of |volume| of the rendered cells
   std::size_t bytes = 0; ///< memory held by the FaceSet's arrays
@@ -73,13 +73,20 @@ public:
   BuildArray<glm::u32vec3> triangles;
   /// triangleFace[i] is the face that triangle i belongs to.
   BuildArray<std::uint32_t> triangleFace;
-  /// cellFaces[cellFaceOffsets[c] .. cellFaceOffsets[c+1]) are the faces of cell c; empty for
-  /// dropped cells.
+  /// cellFaces[cellFaceOffsets[c] .. cellFaceOffsets[c+1]) are the faces of cell c (empty for
+  /// dropped cells), each with its orientation in the sign: the face id f where its normal
+  /// points out of the cell, ~f (= -f - 1) where it points in (each cell's own winding decides,
+  /// also across folded faces). The GPU's cell-face buffer holds the same values.
   BuildArray<std::uint32_t> cellFaceOffsets;
-  BuildArray<std::uint32_t> cellFaces;
-  /// cellFaceOutward[k] is +1 where the normal of face cellFaces[k] points out of the cell, -1
-  /// where it points in (each cell's own winding decides, also across folded faces).
-  BuildArray<std::int8_t> cellFaceOutward;
+  BuildArray<std::int32_t> cellFaces;
+  /// The face of entry k of cellFaces.
+  std::uint32_t cellFace(std::size_t k) const
+  {
+    const std::int32_t e = cellFaces[k];
+    return static_cast<std::uint32_t>(e >= 0 ? e : ~e);
+  }
+  /// +1 where the normal of the face of entry k points out of its cell, -1 where it points in.
+  double cellFaceOutward(std::size_t k) const { return cellFaces[k] >= 0 ? 1.0 : -1.0; }
   /// false for cells dropped as degenerate.
   BuildArray<std::uint8_t> cellRendered;
   /// true for rendered cells that are convex: every vertex lies on the inner side of the plane
@@ -88,7 +95,6 @@ public:
   BuildArray<std::uint8_t> cellConvex;
 
   FaceSetStatistics statistics;
-
 };
 
 } // namespace sq

@@ -146,9 +146,9 @@ inline CellExit exitCell(const MeshGeometry& geometry, std::int32_t cell, const 
   std::uint32_t nearestFace = ~0u;
   for (std::uint32_t k = faces.cellFaceOffsets[cell]; k < faces.cellFaceOffsets[cell + 1]; ++k)
   {
-    const std::uint32_t f = faces.cellFaces[k];
+    const std::uint32_t f = faces.cellFace(k);
     const Face& face = faces.faces[f];
-    const double sign = faces.cellFaceOutward[k];
+    const double sign = faces.cellFaceOutward(k);
     for (std::uint32_t t = face.firstTriangle; t < face.firstTriangle + face.triangleCount; ++t)
     {
       // Not normalised: the plane's distance along the ray is a ratio of two of its products.
@@ -187,8 +187,8 @@ inline bool cellContains(
   const FaceSet& faces = geometry.faces;
   for (std::uint32_t k = faces.cellFaceOffsets[cell]; k < faces.cellFaceOffsets[cell + 1]; ++k)
   {
-    const Face& face = faces.faces[faces.cellFaces[k]];
-    const double sign = faces.cellFaceOutward[k];
+    const Face& face = faces.faces[faces.cellFace(k)];
+    const double sign = faces.cellFaceOutward(k);
     for (std::uint32_t t = face.firstTriangle; t < face.firstTriangle + face.triangleCount; ++t)
     {
       const glm::dvec3 normal = sign * geometry.triangleNormal(t);
@@ -275,7 +275,7 @@ SQ_COLD_PATH inline std::int32_t searchAround(
     }
     for (std::uint32_t k = faces.cellFaceOffsets[cell]; k < faces.cellFaceOffsets[cell + 1] && size < MaxCells; ++k)
     {
-      const Face& face = faces.faces[faces.cellFaces[k]];
+      const Face& face = faces.faces[faces.cellFace(k)];
       const std::int32_t next = face.innerCell == cell ? face.outerCell : face.innerCell;
       bool seen = next < 0;
       for (int i = 0; i < size && !seen; ++i)

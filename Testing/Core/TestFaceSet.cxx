@@ -168,10 +168,13 @@ void expectCellFaceListsMatchTheFaces(const sq::FaceSet& faces)
   {
     for (std::uint32_t k = faces.cellFaceOffsets[c]; k < faces.cellFaceOffsets[c + 1]; ++k)
     {
-      ASSERT_LT(faces.cellFaces[k], faces.faces.size()) << "cell " << c;
-      const sq::Face& face = faces.faces[faces.cellFaces[k]];
+      ASSERT_LT(faces.cellFace(k), faces.faces.size()) << "cell " << c;
+      const sq::Face& face = faces.faces[faces.cellFace(k)];
       EXPECT_TRUE(face.innerCell == std::int32_t(c) || face.outerCell == std::int32_t(c)) << "cell " << c;
-      ++listed[faces.cellFaces[k]];
+      // Out of the inner cell; into the outer one unless the two are folded.
+      const double expected = face.innerCell == std::int32_t(c) || face.folded ? 1.0 : -1.0;
+      EXPECT_EQ(faces.cellFaceOutward(k), expected) << "cell " << c;
+      ++listed[faces.cellFace(k)];
     }
   }
   for (std::size_t f = 0; f < faces.faces.size(); ++f)
@@ -202,7 +205,6 @@ TEST(FaceSet, TheBuildIsTheSameOnOneThreadAsOnAll)
     }
     EXPECT_EQ(all.triangles, one.triangles);
     EXPECT_EQ(all.cellFaces, one.cellFaces);
-    EXPECT_EQ(all.cellFaceOutward, one.cellFaceOutward);
     EXPECT_EQ(all.cellConvex, one.cellConvex);
     EXPECT_EQ(all.statistics.renderedVolume, one.statistics.renderedVolume); // summed in chunk order
     expectCellFaceListsMatchTheFaces(all);

@@ -108,12 +108,6 @@ void Scene::setGeometry(std::shared_ptr<const MeshGeometry> g, const BuildProgre
       shapeMask_ |= 1u << shape;
     }
   }
-  std::vector<std::int32_t> cellFaceData(fs.cellFaces.size());
-  for (std::size_t k = 0; k < fs.cellFaces.size(); ++k)
-  {
-    const auto id = static_cast<std::int32_t>(fs.cellFaces[k]);
-    cellFaceData[k] = fs.cellFaceOutward[k] > 0 ? id : -id - 1;
-  }
 
   progress.report(0.2);
   try
@@ -124,7 +118,8 @@ void Scene::setGeometry(std::shared_ptr<const MeshGeometry> g, const BuildProgre
     faces_ = context_.upload(faceData.data(), faceData.size() * sizeof(gpu::FaceRecord), storage);
     cells_ = context_.upload(cellData.data(), cellData.size() * sizeof(glm::uvec4), storage);
     connectivity_ = context_.upload(mesh.connectivity.data(), mesh.connectivity.size() * sizeof(std::int32_t), storage);
-    cellFaces_ = context_.upload(cellFaceData.data(), cellFaceData.size() * sizeof(std::int32_t), storage);
+    // The face set's own encoding: the face id, or -id - 1 where its normal points into the cell.
+    cellFaces_ = context_.upload(fs.cellFaces.data(), fs.cellFaces.size() * sizeof(std::int32_t), storage);
     progress.report(0.4);
     buildStructures(static_cast<std::uint32_t>(mesh.pointCount()), static_cast<std::uint32_t>(fs.triangles.size()));
     progress.report(1.0); // a stop here still keeps nothing
