@@ -187,85 +187,92 @@ struct CellTypeTable
   sq::CellShape shape[256] = {};
 };
 
-// The cells of the grid from its raw arrays (types, offsets, connectivity in the cell array's own
-// 32- or 64-bit storage), in parallel chunks (sq::forEachChunk): a first pass checks each cell
-// and counts what it keeps, a second one writes each chunk's cells at its place. The first
-// problem in cell order is the one reported.
+// The grid's raw cell arrays: types, offsets and connectivity in the cell array's own 32- or
+// 64-bit storage, read in parallel chunks (sq::forEachChunk) without a per-cell call.
 template <class Id>
-static bool addCellsFrom(const unsigned char* types, const Id* offsets, const Id* connectivity,
-  vtkIdType cellCount, vtkIdType pointCount, const CellTypeTable& table, GridConversion& out)
+struct RawCells
 {
-  constexpr std::size_t Grain = std::size_t(1) << 16;
-  const std::size_t cells = static_cast<std::size_t>(cellCount);
-  struct Chunk
-  {
-    std::size_t cells = 0, ids = 0;
-    std::string error;
-  };
-  std::vector<Chunk> chunks(sq::chunkCount(cells, Grain));
-  sq::forEachChunk(cells, Grain, sq::BuildProgress(), [&](std::size_t chunk, std::size_t begin, std::size_t end) {
-    Chunk& c = chunks[chunk];
+  const unsigned char* types;
+  const Id* offsets;
+  const Id* connectivity;
+  std::size_t count;
+};
+
+constexpr std::size_t ConversionGrain = std::size_t(1) << 16;
+
+// What a chunk of cells keeps, or the first problem in it.
+struct CellChunk
+{
+  std::size_t cells = 0, ids = 0;
+  std::string error;
+};
+
+// Pass 1: each native cell's point count and ids are checked, and counted.
+template <class Id>
+static std::vector<CellChunk> checkCells(const RawCells<Id>& raw, vtkIdType pointCount, const CellTypeTable& table)
+{
+  std::vector<CellChunk> chunks(sq::chunkCount(raw.count, ConversionGrain));
+  sq::forEachChunk(raw.count, ConversionGrain, sq::BuildProgress(), [&](std::size_t chunk, std::size_t begin, std::size_t end) {
+    CellChunk& c = chunks[chunk];
     for (std::size_t i = begin; i < end && c.error.empty(); ++i)
     {
-      if (!table.native[types[i]])
+      const unsigned char type = raw.types[i];
+      if (!table.native[type])
       {
         continue;
       }
-      const int n = sq::vertexCount(table.shape[types[i]]);
-      const vtkIdType size = static_cast<vtkIdType>(offsets[i + 1] - offsets[i]);
+      const int n = sq::vertexCount(table.shape[type]);
+      const vtkIdType size = static_cast<vtkIdType>(raw.offsets[i + 1] - raw.offsets[i]);
       if (size != n)
       {
-        c.error = "cell " + std::to_string(i) + " (" + cellTypeName(types[i]) + ") has " +
+        c.error = "cell " + std::to_string(i) + " (" + cellTypeName(type) + ") has " +
           std::to_string(size) + " points, expected " + std::to_string(n);
         break;
       }
-      for (int k = 0; k < n; ++k)
+      for (int k = 0; k < n && c.error.empty(); ++k)
       {
-        const vtkIdType id = static_cast<vtkIdType>(connectivity[offsets[i] + k]);
+        const vtkIdType id = static_cast<vtkIdType>(raw.connectivity[raw.offsets[i] + k]);
         if (id < 0 || id >= pointCount)
         {
           c.error = "cell " + std::to_string(i) + " refers to point " + std::to_string(id) +
             ", but the grid has " + std::to_string(pointCount) + " points";
-          break;
         }
       }
       c.cells += 1;
       c.ids += static_cast<std::size_t>(n);
     }
   });
-  std::vector<std::size_t> firstCell(chunks.size() + 1, 0), firstId(chunks.size() + 1, 0);
-  for (std::size_t i = 0; i < chunks.size(); ++i)
-  {
-    if (!chunks[i].error.empty())
-    {
-      out.error = chunks[i].error;
-      return false;
-    }
-    firstCell[i + 1] = firstCell[i] + chunks[i].cells;
-    firstId[i + 1] = firstId[i] + chunks[i].ids;
-  }
+  return chunks;
+}
+
+// Pass 2: each chunk's cells written at the place the counts before it give (voxels renumbered
+// as hexahedra), with their source cells.
+template <class Id>
+static void writeCells(const RawCells<Id>& raw, const CellTypeTable& table,
+  const std::vector<std::size_t>& firstCell, const std::vector<std::size_t>& firstId, GridConversion& out)
+{
   sq::Mesh& mesh = out.mesh;
   mesh.cellShapes.resize(firstCell.back());
   mesh.cellOffsets.resize(firstCell.back() + 1);
   mesh.cellOffsets[0] = 0;
   mesh.connectivity.resize(firstId.back());
   out.sourceCells.resize(firstCell.back());
-  sq::forEachChunk(cells, Grain, sq::BuildProgress(), [&](std::size_t chunk, std::size_t begin, std::size_t end) {
+  sq::forEachChunk(raw.count, ConversionGrain, sq::BuildProgress(), [&](std::size_t chunk, std::size_t begin, std::size_t end) {
     std::size_t cell = firstCell[chunk], id = firstId[chunk];
     for (std::size_t i = begin; i < end; ++i)
     {
-      if (!table.native[types[i]])
+      if (!table.native[raw.types[i]])
       {
         continue;
       }
-      const sq::CellShape shape = table.shape[types[i]];
+      const sq::CellShape shape = table.shape[raw.types[i]];
       const int n = sq::vertexCount(shape);
       std::int32_t* v = mesh.connectivity.data() + id;
       for (int k = 0; k < n; ++k)
       {
-        v[k] = static_cast<std::int32_t>(connectivity[offsets[i] + k]);
+        v[k] = static_cast<std::int32_t>(raw.connectivity[raw.offsets[i] + k]);
       }
-      if (types[i] == VTK_VOXEL)
+      if (raw.types[i] == VTK_VOXEL)
       {
         // A voxel numbers its points in x, y, z order; a hexahedron goes around each face.
         std::swap(v[2], v[3]);
@@ -277,6 +284,26 @@ static bool addCellsFrom(const unsigned char* types, const Id* offsets, const Id
       mesh.cellOffsets[++cell] = static_cast<std::int64_t>(id);
     }
   });
+}
+
+// The native cells of the grid into out.mesh; false with out.error naming the first problem in
+// cell order.
+template <class Id>
+static bool addCellsFrom(const RawCells<Id>& raw, vtkIdType pointCount, const CellTypeTable& table, GridConversion& out)
+{
+  const std::vector<CellChunk> chunks = checkCells(raw, pointCount, table);
+  std::vector<std::size_t> firstCell(chunks.size() + 1, 0), firstId(chunks.size() + 1, 0);
+  for (std::size_t i = 0; i < chunks.size(); ++i)
+  {
+    if (!chunks[i].error.empty())
+    {
+      out.error = chunks[i].error;
+      return false;
+    }
+    firstCell[i + 1] = firstCell[i] + chunks[i].cells;
+    firstId[i + 1] = firstId[i] + chunks[i].ids;
+  }
+  writeCells(raw, table, firstCell, firstId, out);
   return true;
 }
 
@@ -323,12 +350,13 @@ static bool addCells(vtkUnstructuredGrid* grid, vtkIdType pointCount, GridConver
     out.error = text.str();
     return false;
   }
+  const std::size_t count = static_cast<std::size_t>(cellCount);
   const bool read = cellCount == 0 ||
     (cells->IsStorage64Bit()
-        ? addCellsFrom(types->GetPointer(0), cells->GetOffsetsArray64()->GetPointer(0),
-            cells->GetConnectivityArray64()->GetPointer(0), cellCount, pointCount, table, out)
-        : addCellsFrom(types->GetPointer(0), cells->GetOffsetsArray32()->GetPointer(0),
-            cells->GetConnectivityArray32()->GetPointer(0), cellCount, pointCount, table, out));
+        ? addCellsFrom(RawCells<vtkTypeInt64>{ types->GetPointer(0), cells->GetOffsetsArray64()->GetPointer(0),
+                         cells->GetConnectivityArray64()->GetPointer(0), count }, pointCount, table, out)
+        : addCellsFrom(RawCells<vtkTypeInt32>{ types->GetPointer(0), cells->GetOffsetsArray32()->GetPointer(0),
+                         cells->GetConnectivityArray32()->GetPointer(0), count }, pointCount, table, out));
   if (!read)
   {
     return false;
