@@ -236,6 +236,7 @@ struct MatchedChunk
 {
   std::vector<MatchedFace> faces;
   std::size_t triangles = 0, boundary = 0, interior = 0, nonManifold = 0, folded = 0;
+  std::size_t singleTriangleFaces = 0; // faces that are one triangle
 };
 
 // Matches the records of one bucket: equal keys are one face, the cell of smallest id inside.
@@ -259,11 +260,14 @@ void matchBucket(const Mesh& mesh, const std::vector<std::uint8_t>& flags, FaceR
     std::int32_t vertices[4];
     const int n = outwardVertices(mesh, flags, face.inner, vertices);
     const int fan = fanStart(vertices, n);
+    std::size_t triangles = 0;
     for (int k = 1; k + 1 < n; ++k)
     {
       // A zero-area triangle (a collapsed quad corner) is left out: no ray can cross it.
-      out.triangles += glm::length(triangleCross(mesh, fanTriangle(vertices, n, fan, k))) > 0.0 ? 1 : 0;
+      triangles += glm::length(triangleCross(mesh, fanTriangle(vertices, n, fan, k))) > 0.0 ? 1 : 0;
     }
+    out.triangles += triangles;
+    out.singleTriangleFaces += triangles == 1 ? 1 : 0;
     if (last - first >= 2)
     {
       const FaceRecord outer = keyed[first + 1].second;
@@ -318,8 +322,10 @@ void assembleFaces(const Mesh& mesh, const std::vector<std::uint8_t>& flags,
   // Slots of a third cell on a non-manifold face stay NoFace until compactCellFaces.
   set.cellFaces.assign(set.cellFaceOffsets.back(), NoFace);
   std::vector<std::size_t> faceBase(chunks.size() + 1, 0), triangleBase(chunks.size() + 1, 0);
+  std::size_t singleTriangleFaces = 0;
   for (std::size_t i = 0; i < chunks.size(); ++i)
   {
+    singleTriangleFaces += chunks[i].singleTriangleFaces;
     faceBase[i + 1] = faceBase[i] + chunks[i].faces.size();
     triangleBase[i + 1] = triangleBase[i] + chunks[i].triangles;
     FaceSetStatistics& s = set.statistics;
@@ -336,7 +342,13 @@ void assembleFaces(const Mesh& mesh, const std::vector<std::uint8_t>& flags,
   }
   set.faces.resize(faceBase.back());
   set.triangles.resize(triangleBase.back());
-  set.triangleFace.resize(triangleBase.back());
+  // Every face one triangle: triangle t is face t's (faces and triangles come in the same order),
+  // and the map stays empty (FaceSet::faceOfTriangle).
+  const bool identity = singleTriangleFaces == faceBase.back() && triangleBase.back() == faceBase.back();
+  if (!identity)
+  {
+    set.triangleFace.resize(triangleBase.back());
+  }
   forEachChunk(chunks.size(), 1, progress, [&](std::size_t chunk, std::size_t, std::size_t) {
     std::size_t t = triangleBase[chunk];
     for (std::size_t i = 0; i < chunks[chunk].faces.size(); ++i)
@@ -358,7 +370,11 @@ void assembleFaces(const Mesh& mesh, const std::vector<std::uint8_t>& flags,
         if (glm::length(triangleCross(mesh, triangle)) > 0.0)
         {
           set.triangles[t] = triangle;
-          set.triangleFace[t++] = static_cast<std::uint32_t>(f);
+          if (!identity)
+          {
+            set.triangleFace[t] = static_cast<std::uint32_t>(f);
+          }
+          ++t;
         }
       }
       face.triangleCount = static_cast<std::uint8_t>(t - face.firstTriangle);
@@ -442,7 +458,7 @@ void classifyConvexity(const Mesh& mesh, FaceSet& set, const BuildProgress& prog
 std::size_t faceSetBytes(const FaceSet& set)
 {
   return set.faces.size() * sizeof(Face) +
-  set.triangles.size() * (sizeof(glm::u32vec3) + sizeof(std::uint32_t)) +
+  set.triangles.size() * sizeof(glm::u32vec3) + set.triangleFace.size() * sizeof(std::uint32_t) +
   set.cellFaceOffsets.size() * sizeof(std::uint32_t) +
   set.cellFaces.size() * sizeof(std::int32_t) + set.cellRendered.size() +
   set.cellConvex.size();

@@ -71,8 +71,10 @@ public:
   /// Triangles in local point ids, wound like their face: their normal by the right-hand rule
   /// (MeshGeometry::triangleNormal, from the points in double precision) is the face's.
   BuildArray<glm::u32vec3> triangles;
-  /// triangleFace[i] is the face that triangle i belongs to.
+  /// triangleFace[i] is the face that triangle i belongs to; empty where every face is one
+  /// triangle (tetrahedral meshes), triangle i then being face i's. Read it through faceOfTriangle.
   BuildArray<std::uint32_t> triangleFace;
+  std::uint32_t faceOfTriangle(std::uint32_t t) const { return triangleFace.empty() ? t : triangleFace[t]; }
   /// cellFaces[cellFaceOffsets[c] .. cellFaceOffsets[c+1]) are the faces of cell c (empty for
   /// dropped cells), each with its orientation in the sign: the face id f where its normal
   /// points out of the cell, ~f (= -f - 1) where it points in (each cell's own winding decides,

@@ -41,7 +41,7 @@ struct MeshGeometry
   /// The crossing of triangle `triangle` by a ray of direction `direction`.
   FaceCrossing crossing(std::uint32_t triangle, const glm::vec3& direction) const
   {
-    const Face& face = faces.faces[faces.triangleFace[triangle]];
+    const Face& face = faces.faces[faces.faceOfTriangle(triangle)];
     const bool leavingInner = glm::dot(triangleNormal(triangle), glm::dvec3(direction)) > 0.0;
     return leavingInner ? FaceCrossing{ face.innerCell, face.outerCell }
                         : FaceCrossing{ face.outerCell, face.innerCell };

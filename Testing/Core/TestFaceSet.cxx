@@ -76,7 +76,7 @@ TEST(FaceSet, NormalsPointOutOfTheInnerCell)
     EXPECT_EQ(faces.statistics.nonManifoldFaces, 0u);
     for (std::size_t t = 0; t < faces.triangles.size(); ++t)
     {
-      const sq::Face& face = faces.faces[faces.triangleFace[t]];
+      const sq::Face& face = faces.faces[faces.faceOfTriangle(static_cast<std::uint32_t>(t))];
       const std::int32_t* ids = mesh.cellVertices(face.innerCell);
       glm::dvec3 centroid(0.0);
       const int n = sq::vertexCount(mesh.cellShapes[face.innerCell]);
@@ -100,7 +100,7 @@ TEST(FaceSet, MixedMeshIsWatertight)
   double boundaryArea = 0.0;
   for (std::size_t t = 0; t < faces.triangles.size(); ++t)
   {
-    if (faces.faces[faces.triangleFace[t]].outerCell < 0)
+    if (faces.faces[faces.faceOfTriangle(static_cast<std::uint32_t>(t))].outerCell < 0)
     {
       const glm::dvec3 a = mesh.points[faces.triangles[t].x], b = mesh.points[faces.triangles[t].y],
                        c = mesh.points[faces.triangles[t].z];
@@ -208,6 +208,29 @@ TEST(FaceSet, TheBuildIsTheSameOnOneThreadAsOnAll)
     EXPECT_EQ(all.cellConvex, one.cellConvex);
     EXPECT_EQ(all.statistics.renderedVolume, one.statistics.renderedVolume); // summed in chunk order
     expectCellFaceListsMatchTheFaces(all);
+  }
+}
+
+// Each triangle belongs to the face whose triangle range holds it. A tetrahedral mesh's faces
+// are one triangle each, and the map is then left empty (triangle t is face t); a mesh with
+// quads keeps it.
+TEST(FaceSet, EachTriangleKnowsItsFaceWithTheMapOnlyWhereNeeded)
+{
+  const sq::FaceSet tets = sq::FaceSet::build(sqtest::boxOfTetrahedra(3, glm::dvec3(0), glm::dvec3(1)));
+  const sq::FaceSet mixed = sq::FaceSet::build(sqtest::mixedCells(2));
+  EXPECT_TRUE(tets.triangleFace.empty());
+  EXPECT_EQ(tets.triangles.size(), tets.faces.size());
+  EXPECT_EQ(mixed.triangleFace.size(), mixed.triangles.size());
+  for (const sq::FaceSet* set : { &tets, &mixed })
+  {
+    for (std::uint32_t f = 0; f < set->faces.size(); ++f)
+    {
+      const sq::Face& face = set->faces[f];
+      for (std::uint32_t t = face.firstTriangle; t < face.firstTriangle + face.triangleCount; ++t)
+      {
+        EXPECT_EQ(set->faceOfTriangle(t), f);
+      }
+    }
   }
 }
 

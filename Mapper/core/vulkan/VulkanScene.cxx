@@ -85,8 +85,8 @@ void Scene::setGeometry(std::shared_ptr<const MeshGeometry> g, const BuildProgre
   {
     // The unit normal in float: the shaders' planes (the CPU computes them in double from the points).
     triangleData[t].normal = glm::vec4(glm::vec3(glm::normalize(g->triangleNormal(static_cast<std::uint32_t>(t)))), 0.0f);
-    triangleData[t].face = glm::ivec4(static_cast<int>(fs.triangleFace[t]), static_cast<int>(fs.triangles[t].x),
-      fs.faces[fs.triangleFace[t]].folded, 0);
+    const std::uint32_t face = fs.faceOfTriangle(static_cast<std::uint32_t>(t));
+    triangleData[t].face = glm::ivec4(static_cast<int>(face), static_cast<int>(fs.triangles[t].x), fs.faces[face].folded, 0);
   }
   std::vector<gpu::FaceRecord> faceData(fs.faces.size());
   for (std::size_t f = 0; f < fs.faces.size(); ++f)
