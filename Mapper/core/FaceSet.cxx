@@ -107,12 +107,6 @@ glm::u32vec3 fanTriangle(const std::int32_t* vertices, int n, int first, int k)
     static_cast<std::uint32_t>(vertices[(first + k) % n]), static_cast<std::uint32_t>(vertices[(first + k + 1) % n]));
 }
 
-// The unnormalised normal of a triangle by the right-hand rule.
-glm::dvec3 triangleCross(const Mesh& mesh, const glm::u32vec3& t)
-{
-  return glm::cross(mesh.points[t.y] - mesh.points[t.x], mesh.points[t.z] - mesh.points[t.x]);
-}
-
 // Per chunk of cells: what the classification counted.
 struct CellTotals
 {
@@ -229,6 +223,9 @@ struct MatchedFace
   std::int32_t outerCell; // -1 on the boundary
   std::uint8_t outerFace; // the outer cell's local face
   std::uint8_t folded;
+  // Bit k - 1: fan triangle k (fanTriangle) has a non-zero area and is kept; a zero-area triangle
+  // (a collapsed quad corner) is left out, no ray can cross it.
+  std::uint8_t keptTriangles;
 };
 
 // Per chunk of vertices: the faces whose smallest vertex lies in it, and what they count.
@@ -256,15 +253,18 @@ void matchBucket(const Mesh& mesh, const std::vector<std::uint8_t>& flags, FaceR
     {
       ++last;
     }
-    MatchedFace face{ keyed[first].second, -1, 0, 0 };
+    MatchedFace face{ keyed[first].second, -1, 0, 0, 0 };
     std::int32_t vertices[4];
     const int n = outwardVertices(mesh, flags, face.inner, vertices);
     const int fan = fanStart(vertices, n);
     std::size_t triangles = 0;
     for (int k = 1; k + 1 < n; ++k)
     {
-      // A zero-area triangle (a collapsed quad corner) is left out: no ray can cross it.
-      triangles += glm::length(triangleCross(mesh, fanTriangle(vertices, n, fan, k))) > 0.0 ? 1 : 0;
+      if (glm::length(triangleNormal(mesh, fanTriangle(vertices, n, fan, k))) > 0.0)
+      {
+        face.keptTriangles |= static_cast<std::uint8_t>(1u << (k - 1));
+        ++triangles;
+      }
     }
     out.triangles += triangles;
     out.singleTriangleFaces += triangles == 1 ? 1 : 0;
@@ -366,10 +366,9 @@ void assembleFaces(const Mesh& mesh, const std::vector<std::uint8_t>& flags,
       face.folded = matched.folded;
       for (int k = 1; k + 1 < n; ++k)
       {
-        const glm::u32vec3 triangle = fanTriangle(vertices, n, fan, k);
-        if (glm::length(triangleCross(mesh, triangle)) > 0.0)
+        if (matched.keptTriangles & (1u << (k - 1)))
         {
-          set.triangles[t] = triangle;
+          set.triangles[t] = fanTriangle(vertices, n, fan, k);
           if (!identity)
           {
             set.triangleFace[t] = static_cast<std::uint32_t>(f);
@@ -442,7 +441,7 @@ void classifyConvexity(const Mesh& mesh, FaceSet& set, const BuildProgress& prog
         for (std::uint32_t t = face.firstTriangle; t < face.firstTriangle + face.triangleCount && convex; ++t)
         {
           const glm::dvec3& a = mesh.points[set.triangles[t].x];
-          const glm::dvec3 normal = set.cellFaceOutward(k) * glm::normalize(triangleCross(mesh, set.triangles[t]));
+          const glm::dvec3 normal = set.cellFaceOutward(k) * glm::normalize(triangleNormal(mesh, set.triangles[t]));
           for (int i = 0; i < n && convex; ++i)
           {
             convex = glm::dot(normal, vertices[i] - a) <= planarTolerance;

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include <glm/geometric.hpp>
 #include <glm/vec3.hpp>
 
 #include "BuildArray.h"
@@ -57,6 +58,14 @@ struct FaceCrossing
   std::int32_t cellBefore; ///< the cell the ray is in before the face (-1: outside the mesh)
   std::int32_t cellAfter; ///< the cell the ray enters after the face (-1: outside the mesh)
 };
+
+/// The normal of triangle `t` (point ids of `mesh`) by the right-hand rule, not normalised: for
+/// a face set's triangle it points out of its face's inner cell.
+inline glm::dvec3 triangleNormal(const Mesh& mesh, const glm::u32vec3& t)
+{
+  const glm::dvec3& a = mesh.points[t.x];
+  return glm::cross(mesh.points[t.y] - a, mesh.points[t.z] - a);
+}
 
 class FaceSet
 {

@@ -31,12 +31,7 @@ struct MeshGeometry
 
   /// The normal of triangle `t` of the face set by the right-hand rule, not normalised: it
   /// points out of its face's inner cell.
-  glm::dvec3 triangleNormal(std::uint32_t t) const
-  {
-    const glm::u32vec3& v = faces.triangles[t];
-    const glm::dvec3& a = mesh.points[v.x];
-    return glm::cross(mesh.points[v.y] - a, mesh.points[v.z] - a);
-  }
+  glm::dvec3 triangleNormal(std::uint32_t t) const { return sq::triangleNormal(mesh, faces.triangles[t]); }
 
   /// The crossing of triangle `triangle` by a ray of direction `direction`.
   FaceCrossing crossing(std::uint32_t triangle, const glm::vec3& direction) const

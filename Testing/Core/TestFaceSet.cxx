@@ -12,12 +12,6 @@
 namespace
 {
 
-// The right-hand-rule normal of a face triangle (MeshGeometry::triangleNormal, without the geometry).
-glm::dvec3 triangleNormal(const sq::Mesh& mesh, const sq::FaceSet& faces, std::size_t t)
-{
-  const glm::u32vec3 v = faces.triangles[t];
-  return glm::cross(mesh.points[v.y] - mesh.points[v.x], mesh.points[v.z] - mesh.points[v.x]);
-}
 
 TEST(FaceSet, OneTetrahedronHasFourBoundaryFaces)
 {
@@ -85,7 +79,7 @@ TEST(FaceSet, NormalsPointOutOfTheInnerCell)
       centroid /= double(n);
       const glm::dvec3 triangleCentre =
         (mesh.points[faces.triangles[t].x] + mesh.points[faces.triangles[t].y] + mesh.points[faces.triangles[t].z]) / 3.0;
-      EXPECT_GT(glm::dot(triangleNormal(mesh, faces, t), triangleCentre - centroid), 0.0)
+      EXPECT_GT(glm::dot(sq::triangleNormal(mesh, faces.triangles[t]), triangleCentre - centroid), 0.0)
         << "triangle " << t;
     }
   }
@@ -156,7 +150,7 @@ TEST(FaceSet, ZeroVolumeCellsAreDroppedAndInvertedCellsReoriented)
   {
     const glm::dvec3 centre = (mesh.points[faces.triangles[t].x] +
       mesh.points[faces.triangles[t].y] + mesh.points[faces.triangles[t].z]) / 3.0;
-    EXPECT_GT(glm::dot(triangleNormal(mesh, faces, t), centre - centroid), 0.0);
+    EXPECT_GT(glm::dot(sq::triangleNormal(mesh, faces.triangles[t]), centre - centroid), 0.0);
   }
 }
 
