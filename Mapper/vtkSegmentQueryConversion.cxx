@@ -59,43 +59,68 @@ int cellDimension(int vtkType)
   return cell->GetCellDimension();
 }
 
+// The VTK cell types present in a grid and how each is taken: as a core shape (native), skipped
+// (0D, 1D and 2D cells, which a volume mapper does not draw) or not at all (other 3D types:
+// quadratic cells, polyhedra, prisms of more sides). VTK's type ids fit a byte.
+struct CellTypes
+{
+  bool native[256] = {};
+  sq::CellShape shape[256] = {};
+  vtkIdType lowerDimensional = 0;
+  std::map<int, vtkIdType> other3D; ///< type -> count
+};
+
+CellTypes classifyCellTypes(vtkUnstructuredGrid* grid)
+{
+  vtkIdType counts[256] = {};
+  const vtkIdType cellCount = grid->GetNumberOfCells();
+  vtkUnsignedCharArray* typeArray = grid->GetCellTypesArray();
+  const unsigned char* raw = typeArray && typeArray->GetNumberOfValues() >= cellCount ? typeArray->GetPointer(0) : nullptr;
+  for (vtkIdType c = 0; c < cellCount; ++c)
+  {
+    ++counts[raw ? raw[c] : static_cast<unsigned char>(grid->GetCellType(c))];
+  }
+  CellTypes types;
+  for (int type = 0; type < 256; ++type)
+  {
+    if (counts[type] == 0)
+    {
+      continue;
+    }
+    types.native[type] = nativeShape(type, types.shape[type]);
+    if (types.native[type])
+    {
+      continue;
+    }
+    if (cellDimension(type) < 3)
+    {
+      types.lowerDimensional += counts[type];
+    }
+    else
+    {
+      types.other3D[type] = counts[type];
+    }
+  }
+  return types;
+}
+
 } // namespace
 
 bool HasOnlyNativeCells(vtkUnstructuredGrid* grid, std::string* others)
 {
-  std::map<int, vtkIdType> otherTypes;
-  const vtkIdType cells = grid->GetNumberOfCells();
-  std::map<int, int> dimensionOfType;
-  for (vtkIdType c = 0; c < cells; ++c)
-  {
-    const int type = grid->GetCellType(c);
-    sq::CellShape shape;
-    if (nativeShape(type, shape))
-    {
-      continue;
-    }
-    auto it = dimensionOfType.find(type);
-    if (it == dimensionOfType.end())
-    {
-      it = dimensionOfType.emplace(type, cellDimension(type)).first;
-    }
-    if (it->second == 3)
-    {
-      ++otherTypes[type];
-    }
-  }
-  if (others && !otherTypes.empty())
+  const CellTypes types = classifyCellTypes(grid);
+  if (others && !types.other3D.empty())
   {
     std::ostringstream text;
     bool first = true;
-    for (const auto& [type, count] : otherTypes)
+    for (const auto& [type, count] : types.other3D)
     {
       text << (first ? "" : ", ") << count << " " << cellTypeName(type);
       first = false;
     }
     *others = text.str();
   }
-  return otherTypes.empty();
+  return types.other3D.empty();
 }
 
 vtkSmartPointer<vtkUnstructuredGrid> Tessellate(vtkUnstructuredGrid* grid, std::string& error)
@@ -179,14 +204,6 @@ private:
 
 } // namespace
 
-// How each VTK cell type present in the grid is taken: as a core shape, skipped (lower
-// dimensional) or unsupported (a 3D type the core has no shape for).
-struct CellTypeTable
-{
-  bool native[256] = {};
-  sq::CellShape shape[256] = {};
-};
-
 // The grid's raw cell arrays: types, offsets and connectivity in the cell array's own 32- or
 // 64-bit storage, read in parallel chunks (sq::forEachChunk) without a per-cell call.
 template <class Id>
@@ -209,7 +226,7 @@ struct CellChunk
 
 // Pass 1: each native cell's point count and ids are checked, and counted.
 template <class Id>
-static std::vector<CellChunk> checkCells(const RawCells<Id>& raw, vtkIdType pointCount, const CellTypeTable& table)
+static std::vector<CellChunk> checkCells(const RawCells<Id>& raw, vtkIdType pointCount, const CellTypes& table)
 {
   std::vector<CellChunk> chunks(sq::chunkCount(raw.count, ConversionGrain));
   sq::forEachChunk(raw.count, ConversionGrain, sq::BuildProgress(), [&](std::size_t chunk, std::size_t begin, std::size_t end) {
@@ -248,7 +265,7 @@ static std::vector<CellChunk> checkCells(const RawCells<Id>& raw, vtkIdType poin
 // Pass 2: each chunk's cells written at the place the counts before it give (voxels renumbered
 // as hexahedra), with their source cells.
 template <class Id>
-static void writeCells(const RawCells<Id>& raw, const CellTypeTable& table,
+static void writeCells(const RawCells<Id>& raw, const CellTypes& table,
   const std::vector<std::size_t>& firstCell, const std::vector<std::size_t>& firstId, GridConversion& out)
 {
   sq::Mesh& mesh = out.mesh;
@@ -289,7 +306,7 @@ static void writeCells(const RawCells<Id>& raw, const CellTypeTable& table,
 // The native cells of the grid into out.mesh; false with out.error naming the first problem in
 // cell order.
 template <class Id>
-static bool addCellsFrom(const RawCells<Id>& raw, vtkIdType pointCount, const CellTypeTable& table, GridConversion& out)
+static bool addCellsFrom(const RawCells<Id>& raw, vtkIdType pointCount, const CellTypes& table, GridConversion& out)
 {
   const std::vector<CellChunk> chunks = checkCells(raw, pointCount, table);
   std::vector<std::size_t> firstCell(chunks.size() + 1, 0), firstId(chunks.size() + 1, 0);
@@ -318,31 +335,13 @@ static bool addCells(vtkUnstructuredGrid* grid, vtkIdType pointCount, GridConver
     out.error = "the grid's cell array or cell types are missing";
     return false;
   }
-  // The types present, and how each is taken.
-  vtkIdType typeCounts[256] = {};
-  for (vtkIdType c = 0; c < cellCount; ++c)
-  {
-    ++typeCounts[types->GetValue(c)];
-  }
-  CellTypeTable table;
-  std::map<int, vtkIdType> unsupported;
-  for (int type = 0; type < 256; ++type)
-  {
-    if (typeCounts[type] == 0)
-    {
-      continue;
-    }
-    table.native[type] = nativeShape(type, table.shape[type]);
-    if (!table.native[type])
-    {
-      (cellDimension(type) < 3 ? out.skippedLowerDimensionalCells : unsupported[type]) += typeCounts[type];
-    }
-  }
-  if (!unsupported.empty())
+  const CellTypes table = classifyCellTypes(grid);
+  out.skippedLowerDimensionalCells = table.lowerDimensional;
+  if (!table.other3D.empty())
   {
     std::ostringstream text;
     text << "the grid has 3D cells the renderer does not take directly:";
-    for (const auto& [type, count] : unsupported)
+    for (const auto& [type, count] : table.other3D)
     {
       text << " " << count << " " << cellTypeName(type);
     }
