@@ -1,7 +1,6 @@
 #include "Backend.h"
 
 #include <stdexcept>
-#include <thread>
 
 #include <glm/geometric.hpp>
 #include <vector>

@@ -19,6 +19,12 @@
 namespace sq
 {
 
+/// The number of chunks forEachChunk makes of `count` items.
+inline std::size_t chunkCount(std::size_t count, std::size_t grain)
+{
+  return (count + grain - 1) / grain;
+}
+
 /// Calls body(chunk, begin, end) for each chunk [chunk * grain, min((chunk + 1) * grain, count))
 /// of [0, count), in parallel. The chunks depend on `grain` alone, not on the number of threads,
 /// so results combined chunk by chunk in chunk order are the same on every machine (sums of
@@ -28,7 +34,7 @@ namespace sq
 template <class Body>
 void forEachChunk(std::size_t count, std::size_t grain, const BuildProgress& progress, const Body& body)
 {
-  const std::size_t chunks = (count + grain - 1) / grain;
+  const std::size_t chunks = chunkCount(count, grain);
   const std::thread::id caller = std::this_thread::get_id();
   std::atomic<std::size_t> finished{ 0 };
   progress.report(0.0);
@@ -41,12 +47,6 @@ void forEachChunk(std::size_t count, std::size_t grain, const BuildProgress& pro
     }
   });
   progress.report(1.0);
-}
-
-/// The number of chunks forEachChunk makes of `count` items.
-inline std::size_t chunkCount(std::size_t count, std::size_t grain)
-{
-  return (count + grain - 1) / grain;
 }
 
 /// The threads this process may run on: its CPU affinity mask honoured (taskset, a batch
