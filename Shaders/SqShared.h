@@ -64,7 +64,7 @@ struct TriangleRecord
 {
   vec4 normal;      // xyz: unit normal; w: 0
   ivec4 face;       // x: face index, y: first vertex id (a point on the triangle's plane),
-                    // z: 1 where the face is folded (Face::folded), w: 0
+                    // z: 1 where the face is folded (FaceSet::folded), w: 0
 };
 
 // One unique face: the cells on its two sides (-1: outside the mesh) and its triangles.

@@ -232,8 +232,9 @@ struct MatchedFace
 struct MatchedChunk
 {
   std::vector<MatchedFace> faces;
-  std::size_t triangles = 0, boundary = 0, interior = 0, nonManifold = 0, folded = 0;
+  std::size_t triangles = 0, boundary = 0, interior = 0, nonManifold = 0;
   std::size_t singleTriangleFaces = 0; // faces that are one triangle
+  std::vector<std::uint32_t> foldedFaces; // indices into `faces` of the folded ones
 };
 
 // Matches the records of one bucket: equal keys are one face, the cell of smallest id inside.
@@ -278,7 +279,10 @@ void matchBucket(const Mesh& mesh, const std::vector<std::uint8_t>& flags, FaceR
       std::int32_t other[4];
       outwardVertices(mesh, flags, outer, other);
       face.folded = sameCyclicOrder(vertices, other, n) ? 1 : 0;
-      out.folded += face.folded;
+      if (face.folded)
+      {
+        out.foldedFaces.push_back(static_cast<std::uint32_t>(out.faces.size()));
+      }
       out.nonManifold += last - first > 2 ? 1 : 0; // a third cell is ignored
     }
     (face.outerCell < 0 ? out.boundary : out.interior) += 1;
@@ -309,30 +313,60 @@ std::vector<MatchedChunk> matchFaces(const Mesh& mesh, const std::vector<std::ui
 }
 
 // 3. The face set's arrays: faces in chunk order, their triangles, each cell's faces.
-void assembleFaces(const Mesh& mesh, const std::vector<std::uint8_t>& flags,
-  std::vector<MatchedChunk>& chunks, FaceSet& set, const BuildProgress& progress)
+
+// Where each cell's faces go in cellFaces: at a fixed stride where every cell is rendered and of
+// one shape, the offsets then staying implicit (FaceSet::cellFaceRange); else at offsets.
+void placeCellFaces(const Mesh& mesh, const std::vector<std::uint8_t>& flags, FaceSet& set)
 {
   const std::size_t cellCount = mesh.cellCount();
-  set.cellFaceOffsets.assign(cellCount + 1, 0);
-  for (std::size_t c = 0; c < cellCount; ++c)
+  const int stride = cellCount > 0 ? cellFaceTable(mesh.cellShapes[0]).faceCount : 0;
+  bool uniform = true;
+  for (std::size_t c = 0; c < cellCount && uniform; ++c)
   {
-    const int faces = flags[c] & CellRendered ? cellFaceTable(mesh.cellShapes[c]).faceCount : 0;
-    set.cellFaceOffsets[c + 1] = set.cellFaceOffsets[c] + static_cast<std::uint32_t>(faces);
+    uniform = (flags[c] & CellRendered) && cellFaceTable(mesh.cellShapes[c]).faceCount == stride;
+  }
+  std::size_t entries = 0;
+  if (uniform)
+  {
+    set.cellFaceStride = static_cast<std::uint32_t>(stride);
+    entries = cellCount * static_cast<std::size_t>(stride);
+  }
+  else
+  {
+    set.cellFaceOffsets.resize(cellCount + 1);
+    set.cellFaceOffsets[0] = 0;
+    for (std::size_t c = 0; c < cellCount; ++c)
+    {
+      const int faces = flags[c] & CellRendered ? cellFaceTable(mesh.cellShapes[c]).faceCount : 0;
+      entries += static_cast<std::size_t>(faces);
+      set.cellFaceOffsets[c + 1] = static_cast<std::uint32_t>(entries);
+    }
+  }
+  if (entries > static_cast<std::size_t>(std::numeric_limits<std::uint32_t>::max()))
+  {
+    throw std::length_error("the mesh's cells have " + std::to_string(entries) +
+      " faces; the renderer takes up to 2^32 - 1 per piece (split it, e.g. across MPI ranks)");
   }
   // Slots of a third cell on a non-manifold face stay NoFace until compactCellFaces.
-  set.cellFaces.assign(set.cellFaceOffsets.back(), NoFace);
+  set.cellFaces.assign(entries, NoFace);
+}
+
+// Sums the chunks' counts into the statistics; returns where each chunk's faces and triangles
+// begin (one more entry: the totals).
+std::pair<std::vector<std::size_t>, std::vector<std::size_t>> chunkBases(
+  const std::vector<MatchedChunk>& chunks, FaceSetStatistics& s, std::size_t& singleTriangleFaces)
+{
   std::vector<std::size_t> faceBase(chunks.size() + 1, 0), triangleBase(chunks.size() + 1, 0);
-  std::size_t singleTriangleFaces = 0;
+  singleTriangleFaces = 0;
   for (std::size_t i = 0; i < chunks.size(); ++i)
   {
     singleTriangleFaces += chunks[i].singleTriangleFaces;
     faceBase[i + 1] = faceBase[i] + chunks[i].faces.size();
     triangleBase[i + 1] = triangleBase[i] + chunks[i].triangles;
-    FaceSetStatistics& s = set.statistics;
     s.boundaryFaces += chunks[i].boundary;
     s.interiorFaces += chunks[i].interior;
     s.nonManifoldFaces += chunks[i].nonManifold;
-    s.foldedFaces += chunks[i].folded;
+    s.foldedFaces += chunks[i].foldedFaces.size();
   }
   if (faceBase.back() > static_cast<std::size_t>(std::numeric_limits<std::int32_t>::max()))
   {
@@ -340,14 +374,44 @@ void assembleFaces(const Mesh& mesh, const std::vector<std::uint8_t>& flags,
     throw std::length_error("the mesh has " + std::to_string(faceBase.back()) +
       " faces; the renderer takes up to 2^31 - 1 per piece (split it, e.g. across MPI ranks)");
   }
+  return { std::move(faceBase), std::move(triangleBase) };
+}
+
+// The folded faces' bits (FaceSet::folded), set serially: chunks would share words.
+void markFoldedFaces(const std::vector<MatchedChunk>& chunks, const std::vector<std::size_t>& faceBase, FaceSet& set)
+{
+  if (set.statistics.foldedFaces == 0)
+  {
+    return;
+  }
+  set.foldedFaceBits.assign((faceBase.back() + 63) / 64, 0);
+  for (std::size_t i = 0; i < chunks.size(); ++i)
+  {
+    for (const std::uint32_t local : chunks[i].foldedFaces)
+    {
+      const std::size_t f = faceBase[i] + local;
+      set.foldedFaceBits[f >> 6] |= std::uint64_t(1) << (f & 63);
+    }
+  }
+}
+
+void assembleFaces(const Mesh& mesh, const std::vector<std::uint8_t>& flags,
+  std::vector<MatchedChunk>& chunks, FaceSet& set, const BuildProgress& progress)
+{
+  placeCellFaces(mesh, flags, set);
+  std::size_t singleTriangleFaces = 0;
+  const auto [faceBase, triangleBase] = chunkBases(chunks, set.statistics, singleTriangleFaces);
+  markFoldedFaces(chunks, faceBase, set);
   set.faces.resize(faceBase.back());
   set.triangles.resize(triangleBase.back());
   // Every face one triangle: triangle t is face t's (faces and triangles come in the same order),
-  // and the map stays empty (FaceSet::faceOfTriangle).
+  // and the maps stay empty (FaceSet::triangleRange, faceOfTriangle).
   const bool identity = singleTriangleFaces == faceBase.back() && triangleBase.back() == faceBase.back();
   if (!identity)
   {
     set.triangleFace.resize(triangleBase.back());
+    set.faceTriangleOffsets.resize(faceBase.back() + 1);
+    set.faceTriangleOffsets.back() = static_cast<std::uint32_t>(triangleBase.back());
   }
   forEachChunk(chunks.size(), 1, progress, [&](std::size_t chunk, std::size_t, std::size_t) {
     std::size_t t = triangleBase[chunk];
@@ -361,9 +425,10 @@ void assembleFaces(const Mesh& mesh, const std::vector<std::uint8_t>& flags,
       Face& face = set.faces[f];
       face.innerCell = recordCell(matched.inner);
       face.outerCell = matched.outerCell;
-      face.firstTriangle = static_cast<std::uint32_t>(t);
-      face.vertexCount = static_cast<std::uint8_t>(n);
-      face.folded = matched.folded;
+      if (!identity)
+      {
+        set.faceTriangleOffsets[f] = static_cast<std::uint32_t>(t);
+      }
       for (int k = 1; k + 1 < n; ++k)
       {
         if (matched.keptTriangles & (1u << (k - 1)))
@@ -376,12 +441,11 @@ void assembleFaces(const Mesh& mesh, const std::vector<std::uint8_t>& flags,
           ++t;
         }
       }
-      face.triangleCount = static_cast<std::uint8_t>(t - face.firstTriangle);
       const std::int32_t id = static_cast<std::int32_t>(f);
-      set.cellFaces[set.cellFaceOffsets[face.innerCell] + recordFace(matched.inner)] = id; // out of it
+      set.cellFaces[set.cellFaceRange(face.innerCell).begin + recordFace(matched.inner)] = id; // out of it
       if (face.outerCell >= 0)
       {
-        set.cellFaces[set.cellFaceOffsets[face.outerCell] + matched.outerFace] = face.folded ? id : ~id;
+        set.cellFaces[set.cellFaceRange(face.outerCell).begin + matched.outerFace] = matched.folded ? id : ~id;
       }
     }
     chunks[chunk].faces = std::vector<MatchedFace>();
@@ -392,6 +456,17 @@ void assembleFaces(const Mesh& mesh, const std::vector<std::uint8_t>& flags,
 // removed from its list.
 void compactCellFaces(FaceSet& set)
 {
+  if (set.cellFaceOffsets.empty())
+  {
+    // The cells no longer all have their faces: the offsets become explicit.
+    const std::size_t cellCount = set.cellFaces.size() / set.cellFaceStride;
+    set.cellFaceOffsets.resize(cellCount + 1);
+    for (std::size_t c = 0; c <= cellCount; ++c)
+    {
+      set.cellFaceOffsets[c] = static_cast<std::uint32_t>(c * set.cellFaceStride);
+    }
+    set.cellFaceStride = 0;
+  }
   std::size_t kept = 0;
   for (std::size_t c = 0; c + 1 < set.cellFaceOffsets.size(); ++c)
   {
@@ -435,10 +510,11 @@ void classifyConvexity(const Mesh& mesh, FaceSet& set, const BuildProgress& prog
         vertices[i] = mesh.points[ids[i]];
       }
       bool convex = true;
-      for (std::uint32_t k = set.cellFaceOffsets[c]; k < set.cellFaceOffsets[c + 1] && convex; ++k)
+      const IndexRange entries = set.cellFaceRange(c);
+      for (std::uint32_t k = entries.begin; k < entries.end && convex; ++k)
       {
-        const Face& face = set.faces[set.cellFace(k)];
-        for (std::uint32_t t = face.firstTriangle; t < face.firstTriangle + face.triangleCount && convex; ++t)
+        const IndexRange triangles = set.triangleRange(set.cellFace(k));
+        for (std::uint32_t t = triangles.begin; t < triangles.end && convex; ++t)
         {
           const glm::dvec3& a = mesh.points[set.triangles[t].x];
           const glm::dvec3 normal = set.cellFaceOutward(k) * glm::normalize(triangleNormal(mesh, set.triangles[t]));
@@ -456,11 +532,10 @@ void classifyConvexity(const Mesh& mesh, FaceSet& set, const BuildProgress& prog
 // What the FaceSet's arrays hold, in bytes.
 std::size_t faceSetBytes(const FaceSet& set)
 {
-  return set.faces.size() * sizeof(Face) +
-  set.triangles.size() * sizeof(glm::u32vec3) + set.triangleFace.size() * sizeof(std::uint32_t) +
-  set.cellFaceOffsets.size() * sizeof(std::uint32_t) +
-  set.cellFaces.size() * sizeof(std::int32_t) + set.cellRendered.size() +
-  set.cellConvex.size();
+  return set.faces.size() * sizeof(Face) + set.triangles.size() * sizeof(glm::u32vec3) +
+    set.faceTriangleOffsets.size() * sizeof(std::uint32_t) + set.triangleFace.size() * sizeof(std::uint32_t) +
+    set.cellFaceOffsets.size() * sizeof(std::uint32_t) + set.cellFaces.size() * sizeof(std::int32_t) +
+    set.foldedFaceBits.size() * sizeof(std::uint64_t) + set.cellRendered.size() + set.cellConvex.size();
 }
 
 } // namespace

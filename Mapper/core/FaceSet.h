@@ -19,22 +19,23 @@ namespace sq
 
 /// A face shared by at most two cells. Its vertex order defines its normal by the right-hand
 /// rule; the normal points out of `innerCell` and into `outerCell`.
-/// 16 bytes: its vertices are those of its triangles (the inner cell's face, wound outwards).
+/// 8 bytes: its vertices are those of its triangles (the inner cell's face, wound outwards), its
+/// triangles are FaceSet::triangleRange's, whether it is folded FaceSet::folded's.
 struct Face
 {
   /// The cell the face's normal points out of (always a valid cell).
   std::int32_t innerCell;
   /// The cell on the side the normal points into; -1 where the face is on the boundary.
   std::int32_t outerCell;
-  /// The face's triangles are triangles[firstTriangle .. firstTriangle + triangleCount).
-  std::uint32_t firstTriangle;
-  std::uint8_t triangleCount;
-  std::uint8_t vertexCount; ///< 3 or 4
-  /// Both cells lie on the same side of the face (an inverted cell folded over its
-  /// neighbour): crossing it does not lead from one to the other.
-  std::uint8_t folded;
 };
-static_assert(sizeof(Face) == 16, "Face is kept at 16 bytes (Documentation/ARCHITECTURE.md, \"Memory\")");
+static_assert(sizeof(Face) == 8, "Face is kept at 8 bytes (Documentation/ARCHITECTURE.md, \"Memory\")");
+
+/// A range [begin, end) of indices into one of FaceSet's arrays.
+struct IndexRange
+{
+  std::uint32_t begin;
+  std::uint32_t end;
+};
 
 /// Counts and sizes reported with the build (RenderStats takes them over).
 struct FaceSetStatistics
@@ -80,15 +81,35 @@ public:
   /// Triangles in local point ids, wound like their face: their normal by the right-hand rule
   /// (MeshGeometry::triangleNormal, from the points in double precision) is the face's.
   BuildArray<glm::u32vec3> triangles;
-  /// triangleFace[i] is the face that triangle i belongs to; empty where every face is one
-  /// triangle (tetrahedral meshes), triangle i then being face i's. Read it through faceOfTriangle.
-  BuildArray<std::uint32_t> triangleFace;
+
+  /// The triangles of face f: triangles[range.begin .. range.end).
+  IndexRange triangleRange(std::uint32_t f) const
+  {
+    return faceTriangleOffsets.empty() ? IndexRange{ f, f + 1 }
+                                       : IndexRange{ faceTriangleOffsets[f], faceTriangleOffsets[f + 1] };
+  }
+  /// The face that triangle t belongs to.
   std::uint32_t faceOfTriangle(std::uint32_t t) const { return triangleFace.empty() ? t : triangleFace[t]; }
-  /// cellFaces[cellFaceOffsets[c] .. cellFaceOffsets[c+1]) are the faces of cell c (empty for
-  /// dropped cells), each with its orientation in the sign: the face id f where its normal
+  /// Both cells of face f lie on the same side of it (an inverted cell folded over its
+  /// neighbour): crossing it does not lead from one to the other.
+  bool folded(std::uint32_t f) const
+  {
+    return !foldedFaceBits.empty() && ((foldedFaceBits[f >> 6] >> (f & 63u)) & 1u) != 0;
+  }
+
+  /// The entries of cellFaces that are cell c's faces (none for dropped cells).
+  IndexRange cellFaceRange(std::size_t c) const
+  {
+    if (cellFaceOffsets.empty())
+    {
+      const auto begin = static_cast<std::uint32_t>(c * cellFaceStride);
+      return { begin, begin + cellFaceStride };
+    }
+    return { cellFaceOffsets[c], cellFaceOffsets[c + 1] };
+  }
+  /// Each cell's faces, each with its orientation in the sign: the face id f where its normal
   /// points out of the cell, ~f (= -f - 1) where it points in (each cell's own winding decides,
   /// also across folded faces). The GPU's cell-face buffer holds the same values.
-  BuildArray<std::uint32_t> cellFaceOffsets;
   BuildArray<std::int32_t> cellFaces;
   /// The face of entry k of cellFaces.
   std::uint32_t cellFace(std::size_t k) const
@@ -98,6 +119,22 @@ public:
   }
   /// +1 where the normal of the face of entry k points out of its cell, -1 where it points in.
   double cellFaceOutward(std::size_t k) const { return cellFaces[k] >= 0 ? 1.0 : -1.0; }
+
+  /// Where the common case needs no array, the array stays empty and its accessor above answers
+  /// without it (Documentation/ARCHITECTURE.md, "Memory"):
+  /// - faceTriangleOffsets, triangleFace: face f's triangles are triangles[faceTriangleOffsets[f]
+  ///   .. faceTriangleOffsets[f + 1]) and triangle t is face triangleFace[t]'s; empty where
+  ///   every face is one triangle (tetrahedral meshes), triangle f then being face f's.
+  /// - cellFaceOffsets: cell c's entries are cellFaces[cellFaceOffsets[c] .. cellFaceOffsets[c +
+  ///   1]); empty where every cell is rendered, of one shape and has all its faces, cell c's
+  ///   entries then being cellFaces[c * cellFaceStride ..) (cellFaceStride: that shape's faces).
+  /// - foldedFaceBits: bit f % 64 of word f / 64 is set for folded faces; empty where none is.
+  BuildArray<std::uint32_t> faceTriangleOffsets;
+  BuildArray<std::uint32_t> triangleFace;
+  BuildArray<std::uint32_t> cellFaceOffsets;
+  std::uint32_t cellFaceStride = 0;
+  BuildArray<std::uint64_t> foldedFaceBits;
+
   /// false for cells dropped as degenerate.
   BuildArray<std::uint8_t> cellRendered;
   /// true for rendered cells that are convex: every vertex lies on the inner side of the plane

@@ -144,12 +144,14 @@ inline CellExit exitCell(const MeshGeometry& geometry, std::int32_t cell, const 
   CellExit exit{ Far, -1 };
   double runnerUp = Far; // the nearest exit plane of another face
   std::uint32_t nearestFace = ~0u;
-  for (std::uint32_t k = faces.cellFaceOffsets[cell]; k < faces.cellFaceOffsets[cell + 1]; ++k)
+  const IndexRange entries = faces.cellFaceRange(cell);
+  for (std::uint32_t k = entries.begin; k < entries.end; ++k)
   {
     const std::uint32_t f = faces.cellFace(k);
     const Face& face = faces.faces[f];
     const double sign = faces.cellFaceOutward(k);
-    for (std::uint32_t t = face.firstTriangle; t < face.firstTriangle + face.triangleCount; ++t)
+    const IndexRange triangles = faces.triangleRange(f);
+    for (std::uint32_t t = triangles.begin; t < triangles.end; ++t)
     {
       // Not normalised: the plane's distance along the ray is a ratio of two of its products.
       const glm::dvec3 normal = sign * geometry.triangleNormal(t);
@@ -174,7 +176,7 @@ inline CellExit exitCell(const MeshGeometry& geometry, std::int32_t cell, const 
     }
   }
   exit.clear = nearestFace != ~0u && runnerUp - exit.distance > tolerance &&
-    exit.distance - entry > tolerance && !faces.faces[nearestFace].folded;
+    exit.distance - entry > tolerance && !faces.folded(nearestFace);
   exit.distance = std::max(exit.distance, entry);
   return exit;
 }
@@ -185,11 +187,12 @@ inline bool cellContains(
   const MeshGeometry& geometry, std::int32_t cell, const glm::dvec3& p, double tolerance)
 {
   const FaceSet& faces = geometry.faces;
-  for (std::uint32_t k = faces.cellFaceOffsets[cell]; k < faces.cellFaceOffsets[cell + 1]; ++k)
+  const IndexRange entries = faces.cellFaceRange(cell);
+  for (std::uint32_t k = entries.begin; k < entries.end; ++k)
   {
-    const Face& face = faces.faces[faces.cellFace(k)];
     const double sign = faces.cellFaceOutward(k);
-    for (std::uint32_t t = face.firstTriangle; t < face.firstTriangle + face.triangleCount; ++t)
+    const IndexRange triangles = faces.triangleRange(faces.cellFace(k));
+    for (std::uint32_t t = triangles.begin; t < triangles.end; ++t)
     {
       const glm::dvec3 normal = sign * geometry.triangleNormal(t);
       if (glm::dot(normal, p - geometry.mesh.points[faces.triangles[t].x]) > tolerance * glm::length(normal))
@@ -273,7 +276,8 @@ SQ_COLD_PATH inline std::int32_t searchAround(
     {
       return cell;
     }
-    for (std::uint32_t k = faces.cellFaceOffsets[cell]; k < faces.cellFaceOffsets[cell + 1] && size < MaxCells; ++k)
+    const IndexRange entries = faces.cellFaceRange(cell);
+    for (std::uint32_t k = entries.begin; k < entries.end && size < MaxCells; ++k)
     {
       const Face& face = faces.faces[faces.cellFace(k)];
       const std::int32_t next = face.innerCell == cell ? face.outerCell : face.innerCell;

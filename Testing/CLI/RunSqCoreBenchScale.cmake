@@ -20,13 +20,13 @@ list(GET fields 12 frameSeconds)
 foreach(v cells faceSetBytes structureBytes frameSeconds)
   string(STRIP "${${v}}" ${v})
 endforeach()
-# The face set of a tetrahedral mesh: per face 16 bytes (Face) and per triangle 12 (indices; the
-# triangle-to-face map is the identity there, not stored), about 2.03 of each per cell, plus 4
-# cell faces of 4 bytes, the offset and 2 flag bytes: 28 x 2.03 + 22 = 79 bytes per cell (a small
-# mesh has more boundary faces: up to 2.1, 81). Above 84 an array grew; below 74 one is not
-# counted.
-if(faceSetBytes LESS 74 OR faceSetBytes GREATER 84)
-  message(FATAL_ERROR "face set ${faceSetBytes} bytes per cell, expected 74 to 84\n${out}")
+# The face set of a tetrahedral mesh: per face 8 bytes (Face) and per triangle 12 (indices; the
+# face's triangle range and the triangle-to-face map are the identity there, not stored), about
+# 2.03 of each per cell, plus 4 cell faces of 4 bytes (no offsets: every cell a tetrahedron) and
+# 2 flag bytes: 20 x 2.03 + 18 = 58.6 bytes per cell (a small mesh has more boundary faces: up to
+# 2.1, 60). Above 64 an array grew; below 55 one is not counted.
+if(faceSetBytes LESS 55 OR faceSetBytes GREATER 64)
+  message(FATAL_ERROR "face set ${faceSetBytes} bytes per cell, expected 55 to 64\n${out}")
 endif()
 # Embree's compact BVH: 57 to 64 bytes per cell measured from 100k to 50M cells; above 80 the
 # compact layout is not in use, below 30 the memory monitor missed the build.

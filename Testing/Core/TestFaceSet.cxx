@@ -41,10 +41,10 @@ TEST(FaceSet, OneHexahedronHasSixQuadsAndTwelveTriangles)
   const sq::FaceSet faces = sq::FaceSet::build(sqtest::singleCell(sq::CellShape::Hexahedron));
   EXPECT_EQ(faces.faces.size(), 6u);
   EXPECT_EQ(faces.triangles.size(), 12u);
-  for (const sq::Face& f : faces.faces)
+  for (std::uint32_t f = 0; f < faces.faces.size(); ++f)
   {
-    EXPECT_EQ(f.vertexCount, 4);
-    EXPECT_EQ(f.triangleCount, 2);
+    const sq::IndexRange triangles = faces.triangleRange(f);
+    EXPECT_EQ(triangles.end - triangles.begin, 2u);
   }
 }
 
@@ -111,19 +111,20 @@ TEST(FaceSet, QuadDiagonalDependsOnGlobalIdsOnly)
   // two triangles; the diagonal goes through the smallest global id of the quad.
   const sq::Mesh mesh = sqtest::boxOfHexahedra(2, glm::dvec3(0), glm::dvec3(1));
   const sq::FaceSet faces = sq::FaceSet::build(mesh);
-  for (const sq::Face& f : faces.faces)
+  for (std::uint32_t f = 0; f < faces.faces.size(); ++f)
   {
     // The quad's vertices are those of its two triangles.
-    ASSERT_EQ(f.triangleCount, 2);
+    const sq::IndexRange triangles = faces.triangleRange(f);
+    ASSERT_EQ(triangles.end - triangles.begin, 2u);
     std::uint32_t smallest = ~0u;
-    for (int k = 0; k < 2; ++k)
+    for (std::uint32_t k = triangles.begin; k < triangles.end; ++k)
     {
-      const glm::u32vec3 t = faces.triangles[f.firstTriangle + k];
+      const glm::u32vec3 t = faces.triangles[k];
       smallest = std::min({ smallest, t.x, t.y, t.z });
     }
-    for (int k = 0; k < 2; ++k)
+    for (std::uint32_t k = triangles.begin; k < triangles.end; ++k)
     {
-      const glm::u32vec3 t = faces.triangles[f.firstTriangle + k];
+      const glm::u32vec3 t = faces.triangles[k];
       EXPECT_TRUE(t.x == smallest || t.y == smallest || t.z == smallest);
     }
   }
@@ -158,19 +159,25 @@ TEST(FaceSet, ZeroVolumeCellsAreDroppedAndInvertedCellsReoriented)
 void expectCellFaceListsMatchTheFaces(const sq::FaceSet& faces)
 {
   std::vector<int> listed(faces.faces.size(), 0);
-  for (std::size_t c = 0; c + 1 < faces.cellFaceOffsets.size(); ++c)
+  ASSERT_FALSE(faces.cellRendered.empty());
+  std::size_t entries = 0;
+  for (std::size_t c = 0; c < faces.cellRendered.size(); ++c)
   {
-    for (std::uint32_t k = faces.cellFaceOffsets[c]; k < faces.cellFaceOffsets[c + 1]; ++k)
+    const sq::IndexRange range = faces.cellFaceRange(c);
+    EXPECT_EQ(range.begin, entries) << "cell " << c; // the lists follow each other
+    entries = range.end;
+    for (std::uint32_t k = range.begin; k < range.end; ++k)
     {
       ASSERT_LT(faces.cellFace(k), faces.faces.size()) << "cell " << c;
       const sq::Face& face = faces.faces[faces.cellFace(k)];
       EXPECT_TRUE(face.innerCell == std::int32_t(c) || face.outerCell == std::int32_t(c)) << "cell " << c;
       // Out of the inner cell; into the outer one unless the two are folded.
-      const double expected = face.innerCell == std::int32_t(c) || face.folded ? 1.0 : -1.0;
+      const double expected = face.innerCell == std::int32_t(c) || faces.folded(faces.cellFace(k)) ? 1.0 : -1.0;
       EXPECT_EQ(faces.cellFaceOutward(k), expected) << "cell " << c;
       ++listed[faces.cellFace(k)];
     }
   }
+  EXPECT_EQ(entries, faces.cellFaces.size());
   for (std::size_t f = 0; f < faces.faces.size(); ++f)
   {
     EXPECT_EQ(listed[f], faces.faces[f].outerCell >= 0 ? 2 : 1) << "face " << f;
@@ -195,8 +202,8 @@ TEST(FaceSet, TheBuildIsTheSameOnOneThreadAsOnAll)
     {
       EXPECT_EQ(all.faces[f].innerCell, one.faces[f].innerCell);
       EXPECT_EQ(all.faces[f].outerCell, one.faces[f].outerCell);
-      EXPECT_EQ(all.faces[f].firstTriangle, one.faces[f].firstTriangle);
     }
+    EXPECT_EQ(all.faceTriangleOffsets, one.faceTriangleOffsets);
     EXPECT_EQ(all.triangles, one.triangles);
     EXPECT_EQ(all.cellFaces, one.cellFaces);
     EXPECT_EQ(all.cellConvex, one.cellConvex);
@@ -205,27 +212,53 @@ TEST(FaceSet, TheBuildIsTheSameOnOneThreadAsOnAll)
   }
 }
 
-// Each triangle belongs to the face whose triangle range holds it. A tetrahedral mesh's faces
-// are one triangle each, and the map is then left empty (triangle t is face t); a mesh with
-// quads keeps it.
+// Each triangle belongs to the face whose triangle range holds it, and the ranges follow each
+// other. A tetrahedral mesh's faces are one triangle each, and the maps are then left empty
+// (triangle t is face t); a mesh with quads keeps them.
 TEST(FaceSet, EachTriangleKnowsItsFaceWithTheMapOnlyWhereNeeded)
 {
   const sq::FaceSet tets = sq::FaceSet::build(sqtest::boxOfTetrahedra(3, glm::dvec3(0), glm::dvec3(1)));
   const sq::FaceSet mixed = sq::FaceSet::build(sqtest::mixedCells(2));
   EXPECT_TRUE(tets.triangleFace.empty());
+  EXPECT_TRUE(tets.faceTriangleOffsets.empty());
   EXPECT_EQ(tets.triangles.size(), tets.faces.size());
   EXPECT_EQ(mixed.triangleFace.size(), mixed.triangles.size());
+  EXPECT_EQ(mixed.faceTriangleOffsets.size(), mixed.faces.size() + 1);
   for (const sq::FaceSet* set : { &tets, &mixed })
   {
+    std::uint32_t next = 0;
     for (std::uint32_t f = 0; f < set->faces.size(); ++f)
     {
-      const sq::Face& face = set->faces[f];
-      for (std::uint32_t t = face.firstTriangle; t < face.firstTriangle + face.triangleCount; ++t)
+      const sq::IndexRange triangles = set->triangleRange(f);
+      EXPECT_EQ(triangles.begin, next);
+      EXPECT_GT(triangles.end, triangles.begin);
+      next = triangles.end;
+      for (std::uint32_t t = triangles.begin; t < triangles.end; ++t)
       {
         EXPECT_EQ(set->faceOfTriangle(t), f);
       }
     }
+    EXPECT_EQ(next, set->triangles.size());
   }
+}
+
+// Where every cell is rendered and of one shape, each cell's faces lie at a fixed stride and no
+// offsets are stored; a dropped cell or a second shape brings the offsets back. Both list the
+// same faces.
+TEST(FaceSet, CellFaceOffsetsAreStoredOnlyWhereCellsDiffer)
+{
+  const sq::FaceSet tets = sq::FaceSet::build(sqtest::boxOfTetrahedra(3, glm::dvec3(0), glm::dvec3(1)));
+  EXPECT_TRUE(tets.cellFaceOffsets.empty());
+  EXPECT_EQ(tets.cellFaceStride, 4u);
+  EXPECT_EQ(tets.cellFaces.size(), 4 * tets.cellRendered.size());
+  expectCellFaceListsMatchTheFaces(tets);
+  const sq::FaceSet hexahedra = sq::FaceSet::build(sqtest::boxOfHexahedra(2, glm::dvec3(0), glm::dvec3(1)));
+  EXPECT_TRUE(hexahedra.cellFaceOffsets.empty());
+  EXPECT_EQ(hexahedra.cellFaceStride, 6u);
+  expectCellFaceListsMatchTheFaces(hexahedra);
+  const sq::FaceSet mixed = sq::FaceSet::build(sqtest::mixedCells(2));
+  EXPECT_EQ(mixed.cellFaceOffsets.size(), mixed.cellRendered.size() + 1);
+  expectCellFaceListsMatchTheFaces(mixed);
 }
 
 // Three tetrahedra on one triangle (two on one side): the face keeps the first two cells (the
@@ -241,10 +274,39 @@ TEST(FaceSet, AThirdCellOnAFaceIsLeftOutOfThatFace)
   const sq::FaceSet faces = sq::FaceSet::build(mesh);
   EXPECT_EQ(faces.statistics.nonManifoldFaces, 1u);
   EXPECT_EQ(faces.faces.size(), 10u); // 3 x 4 faces, the shared one counted once
+  // Three tetrahedra without the offsets until the third lost a face.
+  ASSERT_EQ(faces.cellFaceOffsets.size(), 4u);
   EXPECT_EQ(faces.cellFaceOffsets[1] - faces.cellFaceOffsets[0], 4u);
   EXPECT_EQ(faces.cellFaceOffsets[2] - faces.cellFaceOffsets[1], 4u);
   EXPECT_EQ(faces.cellFaceOffsets[3] - faces.cellFaceOffsets[2], 3u);
   expectCellFaceListsMatchTheFaces(faces);
+}
+
+// Two tetrahedra on the same side of the triangle they share (the second folded over the
+// first): the face is folded, the only one, and its cells list it outwards both.
+TEST(FaceSet, AFaceWithBothCellsOnOneSideIsFolded)
+{
+  sq::Mesh mesh;
+  mesh.setWorldPoints({ { 0, 0, 0 }, { 1, 0, 0 }, { 0, 1, 0 }, { 0, 0, 1 }, { 0.2, 0.2, 2 } });
+  const std::int32_t above[4] = { 0, 1, 2, 3 }, alsoAbove[4] = { 0, 1, 2, 4 };
+  mesh.addCell(sq::CellShape::Tetrahedron, above);
+  mesh.addCell(sq::CellShape::Tetrahedron, alsoAbove);
+  const sq::FaceSet faces = sq::FaceSet::build(mesh);
+  EXPECT_EQ(faces.statistics.foldedFaces, 1u);
+  int folded = 0;
+  for (std::uint32_t f = 0; f < faces.faces.size(); ++f)
+  {
+    if (faces.folded(f))
+    {
+      ++folded;
+      EXPECT_EQ(faces.faces[f].innerCell, 0);
+      EXPECT_EQ(faces.faces[f].outerCell, 1);
+    }
+  }
+  EXPECT_EQ(folded, 1);
+  expectCellFaceListsMatchTheFaces(faces);
+  // Without folded faces no bits are kept.
+  EXPECT_TRUE(sq::FaceSet::build(sqtest::twoTetrahedra()).foldedFaceBits.empty());
 }
 
 TEST(CellGeometry, SignedVolumesOfReferenceCells)

@@ -267,8 +267,9 @@ TEST(Backends, ReportHostAndDeviceBytesApart)
   ASSERT_TRUE(loadCoreScene("tetraMesh.vtk", scene, 32));
   const sq::FaceSet& faces = scene.geometry->faces;
   const std::uint64_t faceSetBytes = faces.faces.size() * sizeof(sq::Face) +
-    faces.triangles.size() * sizeof(glm::u32vec3) + faces.triangleFace.size() * sizeof(std::uint32_t) +
-    faces.cellFaceOffsets.size() * sizeof(std::uint32_t) + faces.cellFaces.size() * sizeof(std::int32_t) +
+    faces.triangles.size() * sizeof(glm::u32vec3) + faces.faceTriangleOffsets.size() * sizeof(std::uint32_t) +
+    faces.triangleFace.size() * sizeof(std::uint32_t) + faces.cellFaceOffsets.size() * sizeof(std::uint32_t) +
+    faces.cellFaces.size() * sizeof(std::int32_t) + faces.foldedFaceBits.size() * sizeof(std::uint64_t) +
     faces.cellRendered.size() + faces.cellConvex.size();
   scene.request.step = scene.geometry->meanCellSize / 2.0;
   for (sq::BackendKind kind : { sq::BackendKind::Embree, sq::BackendKind::Vulkan })

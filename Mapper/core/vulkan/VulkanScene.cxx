@@ -86,24 +86,25 @@ void Scene::setGeometry(std::shared_ptr<const MeshGeometry> g, const BuildProgre
     // The unit normal in float: the shaders' planes (the CPU computes them in double from the points).
     triangleData[t].normal = glm::vec4(glm::vec3(glm::normalize(g->triangleNormal(static_cast<std::uint32_t>(t)))), 0.0f);
     const std::uint32_t face = fs.faceOfTriangle(static_cast<std::uint32_t>(t));
-    triangleData[t].face = glm::ivec4(static_cast<int>(face), static_cast<int>(fs.triangles[t].x), fs.faces[face].folded, 0);
+    triangleData[t].face = glm::ivec4(static_cast<int>(face), static_cast<int>(fs.triangles[t].x), fs.folded(face) ? 1 : 0, 0);
   }
   std::vector<gpu::FaceRecord> faceData(fs.faces.size());
   for (std::size_t f = 0; f < fs.faces.size(); ++f)
   {
     const Face& face = fs.faces[f];
-    faceData[f].cells = glm::ivec4(face.innerCell, face.outerCell, static_cast<int>(face.firstTriangle),
-      static_cast<int>(face.triangleCount));
+    const IndexRange triangles = fs.triangleRange(static_cast<std::uint32_t>(f));
+    faceData[f].cells = glm::ivec4(face.innerCell, face.outerCell, static_cast<int>(triangles.begin),
+      static_cast<int>(triangles.end - triangles.begin));
   }
   std::vector<glm::uvec4> cellData(mesh.cellCount());
   shapeMask_ = 0;
   for (std::size_t c = 0; c < mesh.cellCount(); ++c)
   {
     const auto shape = static_cast<std::uint32_t>(mesh.cellShapes[c]);
+    const IndexRange entries = fs.cellFaceRange(c);
     cellData[c] = glm::uvec4(static_cast<std::uint32_t>(mesh.cellOffsets[c]),
-      shape | (fs.cellConvex[c] ? 0x100u : 0u), fs.cellFaceOffsets[c],
-      fs.cellFaceOffsets[c + 1] - fs.cellFaceOffsets[c]);
-    if (fs.cellFaceOffsets[c + 1] > fs.cellFaceOffsets[c])
+      shape | (fs.cellConvex[c] ? 0x100u : 0u), entries.begin, entries.end - entries.begin);
+    if (entries.end > entries.begin)
     {
       shapeMask_ |= 1u << shape;
     }
