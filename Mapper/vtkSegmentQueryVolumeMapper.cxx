@@ -785,28 +785,21 @@ bool vtkSegmentQueryVolumeMapper::vtkFrame::Request()
   this->Shading(this->Volume->GetProperty());
   request.earlyTerminationOpacity = static_cast<float>(m.EarlyRayTerminationOpacity);
   request.queryCounts = m.GenerateQueryCountImage != 0;
+  request.imageFormat = m.GenerateFloatImage ? sq::ImageFormat::Float : sq::ImageFormat::Unorm8;
   request.threads = m.NumberOfThreads;
   this->OpaqueDepth();
   return true;
 }
 
 // Step "present": render, hand the 8-bit image to the display helper (pixel for pixel), keep
-// the float image and the query-count image for the getters.
+// the float image (where asked for) and the query-count image for the getters.
 bool vtkSegmentQueryVolumeMapper::vtkFrame::Present()
 {
   vtkInternals& in = this->In;
   const int width = this->Width, height = this->Height;
   sq::RenderResult result = in.Backend->render(this->Frame);
   in.Stats = result.stats;
-  in.Image.resize(static_cast<std::size_t>(width) * height * 4);
-  for (std::size_t i = 0; i < result.rgba.size(); ++i)
-  {
-    for (int k = 0; k < 4; ++k)
-    {
-      in.Image[4 * i + k] =
-        static_cast<unsigned char>(std::lround(255.0f * std::clamp(result.rgba[i][k], 0.0f, 1.0f)));
-    }
-  }
+  in.Image = result.rgba8.empty() ? sq::quantizeImage(result.rgba) : std::move(result.rgba8);
   if (!in.Display.Draw(this->Renderer, width, height, in.Image.data()))
   {
     this->Fail("the render window has no OpenGL context to draw the volume into");
@@ -859,4 +852,5 @@ void vtkSegmentQueryVolumeMapper::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "VectorComponent: " << this->VectorComponent << "\n";
   os << indent << "NumberOfThreads: " << this->NumberOfThreads << "\n";
   os << indent << "GenerateQueryCountImage: " << this->GenerateQueryCountImage << "\n";
+  os << indent << "GenerateFloatImage: " << this->GenerateFloatImage << "\n";
 }

@@ -211,9 +211,17 @@ public:
   /// The last query-count image (RGB, unsigned char, one pixel per ray), or nullptr.
   vtkImageData* GetQueryCountImage();
 
+  ///@{
+  /// Keep each frame's image as floats for GetLastImage (off by default: a frame then computes
+  /// and, on a GPU, sends back only the 8 bits per channel the window shows).
+  vtkSetMacro(GenerateFloatImage, vtkTypeBool);
+  vtkGetMacro(GenerateFloatImage, vtkTypeBool);
+  vtkBooleanMacro(GenerateFloatImage, vtkTypeBool);
+  ///@}
+
   /// The last computed image before it is drawn: premultiplied RGBA as floats ("RGBA", one pixel
-  /// per ray, bottom row first), or nullptr before the first frame. The window holds the same
-  /// image to 8 bits.
+  /// per ray, bottom row first); nullptr before the first frame and unless GenerateFloatImage
+  /// was on for the last frame. The window holds the same image to 8 bits.
   vtkImageData* GetLastImage();
 
   /// The last frame's statistics as JSON (keys of sq-render's stats file); zeros after a frame
@@ -268,6 +276,7 @@ protected:
   int NumberOfThreads = 0;
   char* VulkanDevice = nullptr;
   vtkTypeBool GenerateQueryCountImage = 0;
+  vtkTypeBool GenerateFloatImage = 0;
   int GeometryBuildCount = 0;
 
 private:

@@ -38,7 +38,9 @@ using uint = std::uint32_t;
 #define SQ_BINDING_PREINTEGRATION 14 // float M(a, b) table, PreIntegration.h (exact integration)
 #define SQ_BINDING_TRANSFER_KNOTS 15 // TransferKnot per knot of the piecewise linear transfer function
 #define SQ_BINDING_TRANSFER_INTERVALS 16 // int per step table entry: the knot interval holding it
-#define SQ_BINDING_END 17            // one past the last binding
+#define SQ_BINDING_COLOR8 17         // uint per pixel: RGBA8 (FinishFrame.comp), R in the low byte
+#define SQ_BINDING_GROUP_COUNTS 18   // GroupCounts per SQ_FINISH_GROUP_SIZE pixels (FinishFrame.comp)
+#define SQ_BINDING_END 19            // one past the last binding
 
 // Specialization constants: the kernel compiles to only the work the scene needs.
 #define SQ_SPEC_METHOD 0        // 0 segment query, 1 point query, 2 hybrid
@@ -57,6 +59,7 @@ using uint = std::uint32_t;
 #define SQ_PREINTEGRATION_SIZE 256 // PreIntegrationTable::Size
 
 #define SQ_WORKGROUP_SIZE 8     // 8 x 8 pixels per workgroup (compute path)
+#define SQ_FINISH_GROUP_SIZE 256 // pixels per workgroup of FinishFrame.comp, one GroupCounts each
 
 // One triangle of the face set: the unit normal of its face (the inner cell's outward
 // direction) and the face it belongs to.
@@ -85,6 +88,16 @@ struct PixelCounts
   uvec4 counts;     // x: queries, y: samples, z: cells crossed, w: bit 0 reached the mesh, bit 1 lost,
                     // bits 2-15 tie-rule queries (RenderStats::tieRuleQueries, at most 16383),
                     // bits 16-31 cells walked into (RenderStats::walkedCells, at most 65535)
+};
+
+// The sums of PixelCounts over one workgroup of FinishFrame.comp (SQ_FINISH_GROUP_SIZE pixels),
+// which the host adds up in 64 bits: what a frame's statistics need, 48 bytes per 256 pixels
+// instead of 16 bytes per pixel. A 32-bit sum of 256 pixels holds up to 16.7M samples per ray.
+struct GroupCounts
+{
+  uvec4 rays;       // x: rays that reached the mesh, y: lost rays, z: tie-rule queries, w: cells walked into
+  uvec4 queries;    // x: queries, y: the most queries of one ray, z: samples, w: cells crossed
+  uvec4 pixels;     // x: pixels whose colour was not finite (written as 0), yzw: 0
 };
 
 // Per-frame parameters (std140 uniform block).
@@ -139,6 +152,7 @@ struct FrameParams
 static_assert(sizeof(TriangleRecord) == 32, "std430 layout of TriangleRecord");
 static_assert(sizeof(FaceRecord) == 16, "std430 layout of FaceRecord");
 static_assert(sizeof(PixelCounts) == 16, "std430 layout of PixelCounts");
+static_assert(sizeof(GroupCounts) == 48, "std430 layout of GroupCounts");
 static_assert(sizeof(TransferKnot) == 32, "std430 layout of TransferKnot");
 static_assert(sizeof(FrameParams) == 64 + 47 * 16, "std140 layout of FrameParams");
 // std140 packs the eight scalars after pointQueryDirection into two 16-byte slots.

@@ -239,6 +239,7 @@ bool accuracyOf(const Options& o, const std::string& path, std::vector<Row>& row
     ours->SetIntegration(std::string(mode) == "exact" ? vtkSegmentQueryVolumeMapper::EXACT_INTEGRATION
                                                       : vtkSegmentQueryVolumeMapper::SAMPLED_INTEGRATION);
     ours->SetAutomaticSampleDistanceFactor(factor);
+    ours->GenerateFloatImageOn(); // for measureRgba; the window's image is the same to 8 bits
     Row row{ name, "ours", method, mode, factor };
     row.seconds = medianFrameSeconds(window, o.frames);
     measure(readRgb(window), referenceRgb, row);

@@ -35,7 +35,7 @@ if(SQ_ENABLE_VULKAN)
   file(GLOB sq_shader_includes CONFIGURE_DEPENDS "${sq_shader_dir}/*.glsl" "${sq_shader_dir}/*.h")
   set(sq_shader_headers)
   foreach(shader TraverseRayQuery.comp TraversePipeline.rgen TraversePipeline.rahit
-      TraversePipeline.rchit TraversePipeline.rmiss)
+      TraversePipeline.rchit TraversePipeline.rmiss FinishFrame.comp)
     string(REPLACE "." "_" symbol "${shader}")
     set(header "${sq_shader_out}/${shader}.h")
     add_custom_command(OUTPUT "${header}"

@@ -12,6 +12,7 @@
 
 #include "Parallel.h"
 #include "RayTraversal.h"
+#include "SqPixel.h"
 
 namespace sq
 {
@@ -163,7 +164,17 @@ struct TileCounters
       ++nan;
       color = glm::vec4(0.0f);
     }
-    result.rgba[pixel] = color;
+    if (result.rgba8.empty())
+    {
+      result.rgba[pixel] = color;
+    }
+    else
+    {
+      for (int k = 0; k < 4; ++k)
+      {
+        result.rgba8[4 * pixel + k] = static_cast<std::uint8_t>(shared::unorm8(color[k]));
+      }
+    }
     if (!result.queryCounts.empty())
     {
       result.queryCounts[pixel] = outcome.queries;
@@ -356,7 +367,14 @@ RenderResult EmbreeBackend::render(const RenderRequest& request)
   result.width = request.camera.width;
   result.height = request.camera.height;
   const std::size_t pixels = static_cast<std::size_t>(result.width) * result.height;
-  result.rgba.assign(pixels, glm::vec4(0.0f));
+  if (request.imageFormat == ImageFormat::Unorm8)
+  {
+    result.rgba8.assign(4 * pixels, 0);
+  }
+  else
+  {
+    result.rgba.assign(pixels, glm::vec4(0.0f));
+  }
   if (request.queryCounts)
   {
     result.queryCounts.assign(pixels, 0);

@@ -1,6 +1,7 @@
 #include "RenderTypes.h"
 
 #include "SqCompositing.h"
+#include "SqPixel.h"
 #include "SqShared.h"
 
 #include <algorithm>
@@ -197,6 +198,19 @@ std::string RenderStats::toJson(const std::string& mapperName) const
        << "  \"inverted_cells_reoriented\": " << invertedCellsReoriented << "\n"
        << "}\n";
   return json.str();
+}
+
+std::vector<std::uint8_t> quantizeImage(const std::vector<glm::vec4>& rgba)
+{
+  std::vector<std::uint8_t> bytes(4 * rgba.size());
+  for (std::size_t i = 0; i < rgba.size(); ++i)
+  {
+    for (int k = 0; k < 4; ++k)
+    {
+      bytes[4 * i + k] = static_cast<std::uint8_t>(shared::unorm8(rgba[i][k]));
+    }
+  }
+  return bytes;
 }
 
 std::vector<std::uint8_t> colorQueryCounts(

@@ -37,6 +37,16 @@ const char* traversalMethodName(TraversalMethod method);
 bool parseTraversalMethod(const std::string& text, TraversalMethod& method);
 
 /// Where samples are taken along a ray.
+/// The form of the image a backend hands back (RenderResult).
+enum class ImageFormat : std::uint8_t
+{
+  /// Premultiplied RGBA as floats (RenderResult::rgba): what accuracy measurements read.
+  Float = 0,
+  /// The same to 8 bits per channel (RenderResult::rgba8, quantizeImage's rounding): what a
+  /// window shows, a quarter of the bytes a GPU sends back.
+  Unorm8 = 1,
+};
+
 enum class Sampling : std::uint8_t
 {
   /// A sample every RenderRequest::step.
@@ -113,6 +123,8 @@ struct RenderRequest
   std::vector<float> depthNdc;
   /// Also return the number of queries each pixel's ray made.
   bool queryCounts = false;
+  /// RenderResult::rgba (Float) or RenderResult::rgba8 (Unorm8).
+  ImageFormat imageFormat = ImageFormat::Float;
   /// Clipping planes, local frame: the half-space dot(xyz, p) + w >= 0 of each is kept (the
   /// side the normal points to, as VTK's AddClippingPlane); at most SQ_MAX_CLIP_PLANES (6).
   /// Only the ray's interval changes: the samples stay where they are without planes.
@@ -171,12 +183,17 @@ struct RenderResult
 {
   int width = 0;
   int height = 0;
-  /// Premultiplied RGBA, row-major, y = 0 at the bottom.
+  /// Premultiplied RGBA, row-major, y = 0 at the bottom (ImageFormat::Float; else empty).
   std::vector<glm::vec4> rgba;
+  /// The same, 4 bytes per pixel (ImageFormat::Unorm8; else empty).
+  std::vector<std::uint8_t> rgba8;
   /// Queries per pixel (only when RenderRequest::queryCounts is set).
   std::vector<std::uint32_t> queryCounts;
   RenderStats stats;
 };
+
+/// `rgba` to 8 bits per channel, 255 clamp(v, 0, 1) rounded (shared::unorm8, as the GPU does).
+std::vector<std::uint8_t> quantizeImage(const std::vector<glm::vec4>& rgba);
 
 /// Colors a query-count image as in the paper's Figure 3: blue for 0 through cyan, green and
 /// yellow to red for `maxCount` (the image's maximum when 0). Returns 8-bit RGB, row-major.

@@ -258,6 +258,47 @@ TEST(VulkanBackend, UploadsOnlyWhatChanged)
   EXPECT_EQ(vulkan.accelerationStructureBuilds(), 1);
 }
 
+// The statistics come from the GPU's per-group sums of the pixel counters (FinishFrame.comp),
+// the query-count image from the counters themselves: they agree, for 8-bit and float images
+// alike (a 70 x 50 image: the last group holds 172 of its 256 pixels), and the 8-bit image is
+// the float one rounded by shared::unorm8.
+TEST(VulkanBackend, TheGroupSumsAreThePixelCountersSums)
+{
+  CoreScene scene;
+  ASSERT_TRUE(loadCoreScene("tetraMesh.vtk", scene, 32));
+  sq::VulkanBackend vulkan;
+  vulkan.setGeometry(scene.geometry);
+  vulkan.setScalars(scene.field);
+  vulkan.setTransferFunction(sq::TransferFunction::ramp(scene.field->rangeMin,
+    scene.field->rangeMax, glm::vec3(0.0f), glm::vec3(1.0f), 0.0f, 1.0f));
+  scene.request.camera.width = 70; // the same view (NDC) at another pixel count
+  scene.request.camera.height = 50;
+  scene.request.step = scene.geometry->meanCellSize / 2.0;
+  scene.request.queryCounts = true;
+  const sq::RenderResult floats = vulkan.render(scene.request);
+  scene.request.imageFormat = sq::ImageFormat::Unorm8;
+  const sq::RenderResult bytes = vulkan.render(scene.request);
+  ASSERT_EQ(floats.rgba.size(), 70u * 50u);
+  ASSERT_TRUE(floats.rgba8.empty());
+  ASSERT_TRUE(bytes.rgba.empty());
+  EXPECT_EQ(bytes.rgba8, sq::quantizeImage(floats.rgba));
+  for (const sq::RenderResult* result : { &floats, &bytes })
+  {
+    std::uint64_t sum = 0, most = 0;
+    for (const std::uint32_t q : result->queryCounts)
+    {
+      sum += q;
+      most = std::max<std::uint64_t>(most, q);
+    }
+    EXPECT_GT(sum, 0u);
+    EXPECT_EQ(result->stats.queriesTotal, sum);
+    EXPECT_EQ(result->stats.queriesPerRayMax, most);
+    EXPECT_EQ(result->stats.samplesTotal, floats.stats.samplesTotal);
+    EXPECT_EQ(result->stats.rays, floats.stats.rays);
+    EXPECT_EQ(result->stats.nanPixels, 0u);
+  }
+}
+
 // What each backend keeps is reported apart: the face set (host memory, both backends), then
 // Embree's BVH beside it in host memory, or the Vulkan buffers and acceleration structure in
 // device memory. The face set's own count: each array's size times its element's.
@@ -829,6 +870,7 @@ TEST(Mapper, TheWindowShowsTheComputedImagePixelForPixel)
 {
   vtkNew<vtkSegmentQueryVolumeMapper> mapper;
   mapper->SetInputData(smallGrid());
+  mapper->GenerateFloatImageOn();
   sqtest::VolumeScene scene;
   const double range[2] = { 0.0, 5.0 };
   scene.setUp(mapper, range, 0.5, 97, 61, 20.0, 10.0);
@@ -850,6 +892,37 @@ TEST(Mapper, TheWindowShowsTheComputedImagePixelForPixel)
   }
   EXPECT_LE(worst, 1);
   EXPECT_GT(lit, 500); // the volume covers a good part of the image
+}
+
+// Without GenerateFloatImage a frame keeps no float image (GetLastImage is nullptr) and the
+// backend hands back 8 bits per channel (on a GPU a quarter of the bytes): the window shows
+// the same pixels as with it, exactly on both backends (one rounding, shared::unorm8, on the
+// host or in FinishFrame.comp), and the statistics are the same.
+TEST(Mapper, TheFloatImageIsKeptOnlyWhenAskedForAndTheWindowIsTheSame)
+{
+  for (int backend : { vtkSegmentQueryVolumeMapper::BACKEND_EMBREE, vtkSegmentQueryVolumeMapper::BACKEND_VULKAN })
+  {
+    SCOPED_TRACE(backend == vtkSegmentQueryVolumeMapper::BACKEND_EMBREE ? "embree" : "vulkan");
+    vtkNew<vtkSegmentQueryVolumeMapper> mapper;
+    mapper->SetBackend(backend);
+    mapper->SetInputData(smallGrid());
+    sqtest::VolumeScene scene;
+    const double range[2] = { 0.0, 5.0 };
+    scene.setUp(mapper, range, 0.5, 97, 61, 20.0, 10.0);
+    const std::vector<unsigned char> eightBits = scene.renderPixels();
+    ASSERT_STREQ(mapper->GetLastErrorMessage(), "");
+    EXPECT_EQ(mapper->GetLastImage(), nullptr);
+    const sq::RenderStats stats = mapper->GetLastRenderStatistics();
+    mapper->GenerateFloatImageOn();
+    const std::vector<unsigned char> fromFloats = scene.renderPixels();
+    ASSERT_NE(mapper->GetLastImage(), nullptr);
+    EXPECT_EQ(eightBits, fromFloats);
+    const sq::RenderStats again = mapper->GetLastRenderStatistics();
+    EXPECT_EQ(stats.rays, again.rays);
+    EXPECT_EQ(stats.queriesTotal, again.queriesTotal);
+    EXPECT_EQ(stats.samplesTotal, again.samplesTotal);
+    EXPECT_GT(stats.rays, 1000u); // the volume covers a good part of the 97 x 61 image
+  }
 }
 
 // Adaptive sampling and exact integration through the mapper: the options reach the core
@@ -988,6 +1061,7 @@ TEST(Mapper, ClippingPlanesCutTheVolumeAsTheAnalyticHalfSpace)
       vtkNew<vtkSegmentQueryVolumeMapper> mapper;
       mapper->SetBackend(backend);
       mapper->SetIntegrationToExact();
+      mapper->GenerateFloatImageOn();
       mapper->SetInputData(sqtest::toVtkGrid(
         sqtest::boxOfHexahedra(4, glm::dvec3(0), glm::dvec3(1)), [](const glm::dvec3&) { return 1.0; }));
       sqtest::VolumeScene scene;
@@ -1060,6 +1134,7 @@ TEST(Mapper, SceneLightsShadeTheVolumeAsTheClosedForm)
   {
     SCOPED_TRACE(backend == vtkSegmentQueryVolumeMapper::BACKEND_EMBREE ? "embree" : "vulkan");
     vtkNew<vtkSegmentQueryVolumeMapper> mapper;
+    mapper->GenerateFloatImageOn();
     mapper->SetBackend(backend);
     mapper->SetInputData(sqtest::toVtkGrid(
       sqtest::boxOfHexahedra(4, glm::dvec3(0), glm::dvec3(1)), [](const glm::dvec3& p) { return p.z; }));

@@ -405,8 +405,10 @@ void Context::createDevice()
 
 VkShaderStageFlags Context::stages() const
 {
-  return path_ == VulkanQueryPath::RayQuery ? VK_SHADER_STAGE_COMPUTE_BIT
-                                            : VK_SHADER_STAGE_RAYGEN_BIT_KHR | VK_SHADER_STAGE_ANY_HIT_BIT_KHR;
+  // Compute on both paths: the frame's finishing pass (FinishFrame.comp) is a compute shader.
+  return path_ == VulkanQueryPath::RayQuery
+    ? VK_SHADER_STAGE_COMPUTE_BIT
+    : VK_SHADER_STAGE_RAYGEN_BIT_KHR | VK_SHADER_STAGE_ANY_HIT_BIT_KHR | VK_SHADER_STAGE_COMPUTE_BIT;
 }
 
 std::uint32_t Context::memoryType(std::uint32_t bits, VkMemoryPropertyFlags wanted) const

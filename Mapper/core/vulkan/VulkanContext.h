@@ -35,7 +35,8 @@ public:
   const VulkanDeviceInfo& info() const { return info_; }
   const VkPhysicalDeviceAccelerationStructurePropertiesKHR& structureProperties() const { return asProperties_; }
   const VkPhysicalDeviceRayTracingPipelinePropertiesKHR& pipelineProperties() const { return rtProperties_; }
-  /// The shader stages that read the descriptors: compute (ray query) or raygen + any-hit.
+  /// The shader stages that read the descriptors: compute (ray query) or raygen + any-hit, and
+  /// compute (the finishing pass) on both paths.
   VkShaderStageFlags stages() const;
 
   Buffer createBuffer(VkDeviceSize size, VkBufferUsageFlags usage, bool hostVisible) const;

@@ -54,7 +54,7 @@ RenderResult Frame::render(const RenderRequest& request, const Scene& scene, Pip
   const Pipeline& pipeline = pipelines.pipelineFor(key);
 
   const auto start = std::chrono::steady_clock::now();
-  dispatch(pipeline, pipelines.layout(), pipelines.descriptorSet(), request.camera.width, request.camera.height);
+  dispatch(request, pipeline, pipelines);
   const auto stop = std::chrono::steady_clock::now();
   RenderResult result = readBack(request);
   finishRenderStats(result.stats, BackendKind::Vulkan, request, *scene.geometry(),
@@ -74,10 +74,17 @@ void Frame::allocate(const RenderRequest& request)
   {
     std::memcpy(depth_.mapped, request.depthNdc.data(), pixels * sizeof(float));
   }
-  ensureBuffer(color_, pixels * sizeof(glm::vec4), storage | VK_BUFFER_USAGE_TRANSFER_SRC_BIT, false);
-  ensureBuffer(counts_, pixels * sizeof(gpu::PixelCounts), storage | VK_BUFFER_USAGE_TRANSFER_SRC_BIT, false);
-  ensureBuffer(colorReadback_, pixels * sizeof(glm::vec4), VK_BUFFER_USAGE_TRANSFER_DST_BIT, true);
-  ensureBuffer(countsReadback_, pixels * sizeof(gpu::PixelCounts), VK_BUFFER_USAGE_TRANSFER_DST_BIT, true);
+  const VkBufferUsageFlags source = storage | VK_BUFFER_USAGE_TRANSFER_SRC_BIT;
+  ensureBuffer(color_, pixels * sizeof(glm::vec4), source, false);
+  ensureBuffer(counts_, pixels * sizeof(gpu::PixelCounts), source, false);
+  ensureBuffer(color8_, pixels * sizeof(gpu::uint), source, false);
+  ensureBuffer(groups_, groupCount(pixels) * sizeof(gpu::GroupCounts), source, false);
+  // The host gets what the request asks for: one form of the colour, the per-pixel counters only
+  // for a query-count image; the statistics come from the groups' sums.
+  const VkBufferUsageFlags destination = VK_BUFFER_USAGE_TRANSFER_DST_BIT;
+  ensureBuffer(colorReadback_, pixels * colorBytes(request.imageFormat), destination, true);
+  ensureBuffer(countsReadback_, request.queryCounts ? pixels * sizeof(gpu::PixelCounts) : 16, destination, true);
+  ensureBuffer(groupsReadback_, groupCount(pixels) * sizeof(gpu::GroupCounts), destination, true);
 }
 
 gpu::FrameParams Frame::params(const RenderRequest& request, const Scene& scene) const
@@ -142,6 +149,8 @@ void Frame::writeDescriptors(const Scene& scene, VkDescriptorSet set, bool adapt
       case SQ_BINDING_DEPTH: return depth_;
       case SQ_BINDING_COLOR: return color_;
       case SQ_BINDING_COUNTS: return counts_;
+      case SQ_BINDING_COLOR8: return color8_;
+      case SQ_BINDING_GROUP_COUNTS: return groups_;
       default: return scene.buffer(binding, adaptive, exact);
     }
   };
@@ -166,32 +175,43 @@ void Frame::writeDescriptors(const Scene& scene, VkDescriptorSet set, bool adapt
   vkUpdateDescriptorSets(context_.device(), SQ_BINDING_END, writes, 0, nullptr);
 }
 
-void Frame::dispatch(const Pipeline& p, VkPipelineLayout layout, VkDescriptorSet set, int width, int height)
+// The traversal, then the finishing pass (FinishFrame.comp), then the copies the host reads.
+void Frame::dispatch(const RenderRequest& request, const Pipeline& p, const Pipelines& pipelines)
 {
+  const int width = request.camera.width, height = request.camera.height;
   const std::size_t pixels = static_cast<std::size_t>(width) * height;
+  const VkDescriptorSet set = pipelines.descriptorSet();
   context_.submitAndWait([&](VkCommandBuffer commands) {
-    const VkPipelineBindPoint bindPoint = context_.path() == VulkanQueryPath::RayQuery
-      ? VK_PIPELINE_BIND_POINT_COMPUTE
-      : VK_PIPELINE_BIND_POINT_RAY_TRACING_KHR;
+    const bool rayQuery = context_.path() == VulkanQueryPath::RayQuery;
+    const VkPipelineBindPoint bindPoint = rayQuery ? VK_PIPELINE_BIND_POINT_COMPUTE : VK_PIPELINE_BIND_POINT_RAY_TRACING_KHR;
     vkCmdBindPipeline(commands, bindPoint, p.pipeline.get());
-    vkCmdBindDescriptorSets(commands, bindPoint, layout, 0, 1, &set, 0, nullptr);
-    VkPipelineStageFlags shaderStage;
-    if (context_.path() == VulkanQueryPath::RayQuery)
+    vkCmdBindDescriptorSets(commands, bindPoint, pipelines.layout(), 0, 1, &set, 0, nullptr);
+    if (rayQuery)
     {
       vkCmdDispatch(commands, (width + SQ_WORKGROUP_SIZE - 1) / SQ_WORKGROUP_SIZE,
         (height + SQ_WORKGROUP_SIZE - 1) / SQ_WORKGROUP_SIZE, 1);
-      shaderStage = VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT;
     }
     else
     {
       context_.cmdTraceRays(commands, &p.raygen, &p.miss, &p.hit, &p.callable, width, height, 1);
-      shaderStage = VK_PIPELINE_STAGE_RAY_TRACING_SHADER_BIT_KHR;
     }
-    Context::barrier(commands, shaderStage, VK_PIPELINE_STAGE_TRANSFER_BIT);
-    VkBufferCopy colorRegion{ 0, 0, pixels * sizeof(glm::vec4) };
-    vkCmdCopyBuffer(commands, color_.get(), colorReadback_.get(), 1, &colorRegion);
-    VkBufferCopy countRegion{ 0, 0, pixels * sizeof(gpu::PixelCounts) };
-    vkCmdCopyBuffer(commands, counts_.get(), countsReadback_.get(), 1, &countRegion);
+    Context::barrier(commands,
+      rayQuery ? VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT : VK_PIPELINE_STAGE_RAY_TRACING_SHADER_BIT_KHR,
+      VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT);
+    vkCmdBindPipeline(commands, VK_PIPELINE_BIND_POINT_COMPUTE, pipelines.finishPipeline());
+    vkCmdBindDescriptorSets(commands, VK_PIPELINE_BIND_POINT_COMPUTE, pipelines.layout(), 0, 1, &set, 0, nullptr);
+    vkCmdDispatch(commands, static_cast<std::uint32_t>(groupCount(pixels)), 1, 1);
+    Context::barrier(commands, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, VK_PIPELINE_STAGE_TRANSFER_BIT);
+    const bool unorm8 = request.imageFormat == ImageFormat::Unorm8;
+    const VkBufferCopy colorRegion{ 0, 0, pixels * colorBytes(request.imageFormat) };
+    vkCmdCopyBuffer(commands, unorm8 ? color8_.get() : color_.get(), colorReadback_.get(), 1, &colorRegion);
+    const VkBufferCopy groupRegion{ 0, 0, groupCount(pixels) * sizeof(gpu::GroupCounts) };
+    vkCmdCopyBuffer(commands, groups_.get(), groupsReadback_.get(), 1, &groupRegion);
+    if (request.queryCounts)
+    {
+      const VkBufferCopy countRegion{ 0, 0, pixels * sizeof(gpu::PixelCounts) };
+      vkCmdCopyBuffer(commands, counts_.get(), countsReadback_.get(), 1, &countRegion);
+    }
     Context::barrier(commands, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_PIPELINE_STAGE_HOST_BIT);
   });
 }
@@ -203,34 +223,37 @@ RenderResult Frame::readBack(const RenderRequest& request) const
   RenderResult result;
   result.width = width;
   result.height = height;
-  result.rgba.resize(pixels);
-  std::memcpy(result.rgba.data(), colorReadback_.mapped, pixels * sizeof(glm::vec4));
+  if (request.imageFormat == ImageFormat::Unorm8)
+  {
+    result.rgba8.resize(4 * pixels);
+    std::memcpy(result.rgba8.data(), colorReadback_.mapped, result.rgba8.size());
+  }
+  else
+  {
+    result.rgba.resize(pixels);
+    std::memcpy(result.rgba.data(), colorReadback_.mapped, pixels * sizeof(glm::vec4));
+  }
+  RenderStats& stats = result.stats;
+  const auto* groups = static_cast<const gpu::GroupCounts*>(groupsReadback_.mapped);
+  for (std::size_t g = 0; g < groupCount(pixels); ++g)
+  {
+    stats.rays += groups[g].rays.x;
+    stats.lostRays += groups[g].rays.y;
+    stats.tieRuleQueries += groups[g].rays.z;
+    stats.walkedCells += groups[g].rays.w;
+    stats.queriesTotal += groups[g].queries.x;
+    stats.queriesPerRayMax = std::max<std::uint64_t>(stats.queriesPerRayMax, groups[g].queries.y);
+    stats.samplesTotal += groups[g].queries.z;
+    stats.cellsCrossed += groups[g].queries.w;
+    stats.nanPixels += groups[g].pixels.x;
+  }
   if (request.queryCounts)
   {
     result.queryCounts.resize(pixels);
-  }
-  RenderStats& stats = result.stats;
-  const auto* pixelCounts = static_cast<const gpu::PixelCounts*>(countsReadback_.mapped);
-  for (std::size_t i = 0; i < pixels; ++i)
-  {
-    const glm::uvec4 c = pixelCounts[i].counts;
-    stats.rays += c.w & 1u;
-    stats.lostRays += (c.w >> 1) & 1u;
-    stats.tieRuleQueries += (c.w >> 2) & 0x3FFFu;
-    stats.walkedCells += c.w >> 16;
-    stats.queriesTotal += c.x;
-    stats.queriesPerRayMax = std::max<std::uint64_t>(stats.queriesPerRayMax, c.x);
-    stats.samplesTotal += c.y;
-    stats.cellsCrossed += c.z;
-    if (request.queryCounts)
+    const auto* pixelCounts = static_cast<const gpu::PixelCounts*>(countsReadback_.mapped);
+    for (std::size_t i = 0; i < pixels; ++i)
     {
-      result.queryCounts[i] = c.x;
-    }
-    glm::vec4& px = result.rgba[i];
-    if (!std::isfinite(px.r) || !std::isfinite(px.g) || !std::isfinite(px.b) || !std::isfinite(px.a))
-    {
-      ++stats.nanPixels;
-      px = glm::vec4(0.0f);
+      result.queryCounts[i] = pixelCounts[i].counts.x;
     }
   }
   return result;

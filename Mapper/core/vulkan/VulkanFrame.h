@@ -1,6 +1,7 @@
 // One frame on the GPU: the frame's uniform block (FrameParams), the opaque geometry's depth,
-// the colour and per-pixel counter buffers and their host read-backs, the descriptor writes,
-// the dispatch (compute with ray queries, or trace rays) and the statistics from the counters.
+// the colour and counter buffers and their host read-backs, the descriptor writes, the dispatch
+// (compute with ray queries, or trace rays, then the finishing pass FinishFrame.comp) and the
+// statistics from the counters' per-group sums.
 #pragma once
 
 #include "RenderTypes.h"
@@ -25,11 +26,19 @@ private:
   void allocate(const RenderRequest& request);
   gpu::FrameParams params(const RenderRequest& request, const Scene& scene) const;
   void writeDescriptors(const Scene& scene, VkDescriptorSet set, bool adaptive, bool exact) const;
-  void dispatch(const Pipeline& pipeline, VkPipelineLayout layout, VkDescriptorSet set, int width, int height);
+  void dispatch(const RenderRequest& request, const Pipeline& pipeline, const Pipelines& pipelines);
   RenderResult readBack(const RenderRequest& request) const;
 
+  /// Workgroups of the finishing pass for `pixels`.
+  static std::size_t groupCount(std::size_t pixels) { return (pixels + SQ_FINISH_GROUP_SIZE - 1) / SQ_FINISH_GROUP_SIZE; }
+  /// Bytes per pixel of the colour the host reads back.
+  static std::size_t colorBytes(ImageFormat format) { return format == ImageFormat::Unorm8 ? 4 : sizeof(glm::vec4); }
+
   const Context& context_;
-  Buffer frame_, depth_, color_, counts_, colorReadback_, countsReadback_;
+  // The device's buffers (colour as float and as RGBA8, per-pixel counters, the groups' sums),
+  // then what the host reads back.
+  Buffer frame_, depth_, color_, counts_, color8_, groups_;
+  Buffer colorReadback_, countsReadback_, groupsReadback_;
 };
 
 } // namespace sq::vulkan

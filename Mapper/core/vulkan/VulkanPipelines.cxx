@@ -11,6 +11,7 @@
 #include "TraversePipeline.rgen.h"
 #include "TraversePipeline.rmiss.h"
 #include "TraverseRayQuery.comp.h"
+#include "FinishFrame.comp.h"
 
 namespace sq::vulkan
 {
@@ -79,6 +80,16 @@ Pipelines::Pipelines(const Context& context)
     modules_[3] = createModule(TraversePipeline_rchit, sizeof(TraversePipeline_rchit));
     modules_[4] = createModule(TraversePipeline_rmiss, sizeof(TraversePipeline_rmiss));
   }
+  finishModule_ = createModule(FinishFrame_comp, sizeof(FinishFrame_comp));
+  VkComputePipelineCreateInfo info{ VK_STRUCTURE_TYPE_COMPUTE_PIPELINE_CREATE_INFO };
+  info.stage = { VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO };
+  info.stage.stage = VK_SHADER_STAGE_COMPUTE_BIT;
+  info.stage.module = finishModule_.get();
+  info.stage.pName = "main";
+  info.layout = pipelineLayout_.get();
+  VkPipeline finish = VK_NULL_HANDLE;
+  check(vkCreateComputePipelines(device, VK_NULL_HANDLE, 1, &info, nullptr, &finish), "vkCreateComputePipelines");
+  finish_ = DeviceObject<VkPipeline>(device, finish, vkDestroyPipeline);
 }
 
 

@@ -42,6 +42,8 @@ public:
   VkDescriptorSet descriptorSet() const { return descriptorSet_; }
   /// The pipeline specialized for `key`.
   const Pipeline& pipelineFor(const PipelineKey& key);
+  /// The frame's finishing pass (Shaders/FinishFrame.comp), a compute pipeline on both paths.
+  VkPipeline finishPipeline() const { return finish_.get(); }
 
 private:
   DeviceObject<VkShaderModule> createModule(const std::uint32_t* code, std::size_t bytes) const;
@@ -53,6 +55,8 @@ private:
   DeviceObject<VkDescriptorPool> descriptorPool_; // frees the set with it
   VkDescriptorSet descriptorSet_ = VK_NULL_HANDLE;
   DeviceObject<VkShaderModule> modules_[5]; // ray query: [0]; pipeline: rgen, rahit, rchit, rmiss
+  DeviceObject<VkShaderModule> finishModule_;
+  DeviceObject<VkPipeline> finish_;
   std::map<std::uint32_t, Pipeline> pipelines_;
 };
 
