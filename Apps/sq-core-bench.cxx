@@ -3,7 +3,9 @@
 // no VTK). Both methods and every backend run in one process, so their ratios hold.
 //
 //   sq-core-bench MESH.sqmesh... [--size WxH] [--frames N] [--backends embree,vulkan]
-//                 [--step-factors 0.5,0.125] [--vulkan-device D]
+//                 [--step-factors 0.5,0.125] [--vulkan-device D] [--image unorm8|float]
+//                 (--image: the image a frame hands back; unorm8, the mapper's default, or
+//                 float, as with GenerateFloatImage: on a GPU four times the colour read back)
 //   sq-core-bench --paper-table MESH.sqmesh... [--size WxH] [--frames N] [--backends ...]
 //                 [--min-steps 0.005,...,1.0] [--figure-step 0.1] [--out DIR]
 //                 (sq-bench paper-table's tables, PaperTable.h; Figure 3 as PPM into DIR)
@@ -104,7 +106,7 @@ int usage(const std::string& why)
 {
   std::cerr << "sq-core-bench: " << why
             << "\nusage: sq-core-bench MESH.sqmesh... [--size WxH] [--frames N] "
-               "[--backends embree,vulkan] [--step-factors 0.5,0.125] [--vulkan-device D]\n"
+               "[--backends embree,vulkan] [--step-factors 0.5,0.125] [--vulkan-device D] [--image unorm8|float]\n"
                "       sq-core-bench --paper-table MESH.sqmesh... [--min-steps 0.005,...] [--figure-step F] [--out DIR]\n";
   return 1;
 }
@@ -126,6 +128,7 @@ int main(int argc, char* argv[])
   sqapp::PaperTableOptions paperOptions;
   std::vector<sqapp::PaperTableRow> paperRows;
   std::string out;
+  sq::ImageFormat imageFormat = sq::ImageFormat::Unorm8;
   for (int i = 1; i < argc; ++i)
   {
     const std::string arg = argv[i];
@@ -147,6 +150,13 @@ int main(int argc, char* argv[])
     }
     else if (arg == "--vulkan-device")
       vulkanDevice = value();
+    else if (arg == "--image")
+    {
+      const std::string format = value();
+      if (format != "unorm8" && format != "float")
+        return usage("--image takes unorm8 or float, got '" + format + "'");
+      imageFormat = format == "float" ? sq::ImageFormat::Float : sq::ImageFormat::Unorm8;
+    }
     else if (arg == "--paper-table")
       paperTable = true;
     else if (arg == "--scale")
@@ -250,6 +260,7 @@ int main(int argc, char* argv[])
       glm::vec3(0.23f, 0.30f, 0.75f), glm::vec3(0.71f, 0.02f, 0.15f), 0.0f, 1.0f);
     tf.unitDistance = diagonal / 8.0;
     sq::RenderRequest request;
+    request.imageFormat = imageFormat;
     // Distance 1.3 diagonals along (0.9, -1.3, 0.8)/|.|: the whole mesh fits a 30 degree view.
     const glm::dvec3 eye = centre + 1.3 * diagonal * glm::normalize(glm::dvec3(0.9, -1.3, 0.8));
     request.camera = sq::Camera::lookAt(

@@ -115,3 +115,9 @@ add_test(NAME cli.bench.paper_table
 add_test(NAME cli.core_bench.scale
   COMMAND ${CMAKE_COMMAND} -D SQ_CORE_BENCH=$<TARGET_FILE:sq-core-bench>
     -P ${CMAKE_CURRENT_SOURCE_DIR}/RunSqCoreBenchScale.cmake)
+
+# sq-core-bench names a bad --image value (exit 1 with the value quoted).
+add_test(NAME cli.core_bench.bad_image_format
+  COMMAND $<TARGET_FILE:sq-core-bench> generate:tet:1000 --image rgb16)
+set_tests_properties(cli.core_bench.bad_image_format PROPERTIES
+  PASS_REGULAR_EXPRESSION "--image takes unorm8 or float, got 'rgb16'")
