@@ -7,7 +7,8 @@
 # `sq-render MESH.vtu --export-core-mesh MESH.sqmesh`) join the generated 1M-cell tetrahedral
 # and mixed meshes. Writes into OUT_DIR: gpu.txt (the device), hard.txt and core.txt (the GPU
 # tests: 0 lost rays expected), baseline.txt (with --baseline: the same scenes with an older
-# sq-core-bench, e.g. before opaque-first queries, and this one, alternating), paper.txt (the
+# sq-core-bench, e.g. before opaque-first queries, and this one, alternating), readback.txt (the
+# float image against RGBA8 read back), paper.txt (the
 # paper's Tables 1 and 2 at 1024x1024, both methods, Vulkan).
 set -uo pipefail
 bin=$1 out=$2; shift 2
@@ -28,6 +29,15 @@ if [ -n "$baseline" ]; then
     done
   done > "$out/baseline.txt" 2>&1
 fi
+# What the lighter read-back saves: the same scenes with the float image and with RGBA8
+# (FinishFrame.comp), alternating.
+for run in 1 2; do
+  for image in float unorm8; do
+    echo "== --image $image, run $run"
+    timeout 200 "$bin/sq-core-bench" "${meshes[@]}" generate:tet:1000000 --size 1024x1024 --frames 5 \
+      --backends vulkan --step-factors 0.5 --image $image
+  done
+done > "$out/readback.txt" 2>&1
 (time timeout 600 "$bin/sq-core-bench" --paper-table "${meshes[@]}" generate:tet:1000000 generate:mixed:1000000 \
   --size 1024x1024 --frames 3 --backends vulkan --min-steps 0.005,0.05,0.1,0.5,1.0 --out "$out/paper") > "$out/paper.txt" 2>&1
 echo "gpu-figures: $(grep -c 'OK \]' "$out/hard.txt") hard cases passed; tables in $out"
