@@ -46,10 +46,16 @@ SQ_REAL_FUNCTION SqVec3 invertCellMap(int shape, SQ_IN_ARRAY(SqVec3, vertices, 8
       x += w[i] * vertices[i];
     const SqMat3 jacobian = cellJacobian(shape, vertices, d);
     iterations = it + 1;
+    // J^-1 (p - x) by Cramer's rule on J's columns a, b, c: the rows of J^-1 are b x c, c x a,
+    // a x b over det J = a . (b x c), one determinant for the singularity test and the solve.
+    const SqVec3 bc = cross(jacobian[1], jacobian[2]), ca = cross(jacobian[2], jacobian[0]),
+                 ab = cross(jacobian[0], jacobian[1]);
+    const Real det = dot(jacobian[0], bc);
     const Real scale = length(jacobian[0]) * length(jacobian[1]) * length(jacobian[2]);
-    if (!(abs(determinant(jacobian)) > singular * scale))
+    if (!(abs(det) > singular * scale))
       break;
-    const SqVec3 update = inverse(jacobian) * (p - x);
+    const SqVec3 r = p - x;
+    const SqVec3 update = SqVec3(dot(r, bc), dot(r, ca), dot(r, ab)) / det;
     pc = clamp(pc + update, SqVec3(Real(-0.5)), SqVec3(Real(1.5)));
     converged = max(abs(update.x), max(abs(update.y), abs(update.z))) < tolerance;
   }

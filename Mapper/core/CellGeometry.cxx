@@ -79,6 +79,33 @@ double signedCellVolume(CellShape shape, const glm::dvec3* v)
   return sixVolume / 6.0;
 }
 
+bool cornersAgree(CellShape shape, const glm::dvec3* v, double threshold)
+{
+  // Each corner as (vertex, three neighbours) in the order that gives a positive determinant in
+  // VTK's vertex order (checked on the unit reference cells of Testing/Common/TestMeshes).
+  static constexpr int Hexahedron[8][4] = { { 0, 1, 3, 4 }, { 1, 2, 0, 5 }, { 2, 3, 1, 6 }, { 3, 0, 2, 7 },
+    { 4, 7, 5, 0 }, { 5, 4, 6, 1 }, { 6, 5, 7, 2 }, { 7, 6, 4, 3 } };
+  static constexpr int Wedge[6][4] = { { 0, 2, 1, 3 }, { 1, 0, 2, 4 }, { 2, 1, 0, 5 }, { 3, 4, 5, 0 },
+    { 4, 5, 3, 1 }, { 5, 3, 4, 2 } };
+  static constexpr int Pyramid[4][4] = { { 0, 1, 3, 4 }, { 1, 2, 0, 4 }, { 2, 3, 1, 4 }, { 3, 0, 2, 4 } };
+  static constexpr int Tetrahedron[1][4] = { { 0, 1, 2, 3 } };
+  const int(*corners)[4] = shape == CellShape::Hexahedron ? Hexahedron
+    : shape == CellShape::Wedge                           ? Wedge
+    : shape == CellShape::Pyramid                         ? Pyramid
+                                                          : Tetrahedron;
+  const int count = shape == CellShape::Hexahedron ? 8 : shape == CellShape::Wedge ? 6 : shape == CellShape::Pyramid ? 4 : 1;
+  int positive = 0, negative = 0;
+  for (int i = 0; i < count; ++i)
+  {
+    const glm::dvec3 a = v[corners[i][1]] - v[corners[i][0]], b = v[corners[i][2]] - v[corners[i][0]],
+                     c = v[corners[i][3]] - v[corners[i][0]];
+    const double scaled = glm::dot(a, glm::cross(b, c)) / (glm::length(a) * glm::length(b) * glm::length(c));
+    positive += scaled > threshold ? 1 : 0;
+    negative += scaled < -threshold ? 1 : 0;
+  }
+  return positive == count || negative == count;
+}
+
 double cellLengthScale(CellShape shape, const glm::dvec3* v)
 {
   const int n = vertexCount(shape);

@@ -29,6 +29,14 @@ const CellFaceTable& cellFaceTable(CellShape shape);
 /// order follows VTK's convention, negative for an inverted cell.
 double signedCellVolume(CellShape shape, const glm::dvec3* vertices);
 
+/// Every corner of the cell turns the same way: the scaled Jacobian at each vertex (the
+/// determinant of its three edges to its neighbours, over the product of their lengths; the
+/// quality measure of Knupp 2000 and the Verdict library) has one sign at all corners and
+/// magnitude above `threshold`. False for a folded cell (a corner turned inside out), whose
+/// faces may overlap its neighbours'; an inverted cell (all corners negative) agrees. A
+/// pyramid's apex is not a corner of this kind and is left out; a tetrahedron has one sign.
+bool cornersAgree(CellShape shape, const glm::dvec3* vertices, double threshold);
+
 /// Longest distance between two vertices of the cell: the length scale used for relative
 /// tolerances.
 double cellLengthScale(CellShape shape, const glm::dvec3* vertices);

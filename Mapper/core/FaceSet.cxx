@@ -484,47 +484,61 @@ void compactCellFaces(FaceSet& set)
   set.cellFaces.resize(kept);
 }
 
-// 4. Convexity, against the triangles' planes in double precision. A vertex may stand beyond a
-// plane by the traversal's face tolerance, 1e-6 of the mesh's diagonal (MeshGeometry::
-// faceTolerance): what float32 point coordinates round to (6e-8 of their magnitude) is far
-// below it, so the planar faces of a mesh stored in float still count as planar, while a warp
-// the traversal could see is not forgiven.
-void classifyConvexity(const Mesh& mesh, FaceSet& set, const BuildProgress& progress)
+// 4. Each cell's form (FaceSet::CellForm), against the triangles' planes in double precision. A
+// vertex may stand beyond a plane by the traversal's face tolerance, 1e-6 of the mesh's diagonal
+// (MeshGeometry::faceTolerance): what float32 point coordinates round to (6e-8 of their
+// magnitude) is far below it, so the planar faces of a mesh stored in float still count as
+// planar, while a warp the traversal could see is not forgiven. A cell that is not convex is
+// star-shaped where its centroid lies inside every triangle's plane by more than that tolerance.
+FaceSet::CellForm cellForm(const Mesh& mesh, const FaceSet& set, std::size_t c, double planarTolerance)
+{
+  const std::int32_t* ids = mesh.cellVertices(c);
+  const int n = vertexCount(mesh.cellShapes[c]);
+  glm::dvec3 vertices[8], centroid(0.0);
+  for (int i = 0; i < n; ++i)
+  {
+    vertices[i] = mesh.points[ids[i]];
+    centroid += vertices[i] / static_cast<double>(n);
+  }
+  bool convex = true, starShaped = true;
+  const IndexRange entries = set.cellFaceRange(c);
+  for (std::uint32_t k = entries.begin; k < entries.end && (convex || starShaped); ++k)
+  {
+    const std::uint32_t f = set.cellFace(k);
+    starShaped = starShaped && !set.folded(f);
+    const IndexRange triangles = set.triangleRange(f);
+    for (std::uint32_t t = triangles.begin; t < triangles.end; ++t)
+    {
+      const glm::dvec3& a = mesh.points[set.triangles[t].x];
+      const glm::dvec3 normal = set.cellFaceOutward(k) * glm::normalize(triangleNormal(mesh, set.triangles[t]));
+      for (int i = 0; i < n && convex; ++i)
+      {
+        convex = glm::dot(normal, vertices[i] - a) <= planarTolerance;
+      }
+      starShaped = starShaped && glm::dot(normal, centroid - a) < -planarTolerance;
+    }
+  }
+  if (convex)
+  {
+    return FaceSet::CellConvex;
+  }
+  // A folded corner may put the cell's faces into its neighbours' (can.vtu's deformed
+  // hexahedra): the first face crossed is then not where the cell ends. A scaled Jacobian of
+  // 1e-6 stands for "not flat", as the planar tolerance does for planes.
+  const bool allFaces = entries.end - entries.begin == static_cast<std::uint32_t>(cellFaceTable(mesh.cellShapes[c]).faceCount);
+  return starShaped && allFaces && cornersAgree(mesh.cellShapes[c], vertices, 1e-6) ? FaceSet::CellStarShaped
+                                                                                    : FaceSet::CellNotWalkable;
+}
+
+void classifyCellForms(const Mesh& mesh, FaceSet& set, const BuildProgress& progress)
 {
   const double planarTolerance = 1e-6 * mesh.diagonal();
   const std::size_t cellCount = mesh.cellCount();
-  set.cellConvex.resize(cellCount);
+  set.cellForm.resize(cellCount);
   forEachChunk(cellCount, Grain, progress, [&](std::size_t, std::size_t begin, std::size_t end) {
-    glm::dvec3 vertices[8];
     for (std::size_t c = begin; c < end; ++c)
     {
-      if (!set.cellRendered[c])
-      {
-        set.cellConvex[c] = 0;
-        continue;
-      }
-      const std::int32_t* ids = mesh.cellVertices(c);
-      const int n = vertexCount(mesh.cellShapes[c]);
-      for (int i = 0; i < n; ++i)
-      {
-        vertices[i] = mesh.points[ids[i]];
-      }
-      bool convex = true;
-      const IndexRange entries = set.cellFaceRange(c);
-      for (std::uint32_t k = entries.begin; k < entries.end && convex; ++k)
-      {
-        const IndexRange triangles = set.triangleRange(set.cellFace(k));
-        for (std::uint32_t t = triangles.begin; t < triangles.end && convex; ++t)
-        {
-          const glm::dvec3& a = mesh.points[set.triangles[t].x];
-          const glm::dvec3 normal = set.cellFaceOutward(k) * glm::normalize(triangleNormal(mesh, set.triangles[t]));
-          for (int i = 0; i < n && convex; ++i)
-          {
-            convex = glm::dot(normal, vertices[i] - a) <= planarTolerance;
-          }
-        }
-      }
-      set.cellConvex[c] = convex ? 1 : 0;
+      set.cellForm[c] = set.cellRendered[c] ? cellForm(mesh, set, c, planarTolerance) : FaceSet::CellNotWalkable;
     }
   });
 }
@@ -535,7 +549,7 @@ std::size_t faceSetBytes(const FaceSet& set)
   return set.faces.size() * sizeof(Face) + set.triangles.size() * sizeof(glm::u32vec3) +
     set.faceTriangleOffsets.size() * sizeof(std::uint32_t) + set.triangleFace.size() * sizeof(std::uint32_t) +
     set.cellFaceOffsets.size() * sizeof(std::uint32_t) + set.cellFaces.size() * sizeof(std::int32_t) +
-    set.foldedFaceBits.size() * sizeof(std::uint64_t) + set.cellRendered.size() + set.cellConvex.size();
+    set.foldedFaceBits.size() * sizeof(std::uint64_t) + set.cellRendered.size() + set.cellForm.size();
 }
 
 } // namespace
@@ -558,7 +572,7 @@ FaceSet FaceSet::build(const Mesh& mesh, const BuildProgress& progress)
   {
     compactCellFaces(set);
   }
-  classifyConvexity(mesh, set, progress.part(AssembleEnd, 1.0));
+  classifyCellForms(mesh, set, progress.part(AssembleEnd, 1.0));
   set.statistics.bytes = faceSetBytes(set);
   return set;
 }

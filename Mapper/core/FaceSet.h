@@ -137,10 +137,24 @@ public:
 
   /// false for cells dropped as degenerate.
   BuildArray<std::uint8_t> cellRendered;
-  /// true for rendered cells that are convex: every vertex lies on the inner side of the plane
-  /// of each of the cell's face triangles (tetrahedra always; hexahedra with warped faces or
-  /// folded corners not). For these alone does the plane test of cellContains decide.
-  BuildArray<std::uint8_t> cellConvex;
+  /// How the traversal may treat each cell (CellForm), read through convex and walkable.
+  BuildArray<std::uint8_t> cellForm;
+  /// Cell c is convex: every vertex lies on the inner side of the plane of each of its face
+  /// triangles (tetrahedra always; hexahedra with warped faces or folded corners not). For
+  /// these alone does the plane test of cellContains decide.
+  bool convex(std::size_t c) const { return cellForm[c] == CellConvex; }
+  /// A ray inside cell c leaves it where it first crosses one of its face triangles: convex, or
+  /// star-shaped from its vertices' centroid (the centroid on the inner side of every face
+  /// triangle's plane: a hexahedron with warped faces) with all its faces, none folded, and
+  /// every corner turning the same way (cornersAgree of CellGeometry.h). The hybrid traversal
+  /// walks through these (RayTraversal.h exitCell, exitStarShapedCell).
+  bool walkable(std::size_t c) const { return cellForm[c] != CellNotWalkable; }
+  enum CellForm : std::uint8_t
+  {
+    CellNotWalkable = 0, ///< dropped, folded, self-overlapping or missing a face
+    CellConvex = 1,
+    CellStarShaped = 2, ///< not convex, star-shaped from its centroid
+  };
 
   FaceSetStatistics statistics;
 };

@@ -181,6 +181,109 @@ inline CellExit exitCell(const MeshGeometry& geometry, std::int32_t cell, const 
   return exit;
 }
 
+/// Where a ray inside a star-shaped `cell` (FaceSet::walkable, not convex: a hexahedron with a
+/// warped face, whose two triangles fold inwards) leaves it: the first of its face triangles the
+/// ray crosses beyond `from`, a distance at which the ray is in the cell (its entry, or a sample
+/// in it), with the point-in-triangle test in double precision. Clear (a walk may follow it)
+/// where that crossing is an exit that lies inside its triangle by more than `tolerance`, beyond
+/// `from` by more than `tolerance`, no triangle of another face comes within `tolerance` of it
+/// (an edge or vertex), no exit lies within `tolerance` of `from` (the ray only touches the
+/// cell there), and its face is not folded. Crossings into the cell within `tolerance` of
+/// `from` are the face the ray came in through.
+inline CellExit exitStarShapedCell(const MeshGeometry& geometry, std::int32_t cell, const Ray& ray,
+  double from, double tolerance)
+{
+  const FaceSet& faces = geometry.faces;
+  const Mesh& mesh = geometry.mesh;
+  // The planes' crossings first, nearest first; the point-in-triangle test only for those that
+  // can decide (from the way in to just beyond the exit): 2 to 4 of a hexahedron's 12.
+  struct Crossing
+  {
+    double distance;
+    glm::dvec3 normal; // out of the cell
+    double sign;       // +1 where that is the triangle's own winding's normal, -1 where it is not
+    std::uint32_t triangle, face;
+  };
+  constexpr int MaxTriangles = 12; // a hexahedron's; wedges 8, pyramids 6
+  Crossing crossings[MaxTriangles];
+  int count = 0;
+  const IndexRange entries = faces.cellFaceRange(cell);
+  for (std::uint32_t k = entries.begin; k < entries.end; ++k)
+  {
+    const std::uint32_t f = faces.cellFace(k);
+    const double sign = faces.cellFaceOutward(k);
+    const IndexRange triangles = faces.triangleRange(f);
+    for (std::uint32_t t = triangles.begin; t < triangles.end && count < MaxTriangles; ++t)
+    {
+      const glm::dvec3 normal = sign * geometry.triangleNormal(t);
+      const double along = glm::dot(normal, ray.direction);
+      const double distance = glm::dot(normal, mesh.points[faces.triangles[t].x] - ray.origin) / along;
+      if (along != 0.0 && distance > from - tolerance)
+      {
+        int i = count++;
+        for (; i > 0 && crossings[i - 1].distance > distance; --i)
+        {
+          crossings[i] = crossings[i - 1];
+        }
+        crossings[i] = { distance, normal, sign, t, f };
+      }
+    }
+  }
+  CellExit exit{ std::numeric_limits<double>::max(), -1 };
+  std::uint32_t exitFace = ~0u;
+  bool exitInside = false, clear = true;
+  for (int i = 0; i < count && crossings[i].distance <= exit.distance + tolerance; ++i)
+  {
+    const Crossing& c = crossings[i];
+    // How far the plane's crossing lies inside each edge (of the triangle's own winding), times
+    // |edge| |normal| (no square roots): inside the triangle where every margin exceeds the
+    // tolerance, touching it where none falls below minus the tolerance.
+    const glm::u32vec3& v = faces.triangles[c.triangle];
+    const glm::dvec3 corners[3] = { mesh.points[v.x], mesh.points[v.y], mesh.points[v.z] };
+    const glm::dvec3 p = ray.origin + c.distance * ray.direction;
+    const double normalSquared = glm::dot(c.normal, c.normal);
+    bool touching = true, inside = true;
+    for (int e = 0; e < 3 && touching; ++e)
+    {
+      const glm::dvec3 edge = corners[(e + 1) % 3] - corners[e];
+      const double margin = c.sign * glm::dot(glm::cross(edge, p - corners[e]), c.normal);
+      const double slackSquared = tolerance * tolerance * glm::dot(edge, edge) * normalSquared;
+      touching = margin > 0.0 || margin * margin < slackSquared;
+      inside = inside && margin > 0.0 && margin * margin > slackSquared;
+    }
+    if (!touching)
+    {
+      continue;
+    }
+    const bool leaving = glm::dot(c.normal, ray.direction) > 0.0;
+    if (c.distance <= from + tolerance)
+    {
+      clear = clear && !leaving; // an exit here: the ray only touches the cell; an entry is the way in
+    }
+    else if (exitFace == ~0u && leaving)
+    {
+      exit.distance = c.distance;
+      exit.cellAfter = faces.faces[c.face].innerCell == cell ? faces.faces[c.face].outerCell : faces.faces[c.face].innerCell;
+      exitFace = c.face;
+      exitInside = inside;
+    }
+    else if (c.face != exitFace)
+    {
+      clear = false; // another face at the exit (an edge or vertex), or a way in before it
+    }
+  }
+  exit.clear = clear && exitFace != ~0u && exitInside && !faces.folded(exitFace);
+  return exit;
+}
+
+/// The exit of a walkable cell (FaceSet::walkable) entered, or holding a sample, at `from`.
+inline CellExit exitWalkableCell(const MeshGeometry& geometry, std::int32_t cell, const Ray& ray,
+  double from, double tolerance)
+{
+  return geometry.faces.convex(cell) ? exitCell(geometry, cell, ray, from, tolerance)
+                                     : exitStarShapedCell(geometry, cell, ray, from, tolerance);
+}
+
 /// True when `p` lies inside `cell` or within `tolerance` of it: on the inner side of the plane
 /// of each of the cell's face triangles (exact for convex cells with planar faces).
 inline bool cellContains(
@@ -243,7 +346,7 @@ SQ_COLD_PATH inline std::int32_t stepBackToPoint(
   const MeshGeometry& geometry, std::int32_t cell, const glm::dvec3& p, const glm::dvec3& direction, double tolerance)
 {
   const FaceSet& faces = geometry.faces;
-  for (int i = 0; i < 4 && cell >= 0 && faces.cellConvex[cell]; ++i)
+  for (int i = 0; i < 4 && cell >= 0 && faces.convex(cell); ++i)
   {
     if (cellContains(geometry, cell, p, tolerance))
     {
@@ -272,7 +375,7 @@ SQ_COLD_PATH inline std::int32_t searchAround(
   for (int head = 0; head < size; ++head)
   {
     const std::int32_t cell = queue[head];
-    if (faces.cellConvex[cell] && cellContains(geometry, cell, p, tolerance))
+    if (faces.convex(cell) && cellContains(geometry, cell, p, tolerance))
     {
       return cell;
     }
@@ -342,9 +445,12 @@ struct SegmentState
   /// when the sample was outside.
   std::int32_t cellAfter = -1;
   double cellAfterEntry = 0.0;
-  /// Hybrid traversal: `cell` is convex and its exit (end, cellAfter) comes from its own planes
+  /// Hybrid traversal: `cell` is walkable and its exit (end, cellAfter) comes from its own faces
   /// and is clear (CellExit::clear), so a walk may follow it; false after a query.
   bool exitClear = false;
+  /// Where the last query was made from (a sample in `cell`): where a star-shaped cell's own
+  /// faces are asked for its exit when a walk starts after that query.
+  double queriedFrom = 0.0;
 };
 
 enum class SegmentFound
@@ -386,7 +492,7 @@ SQ_HOT_LOOP inline SegmentFound locateSegment(const TraversalContext& context, c
     // with the last exit face (a first query, a re-entry, cells crossed between two
     // samples): a chained answer was checked by the face it shares with the last cell.
     if (crossing.cellBefore >= 0 && crossing.cellBefore != state.cellAfter &&
-      faces.cellConvex[crossing.cellBefore] &&
+      faces.convex(crossing.cellBefore) &&
       !cellContains(geometry, crossing.cellBefore, p, context.faceTolerance))
     {
       // It does not (recoverCell); else the walk below from the previous segment's exit.
@@ -440,30 +546,35 @@ SQ_HOT_LOOP inline SegmentFound locateSegment(const TraversalContext& context, c
     state.cellAfter = crossing.cellAfter;
     state.cellAfterEntry = hitDistance;
     state.exitClear = false;
+    state.queriedFrom = t;
     return SegmentFound::InCell;
 }
 
 /// Hybrid traversal: from the current cell's exit, the cells behind the exit faces in turn, each
-/// exit from the cell's own planes, until the cell holding the sample at distance t (true: state
-/// as locateSegment leaves it). False, with state describing the last face crossed (what a
-/// segment query from the sample then checks its answer against), where the walk cannot be
-/// trusted: a non-convex cell, an exit that is not clear, the mesh's boundary (a non-convex
-/// mesh may be re-entered, a crack may hide an unconnected neighbour), or a cell reached after a
-/// query whose planes do not confirm the query's exit.
+/// exit from the cell's own faces (exitWalkableCell), until the cell holding the sample at
+/// distance t (true: state as locateSegment leaves it). False, with state describing the last
+/// face crossed (what a segment query from the sample then checks its answer against), where the
+/// walk cannot be trusted: a cell that is not walkable, an exit that is not clear, the mesh's
+/// boundary (a non-convex mesh may be re-entered, a crack may hide an unconnected neighbour), or
+/// a cell reached after a query whose faces do not confirm the query's exit.
 template <ScalarCentering Centering>
 SQ_HOT_LOOP inline bool walkToSample(const TraversalContext& context, const Ray& ray, double t,
   SegmentState& state, CellSampler<Centering>& sampler, RayOutcome& outcome)
 {
   const MeshGeometry& geometry = *context.geometry;
-  const BuildArray<std::uint8_t>& convex = geometry.faces.cellConvex;
-  if (state.cell < 0 || state.cellAfter < 0 || !convex[state.cell])
+  const FaceSet& faces = geometry.faces;
+  if (state.cell < 0 || state.cellAfter < 0 || !faces.walkable(state.cell))
   {
     return false;
   }
   if (!state.exitClear)
   {
-    // The exit came from a query: the cell's own planes must name the same face, clearly.
-    const CellExit exit = exitCell(geometry, state.cell, ray, -std::numeric_limits<double>::max(), context.faceTolerance);
+    // The exit came from a query: the cell's own faces must name the same face, clearly (a
+    // convex cell's planes from anywhere on the ray's line, a star-shaped cell's triangles from
+    // the sample the query was made from).
+    const CellExit exit = faces.convex(state.cell)
+      ? exitCell(geometry, state.cell, ray, -std::numeric_limits<double>::max(), context.faceTolerance)
+      : exitStarShapedCell(geometry, state.cell, ray, state.queriedFrom, context.faceTolerance);
     if (!exit.clear || exit.cellAfter != state.cellAfter ||
       std::abs(exit.distance - state.end) > context.faceTolerance)
     {
@@ -476,11 +587,11 @@ SQ_HOT_LOOP inline bool walkToSample(const TraversalContext& context, const Ray&
   for (int i = 0; i < MaxWalk; ++i)
   {
     const std::int32_t next = state.cellAfter;
-    if (next < 0 || !convex[next])
+    if (next < 0 || !faces.walkable(next))
     {
       return false;
     }
-    const CellExit exit = exitCell(geometry, next, ray, state.end, context.faceTolerance);
+    const CellExit exit = exitWalkableCell(geometry, next, ray, state.end, context.faceTolerance);
     if (!exit.clear)
     {
       return false;
@@ -573,7 +684,7 @@ SQ_HOT_LOOP inline std::int32_t pointQueryCell(const TraversalContext& context, 
     ? crossing.cellBefore
     : crossing.cellAfter;
   // Checked where the cell changes from the previous sample's (see locateSegment).
-  if (sampleCell >= 0 && sampleCell != cell && faces.cellConvex[sampleCell] &&
+  if (sampleCell >= 0 && sampleCell != cell && faces.convex(sampleCell) &&
     !cellContains(*context.geometry, sampleCell, p, context.faceTolerance))
   {
     sampleCell = recoverCell(context, query, p, queryDirection, sampleCell, outcome.queries);

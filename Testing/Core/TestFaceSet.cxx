@@ -206,7 +206,7 @@ TEST(FaceSet, TheBuildIsTheSameOnOneThreadAsOnAll)
     EXPECT_EQ(all.faceTriangleOffsets, one.faceTriangleOffsets);
     EXPECT_EQ(all.triangles, one.triangles);
     EXPECT_EQ(all.cellFaces, one.cellFaces);
-    EXPECT_EQ(all.cellConvex, one.cellConvex);
+    EXPECT_EQ(all.cellForm, one.cellForm);
     EXPECT_EQ(all.statistics.renderedVolume, one.statistics.renderedVolume); // summed in chunk order
     expectCellFaceListsMatchTheFaces(all);
   }

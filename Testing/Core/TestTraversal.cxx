@@ -122,6 +122,38 @@ TEST(Traversal, SegmentPointAndHybridGiveTheSameImage)
   }
 }
 
+// Hexahedra with warped inner faces (points jittered by up to 10% of the spacing) are not convex:
+// each warped quad folds one of its two triangles in. The build finds them star-shaped
+// (FaceSet::CellStarShaped), and the hybrid method walks through them by their triangles
+// (exitStarShapedCell): the same samples in the same cells as segment query, the same image to
+// float rounding (1e-4, as above), and most cells walked into instead of queried.
+TEST(Traversal, HybridWalksThroughStarShapedCells)
+{
+  const sq::Mesh warped = sqtest::jitterPoints(sqtest::boxOfHexahedra(6, glm::dvec3(0), glm::dvec3(1)), 1.0 / 6, 0.1, 11);
+  Scene segment, hybrid;
+  setUp(segment, sq::Mesh(warped), 0.25);
+  setUp(hybrid, sq::Mesh(warped), 0.25);
+  const sq::FaceSet& faces = hybrid.geometry->faces;
+  std::size_t starShaped = 0, convex = 0;
+  for (std::size_t c = 0; c < faces.cellForm.size(); ++c)
+  {
+    starShaped += faces.cellForm[c] == sq::FaceSet::CellStarShaped ? 1 : 0;
+    convex += faces.convex(c) ? 1 : 0;
+  }
+  EXPECT_GT(starShaped, faces.cellForm.size() / 2); // most of the 216 cells have a warped face
+  EXPECT_EQ(starShaped + convex, faces.cellForm.size()); // none folded or self-overlapping
+  segment.request.method = sq::TraversalMethod::Segment;
+  hybrid.request.method = sq::TraversalMethod::Hybrid;
+  const sq::RenderResult a = segment.backend.render(segment.request);
+  const sq::RenderResult h = hybrid.backend.render(hybrid.request);
+  EXPECT_LT(largestDifference(a, h), 1e-4);
+  EXPECT_EQ(h.stats.samplesTotal, a.stats.samplesTotal);
+  EXPECT_EQ(h.stats.cellsCrossed, a.stats.cellsCrossed);
+  EXPECT_EQ(h.stats.lostRays, 0u);
+  EXPECT_GT(2 * h.stats.walkedCells, h.stats.cellsCrossed); // most transitions walked
+  EXPECT_LT(4 * h.stats.queriesTotal, a.stats.queriesTotal);
+}
+
 // A frame's rays are independent: one thread, two, and the threads this process may use (its
 // CPU affinity honoured) give the same image bit for bit and the same counts. The frames run on
 // TBB's pool; changing the thread count between frames changes the team, not the result.

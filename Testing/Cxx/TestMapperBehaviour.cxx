@@ -1,6 +1,8 @@
 // vtkSegmentQueryVolumeMapper in real VTK pipelines and render windows: traversal methods on
 // every bundled mesh, agreement with VTK's own ray cast mapper, what is rebuilt when, errors.
 #include <gtest/gtest.h>
+
+#include <algorithm>
 #include <glm/gtc/type_ptr.hpp>
 
 #include "SceneSetup.h"
@@ -77,6 +79,7 @@ struct ResultDifference
 {
   double mean = 0.0;
   std::size_t over = 0;
+  double largest = 0.0;
 };
 ResultDifference compareResults(const sq::RenderResult& a, const sq::RenderResult& b, double threshold)
 {
@@ -88,9 +91,17 @@ ResultDifference compareResults(const sq::RenderResult& a, const sq::RenderResul
       largest = std::max(largest, double(std::abs(a.rgba[i][k] - b.rgba[i][k])));
     d.mean += largest;
     d.over += largest > threshold ? 1 : 0;
+    d.largest = std::max(d.largest, largest);
   }
   d.mean /= double(std::max<std::size_t>(1, a.rgba.size()));
   return d;
+}
+
+// The cells the hybrid method walks through by their triangles (FaceSet::CellStarShaped).
+std::size_t starShapedCells(const sq::MeshGeometry& geometry)
+{
+  const auto& form = geometry.faces.cellForm;
+  return static_cast<std::size_t>(std::count(form.begin(), form.end(), sq::FaceSet::CellStarShaped));
 }
 
 // Converts a data file as the mapper does (tessellating cells the cores do not take) and
@@ -163,11 +174,23 @@ TEST(BundledMeshes, SegmentPointAndHybridAgreeAndQueryLessInThatOrder)
 
     // The hybrid method: segment query's samples in the same cells, so the same image to float
     // rounding of the sample values (1e-4, as Traversal.SegmentPointAndHybridGiveTheSameImage),
-    // and fewer queries: a walk replaces a query wherever the exit face leads into a convex
-    // cell and nothing is ambiguous.
+    // and fewer queries: a walk replaces a query wherever the exit face leads into a walkable
+    // cell and nothing is ambiguous. Where a mesh has star-shaped cells (warped faces), a walk
+    // decides by their triangles in double precision what the query decides in float, and
+    // where such cells overlap a neighbour (can.vtu's crushed hexahedra) a sample there is
+    // given to either: at most 0.1% of the pixels differ by more than 1e-4, none by 8/255.
     scene.request.method = sq::TraversalMethod::Hybrid;
     const sq::RenderResult hybrid = scene.backend.render(scene.request);
-    EXPECT_EQ(compareResults(segment, hybrid, 1e-4).over, 0u) << name;
+    const ResultDifference h = compareResults(segment, hybrid, 1e-4);
+    if (starShapedCells(*scene.geometry) == 0)
+    {
+      EXPECT_EQ(h.over, 0u) << name << ": largest difference " << h.largest;
+    }
+    else
+    {
+      EXPECT_LE(h.over, hybrid.rgba.size() / 1000) << name << ": largest difference " << h.largest;
+      EXPECT_LT(h.largest, 8.0 / 255.0) << name;
+    }
     EXPECT_EQ(hybrid.stats.samplesTotal, segment.stats.samplesTotal) << name;
     EXPECT_EQ(hybrid.stats.lostRays, 0u) << name;
     EXPECT_EQ(hybrid.stats.nanPixels, 0u) << name;
@@ -213,12 +236,18 @@ TEST(VulkanBackend, MatchesEmbreeOnEveryBundledMesh)
       scene.request.method = method;
       const sq::RenderResult cpu = scene.backend.render(scene.request);
       const sq::RenderResult gpu = vulkan->render(scene.request);
-      if (method == sq::TraversalMethod::Hybrid)
+      // The GPU walks through convex cells only; the CPU also through star-shaped ones.
+      const bool sameWalks = method != sq::TraversalMethod::Hybrid || starShapedCells(*scene.geometry) == 0;
+      if (method == sq::TraversalMethod::Hybrid && sameWalks)
       {
         // Walks and queries are decided alike (the GPU's float planes against the CPU's
         // doubles may tip an exit's clearness): the same split to 1% of the cells crossed.
         EXPECT_NEAR(double(gpu.stats.walkedCells), double(cpu.stats.walkedCells),
           0.01 * double(cpu.stats.cellsCrossed) + 2) << name;
+      }
+      else if (method == sq::TraversalMethod::Hybrid)
+      {
+        EXPECT_LE(gpu.stats.walkedCells, cpu.stats.walkedCells + 0.01 * double(cpu.stats.cellsCrossed) + 2) << name;
       }
       const ResultDifference d = compareResults(cpu, gpu, 8.0 / 255.0);
       const std::string what = std::string(name) + " " + sq::traversalMethodName(method);
@@ -227,8 +256,15 @@ TEST(VulkanBackend, MatchesEmbreeOnEveryBundledMesh)
       EXPECT_EQ(gpu.stats.backend, "vulkan");
       // Rays grazing the bounding box may count on one side only (float rounding, as above).
       EXPECT_NEAR(double(gpu.stats.rays), double(cpu.stats.rays), 0.005 * double(cpu.stats.rays) + 2) << what;
-      EXPECT_NEAR(double(gpu.stats.queriesTotal), double(cpu.stats.queriesTotal),
-        0.005 * double(cpu.stats.queriesTotal)) << what;
+      if (sameWalks)
+      {
+        EXPECT_NEAR(double(gpu.stats.queriesTotal), double(cpu.stats.queriesTotal),
+          0.005 * double(cpu.stats.queriesTotal)) << what;
+      }
+      else
+      {
+        EXPECT_GE(double(gpu.stats.queriesTotal), 0.995 * double(cpu.stats.queriesTotal)) << what;
+      }
       EXPECT_EQ(gpu.stats.lostRays, 0u) << what;
       EXPECT_EQ(gpu.stats.nanPixels, 0u) << what;
     }
@@ -311,7 +347,7 @@ TEST(Backends, ReportHostAndDeviceBytesApart)
     faces.triangles.size() * sizeof(glm::u32vec3) + faces.faceTriangleOffsets.size() * sizeof(std::uint32_t) +
     faces.triangleFace.size() * sizeof(std::uint32_t) + faces.cellFaceOffsets.size() * sizeof(std::uint32_t) +
     faces.cellFaces.size() * sizeof(std::int32_t) + faces.foldedFaceBits.size() * sizeof(std::uint64_t) +
-    faces.cellRendered.size() + faces.cellConvex.size();
+    faces.cellRendered.size() + faces.cellForm.size();
   scene.request.step = scene.geometry->meanCellSize / 2.0;
   for (sq::BackendKind kind : { sq::BackendKind::Embree, sq::BackendKind::Vulkan })
   {

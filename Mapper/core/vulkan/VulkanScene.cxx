@@ -103,7 +103,7 @@ void Scene::setGeometry(std::shared_ptr<const MeshGeometry> g, const BuildProgre
     const auto shape = static_cast<std::uint32_t>(mesh.cellShapes[c]);
     const IndexRange entries = fs.cellFaceRange(c);
     cellData[c] = glm::uvec4(static_cast<std::uint32_t>(mesh.cellOffsets[c]),
-      shape | (fs.cellConvex[c] ? 0x100u : 0u), entries.begin, entries.end - entries.begin);
+      shape | (fs.convex(c) ? 0x100u : 0u), entries.begin, entries.end - entries.begin);
     if (entries.end > entries.begin)
     {
       shapeMask_ |= 1u << shape;
