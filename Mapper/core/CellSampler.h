@@ -80,6 +80,7 @@ public:
       gradient_ = shared::tetrahedronGradient(vertices_, vertexValues_);
     }
     pcoords_ = parametricCenter(shape_);
+    samplesInCell_ = 0;
   }
 
   float value(const glm::dvec3& p)
@@ -95,7 +96,7 @@ public:
     }
     else
     {
-      pcoords_ = parametricCoordinates(shape_, vertices_, p, pcoords_).pcoords;
+      pcoords_ = parametricCoordinates(shape_, vertices_, p, newtonStart(p)).pcoords;
       v = shared::interpolate(static_cast<int>(shape_), vertexValues_, pcoords_);
     }
     return static_cast<float>(v < low_ ? low_ : (v > high_ ? high_ : v));
@@ -113,6 +114,31 @@ public:
   }
 
 private:
+  /// Where Newton's iteration for p starts: the previous sample's parametric point, or from the
+  /// second sample in the cell on, the line through the last two extrapolated to p (a ray's
+  /// samples in one cell lie on a line, and the cell's map is smooth: exact for an affine map,
+  /// off by the map's curvature times the step squared otherwise, where the previous point is
+  /// off by the step). Saves one to two of Newton's iterations per sample.
+  glm::dvec3 newtonStart(const glm::dvec3& p)
+  {
+    glm::dvec3 start = pcoords_;
+    if (samplesInCell_ >= 2)
+    {
+      const glm::dvec3 moved = lastPoint_ - previousPoint_;
+      const double length2 = glm::dot(moved, moved);
+      if (length2 > 0.0)
+      {
+        const double s = glm::dot(p - lastPoint_, moved) / length2;
+        start = clampToParametricDomain(shape_, pcoords_ + s * (pcoords_ - previousPcoords_));
+      }
+    }
+    previousPoint_ = lastPoint_;
+    previousPcoords_ = pcoords_;
+    lastPoint_ = p;
+    ++samplesInCell_;
+    return start;
+  }
+
   const Mesh& mesh_;
   const float* values_;
   CellShape shape_ = CellShape::Tetrahedron;
@@ -122,6 +148,9 @@ private:
   bool finite_ = true;
   glm::dvec3 gradient_{ 0.0 };
   glm::dvec3 pcoords_{ 0.0 };
+  // The last two samples in the cell and the parametric point before the last (newtonStart).
+  glm::dvec3 lastPoint_{ 0.0 }, previousPoint_{ 0.0 }, previousPcoords_{ 0.0 };
+  int samplesInCell_ = 0;
 };
 
 } // namespace sq
