@@ -272,16 +272,22 @@ TEST(VulkanBackend, MatchesEmbreeOnEveryBundledMesh)
   EXPECT_EQ(vulkan->validationMessages(), 0u) << vulkan->lastValidationMessage();
 }
 
+// `backend` given the scene's geometry and scalars and a black-to-white opacity ramp.
+void setUpWithGreyRamp(sq::Backend& backend, const CoreScene& scene)
+{
+  backend.setGeometry(scene.geometry);
+  backend.setScalars(scene.field);
+  backend.setTransferFunction(sq::TransferFunction::ramp(scene.field->rangeMin,
+    scene.field->rangeMax, glm::vec3(0.0f), glm::vec3(1.0f), 0.0f, 1.0f));
+}
+
 // New scalars or a new transfer function go up alone; the acceleration structure stays.
 TEST(VulkanBackend, UploadsOnlyWhatChanged)
 {
   CoreScene scene;
   ASSERT_TRUE(loadCoreScene("tetraMesh.vtk", scene, 32));
   sq::VulkanBackend vulkan;
-  vulkan.setGeometry(scene.geometry);
-  vulkan.setScalars(scene.field);
-  vulkan.setTransferFunction(sq::TransferFunction::ramp(scene.field->rangeMin,
-    scene.field->rangeMax, glm::vec3(0.0f), glm::vec3(1.0f), 0.0f, 1.0f));
+  setUpWithGreyRamp(vulkan, scene);
   scene.request.step = scene.geometry->meanCellSize / 2.0;
   vulkan.render(scene.request);
   EXPECT_EQ(vulkan.accelerationStructureBuilds(), 1);
@@ -303,10 +309,7 @@ TEST(VulkanBackend, TheGroupSumsAreThePixelCountersSums)
   CoreScene scene;
   ASSERT_TRUE(loadCoreScene("tetraMesh.vtk", scene, 32));
   sq::VulkanBackend vulkan;
-  vulkan.setGeometry(scene.geometry);
-  vulkan.setScalars(scene.field);
-  vulkan.setTransferFunction(sq::TransferFunction::ramp(scene.field->rangeMin,
-    scene.field->rangeMax, glm::vec3(0.0f), glm::vec3(1.0f), 0.0f, 1.0f));
+  setUpWithGreyRamp(vulkan, scene);
   scene.request.camera.width = 70; // the same view (NDC) at another pixel count
   scene.request.camera.height = 50;
   scene.request.step = scene.geometry->meanCellSize / 2.0;
@@ -352,10 +355,7 @@ TEST(Backends, ReportHostAndDeviceBytesApart)
   for (sq::BackendKind kind : { sq::BackendKind::Embree, sq::BackendKind::Vulkan })
   {
     std::unique_ptr<sq::Backend> backend = sq::createBackend(kind, "");
-    backend->setGeometry(scene.geometry);
-    backend->setScalars(scene.field);
-    backend->setTransferFunction(sq::TransferFunction::ramp(scene.field->rangeMin,
-      scene.field->rangeMax, glm::vec3(0.0f), glm::vec3(1.0f), 0.0f, 1.0f));
+    setUpWithGreyRamp(*backend, scene);
     const sq::RenderStats stats = backend->render(scene.request).stats;
     EXPECT_EQ(stats.faceSetBytes, faceSetBytes);
     if (kind == sq::BackendKind::Embree)
