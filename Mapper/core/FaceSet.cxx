@@ -400,7 +400,10 @@ void assembleFaces(const Mesh& mesh, const std::vector<std::uint8_t>& flags,
 {
   placeCellFaces(mesh, flags, set);
   std::size_t singleTriangleFaces = 0;
-  const auto [faceBase, triangleBase] = chunkBases(chunks, set.statistics, singleTriangleFaces);
+  // Named references, not a structured binding: C++17 lambdas cannot capture those (clang).
+  const auto bases = chunkBases(chunks, set.statistics, singleTriangleFaces);
+  const std::vector<std::size_t>& faceBase = bases.first;
+  const std::vector<std::size_t>& triangleBase = bases.second;
   markFoldedFaces(chunks, faceBase, set);
   set.faces.resize(faceBase.back());
   set.triangles.resize(triangleBase.back());
