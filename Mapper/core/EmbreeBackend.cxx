@@ -12,7 +12,6 @@
 
 #include "Parallel.h"
 #include "RayTraversal.h"
-#include "SqPixel.h"
 
 namespace sq
 {
@@ -170,10 +169,7 @@ struct TileCounters
     }
     else
     {
-      for (int k = 0; k < 4; ++k)
-      {
-        result.rgba8[4 * pixel + k] = static_cast<std::uint8_t>(shared::unorm8(color[k]));
-      }
+      quantizePixel(color, &result.rgba8[4 * pixel]);
     }
     if (!result.queryCounts.empty())
     {

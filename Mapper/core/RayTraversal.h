@@ -202,6 +202,7 @@ inline CellExit exitStarShapedCell(const MeshGeometry& geometry, std::int32_t ce
     double distance;
     glm::dvec3 normal; // out of the cell
     double sign;       // +1 where that is the triangle's own winding's normal, -1 where it is not
+    bool leaving;      // the ray leaves the cell through this plane
     std::uint32_t triangle, face;
   };
   constexpr int MaxTriangles = 12; // a hexahedron's; wedges 8, pyramids 6
@@ -225,7 +226,7 @@ inline CellExit exitStarShapedCell(const MeshGeometry& geometry, std::int32_t ce
         {
           crossings[i] = crossings[i - 1];
         }
-        crossings[i] = { distance, normal, sign, t, f };
+        crossings[i] = { distance, normal, sign, along > 0.0, t, f };
       }
     }
   }
@@ -255,12 +256,11 @@ inline CellExit exitStarShapedCell(const MeshGeometry& geometry, std::int32_t ce
     {
       continue;
     }
-    const bool leaving = glm::dot(c.normal, ray.direction) > 0.0;
     if (c.distance <= from + tolerance)
     {
-      clear = clear && !leaving; // an exit here: the ray only touches the cell; an entry is the way in
+      clear = clear && !c.leaving; // an exit here: the ray only touches the cell; an entry is the way in
     }
-    else if (exitFace == ~0u && leaving)
+    else if (exitFace == ~0u && c.leaving)
     {
       exit.distance = c.distance;
       exit.cellAfter = faces.faces[c.face].innerCell == cell ? faces.faces[c.face].outerCell : faces.faces[c.face].innerCell;

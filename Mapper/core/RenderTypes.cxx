@@ -200,15 +200,20 @@ std::string RenderStats::toJson(const std::string& mapperName) const
   return json.str();
 }
 
+void quantizePixel(const glm::vec4& rgba, std::uint8_t* out)
+{
+  for (int k = 0; k < 4; ++k)
+  {
+    out[k] = static_cast<std::uint8_t>(shared::unorm8(rgba[k]));
+  }
+}
+
 std::vector<std::uint8_t> quantizeImage(const std::vector<glm::vec4>& rgba)
 {
   std::vector<std::uint8_t> bytes(4 * rgba.size());
   for (std::size_t i = 0; i < rgba.size(); ++i)
   {
-    for (int k = 0; k < 4; ++k)
-    {
-      bytes[4 * i + k] = static_cast<std::uint8_t>(shared::unorm8(rgba[i][k]));
-    }
+    quantizePixel(rgba[i], &bytes[4 * i]);
   }
   return bytes;
 }

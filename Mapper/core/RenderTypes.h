@@ -192,7 +192,10 @@ struct RenderResult
   RenderStats stats;
 };
 
-/// `rgba` to 8 bits per channel, 255 clamp(v, 0, 1) rounded (shared::unorm8, as the GPU does).
+/// One pixel to 8 bits per channel into out[0..3], 255 clamp(v, 0, 1) rounded (shared::unorm8,
+/// as the GPU does).
+void quantizePixel(const glm::vec4& rgba, std::uint8_t* out);
+/// `rgba` to 8 bits per channel, pixel by pixel (quantizePixel).
 std::vector<std::uint8_t> quantizeImage(const std::vector<glm::vec4>& rgba);
 
 /// Colors a query-count image as in the paper's Figure 3: blue for 0 through cyan, green and
