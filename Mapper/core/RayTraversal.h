@@ -181,6 +181,72 @@ inline CellExit exitCell(const MeshGeometry& geometry, std::int32_t cell, const 
   return exit;
 }
 
+/// exitCell for a convex tetrahedron, from its own four vertices instead of its faces' triangles:
+/// the same planes, each anchored at a vertex of the cell and oriented away from the vertex
+/// opposite it (so whatever the cell's winding), with the same nearest, runner-up and `clear`
+/// rules. Four point loads instead of twelve through the face and triangle arrays: two thirds
+/// of the hybrid method's time on tetrahedral meshes was exitCell (`perf`, bluntfin_tet).
+/// Needs cellFaces in the cell's own face order (VTK's, CellGeometry.cxx), which a walkable cell
+/// has (all its faces, none dropped by compactCellFaces).
+inline CellExit exitTetrahedron(const MeshGeometry& geometry, std::int32_t cell, const Ray& ray,
+  double entry, double tolerance)
+{
+  const FaceSet& faces = geometry.faces;
+  const Mesh& mesh = geometry.mesh;
+  const std::int32_t* ids = mesh.cellVertices(static_cast<std::size_t>(cell));
+  // Relative to the ray's origin: a plane's distance is then n . q / n . d.
+  const glm::dvec3 q[4] = { mesh.points[ids[0]] - ray.origin, mesh.points[ids[1]] - ray.origin,
+    mesh.points[ids[2]] - ray.origin, mesh.points[ids[3]] - ray.origin };
+  // VTK's tetrahedron faces (CellGeometry.cxx) and the vertex opposite each.
+  static constexpr int Corners[4][3] = { { 0, 1, 3 }, { 1, 2, 3 }, { 2, 0, 3 }, { 0, 2, 1 } };
+  // Face 3's right-hand normal points towards vertex 3 in a cell of negative VTK volume.
+  const glm::dvec3 n3 = glm::cross(q[2] - q[0], q[1] - q[0]);
+  const double orientation = glm::dot(n3, q[3] - q[0]) > 0.0 ? -1.0 : 1.0;
+  // Each facing plane's distance is the fraction n . q / n . d with n . d > 0: the two nearest
+  // are kept as fractions and compared by cross-multiplying, two divisions instead of four.
+  double nearestNum = 1.0, nearestAlong = 0.0, secondNum = 1.0, secondAlong = 0.0;
+  int nearestFace = -1;
+  for (int k = 0; k < 4; ++k)
+  {
+    const glm::dvec3& a = q[Corners[k][0]];
+    const glm::dvec3 normal = orientation * glm::cross(q[Corners[k][1]] - a, q[Corners[k][2]] - a);
+    const double along = glm::dot(normal, ray.direction);
+    if (!(along > 0.0))
+    {
+      continue;
+    }
+    const double num = glm::dot(normal, a);
+    if (nearestFace < 0 || num * nearestAlong < nearestNum * along)
+    {
+      secondNum = nearestNum;
+      secondAlong = nearestAlong;
+      nearestNum = num;
+      nearestAlong = along;
+      nearestFace = k;
+    }
+    else if (secondAlong == 0.0 || num * secondAlong < secondNum * along)
+    {
+      secondNum = num;
+      secondAlong = along;
+    }
+  }
+  constexpr double Far = std::numeric_limits<double>::max();
+  const double nearest = nearestFace < 0 ? Far : nearestNum / nearestAlong;
+  const double runnerUp = secondAlong > 0.0 ? secondNum / secondAlong : Far;
+  CellExit exit{ Far, -1 };
+  if (nearestFace < 0)
+  {
+    exit.distance = std::max(exit.distance, entry);
+    return exit;
+  }
+  const std::uint32_t f = faces.cellFace(faces.cellFaceRange(static_cast<std::size_t>(cell)).begin + nearestFace);
+  const Face& face = faces.faces[f];
+  exit.distance = std::max(nearest, entry);
+  exit.cellAfter = face.innerCell == cell ? face.outerCell : face.innerCell;
+  exit.clear = runnerUp - nearest > tolerance && nearest - entry > tolerance && !faces.folded(f);
+  return exit;
+}
+
 /// Where a ray inside a star-shaped `cell` (FaceSet::walkable, not convex: a hexahedron with a
 /// warped face, whose two triangles fold inwards) leaves it: the first of its face triangles the
 /// ray crosses beyond `from`, a distance at which the ray is in the cell (its entry, or a sample
@@ -280,8 +346,13 @@ inline CellExit exitStarShapedCell(const MeshGeometry& geometry, std::int32_t ce
 inline CellExit exitWalkableCell(const MeshGeometry& geometry, std::int32_t cell, const Ray& ray,
   double from, double tolerance)
 {
-  return geometry.faces.convex(cell) ? exitCell(geometry, cell, ray, from, tolerance)
-                                     : exitStarShapedCell(geometry, cell, ray, from, tolerance);
+  if (!geometry.faces.convex(cell))
+  {
+    return exitStarShapedCell(geometry, cell, ray, from, tolerance);
+  }
+  return geometry.mesh.cellShapes[cell] == CellShape::Tetrahedron
+    ? exitTetrahedron(geometry, cell, ray, from, tolerance)
+    : exitCell(geometry, cell, ray, from, tolerance);
 }
 
 /// True when `p` lies inside `cell` or within `tolerance` of it: on the inner side of the plane
@@ -572,9 +643,8 @@ SQ_HOT_LOOP inline bool walkToSample(const TraversalContext& context, const Ray&
     // The exit came from a query: the cell's own faces must name the same face, clearly (a
     // convex cell's planes from anywhere on the ray's line, a star-shaped cell's triangles from
     // the sample the query was made from).
-    const CellExit exit = faces.convex(state.cell)
-      ? exitCell(geometry, state.cell, ray, -std::numeric_limits<double>::max(), context.faceTolerance)
-      : exitStarShapedCell(geometry, state.cell, ray, state.queriedFrom, context.faceTolerance);
+    const double from = faces.convex(state.cell) ? -std::numeric_limits<double>::max() : state.queriedFrom;
+    const CellExit exit = exitWalkableCell(geometry, state.cell, ray, from, context.faceTolerance);
     if (!exit.clear || exit.cellAfter != state.cellAfter ||
       std::abs(exit.distance - state.end) > context.faceTolerance)
     {

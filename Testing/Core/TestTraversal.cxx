@@ -9,6 +9,7 @@
 #include "EmbreeBackend.h"
 #include "MeshGeometry.h"
 #include "Parallel.h"
+#include "RayTraversal.h"
 #include "TestMeshes.h"
 
 namespace
@@ -152,6 +153,50 @@ TEST(Traversal, HybridWalksThroughStarShapedCells)
   EXPECT_EQ(h.stats.lostRays, 0u);
   EXPECT_GT(2 * h.stats.walkedCells, h.stats.cellsCrossed); // most transitions walked
   EXPECT_LT(4 * h.stats.queriesTotal, a.stats.queriesTotal);
+}
+
+// exitTetrahedron takes a tetrahedron's planes from its own vertices, exitCell from its faces'
+// triangles: the same planes, so the same exit face, distance and verdict on rays from inside
+// random cells, also where the cell is inverted (its winding reversed: reoriented by the face set).
+// Distances agree to 1e-12 of the cell size (the planes are the same, anchored at other
+// vertices: a few double roundings); the verdicts may differ only where a margin is within that of
+// the tolerance.
+TEST(Traversal, ATetrahedronsExitFromItsVerticesIsItsFacesExit)
+{
+  const sq::Mesh jittered = sqtest::jitterPoints(sqtest::boxOfTetrahedra(5, glm::dvec3(0), glm::dvec3(1)), 0.2, 0.2, 5);
+  const sq::Mesh mesh = sqtest::invertCells(jittered, [](std::size_t c) { return c % 3 == 0; });
+  auto geometry = sq::MeshGeometry::build(sq::Mesh(mesh));
+  const double tolerance = geometry->faceTolerance();
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> unit(0.05, 0.95), angle(-1.0, 1.0);
+  std::size_t compared = 0, clear = 0;
+  for (std::size_t c = 0; c < mesh.cellCount(); ++c)
+  {
+    ASSERT_TRUE(geometry->faces.convex(c));
+    const std::int32_t* ids = geometry->mesh.cellVertices(c);
+    for (int r = 0; r < 8; ++r)
+    {
+      double w[4] = { unit(rng), unit(rng), unit(rng), unit(rng) };
+      const double sum = w[0] + w[1] + w[2] + w[3];
+      sq::Ray ray;
+      ray.origin = glm::dvec3(0.0);
+      for (int i = 0; i < 4; ++i)
+      {
+        ray.origin += w[i] / sum * geometry->mesh.points[ids[i]];
+      }
+      ray.direction = glm::normalize(glm::dvec3(angle(rng), angle(rng), angle(rng)));
+      const auto cell = static_cast<std::int32_t>(c);
+      const sq::CellExit faces = sq::exitCell(*geometry, cell, ray, 0.0, tolerance);
+      const sq::CellExit vertices = sq::exitTetrahedron(*geometry, cell, ray, 0.0, tolerance);
+      EXPECT_EQ(vertices.cellAfter, faces.cellAfter) << "cell " << c;
+      EXPECT_NEAR(vertices.distance, faces.distance, 1e-12);
+      EXPECT_EQ(vertices.clear, faces.clear) << "cell " << c;
+      ++compared;
+      clear += faces.clear ? 1 : 0;
+    }
+  }
+  EXPECT_EQ(compared, 8 * mesh.cellCount());
+  EXPECT_GT(clear, compared * 9 / 10); // rays from inside a cell: nearly all exits are clear
 }
 
 // A frame's rays are independent: one thread, two, and the threads this process may use (its
