@@ -521,6 +521,17 @@ FaceSet::CellForm cellForm(const Mesh& mesh, const FaceSet& set, std::size_t c, 
       starShaped = starShaped && glm::dot(normal, centroid - a) < -planarTolerance;
     }
   }
+  if (convex && mesh.cellShapes[c] == CellShape::Tetrahedron)
+  {
+    // All four faces (a face dropped by compactCellFaces would shift the local face order
+    // exitTetrahedron relies on).
+    if (entries.end - entries.begin != 4)
+    {
+      return FaceSet::CellConvex;
+    }
+    return signedCellVolume(CellShape::Tetrahedron, vertices) > 0.0 ? FaceSet::CellTetrahedron
+                                                                    : FaceSet::CellTetrahedronInverted;
+  }
   if (convex)
   {
     return FaceSet::CellConvex;

@@ -142,7 +142,7 @@ public:
   /// Cell c is convex: every vertex lies on the inner side of the plane of each of its face
   /// triangles (tetrahedra always; hexahedra with warped faces or folded corners not). For
   /// these alone does the plane test of cellContains decide.
-  bool convex(std::size_t c) const { return cellForm[c] == CellConvex; }
+  bool convex(std::size_t c) const { return cellForm[c] == CellConvex || cellForm[c] >= CellTetrahedron; }
   /// A ray inside cell c leaves it where it first crosses one of its face triangles: convex, or
   /// star-shaped from its vertices' centroid (the centroid on the inner side of every face
   /// triangle's plane: a hexahedron with warped faces) with all its faces, none folded, and
@@ -154,7 +154,14 @@ public:
     CellNotWalkable = 0, ///< dropped, folded, self-overlapping or missing a face
     CellConvex = 1,
     CellStarShaped = 2, ///< not convex, star-shaped from its centroid
+    /// A convex tetrahedron with all its faces, of positive volume in VTK's winding (its faces
+    /// of CellGeometry.cxx point out of it), or of negative volume: the walk takes its exit
+    /// from its four vertices (RayTraversal.h exitTetrahedron) and needs the winding.
+    CellTetrahedron = 3,
+    CellTetrahedronInverted = 4,
   };
+  /// Cell c is a tetrahedron the walk takes the exit of from its vertices (CellTetrahedron...).
+  bool walkableTetrahedron(std::size_t c) const { return cellForm[c] >= CellTetrahedron; }
 
   FaceSetStatistics statistics;
 };

@@ -133,6 +133,8 @@ struct CellExit
   /// entry by more than `tolerance` (the ray does not merely touch the cell, and the planes
   /// came in float order), and it is not folded.
   bool clear = false;
+  /// The face the ray leaves through (~0u where none faces along the ray).
+  std::uint32_t face = ~0u;
 };
 
 inline CellExit exitCell(const MeshGeometry& geometry, std::int32_t cell, const Ray& ray,
@@ -177,6 +179,7 @@ inline CellExit exitCell(const MeshGeometry& geometry, std::int32_t cell, const 
   }
   exit.clear = nearestFace != ~0u && runnerUp - exit.distance > tolerance &&
     exit.distance - entry > tolerance && !faces.folded(nearestFace);
+  exit.face = nearestFace;
   exit.distance = std::max(exit.distance, entry);
   return exit;
 }
@@ -186,10 +189,10 @@ inline CellExit exitCell(const MeshGeometry& geometry, std::int32_t cell, const 
 /// opposite it (so whatever the cell's winding), with the same nearest, runner-up and `clear`
 /// rules. Four point loads instead of twelve through the face and triangle arrays: two thirds
 /// of the hybrid method's time on tetrahedral meshes was exitCell (`perf`, bluntfin_tet).
-/// Needs cellFaces in the cell's own face order (VTK's, CellGeometry.cxx), which a walkable cell
-/// has (all its faces, none dropped by compactCellFaces).
+/// For cells FaceSet::walkableTetrahedron, whose form gives the winding and whose cellFaces are
+/// in the cell's own face order (VTK's, CellGeometry.cxx).
 inline CellExit exitTetrahedron(const MeshGeometry& geometry, std::int32_t cell, const Ray& ray,
-  double entry, double tolerance)
+  double entry, double tolerance, std::uint32_t entryFace = ~0u)
 {
   const FaceSet& faces = geometry.faces;
   const Mesh& mesh = geometry.mesh;
@@ -199,15 +202,19 @@ inline CellExit exitTetrahedron(const MeshGeometry& geometry, std::int32_t cell,
     mesh.points[ids[2]] - ray.origin, mesh.points[ids[3]] - ray.origin };
   // VTK's tetrahedron faces (CellGeometry.cxx) and the vertex opposite each.
   static constexpr int Corners[4][3] = { { 0, 1, 3 }, { 1, 2, 3 }, { 2, 0, 3 }, { 0, 2, 1 } };
-  // Face 3's right-hand normal points towards vertex 3 in a cell of negative VTK volume.
-  const glm::dvec3 n3 = glm::cross(q[2] - q[0], q[1] - q[0]);
-  const double orientation = glm::dot(n3, q[3] - q[0]) > 0.0 ? -1.0 : 1.0;
+  // The faces' right-hand normals point out of a cell of positive VTK volume, into one of negative.
+  const double orientation = faces.cellForm[cell] == FaceSet::CellTetrahedron ? 1.0 : -1.0;
   // Each facing plane's distance is the fraction n . q / n . d with n . d > 0: the two nearest
   // are kept as fractions and compared by cross-multiplying, two divisions instead of four.
   double nearestNum = 1.0, nearestAlong = 0.0, secondNum = 1.0, secondAlong = 0.0;
   int nearestFace = -1;
+  const std::uint32_t first = faces.cellFaceRange(static_cast<std::size_t>(cell)).begin;
   for (int k = 0; k < 4; ++k)
   {
+    if (faces.cellFace(first + k) == entryFace)
+    {
+      continue; // where the walk came in: it faces against the ray (but for rounding at grazing)
+    }
     const glm::dvec3& a = q[Corners[k][0]];
     const glm::dvec3 normal = orientation * glm::cross(q[Corners[k][1]] - a, q[Corners[k][2]] - a);
     const double along = glm::dot(normal, ray.direction);
@@ -239,11 +246,12 @@ inline CellExit exitTetrahedron(const MeshGeometry& geometry, std::int32_t cell,
     exit.distance = std::max(exit.distance, entry);
     return exit;
   }
-  const std::uint32_t f = faces.cellFace(faces.cellFaceRange(static_cast<std::size_t>(cell)).begin + nearestFace);
+  const std::uint32_t f = faces.cellFace(first + nearestFace);
   const Face& face = faces.faces[f];
   exit.distance = std::max(nearest, entry);
   exit.cellAfter = face.innerCell == cell ? face.outerCell : face.innerCell;
   exit.clear = runnerUp - nearest > tolerance && nearest - entry > tolerance && !faces.folded(f);
+  exit.face = f;
   return exit;
 }
 
@@ -339,19 +347,21 @@ inline CellExit exitStarShapedCell(const MeshGeometry& geometry, std::int32_t ce
     }
   }
   exit.clear = clear && exitFace != ~0u && exitInside && !faces.folded(exitFace);
+  exit.face = exitFace;
   return exit;
 }
 
 /// The exit of a walkable cell (FaceSet::walkable) entered, or holding a sample, at `from`.
+/// `entryFace`: the face the walk came in through, where known (tetrahedra skip it).
 inline CellExit exitWalkableCell(const MeshGeometry& geometry, std::int32_t cell, const Ray& ray,
-  double from, double tolerance)
+  double from, double tolerance, std::uint32_t entryFace = ~0u)
 {
   if (!geometry.faces.convex(cell))
   {
     return exitStarShapedCell(geometry, cell, ray, from, tolerance);
   }
-  return geometry.mesh.cellShapes[cell] == CellShape::Tetrahedron
-    ? exitTetrahedron(geometry, cell, ray, from, tolerance)
+  return geometry.faces.walkableTetrahedron(cell)
+    ? exitTetrahedron(geometry, cell, ray, from, tolerance, entryFace)
     : exitCell(geometry, cell, ray, from, tolerance);
 }
 
@@ -519,6 +529,8 @@ struct SegmentState
   /// Hybrid traversal: `cell` is walkable and its exit (end, cellAfter) comes from its own faces
   /// and is clear (CellExit::clear), so a walk may follow it; false after a query.
   bool exitClear = false;
+  /// The face at `end` where a walk found it (the next cell's way in), else ~0u.
+  std::uint32_t endFace = ~0u;
   /// Where the last query was made from (a sample in `cell`): where a star-shaped cell's own
   /// faces are asked for its exit when a walk starts after that query.
   double queriedFrom = 0.0;
@@ -617,6 +629,7 @@ SQ_HOT_LOOP inline SegmentFound locateSegment(const TraversalContext& context, c
     state.cellAfter = crossing.cellAfter;
     state.cellAfterEntry = hitDistance;
     state.exitClear = false;
+    state.endFace = ~0u;
     state.queriedFrom = t;
     return SegmentFound::InCell;
 }
@@ -645,6 +658,7 @@ SQ_HOT_LOOP inline bool walkToSample(const TraversalContext& context, const Ray&
     // the sample the query was made from).
     const double from = faces.convex(state.cell) ? -std::numeric_limits<double>::max() : state.queriedFrom;
     const CellExit exit = exitWalkableCell(geometry, state.cell, ray, from, context.faceTolerance);
+    state.endFace = exit.face;
     if (!exit.clear || exit.cellAfter != state.cellAfter ||
       std::abs(exit.distance - state.end) > context.faceTolerance)
     {
@@ -661,7 +675,7 @@ SQ_HOT_LOOP inline bool walkToSample(const TraversalContext& context, const Ray&
     {
       return false;
     }
-    const CellExit exit = exitWalkableCell(geometry, next, ray, state.end, context.faceTolerance);
+    const CellExit exit = exitWalkableCell(geometry, next, ray, state.end, context.faceTolerance, state.endFace);
     if (!exit.clear)
     {
       return false;
@@ -672,6 +686,7 @@ SQ_HOT_LOOP inline bool walkToSample(const TraversalContext& context, const Ray&
     state.cellAfter = exit.cellAfter;
     state.cellAfterEntry = exit.distance;
     state.exitClear = true;
+    state.endFace = exit.face;
     if (exit.distance > t)
     {
       ++outcome.cellsCrossed;

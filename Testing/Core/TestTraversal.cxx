@@ -159,8 +159,9 @@ TEST(Traversal, HybridWalksThroughStarShapedCells)
 // triangles: the same planes, so the same exit face, distance and verdict on rays from inside
 // random cells, also where the cell is inverted (its winding reversed: reoriented by the face set).
 // Distances agree to 1e-12 of the cell size (the planes are the same, anchored at other
-// vertices: a few double roundings); the verdicts may differ only where a margin is within that of
-// the tolerance.
+// vertices: a few double roundings); the verdicts could differ only where a margin is within that
+// of the tolerance (none of these rays). Skipping the face the ray came in through (the walk
+// knows it) changes nothing.
 TEST(Traversal, ATetrahedronsExitFromItsVerticesIsItsFacesExit)
 {
   const sq::Mesh jittered = sqtest::jitterPoints(sqtest::boxOfTetrahedra(5, glm::dvec3(0), glm::dvec3(1)), 0.2, 0.2, 5);
@@ -172,7 +173,7 @@ TEST(Traversal, ATetrahedronsExitFromItsVerticesIsItsFacesExit)
   std::size_t compared = 0, clear = 0;
   for (std::size_t c = 0; c < mesh.cellCount(); ++c)
   {
-    ASSERT_TRUE(geometry->faces.convex(c));
+    ASSERT_TRUE(geometry->faces.walkableTetrahedron(c));
     const std::int32_t* ids = geometry->mesh.cellVertices(c);
     for (int r = 0; r < 8; ++r)
     {
@@ -191,6 +192,15 @@ TEST(Traversal, ATetrahedronsExitFromItsVerticesIsItsFacesExit)
       EXPECT_EQ(vertices.cellAfter, faces.cellAfter) << "cell " << c;
       EXPECT_NEAR(vertices.distance, faces.distance, 1e-12);
       EXPECT_EQ(vertices.clear, faces.clear) << "cell " << c;
+      EXPECT_EQ(vertices.face, faces.face) << "cell " << c;
+      // The walk skips the face it came in through: where the reversed ray leaves the cell.
+      sq::Ray backwards = ray;
+      backwards.direction = -ray.direction;
+      const sq::CellExit entry = sq::exitCell(*geometry, cell, backwards, 0.0, tolerance);
+      const sq::CellExit skipping = sq::exitTetrahedron(*geometry, cell, ray, 0.0, tolerance, entry.face);
+      EXPECT_EQ(skipping.face, faces.face) << "cell " << c;
+      EXPECT_EQ(skipping.distance, vertices.distance);
+      EXPECT_EQ(skipping.clear, vertices.clear);
       ++compared;
       clear += faces.clear ? 1 : 0;
     }
