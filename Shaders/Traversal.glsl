@@ -340,11 +340,43 @@ int locateSegment(float t, vec3 p, vec3 origin, vec3 direction, float faceTolera
   return FoundInCell;
 }
 
+// enterAfterQuery of RayTraversal.h (hybrid): after a query found the sample outside the mesh,
+// the cell behind the face where the ray re-enters becomes the current cell where it is convex,
+// its exit clear, and the middle of its stretch inside it.
+bool enterAfterQuery(float t, vec3 origin, vec3 direction, float faceTolerance)
+{
+  const int cell = segmentCellAfter;
+  const float entry = segmentCellAfterEntry;
+  if (cell < 0 || !cellConvex(cell) || t < entry - faceTolerance)
+    return false;
+  const CellExit exit = exitCell(cell, origin, direction, entry, faceTolerance);
+  if (!exit.clear || !cellContains(cell, origin + 0.5 * (entry + exit.distance) * direction, 0.0))
+    return false;
+  ++walkedCells;
+  segmentCell = cell;
+  segmentEnd = exit.distance;
+  segmentCellAfter = exit.cellAfter;
+  segmentCellAfterEntry = exit.distance;
+  segmentExitClear = true;
+  return true;
+}
+
 // walkToSample of RayTraversal.h (hybrid): through the exit faces to the cell holding distance
 // t; false, with the state at the last face crossed, where the walk cannot be trusted.
 bool walkToSample(float t, vec3 origin, vec3 direction, float faceTolerance, inout uvec4 counts)
 {
-  if (segmentCell < 0 || segmentCellAfter < 0 || !cellConvex(segmentCell))
+  if (segmentCell < 0)
+  {
+    if (!enterAfterQuery(t, origin, direction, faceTolerance))
+      return false;
+    if (segmentEnd > t)
+    {
+      ++counts.z;
+      prepareCell(segmentCell);
+      return true;
+    }
+  }
+  if (segmentCellAfter < 0 || !cellConvex(segmentCell))
     return false;
   if (!segmentExitClear)
   {
@@ -543,7 +575,7 @@ void tracePixel(uvec2 pixelXY)
         if (Method != 1)
         {
           bool walked = false;
-          if (Method == 2 && segmentCell >= 0 && t >= segmentEnd)
+          if (Method == 2 && (segmentCell >= 0 ? t >= segmentEnd : segmentCellAfter >= 0))
             walked = walkToSample(t, origin, direction, faceTolerance, counts);
           if (!walked && (segmentCell < 0 || t >= segmentEnd))
           {

@@ -20,7 +20,7 @@ namespace
 {
 
 const char* Usage = R"(usage: sq-bench accuracy MESH... [--out DIR] [--size WxH] [--frames N]
-                [--step-factors 1,0.5,0.25,0.125] [--azimuth DEG] [--elevation DEG]
+                [--step-factors 4,2,1,0.5,0.25,0.125] [--azimuth DEG] [--elevation DEG]
                 [--early-termination A] [--vtk-mappers vtk-raycast,vtk-zsweep,vtk-projected]
        sq-bench paper-table MESH... [--out DIR] [--size WxH] [--frames N] [--backends embree,vulkan]
                 [--min-steps 0.005,0.05,0.1,0.2,0.4,0.8,1.0] [--figure-step 0.1]

@@ -25,7 +25,8 @@ struct Options
   int width = 256;
   int height = 256;
   int frames = 3;
-  std::vector<double> stepFactors{ 1.0, 0.5, 0.25, 0.125 };
+  // From coarse steps, whose error may still be below a VTK mapper's, to fine ones.
+  std::vector<double> stepFactors{ 4.0, 2.0, 1.0, 0.5, 0.25, 0.125 };
   double azimuth = 30.0;
   double elevation = 20.0;
   double earlyTermination = 0.99;

@@ -634,6 +634,40 @@ SQ_HOT_LOOP inline SegmentFound locateSegment(const TraversalContext& context, c
     return SegmentFound::InCell;
 }
 
+/// Hybrid traversal, after a query found the sample outside the mesh and the face where the ray
+/// enters it again (state.cellAfter, at state.cellAfterEntry): the cell behind that face becomes
+/// the current cell, with its exit from its own faces, where the sample at t is not before that
+/// face (by more than the face tolerance: one so close lies on it, as a query from it says too),
+/// the cell is convex, its exit is clear and the middle of the stretch from the entry to the exit
+/// lies in it (the entry the query reported is then where the ray enters the cell: a ray through
+/// an edge of the boundary may hit the triangle of a cell it does not pass through). False, with
+/// the state unchanged, otherwise: a query then locates the sample as before.
+inline bool enterAfterQuery(const TraversalContext& context, const Ray& ray, double t, SegmentState& state,
+  RayOutcome& outcome)
+{
+  const MeshGeometry& geometry = *context.geometry;
+  const std::int32_t cell = state.cellAfter;
+  const double entry = state.cellAfterEntry;
+  if (cell < 0 || !geometry.faces.convex(cell) || t < entry - context.faceTolerance)
+  {
+    return false;
+  }
+  const CellExit exit = exitWalkableCell(geometry, cell, ray, entry, context.faceTolerance);
+  if (!exit.clear ||
+    !cellContains(geometry, cell, ray.origin + 0.5 * (entry + exit.distance) * ray.direction, 0.0))
+  {
+    return false;
+  }
+  ++outcome.walkedCells;
+  state.cell = cell;
+  state.end = exit.distance;
+  state.cellAfter = exit.cellAfter;
+  state.cellAfterEntry = exit.distance;
+  state.exitClear = true;
+  state.endFace = exit.face;
+  return true;
+}
+
 /// Hybrid traversal: from the current cell's exit, the cells behind the exit faces in turn, each
 /// exit from the cell's own faces (exitWalkableCell), until the cell holding the sample at
 /// distance t (true: state as locateSegment leaves it). False, with state describing the last
@@ -647,7 +681,20 @@ SQ_HOT_LOOP inline bool walkToSample(const TraversalContext& context, const Ray&
 {
   const MeshGeometry& geometry = *context.geometry;
   const FaceSet& faces = geometry.faces;
-  if (state.cell < 0 || state.cellAfter < 0 || !faces.walkable(state.cell))
+  if (state.cell < 0)
+  {
+    if (!enterAfterQuery(context, ray, t, state, outcome))
+    {
+      return false;
+    }
+    if (state.end > t)
+    {
+      ++outcome.cellsCrossed;
+      sampler.prepare(state.cell);
+      return true;
+    }
+  }
+  if (state.cellAfter < 0 || !faces.walkable(state.cell))
   {
     return false;
   }
@@ -865,7 +912,8 @@ SQ_HOT_LOOP inline RayOutcome traceRay(const TraversalContext& context, const Qu
     }
     if constexpr (Method != TraversalMethod::Point)
     {
-      const bool walked = Method == TraversalMethod::Hybrid && segment.cell >= 0 && t >= segment.end &&
+      const bool walked = Method == TraversalMethod::Hybrid &&
+        (segment.cell >= 0 ? t >= segment.end : segment.cellAfter >= 0) &&
         walkToSample<Centering>(context, ray, t, segment, sampler, outcome);
       if (!walked && (segment.cell < 0 || t >= segment.end))
       {

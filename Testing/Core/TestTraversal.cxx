@@ -305,9 +305,11 @@ TEST(Traversal, RaysReEnterNonConvexMeshes)
     }
     if (method == sq::TraversalMethod::Hybrid)
     {
-      // Each arm's second cell is walked into (a boundary face is never walked through: the
-      // ray leaves each arm by a query), and each walk saves segment query's query there.
-      EXPECT_EQ(result.stats.walkedCells, 2u);
+      // Each arm's second cell is walked into, and the second arm's first cell too, from the
+      // face where the query made in the notch found the ray re-entering (enterAfterQuery); a
+      // boundary face is never walked through (the ray leaves each arm by a query). Each walk
+      // saves segment query's query there.
+      EXPECT_EQ(result.stats.walkedCells, 3u);
       EXPECT_LE(result.stats.queriesTotal + result.stats.walkedCells, segmentQueries);
     }
   }
