@@ -340,6 +340,16 @@ int locateSegment(float t, vec3 p, vec3 origin, vec3 direction, float faceTolera
   return FoundInCell;
 }
 
+// SegmentState::walkInto of RayTraversal.h: the walk entered `cell`, which it leaves by `exit`.
+void walkInto(int cell, CellExit exit)
+{
+  segmentCell = cell;
+  segmentEnd = exit.distance;
+  segmentCellAfter = exit.cellAfter;
+  segmentCellAfterEntry = exit.distance;
+  segmentExitClear = true;
+}
+
 // enterAfterQuery of RayTraversal.h (hybrid): after a query found the sample outside the mesh,
 // the cell behind the face where the ray re-enters becomes the current cell where it is convex,
 // its exit clear, and the middle of its stretch inside it.
@@ -353,11 +363,7 @@ bool enterAfterQuery(float t, vec3 origin, vec3 direction, float faceTolerance)
   if (!exit.clear || !cellContains(cell, origin + 0.5 * (entry + exit.distance) * direction, 0.0))
     return false;
   ++walkedCells;
-  segmentCell = cell;
-  segmentEnd = exit.distance;
-  segmentCellAfter = exit.cellAfter;
-  segmentCellAfterEntry = exit.distance;
-  segmentExitClear = true;
+  walkInto(cell, exit);
   return true;
 }
 
@@ -393,11 +399,7 @@ bool walkToSample(float t, vec3 origin, vec3 direction, float faceTolerance, ino
     if (!exit.clear)
       return false;
     ++walkedCells;
-    segmentCell = next;
-    segmentEnd = exit.distance;
-    segmentCellAfter = exit.cellAfter;
-    segmentCellAfterEntry = exit.distance;
-    segmentExitClear = true;
+    walkInto(next, exit);
     if (exit.distance > t)
     {
       ++counts.z;

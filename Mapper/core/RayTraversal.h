@@ -531,6 +531,17 @@ struct SegmentState
   bool exitClear = false;
   /// The face at `end` where a walk found it (the next cell's way in), else ~0u.
   std::uint32_t endFace = ~0u;
+
+  /// A walk entered `walked`, which it leaves by `exit` (clear, from the cell's own faces).
+  void walkInto(std::int32_t walked, const CellExit& exit)
+  {
+    cell = walked;
+    end = exit.distance;
+    cellAfter = exit.cellAfter;
+    cellAfterEntry = exit.distance;
+    exitClear = true;
+    endFace = exit.face;
+  }
   /// Where the last query was made from (a sample in `cell`): where a star-shaped cell's own
   /// faces are asked for its exit when a walk starts after that query.
   double queriedFrom = 0.0;
@@ -659,12 +670,7 @@ inline bool enterAfterQuery(const TraversalContext& context, const Ray& ray, dou
     return false;
   }
   ++outcome.walkedCells;
-  state.cell = cell;
-  state.end = exit.distance;
-  state.cellAfter = exit.cellAfter;
-  state.cellAfterEntry = exit.distance;
-  state.exitClear = true;
-  state.endFace = exit.face;
+  state.walkInto(cell, exit);
   return true;
 }
 
@@ -728,12 +734,7 @@ SQ_HOT_LOOP inline bool walkToSample(const TraversalContext& context, const Ray&
       return false;
     }
     ++outcome.walkedCells;
-    state.cell = next;
-    state.end = exit.distance;
-    state.cellAfter = exit.cellAfter;
-    state.cellAfterEntry = exit.distance;
-    state.exitClear = true;
-    state.endFace = exit.face;
+    state.walkInto(next, exit);
     if (exit.distance > t)
     {
       ++outcome.cellsCrossed;
