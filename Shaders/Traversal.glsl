@@ -185,6 +185,23 @@ bool cellConvex(int cell)
   return (cells[cell].y & 0x100u) != 0u;
 }
 
+// claimHolds of RayTraversal.h: a convex cell by its planes, any other by its vertices' box.
+bool claimHolds(int cell, vec3 p, float tolerance)
+{
+  if (cellConvex(cell))
+    return cellContains(cell, p, tolerance);
+  const uvec4 c = cells[cell];
+  const int n = vertexCount(int(c.y & 0xFFu));
+  vec3 lower = points[connectivity[c.x]].xyz, upper = lower;
+  for (int i = 1; i < n; ++i)
+  {
+    const vec3 v = points[connectivity[c.x + i]].xyz;
+    lower = min(lower, v);
+    upper = max(upper, v);
+  }
+  return all(greaterThanEqual(p, lower - tolerance)) && all(lessThanEqual(p, upper + tolerance));
+}
+
 // stepBackToPoint of RayTraversal.h.
 int stepBackToPoint(int cell, vec3 p, vec3 direction, float tolerance)
 {
@@ -225,7 +242,7 @@ int searchAround(int start, vec3 p, float tolerance)
   return -1;
 }
 
-// recoverCell of RayTraversal.h: the cell holding p when the query named a convex cell that
+// recoverCell of RayTraversal.h: the cell holding p when the query named a cell that
 // does not hold it (a tie at a junction, or a sliver's two faces in the wrong order).
 int recoverCell(vec3 p, vec3 direction, int claimed, float faceTolerance, inout uint queries)
 {
@@ -290,8 +307,7 @@ int locateSegment(float t, vec3 p, vec3 origin, vec3 direction, float faceTolera
     hitDistance = exit.distance;
   }
   // Checked only where the answer does not chain with the last exit (RayTraversal.h).
-  if (crossed.x >= 0 && crossed.x != segmentCellAfter && cellConvex(crossed.x) &&
-    !cellContains(crossed.x, p, faceTolerance))
+  if (crossed.x >= 0 && crossed.x != segmentCellAfter && !claimHolds(crossed.x, p, faceTolerance))
   {
     // The claimed cell does not hold the sample (recoverCell); else the walk below.
     const int found = recoverCell(p, direction, crossed.x, faceTolerance, counts.x);
@@ -600,8 +616,7 @@ void tracePixel(uvec2 pixelXY)
           const ivec2 crossed = crossing(hit.triangle, queryDirection);
           // On a boundary face: the sample belongs to the cell behind it (closed cells).
           int sampleCell = crossed.x >= 0 || hit.distance > faceTolerance ? crossed.x : crossed.y;
-          if (sampleCell >= 0 && sampleCell != cell && cellConvex(sampleCell) &&
-            !cellContains(sampleCell, p, faceTolerance))
+          if (sampleCell >= 0 && sampleCell != cell && !claimHolds(sampleCell, p, faceTolerance))
           {
             sampleCell = recoverCell(p, queryDirection, sampleCell, faceTolerance, counts.x);
           }

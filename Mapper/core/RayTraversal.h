@@ -388,6 +388,32 @@ inline bool cellContains(
   return true;
 }
 
+/// Whether a query's claim that `cell` holds `p` stands: by the planes of its face triangles
+/// where the cell is convex (cellContains); otherwise (star-shaped, folded: its planes do not
+/// bound it) by the bounding box of its vertices, widened by `tolerance`, which holds the cell
+/// (a trilinear cell and its triangulated faces lie in its vertices' convex hull). The box
+/// rejects the claims that matter: a query ray from outside the mesh through an edge where a
+/// boundary face meets a face between two cells finds both at one distance, and the tie rule,
+/// made for samples inside a cell, gives the ray to the cell the ray only touches there, however
+/// far away the sample is (a ray grazing a warped hexahedron of a mixed mesh took 34 samples
+/// outside the mesh as that cell's, extrapolated). A claim inside the box stands unchecked.
+inline bool claimHolds(const MeshGeometry& geometry, std::int32_t cell, const glm::dvec3& p, double tolerance)
+{
+  if (geometry.faces.convex(cell))
+  {
+    return cellContains(geometry, cell, p, tolerance);
+  }
+  const Mesh& mesh = geometry.mesh;
+  const std::int32_t* ids = mesh.cellVertices(cell);
+  glm::dvec3 lower = mesh.points[ids[0]], upper = lower;
+  for (int i = 1; i < vertexCount(mesh.cellShapes[cell]); ++i)
+  {
+    lower = glm::min(lower, mesh.points[ids[i]]);
+    upper = glm::max(upper, mesh.points[ids[i]]);
+  }
+  return glm::all(glm::greaterThanEqual(p, lower - tolerance)) && glm::all(glm::lessThanEqual(p, upper + tolerance));
+}
+
 /// Walks from `cell`, entered at `entry`, cell by cell along the ray until the cell holding
 /// distance `target` is found (returns it, with its exit) or the ray leaves the mesh (returns
 /// cell -1). Used only to check a query that claimed the ray is outside the mesh.
@@ -479,8 +505,8 @@ SQ_COLD_PATH inline std::int32_t searchAround(
   return -1;
 }
 
-/// The cell holding `p` when the closest face a query reported bounds a convex `claimed` cell
-/// that does not hold `p`. Two ways this happens: the query ray passed exactly through an edge
+/// The cell holding `p` when the closest face a query reported bounds a `claimed` cell that does
+/// not hold `p` (claimHolds). Two ways this happens: the query ray passed exactly through an edge
 /// or vertex where faces of several cells are equally close (a ray in a face's plane crossing an
 /// edge) and the face reported bounds a cell the ray only touches there; or two faces closer
 /// together than float resolves (a sliver's) came out in the wrong order; or an inverted cell
@@ -563,86 +589,84 @@ SQ_HOT_LOOP inline SegmentFound locateSegment(const TraversalContext& context, c
   CellSampler<Centering>& sampler, RayOutcome& outcome)
 {
   const MeshGeometry& geometry = *context.geometry;
-  const FaceSet& faces = geometry.faces;
-    const QueryHit hit = query(p, direction);
-    ++outcome.queries;
-    FaceCrossing crossing{ -1, -1 };
-    double hitDistance = 0.0;
-    if (hit.hit)
+  const QueryHit hit = query(p, direction);
+  ++outcome.queries;
+  FaceCrossing crossing{ -1, -1 };
+  double hitDistance = 0.0;
+  if (hit.hit)
+  {
+    crossing = geometry.crossing(hit.triangle, direction);
+    hitDistance = t + hit.distance;
+  }
+  if (crossing.cellBefore < 0 && crossing.cellAfter >= 0 &&
+    hit.distance <= context.faceTolerance)
+  {
+    // The sample lies on a face where the ray enters the mesh: it belongs to the cell
+    // behind the face, whose exit the cell's own faces give.
+    const CellExit exit = exitCell(geometry, crossing.cellAfter, ray, t);
+    crossing = { crossing.cellAfter, exit.cellAfter };
+    hitDistance = exit.distance;
+  }
+  // The cell named must hold the sample. Checked only where the answer does not chain
+  // with the last exit face (a first query, a re-entry, cells crossed between two
+  // samples): a chained answer was checked by the face it shares with the last cell.
+  if (crossing.cellBefore >= 0 && crossing.cellBefore != state.cellAfter &&
+    !claimHolds(geometry, crossing.cellBefore, p, context.faceTolerance))
+  {
+    // It does not (recoverCell); else the walk below from the previous segment's exit.
+    const std::int32_t found =
+      recoverCell(context, query, p, direction, crossing.cellBefore, outcome.queries);
+    crossing = { -1, -1 };
+    if (found >= 0)
     {
-      crossing = geometry.crossing(hit.triangle, direction);
-      hitDistance = t + hit.distance;
-    }
-    if (crossing.cellBefore < 0 && crossing.cellAfter >= 0 &&
-      hit.distance <= context.faceTolerance)
-    {
-      // The sample lies on a face where the ray enters the mesh: it belongs to the cell
-      // behind the face, whose exit the cell's own faces give.
-      const CellExit exit = exitCell(geometry, crossing.cellAfter, ray, t);
-      crossing = { crossing.cellAfter, exit.cellAfter };
+      const CellExit exit = exitCell(geometry, found, ray, t);
+      crossing = { found, exit.cellAfter };
       hitDistance = exit.distance;
     }
-    // The cell named must hold the sample. Checked only where the answer does not chain
-    // with the last exit face (a first query, a re-entry, cells crossed between two
-    // samples): a chained answer was checked by the face it shares with the last cell.
-    if (crossing.cellBefore >= 0 && crossing.cellBefore != state.cellAfter &&
-      faces.convex(crossing.cellBefore) &&
-      !cellContains(geometry, crossing.cellBefore, p, context.faceTolerance))
+  }
+  if (crossing.cellBefore < 0 && state.cellAfter >= 0)
+  {
+    // The query says "outside", but the last face crossed led into a cell. Either the
+    // ray left the mesh between samples (the walk reaches the boundary), or the query
+    // slipped through a crack between triangles: a lost ray, recovered by the walk.
+    const WalkResult walk = walkToDistance(geometry, state.cellAfter, state.cellAfterEntry, ray, t, context.faceTolerance);
+    if (walk.cell >= 0)
     {
-      // It does not (recoverCell); else the walk below from the previous segment's exit.
-      const std::int32_t found =
-        recoverCell(context, query, p, direction, crossing.cellBefore, outcome.queries);
-      crossing = { -1, -1 };
-      if (found >= 0)
-      {
-        const CellExit exit = exitCell(geometry, found, ray, t);
-        crossing = { found, exit.cellAfter };
-        hitDistance = exit.distance;
-      }
+      // A query that hit a face at or before the walked cell's exit reported the nearest
+      // face correctly: that face belongs to an unconnected cell touching or overlapping
+      // this one (a non-conforming interface, e.g. two parts in contact). Only a query
+      // that found nothing at all from inside a cell missed a face: a lost ray, unless the
+      // sample lies on the cell's exit face (float rounding put that hit behind it).
+      const bool onExitFace = walk.exit.distance - t <= context.faceTolerance;
+      outcome.lost = outcome.lost || (!hit.hit && !onExitFace);
+      crossing = { walk.cell, walk.exit.cellAfter };
+      hitDistance = walk.exit.distance;
     }
-    if (crossing.cellBefore < 0 && state.cellAfter >= 0)
+  }
+  if (crossing.cellBefore < 0)
+  {
+    state.cell = -1;
+    if (!hit.hit)
     {
-      // The query says "outside", but the last face crossed led into a cell. Either the
-      // ray left the mesh between samples (the walk reaches the boundary), or the query
-      // slipped through a crack between triangles: a lost ray, recovered by the walk.
-      const WalkResult walk = walkToDistance(geometry, state.cellAfter, state.cellAfterEntry, ray, t, context.faceTolerance);
-      if (walk.cell >= 0)
-      {
-        // A query that hit a face at or before the walked cell's exit reported the nearest
-        // face correctly: that face belongs to an unconnected cell touching or overlapping
-        // this one (a non-conforming interface, e.g. two parts in contact). Only a query
-        // that found nothing at all from inside a cell missed a face: a lost ray, unless the
-        // sample lies on the cell's exit face (float rounding put that hit behind it).
-        const bool onExitFace = walk.exit.distance - t <= context.faceTolerance;
-        outcome.lost = outcome.lost || (!hit.hit && !onExitFace);
-        crossing = { walk.cell, walk.exit.cellAfter };
-        hitDistance = walk.exit.distance;
-      }
+      return SegmentFound::NothingAhead;
     }
-    if (crossing.cellBefore < 0)
-    {
-      state.cell = -1;
-      if (!hit.hit)
-      {
-        return SegmentFound::NothingAhead;
-      }
-      state.cellAfter = crossing.cellAfter;
-      state.cellAfterEntry = hitDistance;
-      return SegmentFound::Outside;
-    }
-    if (crossing.cellBefore != state.cell)
-    {
-      ++outcome.cellsCrossed;
-      sampler.prepare(crossing.cellBefore);
-    }
-    state.cell = crossing.cellBefore;
-    state.end = hitDistance;
     state.cellAfter = crossing.cellAfter;
     state.cellAfterEntry = hitDistance;
-    state.exitClear = false;
-    state.endFace = ~0u;
-    state.queriedFrom = t;
-    return SegmentFound::InCell;
+    return SegmentFound::Outside;
+  }
+  if (crossing.cellBefore != state.cell)
+  {
+    ++outcome.cellsCrossed;
+    sampler.prepare(crossing.cellBefore);
+  }
+  state.cell = crossing.cellBefore;
+  state.end = hitDistance;
+  state.cellAfter = crossing.cellAfter;
+  state.cellAfterEntry = hitDistance;
+  state.exitClear = false;
+  state.endFace = ~0u;
+  state.queriedFrom = t;
+  return SegmentFound::InCell;
 }
 
 /// Hybrid traversal, after a query found the sample outside the mesh and the face where the ray
@@ -803,7 +827,6 @@ SQ_HOT_LOOP inline std::int32_t pointQueryCell(const TraversalContext& context, 
   const glm::dvec3& p, const glm::vec3& queryDirection, std::int32_t cell, CellSampler<Centering>& sampler,
   RayOutcome& outcome)
 {
-  const FaceSet& faces = context.geometry->faces;
   const QueryHit hit = query(p, queryDirection);
   ++outcome.queries;
   if (!hit.hit)
@@ -817,8 +840,7 @@ SQ_HOT_LOOP inline std::int32_t pointQueryCell(const TraversalContext& context, 
     ? crossing.cellBefore
     : crossing.cellAfter;
   // Checked where the cell changes from the previous sample's (see locateSegment).
-  if (sampleCell >= 0 && sampleCell != cell && faces.convex(sampleCell) &&
-    !cellContains(*context.geometry, sampleCell, p, context.faceTolerance))
+  if (sampleCell >= 0 && sampleCell != cell && !claimHolds(*context.geometry, sampleCell, p, context.faceTolerance))
   {
     sampleCell = recoverCell(context, query, p, queryDirection, sampleCell, outcome.queries);
   }

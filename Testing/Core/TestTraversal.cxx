@@ -5,6 +5,7 @@
 
 #include <sched.h>
 
+#include "Backend.h"
 #include "CellGeometry.h"
 #include "EmbreeBackend.h"
 #include "MeshGeometry.h"
@@ -311,6 +312,68 @@ TEST(Traversal, RaysReEnterNonConvexMeshes)
       // saves segment query's query there.
       EXPECT_EQ(result.stats.walkedCells, 3u);
       EXPECT_LE(result.stats.queriesTotal + result.stats.walkedCells, segmentQueries);
+    }
+  }
+}
+
+// A ray from outside the mesh that enters it exactly where a boundary face (the upper
+// hexahedron's side x = 1) meets the face between two cells (z = 1): the query from the first
+// sample, far outside, finds both faces at one distance, and the tie rule (an exit face wins
+// unless an entry face is closer by more than the face tolerance) names the upper cell, which
+// the ray only touches at the edge. The upper cell is star-shaped, not convex (a lifted corner
+// warps three of its faces), so its planes cannot check the claim; its vertices' box can
+// (claimHolds). The ray then crosses only the lower cell: opacity 1 - exp(-L) for its chord L
+// there, within one step per cell boundary crossed (the constant-block test's bound), on every
+// backend and method; before claimHolds the samples outside the mesh, back to where the ray enters
+// the box, counted as the upper cell's (L 1.12 -> 2.57).
+TEST(Traversal, AnEdgeRayFromOutsideDoesNotClaimACellItOnlyTouches)
+{
+  sq::Mesh mesh;
+  std::vector<glm::dvec3> points;
+  for (const double z : { 0.0, 1.0, 2.0 })
+    for (const glm::dvec2 xy : { glm::dvec2(0, 0), glm::dvec2(1, 0), glm::dvec2(1, 1), glm::dvec2(0, 1) })
+      points.emplace_back(xy, z);
+  points[8].z = 1.7; // the lowered corner of the upper cell (its top face folds inwards)
+  // A third cell off the ray's path widens the bounding box, so that the ray's samples start
+  // 1.45 before the edge.
+  for (const double z : { 0.0, 0.5 })
+    for (const glm::dvec2 xy : { glm::dvec2(1.2, 0), glm::dvec2(3, 0), glm::dvec2(3, 1), glm::dvec2(1.2, 1) })
+      points.emplace_back(xy, z);
+  mesh.setWorldPoints(points);
+  const std::int32_t lower[8] = { 0, 1, 2, 3, 4, 5, 6, 7 }, upper[8] = { 4, 5, 6, 7, 8, 9, 10, 11 },
+                     aside[8] = { 12, 13, 14, 15, 16, 17, 18, 19 };
+  for (const std::int32_t* ids : { lower, upper, aside })
+    mesh.addCell(sq::CellShape::Hexahedron, ids);
+  const glm::dvec3 origin = mesh.origin;
+  auto field = std::make_shared<sq::ScalarField>();
+  field->setValues(sq::ScalarCentering::Point, std::vector<float>(mesh.pointCount(), 1.0f));
+  auto geometry = sq::MeshGeometry::build(std::move(mesh));
+  ASSERT_EQ(geometry->faces.cellForm[1], sq::FaceSet::CellStarShaped);
+  // Through x = 1 at z = 1 + 1e-6, y = 0.5: the two faces' crossings 1.1e-6 apart along the ray,
+  // within the face tolerance (1e-6 of the diagonal, 3.9e-6).
+  const glm::dvec3 direction = -glm::normalize(glm::dvec3(1, 0, 2));
+  const glm::dvec3 edge = glm::dvec3(1, 0.5, 1 + 1e-6) - origin;
+  const glm::dvec3 eye = edge - 2.0 * direction;
+  const double chord = 0.5 * std::sqrt(5.0); // from the edge down to z = 0, inside the lower cell
+  sq::TransferFunction tf = sq::TransferFunction::ramp(0, 1, glm::vec3(1), glm::vec3(1), 1.0f, 1.0f);
+  tf.unitDistance = 1.0;
+  for (const sq::BackendKind kind : sqtest::backendsHere())
+  {
+    std::unique_ptr<sq::Backend> backend = sq::createBackend(kind);
+    backend->setGeometry(geometry);
+    backend->setScalars(field);
+    backend->setTransferFunction(tf);
+    for (const sq::TraversalMethod method :
+      { sq::TraversalMethod::Segment, sq::TraversalMethod::Point, sq::TraversalMethod::Hybrid })
+    {
+      sq::RenderRequest request;
+      request.camera = sq::Camera::lookAt(eye, eye + direction, glm::dvec3(0, 1, 0), 0.0, 0.02, 0.1, 10.0, 1, 1);
+      request.method = method;
+      request.step = 1.0 / 256.0;
+      request.earlyTerminationOpacity = 1.0f;
+      const sq::RenderResult result = backend->render(request);
+      EXPECT_NEAR(result.rgba[0].a, 1.0 - std::exp(-chord), 2.0 * request.step)
+        << sq::backendKindName(kind) << ", " << sq::traversalMethodName(method);
     }
   }
 }
