@@ -11,7 +11,8 @@ cd "$(dirname "$0")/.."
 source Scripts/packages.sh
 sq_require_packages paraview-plugin mpi-default-bin xvfb xauth ninja-build cmake build-essential
 # paraview-sdk.sh installs ParaView itself and what its development files need.
-paraview_sdk=$(bash Scripts/paraview-sdk.sh)
+# The prefix is its last line of output.
+paraview_sdk=$(bash Scripts/paraview-sdk.sh | tail -n 1)
 cmake -S . -B build-paraview -G Ninja -DCMAKE_BUILD_TYPE=Release \
   -DSQ_BUILD_PARAVIEW_PLUGIN=ON -DSQ_BUILD_TESTING=ON -DSQ_PARAVIEW_SDK="$paraview_sdk"
 cmake --build build-paraview --parallel

@@ -22,7 +22,7 @@ if [ "${1:-}" = --build-progress ]; then
   shift
 fi
 # The GUI's Python (the script) from the private prefix (Scripts/paraview-sdk.sh).
-export PYTHONPATH=$(bash Scripts/paraview-sdk.sh)/usr/lib/python3/dist-packages
+export PYTHONPATH=$(bash Scripts/paraview-sdk.sh | tail -n 1)/usr/lib/python3/dist-packages
 out=$(realpath -m "${1:-$default}")
 export SQ_PLUGIN=$PWD/build-paraview/lib/paraview-5.11/plugins/SegmentQueryVolume/SegmentQueryVolume.so
 # A fresh settings folder without the welcome dialog.

@@ -17,8 +17,9 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 source Scripts/packages.sh
 prefix=$(realpath -m "${1:-build-paraview/paraview-sdk}")
-# paraview-dev's own dependencies, installed (they do not conflict with VTK 9.1).
-sq_require_packages paraview-sdk paraview libeigen3-dev python3-numpy python3-dev
+# paraview-dev's own dependencies, installed (they do not conflict with VTK 9.1). What apt prints
+# goes to stderr: callers take the prefix from standard output.
+sq_require_packages paraview-sdk paraview libeigen3-dev python3-numpy python3-dev >&2
 version=$(dpkg-query -W -f='${Version}' paraview)
 stamp="$prefix/.paraview-version"
 if [ "$(cat "$stamp" 2>/dev/null)" != "$version" ]; then
