@@ -7,6 +7,10 @@ option(SQ_ENABLE_VULKAN "Build the Vulkan ray-query core (needs libvulkan-dev an
 option(SQ_BUILD_PARAVIEW_PLUGIN "Build the ParaView plugin" OFF)
 option(SQ_BUILD_TESTING "Build the tests" ON)
 option(SQ_BUILD_VTK_MODULE "Build the VTK module, sq-render and the VTK-level tests (OFF: the VTK-free core, its tests and sq-core-bench only)" ON)
+# A diagnostic build for a driver whose queries lose rays: each Vulkan frame prints its first
+# lost rays on stderr with their queries traced again (Traversal.glsl, recordLostRay); a lost
+# ray's pixel holds that record instead of its colour, so image comparisons fail where rays are lost.
+option(SQ_LOST_RAY_REPORT "Vulkan: report each frame's first lost rays on stderr (diagnostic build)" OFF)
 option(SQ_BUILD_FUZZERS "Build the libFuzzer targets (needs clang)" OFF)
 option(SQ_BUILD_PYTHON "Wrap the VTK module for Python (Debian's python3-vtk9)" ON)
 set(SQ_SANITIZE "" CACHE STRING "Sanitizers for every target, e.g. address,undefined (a separate build tree)")

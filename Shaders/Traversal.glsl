@@ -17,6 +17,42 @@ QueryHit closestFace(vec3 origin, vec3 direction);
 uint tieRuleQueries = 0u;
 uint walkedCells = 0u;
 
+#ifdef SQ_LOST_RAY_REPORT
+// The diagnostic build (CMake SQ_LOST_RAY_REPORT): a pixel whose ray is lost hands back, instead
+// of its colour and counters, what its first lost query saw (VulkanFrame.cxx prints it).
+// closestFace sets lostQueryBits: 1 the opaque query hit a face, 2 the tie-rule query was asked,
+// 4 it found an exit face, 8 an entry face; lostQueryDistance: the opaque query's distance.
+uint lostQueryBits = 0u;
+float lostQueryDistance = -1.0;
+bool lostRecorded = false;
+vec4 lostColor = vec4(0.0);
+uvec3 lostCounts = uvec3(0u);
+// An opaque query from origin along direction between tMin and tMax (each variant's own).
+bool traceOpaque(vec3 origin, vec3 direction, float tMin, float tMax, out float distance);
+
+// The lost query at distance t, point p, traced again: bit 0 the same query, 1 from 1e3 face
+// tolerances back (its distance in y), 2 from as far ahead, 3 with tMin at that offset, 4 the
+// reversed ray. walkedExit, entry: where the walk that recovered it found the cell's exit and
+// its entry.
+void recordLostRay(float t, vec3 p, vec3 direction, int walked, float walkedExit, float entry)
+{
+  if (lostRecorded)
+    return;
+  lostRecorded = true;
+  const uint queryBits = lostQueryBits;
+  const float queryDistance = lostQueryDistance;
+  const float offset = 1e3 * frame.faceTolerance;
+  float distance, back = -1.0;
+  uint probes = traceOpaque(p, direction, 0.0, 3.0e38, distance) ? 1u : 0u;
+  probes |= traceOpaque(p - offset * direction, direction, 0.0, 3.0e38, back) ? 2u : 0u;
+  probes |= traceOpaque(p + offset * direction, direction, 0.0, 3.0e38, distance) ? 4u : 0u;
+  probes |= traceOpaque(p, direction, offset, 3.0e38, distance) ? 8u : 0u;
+  probes |= traceOpaque(p, -direction, 0.0, 3.0e38, distance) ? 16u : 0u;
+  lostColor = vec4(t, walkedExit - t, entry - t, queryDistance);
+  lostCounts = uvec3(uint(walked), queryBits | (probes << 8), floatBitsToUint(back));
+}
+#endif
+
 // ---- the math shared with C++: cells, interpolation, compositing, pre-integration ----
 
 #include "SqCellShapes.h"
@@ -329,7 +365,12 @@ int locateSegment(float t, vec3 p, vec3 origin, vec3 direction, float faceTolera
     {
       const bool onExitFace = exit.distance - t <= faceTolerance;
       if (!hit.hit && !onExitFace)
+      {
         counts.w |= 2u;
+#ifdef SQ_LOST_RAY_REPORT
+        recordLostRay(t, p, direction, walked, exit.distance, segmentCellAfterEntry);
+#endif
+      }
       crossed = ivec2(walked, exit.cellAfter);
       hitDistance = exit.distance;
     }
@@ -645,6 +686,13 @@ void tracePixel(uvec2 pixelXY)
       }
     }
   }
+#ifdef SQ_LOST_RAY_REPORT
+  if (lostRecorded)
+  {
+    result = lostColor;
+    counts.xyz = lostCounts;
+  }
+#endif
   color[pixel] = result;
   // PixelCounts.w (SqShared.h): tie-rule queries in bits 2-15, walked cells in bits 16-31,
   // each saturating.

@@ -23,6 +23,11 @@ QueryHit closestFace(vec3 origin, vec3 direction)
   while (rayQueryProceedEXT(query))
   {
   }
+#ifdef SQ_LOST_RAY_REPORT
+  const bool opaqueHit = rayQueryGetIntersectionTypeEXT(query, true) == gl_RayQueryCommittedIntersectionTriangleEXT;
+  lostQueryBits = opaqueHit ? 1u : 0u;
+  lostQueryDistance = opaqueHit ? rayQueryGetIntersectionTEXT(query, true) : -1.0;
+#endif
   if (rayQueryGetIntersectionTypeEXT(query, true) != gl_RayQueryCommittedIntersectionTriangleEXT)
     return QueryHit(false, 0.0, 0u);
   const QueryHit closest = QueryHit(true, rayQueryGetIntersectionTEXT(query, true),
@@ -58,10 +63,27 @@ QueryHit closestFace(vec3 origin, vec3 direction)
     hit = QueryHit(true, rayQueryGetIntersectionTEXT(query, true),
       rayQueryGetIntersectionPrimitiveIndexEXT(query, true));
   }
+#ifdef SQ_LOST_RAY_REPORT
+  lostQueryBits |= 2u | (hit.hit ? 4u : 0u) | (entryHit ? 8u : 0u);
+#endif
   if (entryHit && (!hit.hit || entryDistance < hit.distance - frame.faceTolerance))
     hit = QueryHit(true, entryDistance, entryTriangle);
   return hit;
 }
+
+#ifdef SQ_LOST_RAY_REPORT
+bool traceOpaque(vec3 origin, vec3 direction, float tMin, float tMax, out float distance)
+{
+  rayQueryEXT query;
+  rayQueryInitializeEXT(query, faceStructure, gl_RayFlagsOpaqueEXT, 0xFF, origin, tMin, direction, tMax);
+  while (rayQueryProceedEXT(query))
+  {
+  }
+  const bool hit = rayQueryGetIntersectionTypeEXT(query, true) == gl_RayQueryCommittedIntersectionTriangleEXT;
+  distance = hit ? rayQueryGetIntersectionTEXT(query, true) : -1.0;
+  return hit;
+}
+#endif
 
 void main()
 {

@@ -34,12 +34,17 @@ if(SQ_ENABLE_VULKAN)
   file(MAKE_DIRECTORY "${sq_shader_out}")
   file(GLOB sq_shader_includes CONFIGURE_DEPENDS "${sq_shader_dir}/*.glsl" "${sq_shader_dir}/*.h")
   set(sq_shader_headers)
+  set(sq_shader_defines)
+  if(SQ_LOST_RAY_REPORT)
+    set(sq_shader_defines -DSQ_LOST_RAY_REPORT=1)
+    target_compile_definitions(sq_core PRIVATE SQ_LOST_RAY_REPORT=1)
+  endif()
   foreach(shader TraverseRayQuery.comp TraversePipeline.rgen TraversePipeline.rahit
       TraversePipeline.rchit TraversePipeline.rmiss FinishFrame.comp)
     string(REPLACE "." "_" symbol "${shader}")
     set(header "${sq_shader_out}/${shader}.h")
     add_custom_command(OUTPUT "${header}"
-      COMMAND "${SQ_GLSLANG_VALIDATOR}" -V --target-env vulkan1.2 -I${sq_shader_dir}
+      COMMAND "${SQ_GLSLANG_VALIDATOR}" -V --target-env vulkan1.2 -I${sq_shader_dir} ${sq_shader_defines}
         --vn ${symbol} -o "${header}" "${sq_shader_dir}/${shader}"
       DEPENDS "${sq_shader_dir}/${shader}" ${sq_shader_includes}
       COMMENT "Compiling ${shader} to SPIR-V"

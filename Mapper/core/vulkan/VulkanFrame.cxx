@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstdio>
 #include <cstring>
 
 #include "Backend.h"
@@ -28,8 +29,43 @@ void Frame::ensureBuffer(Buffer& b, VkDeviceSize bytes, VkBufferUsageFlags usage
   b = context_.createBuffer(bytes, usage, hostVisible);
 }
 
-RenderResult Frame::render(const RenderRequest& request, const Scene& scene, Pipelines& pipelines)
+#if SQ_LOST_RAY_REPORT
+namespace
 {
+// The diagnostic build's report (Traversal.glsl, recordLostRay): the lost rays of a frame and
+// the first few of them, from the float image and the per-pixel counters that hold their record.
+void reportLostRays(const RenderResult& result, const gpu::PixelCounts* counts, int width, int method)
+{
+  std::size_t lost = 0;
+  for (std::size_t i = 0; i < result.rgba.size(); ++i)
+  {
+    if (((counts[i].counts.w >> 1) & 1u) == 0u || lost++ >= 6)
+    {
+      continue;
+    }
+    const glm::vec4& c = result.rgba[i];
+    float back;
+    std::memcpy(&back, &counts[i].counts.z, sizeof(back));
+    std::fprintf(stderr,
+      "lost ray: method %d, pixel (%d, %d), t %.9g, walked cell %u, its exit - t %.9g, its entry - t %.9g, "
+      "query distance %.9g, query bits 0x%x, probes 0x%x, back probe's distance %.9g\n",
+      method, static_cast<int>(i % width), static_cast<int>(i / width), c.x, counts[i].counts.x, c.y, c.z, c.w,
+      counts[i].counts.y & 0xFFu, counts[i].counts.y >> 8, back);
+  }
+  std::fprintf(stderr, "lost rays: %zu of %zu pixels (method %d)\n", lost, result.rgba.size(), method);
+}
+} // namespace
+#endif
+
+RenderResult Frame::render(const RenderRequest& original, const Scene& scene, Pipelines& pipelines)
+{
+#if SQ_LOST_RAY_REPORT
+  RenderRequest request = original; // the record is in the float image and the counters
+  request.imageFormat = ImageFormat::Float;
+  request.queryCounts = true;
+#else
+  const RenderRequest& request = original;
+#endif
   const bool adaptive = request.sampling == Sampling::Adaptive;
   const bool exact = request.integration == Integration::Exact;
   const bool hasDepth = !request.depthNdc.empty();
@@ -56,6 +92,14 @@ RenderResult Frame::render(const RenderRequest& request, const Scene& scene, Pip
   dispatch(request, pipeline, pipelines);
   const auto stop = std::chrono::steady_clock::now();
   RenderResult result = readBack(request);
+#if SQ_LOST_RAY_REPORT
+  reportLostRays(result, static_cast<const gpu::PixelCounts*>(countsReadback_.mapped), request.camera.width,
+    key.method);
+  if (original.imageFormat == ImageFormat::Unorm8)
+  {
+    result.rgba8 = quantizeImage(result.rgba);
+  }
+#endif
   finishRenderStats(result.stats, BackendKind::Vulkan, request, *scene.geometry(),
     std::chrono::duration<double>(stop - start).count(), scene.buildSeconds(), scene.structureBytes());
   result.stats.device = context_.info().name;
