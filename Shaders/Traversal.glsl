@@ -27,8 +27,8 @@ float lostQueryDistance = -1.0;
 bool lostRecorded = false;
 vec4 lostColor = vec4(0.0);
 uvec3 lostCounts = uvec3(0u);
-// An opaque query from origin along direction between tMin and tMax (each variant's own).
-bool traceOpaque(vec3 origin, vec3 direction, float tMin, float tMax, out float distance);
+// The nearest face beyond tMin, whatever its side (each variant's opaque query).
+QueryHit nearestFace(vec3 origin, vec3 direction, float tMin);
 
 // The lost query at distance t, point p, traced again: bit 0 the same query, 1 from 1e3 face
 // tolerances back (its distance in y), 2 from as far ahead, 3 with tMin at that offset, 4 the
@@ -42,14 +42,14 @@ void recordLostRay(float t, vec3 p, vec3 direction, int walked, float walkedExit
   const uint queryBits = lostQueryBits;
   const float queryDistance = lostQueryDistance;
   const float offset = 1e3 * frame.faceTolerance;
-  float distance, back = -1.0;
-  uint probes = traceOpaque(p, direction, 0.0, 3.0e38, distance) ? 1u : 0u;
-  probes |= traceOpaque(p - offset * direction, direction, 0.0, 3.0e38, back) ? 2u : 0u;
-  probes |= traceOpaque(p + offset * direction, direction, 0.0, 3.0e38, distance) ? 4u : 0u;
-  probes |= traceOpaque(p, direction, offset, 3.0e38, distance) ? 8u : 0u;
-  probes |= traceOpaque(p, -direction, 0.0, 3.0e38, distance) ? 16u : 0u;
+  const QueryHit back = nearestFace(p - offset * direction, direction, 0.0);
+  uint probes = nearestFace(p, direction, 0.0).hit ? 1u : 0u;
+  probes |= back.hit ? 2u : 0u;
+  probes |= nearestFace(p + offset * direction, direction, 0.0).hit ? 4u : 0u;
+  probes |= nearestFace(p, direction, offset).hit ? 8u : 0u;
+  probes |= nearestFace(p, -direction, 0.0).hit ? 16u : 0u;
   lostColor = vec4(t, walkedExit - t, entry - t, queryDistance);
-  lostCounts = uvec3(uint(walked), queryBits | (probes << 8), floatBitsToUint(back));
+  lostCounts = uvec3(uint(walked), queryBits | (probes << 8), floatBitsToUint(back.hit ? back.distance : -1.0));
 }
 #endif
 

@@ -9,6 +9,19 @@
 
 layout(local_size_x = SQ_WORKGROUP_SIZE, local_size_y = SQ_WORKGROUP_SIZE) in;
 
+// The nearest face beyond tMin whatever its side: an opaque query (the hardware's closest hit).
+QueryHit nearestFace(vec3 origin, vec3 direction, float tMin)
+{
+  rayQueryEXT query;
+  rayQueryInitializeEXT(query, faceStructure, gl_RayFlagsOpaqueEXT, 0xFF, origin, tMin, direction, 3.0e38);
+  while (rayQueryProceedEXT(query))
+  {
+  }
+  if (rayQueryGetIntersectionTypeEXT(query, true) != gl_RayQueryCommittedIntersectionTriangleEXT)
+    return QueryHit(false, 0.0, 0u);
+  return QueryHit(true, rayQueryGetIntersectionTEXT(query, true), rayQueryGetIntersectionPrimitiveIndexEXT(query, true));
+}
+
 // The closest face, with the tie rule of the Embree backend (EmbreeBackend.cxx,
 // EmbreeClosestHit): first an opaque query (the hardware's closest hit, no candidate comes to
 // the shader); from inside a cell that is the cell's exit face and the query is done. Only an
@@ -18,25 +31,19 @@ layout(local_size_x = SQ_WORKGROUP_SIZE, local_size_y = SQ_WORKGROUP_SIZE) in;
 // only when closer than the nearest exit face by more than the face tolerance.
 QueryHit closestFace(vec3 origin, vec3 direction)
 {
-  rayQueryEXT query;
-  rayQueryInitializeEXT(query, faceStructure, gl_RayFlagsOpaqueEXT, 0xFF, origin, 0.0, direction, 3.0e38);
-  while (rayQueryProceedEXT(query))
-  {
-  }
+  const QueryHit closest = nearestFace(origin, direction, 0.0);
 #ifdef SQ_LOST_RAY_REPORT
-  const bool opaqueHit = rayQueryGetIntersectionTypeEXT(query, true) == gl_RayQueryCommittedIntersectionTriangleEXT;
-  lostQueryBits = opaqueHit ? 1u : 0u;
-  lostQueryDistance = opaqueHit ? rayQueryGetIntersectionTEXT(query, true) : -1.0;
+  lostQueryBits = closest.hit ? 1u : 0u;
+  lostQueryDistance = closest.hit ? closest.distance : -1.0;
 #endif
-  if (rayQueryGetIntersectionTypeEXT(query, true) != gl_RayQueryCommittedIntersectionTriangleEXT)
-    return QueryHit(false, 0.0, 0u);
-  const QueryHit closest = QueryHit(true, rayQueryGetIntersectionTEXT(query, true),
-    rayQueryGetIntersectionPrimitiveIndexEXT(query, true));
+  if (!closest.hit)
+    return closest;
   if (crossing(closest.triangle, direction).x >= 0)
     return closest;
   // The tie-rule query reaches only the tolerance beyond the entry face: a farther exit face
   // loses to it anyway.
   ++tieRuleQueries;
+  rayQueryEXT query;
   rayQueryInitializeEXT(query, faceStructure, gl_RayFlagsNoOpaqueEXT, 0xFF, origin, 0.0, direction,
     closest.distance + frame.faceTolerance);
   bool entryHit = false;
@@ -70,20 +77,6 @@ QueryHit closestFace(vec3 origin, vec3 direction)
     hit = QueryHit(true, entryDistance, entryTriangle);
   return hit;
 }
-
-#ifdef SQ_LOST_RAY_REPORT
-bool traceOpaque(vec3 origin, vec3 direction, float tMin, float tMax, out float distance)
-{
-  rayQueryEXT query;
-  rayQueryInitializeEXT(query, faceStructure, gl_RayFlagsOpaqueEXT, 0xFF, origin, tMin, direction, tMax);
-  while (rayQueryProceedEXT(query))
-  {
-  }
-  const bool hit = rayQueryGetIntersectionTypeEXT(query, true) == gl_RayQueryCommittedIntersectionTriangleEXT;
-  distance = hit ? rayQueryGetIntersectionTEXT(query, true) : -1.0;
-  return hit;
-}
-#endif
 
 void main()
 {
