@@ -28,16 +28,55 @@ SQ_FUNCTION float lookupPreIntegral(SQ_BUFFER(float, preIntegration) float a, fl
     mix(preIntegration[row + size], preIntegration[row + size + 1], fx), fy);
 }
 
+/// A piece no thicker than this optical depth at either end is thin (thinPieceWeights).
+#define SQ_THIN_PIECE_DEPTH 0.0625f
+
+/// For a thin piece (optical depths a, b at most SQ_THIN_PIECE_DEPTH): (1 - M, M - T, 1 - T)
+/// from their Taylor series, exp(-phi) expanded and integrated term by term over the piece,
+/// with phi(v) = a v + (b - a) v^2 / 2 (PreIntegration.h). Taken to fourth order: the series
+/// alternate with falling terms, so the error is below the first omitted term, whose largest
+/// relative size at depth 1/16 is 6e-8 (M - T at b = 0: 437 a^5 / 2661120 against a / 6),
+/// below float's rounding. Each weight comes out directly, not as 1 minus a number near 1: the
+/// emission of a piece of depth 1e-4 keeps its digits, which the table (5e-7 absolute, relative
+/// 5e-3 there) and 1 - exp(-x) in float (6e-8 absolute) do not. Nearly every piece of a
+/// well-resolved mesh is thin (99.9% of bluntfin_tet's under sq-render's default view).
+SQ_FUNCTION vec3 thinPieceWeights(float a, float b)
+{
+  const float a2 = a * a, b2 = b * b, ab = a * b;
+  const float oneMinusM = (2.0f * a + b) * (1.0f / 6.0f) - (8.0f * a2 + 9.0f * ab + 3.0f * b2) * (1.0f / 120.0f) +
+    (a * (16.0f * a2 + 29.0f * ab) + b * (20.0f * ab + 5.0f * b2)) * (1.0f / 1680.0f) -
+    (a2 * (128.0f * a2 + 325.0f * ab + 345.0f * b2) + b2 * (175.0f * ab + 35.0f * b2)) * (1.0f / 120960.0f);
+  const float mMinusT = (a + 2.0f * b) * (1.0f / 6.0f) - (7.0f * a2 + 21.0f * ab + 12.0f * b2) * (1.0f / 120.0f) +
+    (a * (19.0f * a2 + 76.0f * ab) + b * (85.0f * ab + 30.0f * b2)) * (1.0f / 1680.0f) -
+    (a2 * (187.0f * a2 + 935.0f * ab + 1545.0f * b2) + b2 * (1085.0f * ab + 280.0f * b2)) * (1.0f / 120960.0f);
+  const float s = 0.5f * (a + b);
+  const float oneMinusT = s * (1.0f - s * (0.5f - s * (1.0f / 6.0f - s * (1.0f / 24.0f))));
+  return vec3(oneMinusM, mMinusT, oneMinusT);
+}
+
 /// One linear piece of length `len` from knot value v0 to v1 (rgb, tau): transparency
-/// T = exp(-(tau0 + tau1) len / 2) and emission E = c0 - c1 T + (c1 - c0) M, behind `gathered`.
+/// T = exp(-(tau0 + tau1) len / 2) and emission E = c0 - c1 T + (c1 - c0) M
+/// = c0 (1 - M) + c1 (M - T), behind `gathered`.
 SQ_FUNCTION vec4 compositeLinearPiece(SQ_BUFFER(float, preIntegration) vec4 v0, vec4 v1, float len, vec4 gathered)
 {
   const float a = v0.w * len, b = v1.w * len;
-  const float transparency = exp(-0.5f * (a + b));
-  const float m = lookupPreIntegral(SQ_PASS(preIntegration) a, b);
   const vec3 c0 = vec3(v0), c1 = vec3(v1);
-  const vec3 emission = c0 - c1 * transparency + (c1 - c0) * m;
-  return gathered + (1.0f - gathered.a) * vec4(emission, 1.0f - transparency);
+  vec3 emission;
+  float opacity;
+  if (max(a, b) <= SQ_THIN_PIECE_DEPTH)
+  {
+    const vec3 w = thinPieceWeights(a, b);
+    emission = c0 * w.x + c1 * w.y;
+    opacity = w.z;
+  }
+  else
+  {
+    const float transparency = exp(-0.5f * (a + b));
+    const float m = lookupPreIntegral(SQ_PASS(preIntegration) a, b);
+    emission = c0 - c1 * transparency + (c1 - c0) * m;
+    opacity = 1.0f - transparency;
+  }
+  return gathered + (1.0f - gathered.a) * vec4(emission, opacity);
 }
 
 /// The transfer function's value (rgb, tau) at table coordinate x in knot interval `interval`.
@@ -49,45 +88,37 @@ SQ_FUNCTION vec4 transferValueAt(SQ_BUFFER(TransferKnot, transferKnots) float x,
 }
 
 /// Composites behind `gathered` the segment of length `len` along which the table coordinate
-/// goes linearly from x0 to x1 (tableCoordinate of SqCompositing.h): the knots between them in
-/// the direction of travel cut it into linear pieces. `knotCount` knots, at least 2.
+/// goes linearly from x0 to x1 (tableCoordinate of SqCompositing.h): the knots strictly between
+/// them cut it into linear pieces, taken in the direction of travel. Knots sit on table entries,
+/// so transferIntervals gives each end's interval exactly, the number of pieces follows from the
+/// two, and a knot's own value needs no interpolation: the loop has no branch on the direction
+/// and no division. At least 2 knots.
 SQ_FUNCTION vec4 integrateLinearSegment(SQ_BUFFER(float, preIntegration) SQ_BUFFER(TransferKnot, transferKnots)
-  SQ_BUFFER(int, transferIntervals) float x0, float x1, float len, int knotCount, vec4 gathered)
+  SQ_BUFFER(int, transferIntervals) float x0, float x1, float len, vec4 gathered)
 {
-  int interval = transferIntervals[int(x0)];
-  vec4 va = transferValueAt(SQ_PASS(transferKnots) x0, interval);
-  if (x0 == x1)
-    return compositeLinearPiece(SQ_PASS(preIntegration) va, va, len, gathered);
-  const bool rising = x1 > x0;
-  const float inverseSpan = 1.0f / (x1 - x0);
+  const int first = transferIntervals[int(x0)], last = transferIntervals[int(x1)];
+  const vec4 v0 = transferValueAt(SQ_PASS(transferKnots) x0, first);
+  const vec4 v1 = transferValueAt(SQ_PASS(transferKnots) x1, last);
+  if (first == last)
+    return compositeLinearPiece(SQ_PASS(preIntegration) v0, v1, len, gathered);
+  // Rising, the knots crossed are first + 1 .. last; falling, first .. last + 1.
+  const bool rising = last > first;
+  const int step = rising ? 1 : -1;
+  const int knots = rising ? last - first : first - last;
+  const float lengthPerUnit = len / (x1 - x0); // x0 != x1: they lie in different intervals
+  int knot = rising ? first + 1 : first;
+  vec4 va = v0;
   float xa = x0;
-  // Each pass ends at x1 or at a knot, one interval further (the first pass down may end at
-  // its own interval's knot): at most knotCount passes; the guard allows twice that.
-  for (int guard = 0; guard < 2 * knotCount && gathered.a < 1.0f; ++guard)
+  for (int i = 0; i < knots && gathered.a < 1.0f; ++i)
   {
-    float xb;
-    if (rising)
-    {
-      xb = min(x1, transferKnots[interval + 1].position.x);
-    }
-    else
-    {
-      const float knot = transferKnots[interval].position.x;
-      const bool onKnot = knot == xa && interval > 0;
-      xb = max(x1, onKnot ? transferKnots[interval - 1].position.x : knot);
-      if (onKnot)
-        --interval;
-    }
-    const vec4 vb = transferValueAt(SQ_PASS(transferKnots) xb, interval);
-    gathered = compositeLinearPiece(SQ_PASS(preIntegration) va, vb, len * (xb - xa) * inverseSpan, gathered);
-    if (xb == x1)
-      break;
-    xa = xb;
+    const vec4 vb = transferKnots[knot].value;
+    const float xb = transferKnots[knot].position.x;
+    gathered = compositeLinearPiece(SQ_PASS(preIntegration) va, vb, (xb - xa) * lengthPerUnit, gathered);
     va = vb;
-    if (rising)
-      interval = min(interval + 1, knotCount - 2);
+    xa = xb;
+    knot += step;
   }
-  return gathered;
+  return compositeLinearPiece(SQ_PASS(preIntegration) va, v1, (x1 - xa) * lengthPerUnit, gathered);
 }
 
 SQ_SHARED_END

@@ -492,7 +492,7 @@ void integrateSegment(float s0, float s1, float len, inout vec4 result)
 {
   const float x0 = tableCoordinate(s0, frame.transferScalarMin, frame.transferEntriesPerUnit, frame.transferLastEntry);
   const float x1 = tableCoordinate(s1, frame.transferScalarMin, frame.transferEntriesPerUnit, frame.transferLastEntry);
-  result = integrateLinearSegment(x0, x1, len, int(transferKnots.length()), result);
+  result = integrateLinearSegment(x0, x1, len, result);
 }
 
 // traceRayExact of RayTraversal.h: one query per cell crossed, each cell's whole segment
@@ -503,6 +503,10 @@ vec4 traceExact(vec3 origin, vec3 direction, float tEnter, float tExit, inout uv
   const float nudge = 2.0 * faceTolerance;
   float t = max(0.0, tEnter - faceTolerance);
   float from = t;
+  // The last segment's end value at `from`, where a walk crossed a shared face (traceRayExact
+  // of RayTraversal.h says why that is the next cell's value there).
+  bool haveCarried = false;
+  float carried = 0.0;
   vec4 result = vec4(0.0);
   for (int guard = 0; guard < 1000000 && t <= tExit; ++guard)
   {
@@ -520,14 +524,21 @@ vec4 traceExact(vec3 origin, vec3 direction, float tEnter, float tExit, inout uv
     if (found == FoundOutside)
     {
       t = from = segmentCellAfterEntry;
+      haveCarried = false;
       continue;
     }
     const float to = min(segmentEnd, tExit);
+    if (!walked)
+      haveCarried = false;
     if (to > from)
     {
       ++counts.y;
-      const float v0 = sampleValue(origin + from * direction);
+      float v0 = carried;
+      if (CellData != 0 || !haveCarried)
+        v0 = sampleValue(origin + from * direction);
       const float v1 = sampleValue(origin + to * direction);
+      carried = v1;
+      haveCarried = !isnan(v1) && !isinf(v1);
       int pieces = 1;
       if (CellData == 0 && Shapes != 1 && sampleShape != SQ_SHAPE_TETRAHEDRON)
         pieces = curvedSegmentPieces(v0, sampleValue(origin + 0.5 * (from + to) * direction), v1, frame.curvedSegmentTolerance);

@@ -146,7 +146,7 @@ void PiecewiseLinearTransfer::integrate(float s0, float s1, float length, glm::v
   };
   const float x0 = coordinate(s0), x1 = coordinate(s1);
   color = shared::integrateLinearSegment(PreIntegrationTable::instance().values().data(), knots_.data(),
-    intervalOfEntry_.data(), x0, x1, length, static_cast<int>(knots_.size()), color);
+    intervalOfEntry_.data(), x0, x1, length, color);
 }
 
 } // namespace sq

@@ -998,6 +998,12 @@ SQ_HOT_LOOP inline RayOutcome traceRayExact(const TraversalContext& context, con
   SegmentState segment;
   double t = std::max(0.0, tEnter - context.faceTolerance);
   double from = t; // how far along the ray the integral has come
+  // Point data: the value where the last segment ended, at `from`. A walk crosses a face the
+  // two cells share (FaceSet matches faces by their vertices), on which both interpolate the
+  // same vertex values: the next segment starts from it instead of evaluating the new cell
+  // there again (a Newton solve in a hexahedron). NaN: none (after a query, which may have
+  // crossed a crack, or a skipped stretch).
+  float carried = std::numeric_limits<float>::quiet_NaN();
   glm::vec4 color(0.0f);
   while (t <= tExit)
   {
@@ -1014,14 +1020,22 @@ SQ_HOT_LOOP inline RayOutcome traceRayExact(const TraversalContext& context, con
     if (found == SegmentFound::Outside)
     {
       t = from = segment.cellAfterEntry;
+      carried = std::numeric_limits<float>::quiet_NaN();
       continue;
     }
     const double to = std::min(segment.end, tExit);
+    if (!walked)
+    {
+      carried = std::numeric_limits<float>::quiet_NaN();
+    }
     if (to > from)
     {
       ++outcome.samples;
-      const float v0 = sampler.value(ray.origin + from * ray.direction);
+      const float v0 = Centering == ScalarCentering::Point && std::isfinite(carried)
+        ? carried
+        : sampler.value(ray.origin + from * ray.direction);
       const float v1 = sampler.value(ray.origin + to * ray.direction);
+      carried = v1;
       int pieces = 1;
       float vMid = 0.0f;
       if constexpr (Centering == ScalarCentering::Point)

@@ -5,12 +5,14 @@
 #include <cmath>
 #include <memory>
 #include <random>
+#include <vector>
 
 #include "Backend.h"
 #include "Macrocells.h"
 #include "MeshGeometry.h"
 #include "PreIntegration.h"
 #include "ReferenceRenderer.h"
+#include "SqPreIntegration.h"
 #include "TestMeshes.h"
 
 namespace
@@ -71,6 +73,35 @@ TEST(PreIntegration, TableLookupIsWithinItsInterpolationBound)
     }
     EXPECT_LT(largest, bounds[band]) << "depths up to " << depths[band];
   }
+}
+
+// A thin piece's weights (1 - M, M - T, 1 - T) from their series, against M by quadrature and
+// T by expm1 in double, relative to each weight, over depths from 1e-7 to the thin bound 1/16
+// at either end. The series' truncation is below 6e-8 there (SqPreIntegration.h); float
+// evaluation of ~40 terms adds a few roundings: 2.4e-7 measured, 5e-7 (4 float ulps) allowed.
+// The table path, for scale: its 1 - M loses every digit at depth 1e-7 (relative error 1.9).
+TEST(PreIntegration, ThinPieceWeightsKeepTheirDigits)
+{
+  std::vector<float> depths = { 0.0f };
+  for (double d = 1e-7; d < SQ_THIN_PIECE_DEPTH; d *= 1.25)
+    depths.push_back(float(d));
+  depths.push_back(SQ_THIN_PIECE_DEPTH);
+  double worst[3] = { 0.0, 0.0, 0.0 };
+  for (float a : depths)
+    for (float b : depths)
+    {
+      if (a == 0.0f && b == 0.0f)
+        continue;
+      const glm::vec3 weights = sq::shared::thinPieceWeights(a, b);
+      const double m = sq::preIntegralM(a, b);
+      const double oneMinusT = -std::expm1(-0.5 * (double(a) + double(b)));
+      const double expected[3] = { 1.0 - m, m - (1.0 - oneMinusT), oneMinusT };
+      for (int k = 0; k < 3; ++k)
+        worst[k] = std::max(worst[k], std::abs(weights[k] - expected[k]) / expected[k]);
+    }
+  EXPECT_LT(worst[0], 5e-7) << "1 - M";
+  EXPECT_LT(worst[1], 5e-7) << "M - T";
+  EXPECT_LT(worst[2], 5e-7) << "1 - T";
 }
 
 // ---- the macrocells' strides ----
@@ -331,9 +362,9 @@ TEST(ExactIntegration, MatchesQuadratureOfTheTransferFunctionAlongLinearSegments
         const sq::RenderResult sampled = backend->render(request);
 
         const glm::dvec4 expected = rising ? quadrature(tf, 0.0, 1.0, 1.0) : quadrature(tf, 1.0, 0.0, 1.0);
-        // The M table's bilinear error (2e-4, PreIntegration.TableLookupIsWithinItsInterpolationBound)
-        // times the colour change of a piece, over ~255 pieces of one table entry each, bounded
-        // by 2e-4 in all; float compositing of ~260 pieces: 1e-5.
+        // Every piece here is thin (optical depth at most 2.5 / 255): its weights come from the
+        // series, below float rounding (PreIntegration.ThinPieceWeightsKeepTheirDigits), and
+        // what is left is float compositing of ~260 pieces: 2.4e-6 measured, 1e-5 allowed.
         double worstExact = 0.0, worstSampled = 0.0;
         for (std::size_t i = 0; i < exact.rgba.size(); ++i)
           for (int k = 0; k < 4; ++k)
@@ -341,7 +372,7 @@ TEST(ExactIntegration, MatchesQuadratureOfTheTransferFunctionAlongLinearSegments
             worstExact = std::max(worstExact, std::abs(exact.rgba[i][k] - expected[k]));
             worstSampled = std::max(worstSampled, std::abs(sampled.rgba[i][k] - expected[k]));
           }
-        EXPECT_LT(worstExact, 2e-4);
+        EXPECT_LT(worstExact, 1e-5);
         // The double-precision exact reference agrees with the quadrature to the quadrature's
         // precision: Simpson's rule meets the transfer function's 255 kinks between its nodes,
         // each costing ~h^2 of the slope change (h = 5e-5): 1e-8 measured, 1e-7 allowed.
