@@ -443,10 +443,11 @@ TEST(ExactIntegration, CellDataSlabsCompositeExactly)
 
 // On meshes of every shape, seen obliquely (segments of every length, through edges and
 // vertices), the fast exact integration against the double-precision exact reference.
-// Tolerances: tetrahedra, the M table's error over pieces of depth below 1 (5.3e-6 each, a few
-// hundred pieces: 2e-4 with margin) and float; mixed cells add the difference between our
+// Tolerances: tetrahedra, float compositing and the M table's error (5.3e-6 times the colour
+// change) on the few pieces deeper than 1/16, the rest taking the series: 3.1e-6 (Embree) and
+// 4.0e-6 (lavapipe) measured, 2e-5 allowed; mixed cells add the difference between our
 // curved-cell pieces (scalar within 1e-3 of the range of piecewise linear) and the
-// reference's 32 pieces: the opacity of 1e-3 of the range over a ray, 2e-3.
+// reference's 32 pieces: the opacity of 1e-3 of the range over a ray, 2e-3 (5.8e-4 measured).
 TEST(ExactIntegration, MatchesTheExactReferenceOnMixedAndTetrahedralMeshes)
 {
   for (sq::BackendKind kind : sqtest::backendsHere())
@@ -482,7 +483,7 @@ TEST(ExactIntegration, MatchesTheExactReferenceOnMixedAndTetrahedralMeshes)
         request.method = method;
         const sq::RenderResult exact = backend->render(request);
         const sq::RgbaDifference d = sq::compareRgba(exact.rgba, reference.rgba, 0.0);
-        EXPECT_LT(d.maxAbs, mixed ? 2e-3 : 2e-4);
+        EXPECT_LT(d.maxAbs, mixed ? 2e-3 : 2e-5);
         EXPECT_EQ(d.nonFinite, 0u);
         EXPECT_EQ(exact.stats.lostRays, 0u);
         if (method == sq::TraversalMethod::Hybrid)
@@ -491,6 +492,62 @@ TEST(ExactIntegration, MatchesTheExactReferenceOnMixedAndTetrahedralMeshes)
         }
       }
     }
+}
+
+// Along a walk each segment starts from the last one's end value (the face is shared). Across a
+// crack it must not: the upper half of a box of tetrahedra has its own copies of its points,
+// which hold the field plus 0.5, so the scalar jumps there. Carried across, each ray's first
+// upper segment would start 0.5 off. Against the double-precision reference, both methods; the
+// tolerance is the tetrahedra's of the test above.
+TEST(ExactIntegration, AValueJumpAcrossACrackIsNotCarriedOver)
+{
+  for (sq::BackendKind kind : sqtest::backendsHere())
+  {
+    SCOPED_TRACE(sq::backendKindName(kind));
+    auto backend = makeBackend(kind);
+    if (!backend)
+      return;
+    const sq::Mesh box = sqtest::boxOfTetrahedra(6, glm::dvec3(0), glm::dvec3(1));
+    const std::size_t shared = box.points.size();
+    sq::Mesh mesh = sqtest::detachCells(box, [&](std::size_t c) {
+      glm::dvec3 centroid(0.0);
+      for (std::int64_t k = box.cellOffsets[c]; k < box.cellOffsets[c + 1]; ++k)
+        centroid += box.points[box.connectivity[k]];
+      return centroid.z / 4.0 + box.origin.z > 0.5;
+    });
+    ASSERT_GT(mesh.points.size(), shared);
+    std::vector<float> values = sqtest::pointField(mesh, [](const glm::dvec3& p) { return std::sin(2.0 * p.x) + p.y * p.z; });
+    for (std::size_t i = shared; i < values.size(); ++i)
+      values[i] += 0.5f;
+    auto field = std::make_shared<sq::ScalarField>();
+    field->setValues(sq::ScalarCentering::Point, values);
+    auto geometry = sq::MeshGeometry::build(std::move(mesh));
+    backend->setGeometry(geometry);
+    backend->setScalars(field);
+    sq::TransferFunction tf = sq::TransferFunction::ramp(field->rangeMin, field->rangeMax,
+      glm::vec3(0.1f, 0.2f, 0.9f), glm::vec3(0.9f, 0.3f, 0.1f), 0.05f, 0.9f);
+    tf.unitDistance = 0.5;
+    backend->setTransferFunction(tf);
+    sq::RenderRequest request;
+    const glm::dvec3 centre = 0.5 * (geometry->boundsLower + geometry->boundsUpper);
+    const double radius = 0.5 * glm::length(geometry->boundsUpper - geometry->boundsLower);
+    request.camera = sq::Camera::lookAt(centre + radius * glm::dvec3(1.2, -2.1, 1.4), centre,
+      glm::dvec3(0, 0, 1), 30.0, 0.0, 0.1 * radius, 10.0 * radius, 40, 40);
+    request.step = 0.1;
+    request.earlyTerminationOpacity = 1.0f;
+    request.integration = sq::Integration::Exact;
+    const sq::ReferenceImage reference = sq::renderExactReference(geometry->mesh, *field, tf, request);
+    for (const sq::TraversalMethod method : { sq::TraversalMethod::Segment, sq::TraversalMethod::Hybrid })
+    {
+      SCOPED_TRACE(sq::traversalMethodName(method));
+      request.method = method;
+      const sq::RenderResult exact = backend->render(request);
+      const sq::RgbaDifference d = sq::compareRgba(exact.rgba, reference.rgba, 0.0);
+      EXPECT_LT(d.maxAbs, 2e-5); // 3.1e-6 and 4.0e-6 measured; carried across, 2.1e-2
+      EXPECT_EQ(d.nonFinite, 0u);
+      EXPECT_EQ(exact.stats.lostRays, 0u);
+    }
+  }
 }
 
 TEST(ExactIntegration, IsRefusedWherePointQueryOrAdaptiveSamplingIsAsked)
