@@ -36,10 +36,12 @@ SQ_FUNCTION float lookupPreIntegral(SQ_BUFFER(float, preIntegration) float a, fl
 /// with phi(v) = a v + (b - a) v^2 / 2 (PreIntegration.h). Taken to fourth order: the series
 /// alternate with falling terms, so the error is below the first omitted term, whose largest
 /// relative size at depth 1/16 is 6e-8 (M - T at b = 0: 437 a^5 / 2661120 against a / 6),
-/// below float's rounding. Each weight comes out directly, not as 1 minus a number near 1: the
-/// emission of a piece of depth 1e-4 keeps its digits, which the table (5e-7 absolute, relative
-/// 5e-3 there) and 1 - exp(-x) in float (6e-8 absolute) do not. Nearly every piece of a
-/// well-resolved mesh is thin (99.9% of bluntfin_tet's under sq-render's default view).
+/// below float's rounding (the coefficients are the expansion's, done by computer algebra;
+/// PreIntegration.ThinPieceWeightsKeepTheirDigits checks them against quadrature). Each weight
+/// comes out directly, not as 1 minus a number near 1, so a thin piece keeps its digits: over
+/// depths 1e-7 to 1/16 the table's 1 - M is off by up to 186% of itself and float's
+/// 1 - exp(-x) by 24%, the series by 2.4e-7. Nearly every piece of a well-resolved mesh is thin
+/// (99.9% of bluntfin_tet's under sq-render's default view), and the series is cheaper too.
 SQ_FUNCTION vec3 thinPieceWeights(float a, float b)
 {
   const float a2 = a * a, b2 = b * b, ab = a * b;
