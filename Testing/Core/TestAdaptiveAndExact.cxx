@@ -441,8 +441,54 @@ TEST(ExactIntegration, CellDataSlabsCompositeExactly)
   }
 }
 
-// On meshes of every shape, seen obliquely (segments of every length, through edges and
-// vertices), the fast exact integration against the double-precision exact reference.
+// Exact integration of `values` (point data) on `mesh`, seen obliquely (segments of every length,
+// through edges and vertices), by segment query and by the hybrid method, against the
+// double-precision exact reference: the largest difference below `tolerance`, no NaN, no lost
+// ray, and the hybrid method walking.
+void expectExactMatchesTheReference(sq::BackendKind kind, sq::Mesh mesh, const std::vector<float>& values, double tolerance)
+{
+  auto backend = makeBackend(kind);
+  ASSERT_TRUE(backend);
+  auto field = std::make_shared<sq::ScalarField>();
+  field->setValues(sq::ScalarCentering::Point, values);
+  auto geometry = sq::MeshGeometry::build(std::move(mesh));
+  backend->setGeometry(geometry);
+  backend->setScalars(field);
+  sq::TransferFunction tf = sq::TransferFunction::ramp(field->rangeMin, field->rangeMax,
+    glm::vec3(0.1f, 0.2f, 0.9f), glm::vec3(0.9f, 0.3f, 0.1f), 0.05f, 0.9f);
+  tf.unitDistance = 0.5;
+  backend->setTransferFunction(tf);
+  sq::RenderRequest request;
+  const glm::dvec3 centre = 0.5 * (geometry->boundsLower + geometry->boundsUpper);
+  const double radius = 0.5 * glm::length(geometry->boundsUpper - geometry->boundsLower);
+  request.camera = sq::Camera::lookAt(centre + radius * glm::dvec3(1.2, -2.1, 1.4), centre,
+    glm::dvec3(0, 0, 1), 30.0, 0.0, 0.1 * radius, 10.0 * radius, 40, 40);
+  request.step = 0.1;
+  request.earlyTerminationOpacity = 1.0f;
+  request.integration = sq::Integration::Exact;
+  const sq::ReferenceImage reference = sq::renderExactReference(geometry->mesh, *field, tf, request);
+  for (const sq::TraversalMethod method : { sq::TraversalMethod::Segment, sq::TraversalMethod::Hybrid })
+  {
+    SCOPED_TRACE(sq::traversalMethodName(method));
+    request.method = method;
+    const sq::RenderResult exact = backend->render(request);
+    const sq::RgbaDifference d = sq::compareRgba(exact.rgba, reference.rgba, 0.0);
+    EXPECT_LT(d.maxAbs, tolerance);
+    EXPECT_EQ(d.nonFinite, 0u);
+    EXPECT_EQ(exact.stats.lostRays, 0u);
+    if (method == sq::TraversalMethod::Hybrid)
+    {
+      EXPECT_GT(exact.stats.walkedCells, 0u);
+    }
+  }
+}
+
+double smoothField(const glm::dvec3& p)
+{
+  return std::sin(2.0 * p.x) + p.y * p.z;
+}
+
+// On meshes of every shape, the fast exact integration against the double-precision reference.
 // Tolerances: tetrahedra, float compositing and the M table's error (5.3e-6 times the colour
 // change) on the few pieces deeper than 1/16, the rest taking the series: 3.1e-6 (Embree) and
 // 4.0e-6 (lavapipe) measured, 2e-5 allowed; mixed cells add the difference between our
@@ -454,99 +500,35 @@ TEST(ExactIntegration, MatchesTheExactReferenceOnMixedAndTetrahedralMeshes)
     for (bool mixed : { false, true })
     {
       SCOPED_TRACE(std::string(sq::backendKindName(kind)) + (mixed ? " mixed" : " tetrahedra"));
-      auto backend = makeBackend(kind);
-      if (!backend)
-        return;
       sq::Mesh mesh = mixed ? sqtest::mixedCells(3) : sqtest::boxOfTetrahedra(6, glm::dvec3(0), glm::dvec3(1));
-      auto field = std::make_shared<sq::ScalarField>();
-      field->setValues(sq::ScalarCentering::Point,
-        sqtest::pointField(mesh, [](const glm::dvec3& p) { return std::sin(2.0 * p.x) + p.y * p.z; }));
-      auto geometry = sq::MeshGeometry::build(std::move(mesh));
-      backend->setGeometry(geometry);
-      backend->setScalars(field);
-      sq::TransferFunction tf = sq::TransferFunction::ramp(field->rangeMin, field->rangeMax,
-        glm::vec3(0.1f, 0.2f, 0.9f), glm::vec3(0.9f, 0.3f, 0.1f), 0.05f, 0.9f);
-      tf.unitDistance = 0.5;
-      backend->setTransferFunction(tf);
-      sq::RenderRequest request;
-      const glm::dvec3 centre = 0.5 * (geometry->boundsLower + geometry->boundsUpper);
-      const double radius = 0.5 * glm::length(geometry->boundsUpper - geometry->boundsLower);
-      request.camera = sq::Camera::lookAt(centre + radius * glm::dvec3(1.2, -2.1, 1.4), centre,
-        glm::dvec3(0, 0, 1), 30.0, 0.0, 0.1 * radius, 10.0 * radius, 40, 40);
-      request.step = 0.1;
-      request.earlyTerminationOpacity = 1.0f;
-      request.integration = sq::Integration::Exact;
-      const sq::ReferenceImage reference = sq::renderExactReference(geometry->mesh, *field, tf, request);
-      for (const sq::TraversalMethod method : { sq::TraversalMethod::Segment, sq::TraversalMethod::Hybrid })
-      {
-        SCOPED_TRACE(sq::traversalMethodName(method));
-        request.method = method;
-        const sq::RenderResult exact = backend->render(request);
-        const sq::RgbaDifference d = sq::compareRgba(exact.rgba, reference.rgba, 0.0);
-        EXPECT_LT(d.maxAbs, mixed ? 2e-3 : 2e-5);
-        EXPECT_EQ(d.nonFinite, 0u);
-        EXPECT_EQ(exact.stats.lostRays, 0u);
-        if (method == sq::TraversalMethod::Hybrid)
-        {
-          EXPECT_GT(exact.stats.walkedCells, 0u);
-        }
-      }
+      const std::vector<float> values = sqtest::pointField(mesh, smoothField);
+      expectExactMatchesTheReference(kind, std::move(mesh), values, mixed ? 2e-3 : 2e-5);
     }
 }
 
 // Along a walk each segment starts from the last one's end value (the face is shared). Across a
 // crack it must not: the upper half of a box of tetrahedra has its own copies of its points,
 // which hold the field plus 0.5, so the scalar jumps there. Carried across, each ray's first
-// upper segment would start 0.5 off. Against the double-precision reference, both methods; the
-// tolerance is the tetrahedra's of the test above.
+// upper segment would start 0.5 off (2.1e-2 from the reference, measured). The tolerance is the
+// tetrahedra's of the test above (3.1e-6 and 4.0e-6 measured here too).
 TEST(ExactIntegration, AValueJumpAcrossACrackIsNotCarriedOver)
 {
+  const sq::Mesh box = sqtest::boxOfTetrahedra(6, glm::dvec3(0), glm::dvec3(1));
+  const std::size_t shared = box.points.size();
+  sq::Mesh mesh = sqtest::detachCells(box, [&](std::size_t c) {
+    glm::dvec3 centroid(0.0);
+    for (std::int64_t k = box.cellOffsets[c]; k < box.cellOffsets[c + 1]; ++k)
+      centroid += box.points[box.connectivity[k]];
+    return centroid.z / 4.0 + box.origin.z > 0.5;
+  });
+  ASSERT_GT(mesh.points.size(), shared);
+  std::vector<float> values = sqtest::pointField(mesh, smoothField);
+  for (std::size_t i = shared; i < values.size(); ++i)
+    values[i] += 0.5f;
   for (sq::BackendKind kind : sqtest::backendsHere())
   {
     SCOPED_TRACE(sq::backendKindName(kind));
-    auto backend = makeBackend(kind);
-    if (!backend)
-      return;
-    const sq::Mesh box = sqtest::boxOfTetrahedra(6, glm::dvec3(0), glm::dvec3(1));
-    const std::size_t shared = box.points.size();
-    sq::Mesh mesh = sqtest::detachCells(box, [&](std::size_t c) {
-      glm::dvec3 centroid(0.0);
-      for (std::int64_t k = box.cellOffsets[c]; k < box.cellOffsets[c + 1]; ++k)
-        centroid += box.points[box.connectivity[k]];
-      return centroid.z / 4.0 + box.origin.z > 0.5;
-    });
-    ASSERT_GT(mesh.points.size(), shared);
-    std::vector<float> values = sqtest::pointField(mesh, [](const glm::dvec3& p) { return std::sin(2.0 * p.x) + p.y * p.z; });
-    for (std::size_t i = shared; i < values.size(); ++i)
-      values[i] += 0.5f;
-    auto field = std::make_shared<sq::ScalarField>();
-    field->setValues(sq::ScalarCentering::Point, values);
-    auto geometry = sq::MeshGeometry::build(std::move(mesh));
-    backend->setGeometry(geometry);
-    backend->setScalars(field);
-    sq::TransferFunction tf = sq::TransferFunction::ramp(field->rangeMin, field->rangeMax,
-      glm::vec3(0.1f, 0.2f, 0.9f), glm::vec3(0.9f, 0.3f, 0.1f), 0.05f, 0.9f);
-    tf.unitDistance = 0.5;
-    backend->setTransferFunction(tf);
-    sq::RenderRequest request;
-    const glm::dvec3 centre = 0.5 * (geometry->boundsLower + geometry->boundsUpper);
-    const double radius = 0.5 * glm::length(geometry->boundsUpper - geometry->boundsLower);
-    request.camera = sq::Camera::lookAt(centre + radius * glm::dvec3(1.2, -2.1, 1.4), centre,
-      glm::dvec3(0, 0, 1), 30.0, 0.0, 0.1 * radius, 10.0 * radius, 40, 40);
-    request.step = 0.1;
-    request.earlyTerminationOpacity = 1.0f;
-    request.integration = sq::Integration::Exact;
-    const sq::ReferenceImage reference = sq::renderExactReference(geometry->mesh, *field, tf, request);
-    for (const sq::TraversalMethod method : { sq::TraversalMethod::Segment, sq::TraversalMethod::Hybrid })
-    {
-      SCOPED_TRACE(sq::traversalMethodName(method));
-      request.method = method;
-      const sq::RenderResult exact = backend->render(request);
-      const sq::RgbaDifference d = sq::compareRgba(exact.rgba, reference.rgba, 0.0);
-      EXPECT_LT(d.maxAbs, 2e-5); // 3.1e-6 and 4.0e-6 measured; carried across, 2.1e-2
-      EXPECT_EQ(d.nonFinite, 0u);
-      EXPECT_EQ(exact.stats.lostRays, 0u);
-    }
+    expectExactMatchesTheReference(kind, mesh, values, 2e-5);
   }
 }
 
