@@ -70,6 +70,8 @@ float sampleLow, sampleHigh, sampleConstant;
 bool sampleFinite;
 vec3 sampleGradient;
 vec3 samplePcoords;
+bool sampleAffine; // a parallelepiped: samplePcoords from sampleInverseRows, no Newton
+vec3 sampleInverseRows[3];
 
 void prepareCell(int cell)
 {
@@ -98,6 +100,9 @@ void prepareCell(int cell)
   else
   {
     samplePcoords = parametricCenter(sampleShape);
+    // Float: a box's corners rounded to float twist it by a few 1e-7 of the coordinates, which
+    // lie up to the mesh's size from its origin; 1e-5 of the cell, Newton's own float tolerance.
+    sampleAffine = sampleShape == SQ_SHAPE_HEXAHEDRON && affineHexahedronInverse(sampleVertices, 1e-5, sampleInverseRows);
   }
 }
 
@@ -109,12 +114,21 @@ float sampleValue(vec3 p)
     return uintBitsToFloat(0x7fc00000u); // NaN: a non-finite vertex value, skipped
   if (sampleShape == SQ_SHAPE_TETRAHEDRON)
     return clamp(sampleValues[0] + dot(sampleGradient, p - sampleVertices[0]), sampleLow, sampleHigh);
-  // Newton's iteration (SqInterpolation.h), warm-started from the previous sample. Float
-  // precision: updates under 1e-5 parametric units (the float counterpart of the CPU's 1e-10 in
-  // double), singular below 1e-7 of the columns' lengths, at most 12 iterations.
-  int iterations;
-  bool converged;
-  samplePcoords = invertCellMap(sampleShape, sampleVertices, p, samplePcoords, 1e-5, 1e-7, 12, iterations, converged);
+  if (sampleAffine)
+  {
+    const vec3 r = p - sampleVertices[0];
+    samplePcoords = clampToParametricDomain(sampleShape,
+      vec3(dot(sampleInverseRows[0], r), dot(sampleInverseRows[1], r), dot(sampleInverseRows[2], r)));
+  }
+  else
+  {
+    // Newton's iteration (SqInterpolation.h), warm-started from the previous sample. Float
+    // precision: updates under 1e-5 parametric units (the float counterpart of the CPU's 1e-10
+    // in double), singular below 1e-7 of the columns' lengths, at most 12 iterations.
+    int iterations;
+    bool converged;
+    samplePcoords = invertCellMap(sampleShape, sampleVertices, p, samplePcoords, 1e-5, 1e-7, 12, iterations, converged);
+  }
   return clamp(interpolate(sampleShape, sampleValues, samplePcoords), sampleLow, sampleHigh);
 }
 

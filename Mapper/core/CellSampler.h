@@ -3,8 +3,9 @@
 //
 // Segment query takes many samples in one cell, so the sampler is prepared once per cell and
 // then evaluated per sample: a tetrahedron's linear field becomes value = f0 + g . (p - x0); a
-// hexahedron, wedge or pyramid keeps its vertices and warm-starts Newton's iteration from the
-// previous sample's parametric coordinates.
+// parallelepiped's parametric point is linear in p; another hexahedron, a wedge or a pyramid
+// keeps its vertices and warm-starts Newton's iteration from the previous sample's parametric
+// coordinates.
 #pragma once
 
 #include <algorithm>
@@ -79,6 +80,8 @@ public:
     {
       gradient_ = shared::tetrahedronGradient(vertices_, vertexValues_);
     }
+    // A parallelepiped's parametric point is linear in p (to 1e-9 of the cell in double).
+    affine_ = shape_ == CellShape::Hexahedron && shared::affineHexahedronInverse(vertices_, 1e-9, inverseRows_);
     pcoords_ = parametricCenter(shape_);
     samplesInCell_ = 0;
   }
@@ -96,7 +99,16 @@ public:
     }
     else
     {
-      pcoords_ = parametricCoordinates(shape_, vertices_, p, newtonStart(p)).pcoords;
+      if (affine_)
+      {
+        const glm::dvec3 r = p - vertices_[0];
+        pcoords_ = clampToParametricDomain(
+          shape_, glm::dvec3(glm::dot(inverseRows_[0], r), glm::dot(inverseRows_[1], r), glm::dot(inverseRows_[2], r)));
+      }
+      else
+      {
+        pcoords_ = parametricCoordinates(shape_, vertices_, p, newtonStart(p)).pcoords;
+      }
       v = shared::interpolate(static_cast<int>(shape_), vertexValues_, pcoords_);
     }
     return static_cast<float>(v < low_ ? low_ : (v > high_ ? high_ : v));
@@ -147,6 +159,9 @@ private:
   double low_ = 0.0, high_ = 0.0;
   bool finite_ = true;
   glm::dvec3 gradient_{ 0.0 };
+  /// A hexahedron whose map is affine: J^-1's rows (shared::affineHexahedronInverse).
+  bool affine_ = false;
+  glm::dvec3 inverseRows_[3];
   glm::dvec3 pcoords_{ 0.0 };
   // The last two samples in the cell and the parametric point before the last (newtonStart).
   glm::dvec3 lastPoint_{ 0.0 }, previousPoint_{ 0.0 }, previousPcoords_{ 0.0 };

@@ -2,10 +2,12 @@
 // "Numerics").
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <random>
 
 #include "CellGeometry.h"
 #include "CellSampler.h"
+#include "SqInterpolation.h"
 #include "TestMeshes.h"
 
 namespace
@@ -113,6 +115,59 @@ INSTANTIATE_TEST_SUITE_P(AllShapes, Interpolation,
   ::testing::Values(sq::CellShape::Tetrahedron, sq::CellShape::Hexahedron, sq::CellShape::Wedge,
     sq::CellShape::Pyramid),
   [](const ::testing::TestParamInfo<sq::CellShape>& info) { return std::string(sq::cellShapeName(info.param)); });
+
+// A parallelepiped's map is affine: its parametric point comes in closed form
+// (shared::affineHexahedronInverse, no Newton), to rounding (1e-12 allowed, in double). One
+// corner moved by 1e-6 of the cell twists the map beyond the 1e-9 the sampler allows, and a
+// flat cell has no inverse: both go to Newton.
+TEST(Interpolation, AParallelepipedIsInvertedInClosedForm)
+{
+  const glm::dvec3 x0(0.3, -1.2, 2.0), a(1.0, 0.2, -0.1), b(-0.3, 0.8, 0.25), c(0.1, -0.2, 1.3);
+  glm::dvec3 v[8];
+  const glm::dvec3 corners[8] = { { 0, 0, 0 }, { 1, 0, 0 }, { 1, 1, 0 }, { 0, 1, 0 }, { 0, 0, 1 }, { 1, 0, 1 },
+    { 1, 1, 1 }, { 0, 1, 1 } };
+  for (int i = 0; i < 8; ++i)
+    v[i] = x0 + corners[i].x * a + corners[i].y * b + corners[i].z * c;
+  glm::dvec3 rows[3];
+  ASSERT_TRUE(sq::shared::affineHexahedronInverse(v, 1e-9, rows));
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  for (int s = 0; s < 50; ++s)
+  {
+    const glm::dvec3 pc(unit(rng), unit(rng), unit(rng));
+    const glm::dvec3 r = x0 + pc.x * a + pc.y * b + pc.z * c - v[0];
+    EXPECT_NEAR(glm::dot(rows[0], r), pc.x, 1e-12);
+    EXPECT_NEAR(glm::dot(rows[1], r), pc.y, 1e-12);
+    EXPECT_NEAR(glm::dot(rows[2], r), pc.z, 1e-12);
+  }
+  // Through the sampler, a field that is not linear (trilinear in r, s, t): its value at p is
+  // the interpolant at p's parametric point (float output: 1e-6).
+  sq::Mesh mesh = sqtest::singleCell(sq::CellShape::Hexahedron);
+  mesh.setWorldPoints(std::vector<glm::dvec3>(v, v + 8));
+  sq::ScalarField field;
+  const std::vector<float> values = { 0.1f, 0.9f, 0.3f, 0.7f, 0.2f, 1.0f, 0.05f, 0.6f };
+  field.setValues(sq::ScalarCentering::Point, values);
+  sq::CellSampler<sq::ScalarCentering::Point> sampler(mesh, field);
+  sampler.prepare(0);
+  for (int s = 0; s < 20; ++s)
+  {
+    const glm::dvec3 pc(unit(rng), unit(rng), unit(rng));
+    double w[8];
+    sq::shapeFunctions(sq::CellShape::Hexahedron, pc, w);
+    double expected = 0.0;
+    for (int i = 0; i < 8; ++i)
+      expected += w[i] * values[i];
+    EXPECT_NEAR(sampler.value(x0 + pc.x * a + pc.y * b + pc.z * c - mesh.origin), expected, 1e-6);
+  }
+  glm::dvec3 twisted[8];
+  std::copy(v, v + 8, twisted);
+  twisted[6] += 1e-6 * glm::length(v[6] - v[0]) * glm::normalize(c);
+  EXPECT_FALSE(sq::shared::affineHexahedronInverse(twisted, 1e-9, rows));
+  glm::dvec3 flat[8];
+  for (int i = 0; i < 8; ++i)
+    flat[i] = x0 + corners[i].x * a + corners[i].y * b + corners[i].z * (a + b);
+  EXPECT_FALSE(sq::shared::affineHexahedronInverse(flat, 1e-9, rows));
+}
 
 TEST(Interpolation, CellDataIsConstantPerCell)
 {
