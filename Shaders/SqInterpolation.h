@@ -62,27 +62,40 @@ SQ_REAL_FUNCTION SqVec3 invertCellMap(int shape, SQ_IN_ARRAY(SqVec3, vertices, 8
   return clampToParametricDomain(shape, pc);
 }
 
-/// Whether a hexahedron's trilinear map is affine, a parallelepiped's (every cell of a box grid,
-/// every voxel): x(r, s, t) = x0 + r (x1 - x0) + s (x3 - x0) + t (x4 - x0), the coefficients of
-/// rs, rt, st and rst in VTK's map (x0 - x1 + x2 - x3, x0 - x1 - x4 + x5, x0 - x3 - x4 + x7,
-/// -x0 + x1 - x2 + x3 + x4 - x5 + x6 - x7) all within `tolerance` of the diagonal |x6 - x0|, and
-/// the edges from x0 not flat (|det| above `tolerance` of their lengths' product). Then `rows`
-/// are J^-1's rows (Cramer's rule on the three edges) and the parametric point of p is
-/// (rows[0] . (p - x0), rows[1] . (p - x0), rows[2] . (p - x0)): no Newton iteration, and to
-/// `tolerance` what Newton's would converge to.
-SQ_REAL_FUNCTION bool affineHexahedronInverse(SQ_IN_ARRAY(SqVec3, v, 8), Real tolerance, SQ_OUT_ARRAY(SqVec3, rows, 3))
+/// Whether a hexahedron's or a wedge's map is affine (a parallelepiped, every cell of a box grid
+/// or a voxel; a prism whose top is its base translated, a straight extrusion): then
+/// x(r, s, t) = x0 + r a + s b + t c along three edges from x0 (hexahedron x1, x3, x4; wedge x1,
+/// x2, x3), the map's other coefficients vanishing: for VTK's hexahedron those of rs, rt, st and
+/// rst (x0 - x1 + x2 - x3, x0 - x1 - x4 + x5, x0 - x3 - x4 + x7, -x0 + x1 - x2 + x3 + x4 - x5 + x6
+/// - x7), for its wedge those of rt and st (x0 - x1 - x3 + x4, x0 - x2 - x3 + x5). Where each is
+/// within `tolerance` of the longest of the three edges and they are not flat (|det| above
+/// `tolerance` of their lengths' product), `rows` are J^-1's rows (Cramer's rule) and the
+/// parametric point of p is (rows[0] . (p - x0), rows[1] . (p - x0), rows[2] . (p - x0)): no
+/// Newton iteration, and to `tolerance` what Newton's would converge to. False for other shapes.
+SQ_REAL_FUNCTION bool affineCellInverse(int shape, SQ_IN_ARRAY(SqVec3, v, 8), Real tolerance, SQ_OUT_ARRAY(SqVec3, rows, 3))
 {
-  const SqVec3 a = v[1] - v[0], b = v[3] - v[0], c = v[4] - v[0];
-  const SqVec3 rs = v[0] - v[1] + v[2] - v[3], rt = v[0] - v[1] - v[4] + v[5], st = v[0] - v[3] - v[4] + v[7];
-  const SqVec3 rst = v[1] - v[0] - v[2] + v[3] + v[4] - v[5] + v[6] - v[7];
-  const Real twist = max(max(dot(rs, rs), dot(rt, rt)), max(dot(st, st), dot(rst, rst)));
-  const SqVec3 diagonal = v[6] - v[0];
+  if (shape != SQ_SHAPE_HEXAHEDRON && shape != SQ_SHAPE_WEDGE)
+    return false;
+  const bool hexahedron = shape == SQ_SHAPE_HEXAHEDRON;
+  const SqVec3 a = v[1] - v[0], b = (hexahedron ? v[3] : v[2]) - v[0], c = (hexahedron ? v[4] : v[3]) - v[0];
+  Real twist;
+  if (hexahedron)
+  {
+    const SqVec3 rs = v[0] - v[1] + v[2] - v[3], rt = v[0] - v[1] - v[4] + v[5], st = v[0] - v[3] - v[4] + v[7];
+    const SqVec3 rst = v[1] - v[0] - v[2] + v[3] + v[4] - v[5] + v[6] - v[7];
+    twist = max(max(dot(rs, rs), dot(rt, rt)), max(dot(st, st), dot(rst, rst)));
+  }
+  else
+  {
+    const SqVec3 rt = v[0] - v[1] - v[3] + v[4], st = v[0] - v[2] - v[3] + v[5];
+    twist = max(dot(rt, rt), dot(st, st));
+  }
+  const Real longest = max(dot(a, a), max(dot(b, b), dot(c, c)));
   rows[0] = cross(b, c);
   rows[1] = cross(c, a);
   rows[2] = cross(a, b);
   const Real det = dot(a, rows[0]);
-  if (!(twist <= tolerance * tolerance * dot(diagonal, diagonal)) ||
-    !(abs(det) > tolerance * length(a) * length(b) * length(c)))
+  if (!(twist <= tolerance * tolerance * longest) || !(abs(det) > tolerance * length(a) * length(b) * length(c)))
     return false;
   rows[0] /= det;
   rows[1] /= det;

@@ -70,7 +70,7 @@ float sampleLow, sampleHigh, sampleConstant;
 bool sampleFinite;
 vec3 sampleGradient;
 vec3 samplePcoords;
-bool sampleAffine; // a parallelepiped: samplePcoords from sampleInverseRows, no Newton
+bool sampleAffine; // a parallelepiped or straight prism: samplePcoords from sampleInverseRows, no Newton
 vec3 sampleInverseRows[3];
 
 void prepareCell(int cell)
@@ -102,7 +102,7 @@ void prepareCell(int cell)
     samplePcoords = parametricCenter(sampleShape);
     // Float: a box's corners rounded to float twist it by a few 1e-7 of the coordinates, which
     // lie up to the mesh's size from its origin; 1e-5 of the cell, Newton's own float tolerance.
-    sampleAffine = sampleShape == SQ_SHAPE_HEXAHEDRON && affineHexahedronInverse(sampleVertices, 1e-5, sampleInverseRows);
+    sampleAffine = affineCellInverse(sampleShape, sampleVertices, 1e-5, sampleInverseRows);
   }
 }
 

@@ -3,9 +3,9 @@
 //
 // Segment query takes many samples in one cell, so the sampler is prepared once per cell and
 // then evaluated per sample: a tetrahedron's linear field becomes value = f0 + g . (p - x0); a
-// parallelepiped's parametric point is linear in p; another hexahedron, a wedge or a pyramid
-// keeps its vertices and warm-starts Newton's iteration from the previous sample's parametric
-// coordinates.
+// parallelepiped's or a straight prism's parametric point is linear in p; another hexahedron or
+// wedge, or a pyramid, keeps its vertices and warm-starts Newton's iteration from the previous
+// sample's parametric coordinates.
 #pragma once
 
 #include <algorithm>
@@ -80,8 +80,9 @@ public:
     {
       gradient_ = shared::tetrahedronGradient(vertices_, vertexValues_);
     }
-    // A parallelepiped's parametric point is linear in p (to 1e-9 of the cell in double).
-    affine_ = shape_ == CellShape::Hexahedron && shared::affineHexahedronInverse(vertices_, 1e-9, inverseRows_);
+    // A parallelepiped's or a straight prism's parametric point is linear in p (to 1e-9 of the
+    // cell in double).
+    affine_ = shared::affineCellInverse(static_cast<int>(shape_), vertices_, 1e-9, inverseRows_);
     pcoords_ = parametricCenter(shape_);
     samplesInCell_ = 0;
   }
@@ -159,7 +160,7 @@ private:
   double low_ = 0.0, high_ = 0.0;
   bool finite_ = true;
   glm::dvec3 gradient_{ 0.0 };
-  /// A hexahedron whose map is affine: J^-1's rows (shared::affineHexahedronInverse).
+  /// A hexahedron or wedge whose map is affine: J^-1's rows (shared::affineCellInverse).
   bool affine_ = false;
   glm::dvec3 inverseRows_[3];
   glm::dvec3 pcoords_{ 0.0 };

@@ -117,7 +117,7 @@ INSTANTIATE_TEST_SUITE_P(AllShapes, Interpolation,
   [](const ::testing::TestParamInfo<sq::CellShape>& info) { return std::string(sq::cellShapeName(info.param)); });
 
 // A parallelepiped's map is affine: its parametric point comes in closed form
-// (shared::affineHexahedronInverse, no Newton), to rounding (1e-12 allowed, in double). One
+// (shared::affineCellInverse, no Newton), to rounding (1e-12 allowed, in double). One
 // corner moved by 1e-6 of the cell twists the map beyond the 1e-9 the sampler allows, and a
 // flat cell has no inverse: both go to Newton.
 TEST(Interpolation, AParallelepipedIsInvertedInClosedForm)
@@ -129,7 +129,7 @@ TEST(Interpolation, AParallelepipedIsInvertedInClosedForm)
   for (int i = 0; i < 8; ++i)
     v[i] = x0 + corners[i].x * a + corners[i].y * b + corners[i].z * c;
   glm::dvec3 rows[3];
-  ASSERT_TRUE(sq::shared::affineHexahedronInverse(v, 1e-9, rows));
+  ASSERT_TRUE(sq::shared::affineCellInverse(SQ_SHAPE_HEXAHEDRON, v, 1e-9, rows));
   std::mt19937 rng(5);
   std::uniform_real_distribution<double> unit(0.0, 1.0);
   for (int s = 0; s < 50; ++s)
@@ -162,11 +162,35 @@ TEST(Interpolation, AParallelepipedIsInvertedInClosedForm)
   glm::dvec3 twisted[8];
   std::copy(v, v + 8, twisted);
   twisted[6] += 1e-6 * glm::length(v[6] - v[0]) * glm::normalize(c);
-  EXPECT_FALSE(sq::shared::affineHexahedronInverse(twisted, 1e-9, rows));
+  EXPECT_FALSE(sq::shared::affineCellInverse(SQ_SHAPE_HEXAHEDRON, twisted, 1e-9, rows));
   glm::dvec3 flat[8];
   for (int i = 0; i < 8; ++i)
     flat[i] = x0 + corners[i].x * a + corners[i].y * b + corners[i].z * (a + b);
-  EXPECT_FALSE(sq::shared::affineHexahedronInverse(flat, 1e-9, rows));
+  EXPECT_FALSE(sq::shared::affineCellInverse(SQ_SHAPE_HEXAHEDRON, flat, 1e-9, rows));
+  // No pyramid is: its map has no affine form.
+  EXPECT_FALSE(sq::shared::affineCellInverse(SQ_SHAPE_PYRAMID, v, 1e-9, rows));
+}
+
+// A wedge whose top is its base translated (a straight extrusion) is affine the same way; one
+// whose top is its base scaled (a boundary layer that thickens) is not.
+TEST(Interpolation, AStraightPrismIsInvertedInClosedForm)
+{
+  const glm::dvec3 x0(-0.4, 0.7, 1.1), a(0.9, 0.1, 0.05), b(0.2, 1.1, -0.1), c(0.05, 0.15, 0.6);
+  const glm::dvec3 v[8] = { x0, x0 + a, x0 + b, x0 + c, x0 + c + a, x0 + c + b, glm::dvec3(0), glm::dvec3(0) };
+  glm::dvec3 rows[3];
+  ASSERT_TRUE(sq::shared::affineCellInverse(SQ_SHAPE_WEDGE, v, 1e-9, rows));
+  std::mt19937 rng(8);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  for (int s = 0; s < 50; ++s)
+  {
+    const glm::dvec3 pc = sq::clampToParametricDomain(sq::CellShape::Wedge, glm::dvec3(unit(rng), unit(rng), unit(rng)));
+    const glm::dvec3 r = pc.x * a + pc.y * b + pc.z * c;
+    EXPECT_NEAR(glm::dot(rows[0], r), pc.x, 1e-12);
+    EXPECT_NEAR(glm::dot(rows[1], r), pc.y, 1e-12);
+    EXPECT_NEAR(glm::dot(rows[2], r), pc.z, 1e-12);
+  }
+  const glm::dvec3 grown[8] = { x0, x0 + a, x0 + b, x0 + c, x0 + c + 1.1 * a, x0 + c + 1.1 * b, glm::dvec3(0), glm::dvec3(0) };
+  EXPECT_FALSE(sq::shared::affineCellInverse(SQ_SHAPE_WEDGE, grown, 1e-9, rows));
 }
 
 TEST(Interpolation, CellDataIsConstantPerCell)
