@@ -90,12 +90,14 @@ SQ_REAL_FUNCTION bool affineCellInverse(int shape, SQ_IN_ARRAY(SqVec3, v, 8), Re
     const SqVec3 rt = v[0] - v[1] - v[3] + v[4], st = v[0] - v[2] - v[3] + v[5];
     twist = max(dot(rt, rt), dot(st, st));
   }
-  const Real longest = max(dot(a, a), max(dot(b, b), dot(c, c)));
+  // The twist first: most cells of a warped mesh stop here, before the inverse is worked out.
+  if (!(twist <= tolerance * tolerance * max(dot(a, a), max(dot(b, b), dot(c, c)))))
+    return false;
   rows[0] = cross(b, c);
   rows[1] = cross(c, a);
   rows[2] = cross(a, b);
   const Real det = dot(a, rows[0]);
-  if (!(twist <= tolerance * tolerance * longest) || !(abs(det) > tolerance * length(a) * length(b) * length(c)))
+  if (!(abs(det) > tolerance * length(a) * length(b) * length(c)))
     return false;
   rows[0] /= det;
   rows[1] /= det;

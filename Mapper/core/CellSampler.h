@@ -80,9 +80,12 @@ public:
     {
       gradient_ = shared::tetrahedronGradient(vertices_, vertexValues_);
     }
-    // A parallelepiped's or a straight prism's parametric point is linear in p (to 1e-9 of the
-    // cell in double).
-    affine_ = shared::affineCellInverse(static_cast<int>(shape_), vertices_, 1e-9, inverseRows_);
+    else
+    {
+      // A parallelepiped's or a straight prism's parametric point is linear in p (to 1e-9 of
+      // the cell in double).
+      affine_ = shared::affineCellInverse(static_cast<int>(shape_), vertices_, 1e-9, inverseRows_);
+    }
     pcoords_ = parametricCenter(shape_);
     samplesInCell_ = 0;
   }

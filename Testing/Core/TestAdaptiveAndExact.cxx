@@ -515,12 +515,8 @@ TEST(ExactIntegration, AValueJumpAcrossACrackIsNotCarriedOver)
 {
   const sq::Mesh box = sqtest::boxOfTetrahedra(6, glm::dvec3(0), glm::dvec3(1));
   const std::size_t shared = box.points.size();
-  sq::Mesh mesh = sqtest::detachCells(box, [&](std::size_t c) {
-    glm::dvec3 centroid(0.0);
-    for (std::int64_t k = box.cellOffsets[c]; k < box.cellOffsets[c + 1]; ++k)
-      centroid += box.points[box.connectivity[k]];
-    return centroid.z / 4.0 + box.origin.z > 0.5;
-  });
+  const std::vector<float> centroidHeight = sqtest::cellField(box, [](const glm::dvec3& p) { return p.z; });
+  sq::Mesh mesh = sqtest::detachCells(box, [&](std::size_t c) { return centroidHeight[c] > 0.5f; });
   ASSERT_GT(mesh.points.size(), shared);
   std::vector<float> values = sqtest::pointField(mesh, smoothField);
   for (std::size_t i = shared; i < values.size(); ++i)
