@@ -16,6 +16,10 @@
 //                 bytes per cell, peak resident memory of the process, frame seconds of the
 //                 default method (hybrid); Bench/scale.sh runs one process per mesh size, so that
 //                 each peak is that mesh's.
+//   sq-core-bench --packets MESH... [--size WxH] [--frames N]
+//                 Embree: frames with each ray's first query alone against the first queries of a
+//                 tile row as one packet (RenderRequest::queryPackets), segment query and hybrid,
+//                 sampled at the default step and exact; frames alternate, medians and ratio
 //   sq-core-bench --list-devices     (the Vulkan devices and their ray-tracing extensions)
 // Exit status: 0 done, 1 bad arguments, 2 a mesh could not be read or built, 3 a backend could
 // not be set up (each named on stderr, out of memory included).
@@ -96,6 +100,46 @@ void printScaleRow(const std::string& mesh, const std::string& backendName, sq::
   std::cout.flush();
 }
 
+// One row of --packets per traversal and integration: median seconds of frames whose first
+// queries are traced one ray at a time and as packets (RenderRequest::queryPackets), the frames
+// alternating so that both see the same machine, and whether the images are the same.
+void printPacketRows(const std::string& mesh, sq::Backend& backend, sq::RenderRequest request, int frames)
+{
+  for (sq::TraversalMethod method : { sq::TraversalMethod::Segment, sq::TraversalMethod::Hybrid })
+  {
+    for (sq::Integration integration : { sq::Integration::Sampled, sq::Integration::Exact })
+    {
+      request.method = method;
+      request.integration = integration;
+      std::vector<double> seconds[2];
+      sq::RenderResult last[2];
+      for (int f = 0; f <= frames; ++f) // frame 0 warms both up
+      {
+        for (int packets = 0; packets < 2; ++packets)
+        {
+          request.queryPackets = packets == 1;
+          last[packets] = backend.render(request);
+          if (f > 0)
+            seconds[packets].push_back(last[packets].stats.renderSeconds);
+        }
+      }
+      double median[2];
+      for (int k = 0; k < 2; ++k)
+      {
+        std::sort(seconds[k].begin(), seconds[k].end());
+        median[k] = seconds[k][seconds[k].size() / 2];
+      }
+      const sq::RenderStats& stats = last[1].stats;
+      std::cout << "| " << mesh << " | " << sq::traversalMethodName(method) << " | "
+                << sq::integrationName(integration) << " | " << stats.queriesPerRayMean << " | "
+                << (stats.rays ? double(stats.tieRuleQueries) / stats.rays : 0.0) << " | " << median[0] << " | "
+                << median[1] << " | " << (median[1] > 0.0 ? median[0] / median[1] : 0.0) << " | "
+                << (last[0].rgba8 == last[1].rgba8 && last[0].rgba == last[1].rgba ? "yes" : "NO") << " |\n";
+      std::cout.flush();
+    }
+  }
+}
+
 // What went wrong, in words: std::bad_alloc's own what() is only its class name.
 std::string failure(const std::exception& e)
 {
@@ -123,7 +167,7 @@ int main(int argc, char* argv[])
 #endif
   std::vector<double> stepFactors = { 0.5, 0.125 };
   std::string vulkanDevice;
-  bool paperTable = false, scale = false;
+  bool paperTable = false, scale = false, packets = false;
   bool failed = false; // a backend could not be set up: the exit status says so
   sqapp::PaperTableOptions paperOptions;
   std::vector<sqapp::PaperTableRow> paperRows;
@@ -161,6 +205,8 @@ int main(int argc, char* argv[])
       paperTable = true;
     else if (arg == "--scale")
       scale = true;
+    else if (arg == "--packets")
+      packets = true;
     else if (arg == "--min-steps")
     {
       paperOptions.minSteps.clear();
@@ -207,6 +253,9 @@ int main(int argc, char* argv[])
                  "| face set bytes/cell | acceleration structure bytes/cell (Embree: host, Vulkan: device) | bytes/cell | mesh bytes/cell "
                  "| peak resident MiB | frame s (hybrid, " << width << "x" << height << ") |\n"
                  "|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+  else if (packets)
+    std::cout << "| mesh | method | integration | queries/ray | tie-rule queries/ray | s, single first queries "
+                 "| s, packets | speed-up | same image |\n|---|---|---|---|---|---|---|---|---|\n";
   else if (!paperTable)
     std::cout << "| mesh | cells | backend | device | method | step / mean cell | image | build s | fps "
                  "| queries/ray | samples/ray | speed-up of segment |\n"
@@ -306,6 +355,15 @@ int main(int argc, char* argv[])
           request.step = 0.5 * geometry->meanCellSize; // the mapper's default step
           request.method = sq::TraversalMethod::Hybrid;
           printScaleRow(path.substr(path.find_last_of('/') + 1), name, *backend, *geometry, request, frames, meshBytes);
+          continue;
+        }
+        if (packets)
+        {
+          if (kind == sq::BackendKind::Embree)
+          {
+            request.step = 0.5 * geometry->meanCellSize;
+            printPacketRows(path.substr(path.find_last_of('/') + 1), *backend, request, frames);
+          }
           continue;
         }
       }

@@ -35,45 +35,60 @@ bool trackEmbreeMemory(void* userPtr, ssize_t bytes, bool /*post*/)
 }
 
 // The query of both traversal methods: the closest face hit along a ray, with one rule for
-// ties (the Vulkan shaders apply the same rule). Where two unconnected cells touch (a crack of duplicated points, a non-conforming
-// interface), the exit face of the cell holding the query point and the entry face of its
-// neighbour coincide; the nearest of the two is a matter of float rounding, and taking the
-// entry face would call a point inside a cell "outside the mesh". So an exit face (a cell
-// before it) wins over an entry face (none before it) that is not closer by more than
-// `tieTolerance`. Entry faces are held back in the filter and compared after the traversal,
-// which then runs on at most to the exit face of the cell behind the entry face.
+// ties (the Vulkan shaders apply the same rule). Where two unconnected cells touch (a crack of
+// duplicated points, a non-conforming interface), the exit face of the cell holding the query
+// point and the entry face of its neighbour coincide; the nearest of the two is a matter of float
+// rounding, and taking the entry face would call a point inside a cell "outside the mesh". So an
+// exit face (a cell before it) wins over an entry face (none before it) that is not closer by
+// more than `tieTolerance`. Entry faces are held back in the filter and compared after the
+// traversal, which then runs on at most to the exit face of the cell behind the entry face.
+
+/// The nearest entry face a filtered query held back, for one ray.
+struct HeldBackEntry
+{
+  bool hit = false;
+  float distance = 0.0f;
+};
+
 struct ClosestHitContext
 {
   RTCIntersectContext embree; // first member: Embree hands the filter a pointer to it
   const MeshGeometry* geometry = nullptr;
-  bool entryHit = false;
-  float entryDistance = 0.0f;
-  std::uint32_t entryTriangle = 0;
+  /// Indexed by the ray's id: 0 for a single ray, its lane for a packet.
+  HeldBackEntry* held = nullptr;
 };
 
 void holdBackEntryFaces(const RTCFilterFunctionNArguments* args)
 {
-  // rtcIntersect1 calls the filter with one ray (N == 1).
-  if (!args->valid[0])
-  {
-    return;
-  }
   auto* context = reinterpret_cast<ClosestHitContext*>(args->context);
-  const std::uint32_t triangle = RTCHitN_primID(args->hit, args->N, 0);
-  const glm::vec3 direction(RTCRayN_dir_x(args->ray, args->N, 0),
-    RTCRayN_dir_y(args->ray, args->N, 0), RTCRayN_dir_z(args->ray, args->N, 0));
-  if (context->geometry->crossing(triangle, direction).cellBefore >= 0)
+  for (unsigned i = 0; i < args->N; ++i)
   {
-    return; // an exit face: Embree keeps it as the closest hit so far
+    if (!args->valid[i])
+    {
+      continue;
+    }
+    const std::uint32_t triangle = RTCHitN_primID(args->hit, args->N, i);
+    const glm::vec3 direction(RTCRayN_dir_x(args->ray, args->N, i), RTCRayN_dir_y(args->ray, args->N, i),
+      RTCRayN_dir_z(args->ray, args->N, i));
+    if (context->geometry->crossing(triangle, direction).cellBefore >= 0)
+    {
+      continue; // an exit face: Embree keeps it as the closest hit so far
+    }
+    HeldBackEntry& held = context->held[RTCRayN_id(args->ray, args->N, i)];
+    const float distance = RTCRayN_tfar(args->ray, args->N, i); // the candidate's distance
+    if (!held.hit || distance < held.distance)
+    {
+      held = { true, distance };
+    }
+    args->valid[i] = 0;
   }
-  const float distance = RTCRayN_tfar(args->ray, args->N, 0); // the candidate's distance
-  if (!context->entryHit || distance < context->entryDistance)
-  {
-    context->entryHit = true;
-    context->entryDistance = distance;
-    context->entryTriangle = triangle;
-  }
-  args->valid[0] = 0;
+}
+
+/// A query's answer from its plain closest hit and, where that is an entry face, the filtered
+/// query's hit and the entry face it held back.
+inline QueryHit tieRuleAnswer(const QueryHit& plain, const QueryHit& exit, const HeldBackEntry& held, float tieTolerance)
+{
+  return exit.hit && !(held.hit && held.distance < exit.distance - tieTolerance) ? exit : plain;
 }
 
 struct EmbreeClosestHit
@@ -91,31 +106,38 @@ struct EmbreeClosestHit
     // only where the ray is outside the mesh or at a crack. That query reaches only the tie
     // tolerance beyond the entry face: the entry face is the closest face, so an exit face
     // farther than that loses to it anyway.
-    QueryHit hit = trace(origin, direction, nullptr, std::numeric_limits<float>::infinity());
-    if (hit.hit && geometry->crossing(hit.triangle, direction).cellBefore < 0)
+    const QueryHit plain = trace(origin, direction, nullptr, std::numeric_limits<float>::infinity());
+    if (!needsTieRule(plain, direction))
     {
-      if (tieRuleQueries)
-      {
-        tieRuleQueries->fetch_add(1, std::memory_order_relaxed);
-      }
-      ClosestHitContext filtered;
-      const QueryHit exit = trace(origin, direction, &filtered, hit.distance + tieTolerance);
-      if (exit.hit && !(filtered.entryHit && filtered.entryDistance < exit.distance - tieTolerance))
-      {
-        hit = exit;
-      }
+      return plain;
     }
-    return hit;
+    HeldBackEntry held;
+    const QueryHit exit = trace(origin, direction, &held, plain.distance + tieTolerance);
+    return tieRuleAnswer(plain, exit, held, tieTolerance);
   }
 
-  QueryHit trace(
-    const glm::dvec3& origin, const glm::vec3& direction, ClosestHitContext* filtered, float reach) const
+  /// The plain hit is an entry face: the tie rule asks again (counted).
+  bool needsTieRule(const QueryHit& plain, const glm::vec3& direction) const
   {
-    ClosestHitContext plain;
-    ClosestHitContext& context = filtered ? *filtered : plain;
+    if (!plain.hit || geometry->crossing(plain.triangle, direction).cellBefore >= 0)
+    {
+      return false;
+    }
+    if (tieRuleQueries)
+    {
+      tieRuleQueries->fetch_add(1, std::memory_order_relaxed);
+    }
+    return true;
+  }
+
+  /// The closest hit before `reach`; with `held`, entry faces are held back there instead.
+  QueryHit trace(const glm::dvec3& origin, const glm::vec3& direction, HeldBackEntry* held, float reach) const
+  {
+    ClosestHitContext context;
     rtcInitIntersectContext(&context.embree);
-    context.embree.filter = filtered ? holdBackEntryFaces : nullptr;
+    context.embree.filter = held ? holdBackEntryFaces : nullptr;
     context.geometry = geometry;
+    context.held = held;
     RTCRayHit rayHit;
     rayHit.ray.org_x = static_cast<float>(origin.x);
     rayHit.ray.org_y = static_cast<float>(origin.y);
@@ -138,6 +160,134 @@ struct EmbreeClosestHit
     hit.distance = rayHit.ray.tfar;
     hit.triangle = rayHit.hit.primID;
     return hit;
+  }
+};
+
+/// The first query of a ray, traced ahead of its traversal in a packet with its neighbours'.
+struct FirstQuery
+{
+  glm::vec3 origin{ 0.0f }; ///< as the query sends it, in float
+  glm::vec3 direction{ 0.0f };
+  QueryHit answer; ///< the closest hit, the tie rule applied
+  bool traced = false; ///< set by tracePackets, cleared once the traversal has used it
+};
+
+/// Rays of neighbouring pixels start their traversals side by side, so their first queries
+/// are coherent: traced as one packet (rtcIntersect8 or rtcIntersect16 with Embree's coherent
+/// flag), they share the walk down the BVH. Later queries (re-entries, cracks, cells that
+/// cannot be walked) are scattered along the rays and stay single (Bench/RESULTS.md has both).
+template <int Width>
+struct PacketOf;
+template <>
+struct PacketOf<8>
+{
+  using RayHit = RTCRayHit8;
+  static void intersect(const int* valid, RTCScene scene, RTCIntersectContext* context, RayHit* rayHit)
+  {
+    rtcIntersect8(valid, scene, context, rayHit);
+  }
+};
+template <>
+struct PacketOf<16>
+{
+  using RayHit = RTCRayHit16;
+  static void intersect(const int* valid, RTCScene scene, RTCIntersectContext* context, RayHit* rayHit)
+  {
+    rtcIntersect16(valid, scene, context, rayHit);
+  }
+};
+
+/// One packet of the rays wanted[i] of queries[0 .. count), each reaching reach[i]; with `held`,
+/// entry faces are held back there (the tie rule's second query). The hits go into hits[i].
+template <int Width>
+void tracePacket(RTCScene scene, const MeshGeometry& geometry, const FirstQuery* queries, const bool* wanted,
+  const float* reach, HeldBackEntry* held, QueryHit* hits, int count)
+{
+  alignas(64) typename PacketOf<Width>::RayHit packet;
+  alignas(64) int valid[Width];
+  for (int i = 0; i < Width; ++i)
+  {
+    const bool on = i < count && wanted[i];
+    valid[i] = on ? -1 : 0;
+    const glm::vec3 o = on ? queries[i].origin : glm::vec3(0.0f);
+    const glm::vec3 d = on ? queries[i].direction : glm::vec3(0.0f, 0.0f, 1.0f);
+    packet.ray.org_x[i] = o.x;
+    packet.ray.org_y[i] = o.y;
+    packet.ray.org_z[i] = o.z;
+    packet.ray.dir_x[i] = d.x;
+    packet.ray.dir_y[i] = d.y;
+    packet.ray.dir_z[i] = d.z;
+    packet.ray.tnear[i] = 0.0f;
+    packet.ray.tfar[i] = on ? reach[i] : 0.0f;
+    packet.ray.time[i] = 0.0f;
+    packet.ray.mask[i] = 0xFFFFFFFFu;
+    packet.ray.id[i] = static_cast<unsigned>(i);
+    packet.ray.flags[i] = 0;
+    packet.hit.geomID[i] = RTC_INVALID_GEOMETRY_ID;
+    packet.hit.primID[i] = RTC_INVALID_GEOMETRY_ID;
+    packet.hit.instID[0][i] = RTC_INVALID_GEOMETRY_ID;
+  }
+  ClosestHitContext context;
+  rtcInitIntersectContext(&context.embree);
+  context.embree.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
+  context.embree.filter = held ? holdBackEntryFaces : nullptr;
+  context.geometry = &geometry;
+  context.held = held;
+  PacketOf<Width>::intersect(valid, scene, &context.embree, &packet);
+  for (int i = 0; i < count; ++i)
+  {
+    hits[i].hit = packet.hit.geomID[i] != RTC_INVALID_GEOMETRY_ID;
+    hits[i].distance = packet.ray.tfar[i];
+    hits[i].triangle = packet.hit.primID[i];
+  }
+}
+
+/// The answers to queries[0 .. count) whose `traced` the caller set (true: wanted): the plain
+/// closest hits as one packet, then, for those that hit an entry face, the tie rule's second
+/// query as another (EmbreeClosestHit does the same one ray at a time).
+template <int Width>
+void tracePackets(const EmbreeClosestHit& query, FirstQuery* queries, int count)
+{
+  bool wanted[Width] = {};
+  float reach[Width] = {};
+  QueryHit plain[Width], exit[Width];
+  HeldBackEntry held[Width];
+  bool anyTie = false;
+  for (int i = 0; i < count; ++i)
+  {
+    wanted[i] = queries[i].traced;
+    reach[i] = std::numeric_limits<float>::infinity();
+  }
+  tracePacket<Width>(query.scene, *query.geometry, queries, wanted, reach, nullptr, plain, count);
+  for (int i = 0; i < count; ++i)
+  {
+    wanted[i] = wanted[i] && query.needsTieRule(plain[i], queries[i].direction);
+    reach[i] = plain[i].distance + query.tieTolerance;
+    anyTie = anyTie || wanted[i];
+  }
+  if (anyTie)
+  {
+    tracePacket<Width>(query.scene, *query.geometry, queries, wanted, reach, held, exit, count);
+  }
+  for (int i = 0; i < count; ++i)
+  {
+    queries[i].answer = wanted[i] ? tieRuleAnswer(plain[i], exit[i], held[i], query.tieTolerance) : plain[i];
+  }
+}
+
+/// The query a ray's traversal sees: its first query answered from the packets where it asks
+/// from the point and along the direction that were traced ahead (always, but for rounding:
+/// then, and for every later query, the query itself).
+struct QueryWithFirstAnswered
+{
+  const EmbreeClosestHit& query;
+  FirstQuery& first;
+
+  QueryHit operator()(const glm::dvec3& origin, const glm::vec3& direction) const
+  {
+    const bool answered = first.traced && glm::vec3(origin) == first.origin && direction == first.direction;
+    first.traced = false;
+    return answered ? first.answer : query(origin, direction);
   }
 };
 
@@ -236,6 +386,9 @@ EmbreeBackend::EmbreeBackend()
   }
   rtcSetDeviceErrorFunction(device_, recordEmbreeError, &lastError_);
   rtcSetDeviceMemoryMonitorFunction(device_, trackEmbreeMemory, &bytesInUse_);
+  packetWidth_ = rtcGetDeviceProperty(device_, RTC_DEVICE_PROPERTY_NATIVE_RAY16_SUPPORTED) ? 16
+    : rtcGetDeviceProperty(device_, RTC_DEVICE_PROPERTY_NATIVE_RAY8_SUPPORTED)           ? 8
+                                                                                          : 0;
 }
 
 EmbreeBackend::~EmbreeBackend()
@@ -431,35 +584,59 @@ void EmbreeBackend::renderTiles(const RenderRequest& request, RenderResult& resu
   std::atomic<int> nextTile{ 0 };
   std::vector<TileCounters> counters(threadCount);
 
+  // A row of a tile at a time: its rays, and their first queries as packets where the kernel's
+  // first query is known before its traversal (firstQueryDistance).
+  constexpr bool Packets = Method != TraversalMethod::Point &&
+    (Integrate == Integration::Exact || Mode == Sampling::Fixed);
+  const bool packets = Packets && request.queryPackets && packetWidth_ > 0;
   auto work = [&](int worker) {
     TileCounters& c = counters[worker];
     CellSampler<Centering> sampler(geometry_->mesh, *field_);
+    Ray rays[TileSize];
+    double maxDistances[TileSize];
+    FirstQuery first[TileSize];
     for (int tile = nextTile++; tile < tileCount; tile = nextTile++)
     {
       const int x0 = (tile % tilesX) * TileSize;
       const int y0 = (tile / tilesX) * TileSize;
+      const int count = std::min(x0 + TileSize, width) - x0;
       for (int y = y0; y < std::min(y0 + TileSize, height); ++y)
       {
-        for (int x = x0; x < std::min(x0 + TileSize, width); ++x)
+        for (int i = 0; i < count; ++i)
         {
-          const std::size_t pixel = static_cast<std::size_t>(y) * width + x;
-          const Ray ray = request.camera.pixelRay(x, y);
-          double maxDistance = ray.farDistance;
+          const int x = x0 + i;
+          rays[i] = request.camera.pixelRay(x, y);
+          maxDistances[i] = rays[i].farDistance;
           if (!request.depthNdc.empty())
           {
-            maxDistance = std::min(
-              maxDistance, request.camera.distanceAtDepth(ray, x, y, request.depthNdc[pixel]));
+            maxDistances[i] = std::min(maxDistances[i],
+              request.camera.distanceAtDepth(rays[i], x, y, request.depthNdc[static_cast<std::size_t>(y) * width + x]));
           }
+          first[i].traced = false;
+          double t = 0.0;
+          if (packets && firstQueryDistance<Method, Mode, Integrate>(context, rays[i], maxDistances[i], t))
+          {
+            first[i] = { glm::vec3(rays[i].origin + t * rays[i].direction), glm::vec3(rays[i].direction), {}, true };
+          }
+        }
+        for (int i = 0; packets && i < count; i += packetWidth_)
+        {
+          const int lanes = std::min(packetWidth_, count - i);
+          packetWidth_ == 16 ? tracePackets<16>(query, first + i, lanes) : tracePackets<8>(query, first + i, lanes);
+        }
+        for (int i = 0; i < count; ++i)
+        {
+          const QueryWithFirstAnswered rayQuery{ query, first[i] };
           RayOutcome outcome;
           if constexpr (Integrate == Integration::Exact)
           {
-            outcome = traceRayExact<Centering, Method>(context, query, ray, maxDistance, sampler);
+            outcome = traceRayExact<Centering, Method>(context, rayQuery, rays[i], maxDistances[i], sampler);
           }
           else
           {
-            outcome = traceRay<Centering, Method, Mode, Shade>(context, query, ray, maxDistance, sampler);
+            outcome = traceRay<Centering, Method, Mode, Shade>(context, rayQuery, rays[i], maxDistances[i], sampler);
           }
-          c.store(outcome, pixel, result);
+          c.store(outcome, static_cast<std::size_t>(y) * width + x0 + i, result);
         }
       }
     }

@@ -51,6 +51,9 @@ private:
   MacrocellCache macrocells_;
   double buildSeconds_ = 0.0;
   std::size_t bvhBytes_ = 0;
+  /// Rays per query packet: 16 or 8 where Embree traces that many natively on this CPU, else 0
+  /// (no packets).
+  int packetWidth_ = 0;
   std::string lastError_; // the last message of Embree's error callback
   std::atomic<std::ptrdiff_t> bytesInUse_{ 0 }; // kept by Embree's memory monitor
   // The frame's threads: TBB's pool limited to the request's thread count, kept across frames.

@@ -854,6 +854,49 @@ SQ_HOT_LOOP inline std::int32_t pointQueryCell(const TraversalContext& context, 
 
 /// One sample at p in the sampler's cell, weighing `steps` steps (adaptive sampling), composited
 /// behind `color`. True once the ray's opacity reaches early termination.
+/// Samples sit at whole multiples of the step from the ray origin, so that the sample positions
+/// do not depend on where the ray meets the bounding box. A sample up to this many steps outside
+/// the box is still taken to the query: a sample on a boundary face must not fall off where the
+/// ray setup rounds (the GPU's is float); the face tolerance then decides whether it lies on the
+/// mesh.
+constexpr double BoundarySlack = 1e-3;
+
+/// The index of the first sample of a ray that enters the mesh's box at tEnter.
+inline std::int64_t firstSampleIndex(double tEnter, double step)
+{
+  return static_cast<std::int64_t>(std::ceil(tEnter / step - BoundarySlack));
+}
+
+/// Where traceRayExact's first query starts: just before the box, so that a cell whose face
+/// lies on the box is entered from its face.
+inline double firstExactDistance(const TraversalContext& context, double tEnter)
+{
+  return std::max(0.0, tEnter - context.faceTolerance);
+}
+
+/// The distance along the ray of the first query that traceRay (fixed steps, segment query or
+/// hybrid) or traceRayExact makes, so that a backend can trace the first queries of neighbouring
+/// rays together (EmbreeBackend's packets). False where the ray makes none (it misses the box,
+/// no sample lies in it) or where it is not known before the traversal (adaptive sampling
+/// passes over empty macrocells first; point query asks along its own direction).
+template <TraversalMethod Method, Sampling Mode, Integration Integrate>
+inline bool firstQueryDistance(const TraversalContext& context, const Ray& ray, double maxDistance, double& t)
+{
+  double tEnter, tExit;
+  if (Method == TraversalMethod::Point || (Integrate == Integration::Sampled && Mode != Sampling::Fixed) ||
+    !clipRayToMesh(context, ray, maxDistance, tEnter, tExit))
+  {
+    return false;
+  }
+  if (Integrate == Integration::Exact)
+  {
+    t = firstExactDistance(context, tEnter);
+    return t <= tExit;
+  }
+  t = static_cast<double>(firstSampleIndex(tEnter, context.step)) * context.step;
+  return t <= tExit + BoundarySlack * context.step;
+}
+
 template <ScalarCentering Centering, Sampling Mode, bool Shade>
 SQ_HOT_LOOP inline bool addSample(const TraversalContext& context, CellSampler<Centering>& sampler,
   const glm::dvec3& p, const glm::vec3& direction, std::int64_t steps, glm::vec4& color, RayOutcome& outcome)
@@ -901,13 +944,7 @@ SQ_HOT_LOOP inline RayOutcome traceRay(const TraversalContext& context, const Qu
   const glm::vec3 direction(ray.direction);
   const glm::vec3 queryDirection =
     Method == TraversalMethod::Point ? pointQueryDirection() : direction;
-  // Samples sit at whole multiples of the step from the ray origin, so that the sample
-  // positions do not depend on where the ray meets the bounding box. A sample up to
-  // BoundarySlack steps outside the box is still taken to the query: a sample on a boundary face
-  // must not fall off where the ray setup rounds (the GPU's is float); the face tolerance then
-  // decides whether it lies on the mesh.
-  constexpr double BoundarySlack = 1e-3;
-  std::int64_t k = static_cast<std::int64_t>(std::ceil(tEnter / step - BoundarySlack));
+  std::int64_t k = firstSampleIndex(tEnter, step); // BoundarySlack has why
   // The next sample's index: k + 1 for fixed steps; adaptive sampling takes the macrocell's
   // stride, cut at the macrocell's exit so a finer neighbour starts on time. A sample's weight
   // is the distance to the next one (in steps: nextK - k).
@@ -996,7 +1033,7 @@ SQ_HOT_LOOP inline RayOutcome traceRayExact(const TraversalContext& context, con
   const double nudge = 2.0 * context.faceTolerance;
   const float tolerance = static_cast<float>(context.transfer->scalarTolerance());
   SegmentState segment;
-  double t = std::max(0.0, tEnter - context.faceTolerance);
+  double t = firstExactDistance(context, tEnter);
   double from = t; // how far along the ray the integral has come
   // Point data: the value where the last segment ended, at `from`. A walk crosses a face the
   // two cells share (FaceSet matches faces by their vertices), on which both interpolate the

@@ -131,6 +131,10 @@ struct RenderRequest
   std::vector<glm::dvec4> clipPlanes;
   /// Worker threads; 0 uses every hardware thread.
   int threads = 0;
+  /// Embree: the first queries of neighbouring rays traced together as one packet, where the
+  /// kernel's first query is known before its traversal; false traces each alone (the
+  /// benchmarks' baseline, same image).
+  bool queryPackets = true;
 
   /// Empty string when usable, else what is wrong.
   std::string validate() const;

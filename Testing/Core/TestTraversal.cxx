@@ -233,6 +233,48 @@ TEST(Traversal, TheThreadCountChangesNothingButTheTime)
   }
 }
 
+// The first queries of a tile row traced as one Embree packet (RenderRequest::queryPackets)
+// answer what each ray's own first query would: the same image to the bit and the same counts,
+// for both methods that take them, sampled and exact, on a mesh whose rays start outside it and
+// re-enter it (the U shape: the tie rule's second query follows a packet's entry face) and on one
+// cracked between every other cell.
+TEST(Traversal, FirstQueriesTracedAsPacketsChangeNothing)
+{
+  const sq::Mesh box = sqtest::boxOfTetrahedra(4, glm::dvec3(0), glm::dvec3(1));
+  for (const sq::Mesh& mesh : { sqtest::uShape(3), sqtest::mixedCells(3),
+         sqtest::detachCells(box, [](std::size_t c) { return c % 2 == 1; }) })
+  {
+    Scene scene;
+    setUp(scene, mesh, 0.25);
+    std::uint64_t tieRuleQueries = 0;
+    for (sq::TraversalMethod method : { sq::TraversalMethod::Segment, sq::TraversalMethod::Hybrid })
+    {
+      for (sq::Integration integration : { sq::Integration::Sampled, sq::Integration::Exact })
+      {
+        scene.request.method = method;
+        scene.request.integration = integration;
+        scene.request.queryPackets = false;
+        const sq::RenderResult single = scene.backend.render(scene.request);
+        scene.request.queryPackets = true;
+        const sq::RenderResult packets = scene.backend.render(scene.request);
+        const std::string which =
+          std::string(sq::traversalMethodName(method)) + ", " + sq::integrationName(integration);
+        EXPECT_GT(single.stats.queriesTotal, 0u) << which;
+        EXPECT_EQ(largestDifference(single, packets), 0.0) << which;
+        EXPECT_EQ(packets.stats.queriesTotal, single.stats.queriesTotal) << which;
+        EXPECT_EQ(packets.stats.tieRuleQueries, single.stats.tieRuleQueries) << which;
+        EXPECT_EQ(packets.stats.samplesTotal, single.stats.samplesTotal) << which;
+        EXPECT_EQ(packets.stats.walkedCells, single.stats.walkedCells) << which;
+        EXPECT_EQ(packets.stats.lostRays, 0u) << which;
+        tieRuleQueries += packets.stats.tieRuleQueries;
+      }
+    }
+    // Every mesh has rays whose first sample lies outside it, where a packet's plain hit is an
+    // entry face and the tie rule asks again.
+    EXPECT_GT(tieRuleQueries, 0u);
+  }
+}
+
 // Cells that touch without sharing points (a crack): the exit face of one and the entry face
 // of the other coincide, and a query from inside the first must not take the entry face and
 // call the sample outside. The cracked box renders as the connected one, by both methods.
