@@ -56,6 +56,21 @@ SQ_REAL_FUNCTION bool clipToHalfSpace(SqVec3 origin, SqVec3 direction, SqVec3 no
   return tEnter <= tExit;
 }
 
+/// Whether `p` lies outside the box [lower, upper] (on its boundary is inside). A query from
+/// there is in no cell: every cell lies in its vertices' convex hull, inside the box of the
+/// rendered cells, so the closest face it hits is where the ray enters the mesh and the tie rule
+/// (an exit face at the same distance) has nothing to decide: an exit face there belongs to a
+/// cell the ray only touches.
+SQ_REAL_FUNCTION bool outsideBox(SqVec3 p, SqVec3 lower, SqVec3 upper)
+{
+  for (int axis = 0; axis < 3; ++axis)
+  {
+    if (p[axis] < lower[axis] || p[axis] > upper[axis])
+      return true;
+  }
+  return false;
+}
+
 SQ_SHARED_END
 
 #endif // SQ_RAY_BOX_H

@@ -26,7 +26,8 @@ QueryHit nearestFace(vec3 origin, vec3 direction, float tMin)
 // EmbreeClosestHit): first an opaque query (the hardware's closest hit, no candidate comes to
 // the shader); from inside a cell that is the cell's exit face and the query is done. Only an
 // entry face (an answer "outside the mesh") is checked again with the tie rule (up to the face
-// tolerance beyond the entry face), where every
+// tolerance beyond the entry face) where the query starts in the box of the rendered cells
+// (outsideBox in SqRayBox.h: from outside it an entry face is the answer), where every
 // candidate comes here: exit faces are committed at once, entry faces are held back and win
 // only when closer than the nearest exit face by more than the face tolerance.
 QueryHit closestFace(vec3 origin, vec3 direction)
@@ -38,7 +39,8 @@ QueryHit closestFace(vec3 origin, vec3 direction)
 #endif
   if (!closest.hit)
     return closest;
-  if (crossing(closest.triangle, direction).x >= 0)
+  if (crossing(closest.triangle, direction).x >= 0 ||
+    outsideBox(origin, frame.boundsLower.xyz, frame.boundsUpper.xyz))
     return closest;
   // The tie-rule query reaches only the tolerance beyond the entry face: a farther exit face
   // loses to it anyway.

@@ -12,6 +12,7 @@
 
 #include "Parallel.h"
 #include "RayTraversal.h"
+#include "SqRayBox.h"
 
 namespace sq
 {
@@ -107,7 +108,7 @@ struct EmbreeClosestHit
     // tolerance beyond the entry face: the entry face is the closest face, so an exit face
     // farther than that loses to it anyway.
     const QueryHit plain = trace(origin, direction, nullptr, std::numeric_limits<float>::infinity());
-    if (!needsTieRule(plain, direction))
+    if (!needsTieRule(plain, glm::vec3(origin), direction))
     {
       return plain;
     }
@@ -116,10 +117,13 @@ struct EmbreeClosestHit
     return tieRuleAnswer(plain, exit, held, tieTolerance);
   }
 
-  /// The plain hit is an entry face: the tie rule asks again (counted).
-  bool needsTieRule(const QueryHit& plain, const glm::vec3& direction) const
+  /// The plain hit is an entry face and the query starts in the box of the rendered cells
+  /// (shared::outsideBox: from outside it no cell holds the origin): the tie rule asks again
+  /// (counted). In float, as the shaders decide it.
+  bool needsTieRule(const QueryHit& plain, const glm::vec3& origin, const glm::vec3& direction) const
   {
-    if (!plain.hit || geometry->crossing(plain.triangle, direction).cellBefore >= 0)
+    if (!plain.hit || geometry->crossing(plain.triangle, direction).cellBefore >= 0 ||
+      shared::outsideBox<float>(origin, glm::vec3(geometry->boundsLower), glm::vec3(geometry->boundsUpper)))
     {
       return false;
     }
@@ -261,7 +265,7 @@ void tracePackets(const EmbreeClosestHit& query, FirstQuery* queries, int count)
   tracePacket<Width>(query.scene, *query.geometry, queries, wanted, reach, nullptr, plain, count);
   for (int i = 0; i < count; ++i)
   {
-    wanted[i] = wanted[i] && query.needsTieRule(plain[i], queries[i].direction);
+    wanted[i] = wanted[i] && query.needsTieRule(plain[i], queries[i].origin, queries[i].direction);
     reach[i] = plain[i].distance + query.tieTolerance;
     anyTie = anyTie || wanted[i];
   }

@@ -506,6 +506,43 @@ TEST(ExactIntegration, MatchesTheExactReferenceOnMixedAndTetrahedralMeshes)
     }
 }
 
+// Exact integration's first query starts just before the box of the rendered cells
+// (firstExactDistance), where no cell can hold it: its entry face is the answer, and the tie
+// rule, which decides between an entry face and an exit face at one distance, is not asked
+// (shared::outsideBox, both backends). Before, every ray asked it once. On a box of tetrahedra
+// seen from outside, the hybrid method then asks it nowhere: it walks into the cell behind the
+// entry face and on from there. (Segment query still asks it where the first query's entry face
+// lies just beyond the face tolerance, rounding, and the next query starts on that face, inside
+// the box.)
+TEST(ExactIntegration, AQueryFromOutsideTheBoxAsksNoTieRule)
+{
+  for (sq::BackendKind kind : sqtest::backendsHere())
+  {
+    SCOPED_TRACE(sq::backendKindName(kind));
+    auto backend = makeBackend(kind);
+    ASSERT_TRUE(backend);
+    sq::Mesh mesh = sqtest::boxOfTetrahedra(4, glm::dvec3(0), glm::dvec3(1));
+    auto field = std::make_shared<sq::ScalarField>();
+    field->setValues(sq::ScalarCentering::Point, sqtest::pointField(mesh, smoothField));
+    auto geometry = sq::MeshGeometry::build(std::move(mesh));
+    backend->setGeometry(geometry);
+    backend->setScalars(field);
+    backend->setTransferFunction(sq::TransferFunction::ramp(field->rangeMin, field->rangeMax,
+      glm::vec3(0.1f, 0.2f, 0.9f), glm::vec3(0.9f, 0.3f, 0.1f), 0.05f, 0.9f));
+    sq::RenderRequest request;
+    const glm::dvec3 centre = 0.5 * (geometry->boundsLower + geometry->boundsUpper);
+    request.camera = sq::Camera::lookAt(centre + glm::dvec3(1.3, -2.2, 1.5), centre, glm::dvec3(0, 0, 1), 30.0,
+      0.0, 0.1, 10.0, 24, 24);
+    request.step = 0.1; // checked, unused by exact integration
+    request.integration = sq::Integration::Exact;
+    request.method = sq::TraversalMethod::Hybrid;
+    const sq::RenderResult result = backend->render(request);
+    EXPECT_GT(result.stats.rays, 0u);
+    EXPECT_EQ(result.stats.tieRuleQueries, 0u);
+    EXPECT_EQ(result.stats.lostRays, 0u);
+  }
+}
+
 // Along a walk each segment starts from the last one's end value (the face is shared). Across a
 // crack it must not: the upper half of a box of tetrahedra has its own copies of its points,
 // which hold the field plus 0.5, so the scalar jumps there. Carried across, each ray's first
