@@ -295,6 +295,55 @@ struct QueryWithFirstAnswered
   }
 };
 
+/// One row of a tile: its rays, how far each may go (the far plane, or opaque geometry), and
+/// their first queries.
+struct TileRow
+{
+  static constexpr int Size = 16; ///< the tile's width: one packet of 16, or two of 8
+  Ray rays[Size];
+  double maxDistances[Size];
+  FirstQuery first[Size];
+};
+
+/// The rays of pixels x0 .. x0 + count - 1 of image row y, none of them traced ahead yet.
+void setUpRow(const RenderRequest& request, int x0, int y, int count, TileRow& row)
+{
+  const int width = request.camera.width;
+  for (int i = 0; i < count; ++i)
+  {
+    const int x = x0 + i;
+    row.rays[i] = request.camera.pixelRay(x, y);
+    row.maxDistances[i] = row.rays[i].farDistance;
+    if (!request.depthNdc.empty())
+    {
+      row.maxDistances[i] = std::min(row.maxDistances[i],
+        request.camera.distanceAtDepth(row.rays[i], x, y, request.depthNdc[static_cast<std::size_t>(y) * width + x]));
+    }
+    row.first[i].traced = false;
+  }
+}
+
+/// The first queries of the row's rays (where firstQueryDistance knows them), traced as packets
+/// of `packetWidth` (16 or 8).
+template <TraversalMethod Method, Sampling Mode, Integration Integrate>
+void traceFirstQueries(const TraversalContext& context, const EmbreeClosestHit& query, int packetWidth, int count, TileRow& row)
+{
+  for (int i = 0; i < count; ++i)
+  {
+    double t = 0.0;
+    if (firstQueryDistance<Method, Mode, Integrate>(context, row.rays[i], row.maxDistances[i], t))
+    {
+      const Ray& ray = row.rays[i];
+      row.first[i] = { glm::vec3(ray.origin + t * ray.direction), glm::vec3(ray.direction), {}, true };
+    }
+  }
+  for (int i = 0; i < count; i += packetWidth)
+  {
+    const int lanes = std::min(packetWidth, count - i);
+    packetWidth == 16 ? tracePackets<16>(query, row.first + i, lanes) : tracePackets<8>(query, row.first + i, lanes);
+  }
+}
+
 struct TileCounters
 {
   std::uint64_t rays = 0;
@@ -549,7 +598,7 @@ RenderResult EmbreeBackend::render(const RenderRequest& request)
 template <ScalarCentering Centering, TraversalMethod Method, Sampling Mode, Integration Integrate, bool Shade>
 void EmbreeBackend::renderTiles(const RenderRequest& request, RenderResult& result)
 {
-  constexpr int TileSize = 16;
+  constexpr int TileSize = TileRow::Size;
   const int width = result.width;
   const int height = result.height;
   const int tilesX = (width + TileSize - 1) / TileSize;
@@ -596,49 +645,30 @@ void EmbreeBackend::renderTiles(const RenderRequest& request, RenderResult& resu
   auto work = [&](int worker) {
     TileCounters& c = counters[worker];
     CellSampler<Centering> sampler(geometry_->mesh, *field_);
-    Ray rays[TileSize];
-    double maxDistances[TileSize];
-    FirstQuery first[TileSize];
+    TileRow row;
     for (int tile = nextTile++; tile < tileCount; tile = nextTile++)
     {
       const int x0 = (tile % tilesX) * TileSize;
       const int y0 = (tile / tilesX) * TileSize;
-      const int count = std::min(x0 + TileSize, width) - x0;
+      const int count = std::min(x0 + TileRow::Size, width) - x0;
       for (int y = y0; y < std::min(y0 + TileSize, height); ++y)
       {
-        for (int i = 0; i < count; ++i)
+        setUpRow(request, x0, y, count, row);
+        if (packets)
         {
-          const int x = x0 + i;
-          rays[i] = request.camera.pixelRay(x, y);
-          maxDistances[i] = rays[i].farDistance;
-          if (!request.depthNdc.empty())
-          {
-            maxDistances[i] = std::min(maxDistances[i],
-              request.camera.distanceAtDepth(rays[i], x, y, request.depthNdc[static_cast<std::size_t>(y) * width + x]));
-          }
-          first[i].traced = false;
-          double t = 0.0;
-          if (packets && firstQueryDistance<Method, Mode, Integrate>(context, rays[i], maxDistances[i], t))
-          {
-            first[i] = { glm::vec3(rays[i].origin + t * rays[i].direction), glm::vec3(rays[i].direction), {}, true };
-          }
-        }
-        for (int i = 0; packets && i < count; i += packetWidth_)
-        {
-          const int lanes = std::min(packetWidth_, count - i);
-          packetWidth_ == 16 ? tracePackets<16>(query, first + i, lanes) : tracePackets<8>(query, first + i, lanes);
+          traceFirstQueries<Method, Mode, Integrate>(context, query, packetWidth_, count, row);
         }
         for (int i = 0; i < count; ++i)
         {
-          const QueryWithFirstAnswered rayQuery{ query, first[i] };
+          const QueryWithFirstAnswered rayQuery{ query, row.first[i] };
           RayOutcome outcome;
           if constexpr (Integrate == Integration::Exact)
           {
-            outcome = traceRayExact<Centering, Method>(context, rayQuery, rays[i], maxDistances[i], sampler);
+            outcome = traceRayExact<Centering, Method>(context, rayQuery, row.rays[i], row.maxDistances[i], sampler);
           }
           else
           {
-            outcome = traceRay<Centering, Method, Mode, Shade>(context, rayQuery, rays[i], maxDistances[i], sampler);
+            outcome = traceRay<Centering, Method, Mode, Shade>(context, rayQuery, row.rays[i], row.maxDistances[i], sampler);
           }
           c.store(outcome, static_cast<std::size_t>(y) * width + x0 + i, result);
         }
