@@ -852,8 +852,6 @@ SQ_HOT_LOOP inline std::int32_t pointQueryCell(const TraversalContext& context, 
   return sampleCell;
 }
 
-/// One sample at p in the sampler's cell, weighing `steps` steps (adaptive sampling), composited
-/// behind `color`. True once the ray's opacity reaches early termination.
 /// Samples sit at whole multiples of the step from the ray origin, so that the sample positions
 /// do not depend on where the ray meets the bounding box. A sample up to this many steps outside
 /// the box is still taken to the query: a sample on a boundary face must not fall off where the
@@ -897,6 +895,8 @@ inline bool firstQueryDistance(const TraversalContext& context, const Ray& ray, 
   return t <= tExit + BoundarySlack * context.step;
 }
 
+/// One sample at p in the sampler's cell, weighing `steps` steps (adaptive sampling), composited
+/// behind `color`. True once the ray's opacity reaches early termination.
 template <ScalarCentering Centering, Sampling Mode, bool Shade>
 SQ_HOT_LOOP inline bool addSample(const TraversalContext& context, CellSampler<Centering>& sampler,
   const glm::dvec3& p, const glm::vec3& direction, std::int64_t steps, glm::vec4& color, RayOutcome& outcome)
