@@ -52,8 +52,10 @@ public:
   StepTable(const TransferFunction& tf, double step, Stores stores = Stores::Opacity);
 
   /// rgb (not premultiplied) and step opacity (or depth) for scalar `value`; linear interpolation between
-  /// table entries.
-  glm::vec4 lookup(double value) const
+  /// table entries. Always inlined: GCC kept it out of the sample loop, one call per sample (9% to
+  /// 10% of a hybrid frame in `perf`, bluntfin_tet and post); inlined, frames are 3% to 7% faster
+  /// with the same image (Bench/RESULTS.md).
+  [[gnu::always_inline]] glm::vec4 lookup(double value) const
   {
     // Shaders/SqCompositing.h, shared with the shaders.
     const double x = shared::tableCoordinate(value, rangeMin_, scale_, last_);
