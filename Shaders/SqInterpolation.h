@@ -105,6 +105,14 @@ SQ_REAL_FUNCTION bool affineCellInverse(int shape, SQ_IN_ARRAY(SqVec3, v, 8), Re
   return true;
 }
 
+/// The parametric point of p in a cell whose map is affine (affineCellInverse gave `rows`; x0 its
+/// vertex 0), clamped to the shape's domain as Newton's answer is.
+SQ_REAL_FUNCTION SqVec3 affineParametricPoint(int shape, SQ_IN_ARRAY(SqVec3, rows, 3), SqVec3 x0, SqVec3 p)
+{
+  const SqVec3 r = p - x0;
+  return clampToParametricDomain(shape, SqVec3(dot(rows[0], r), dot(rows[1], r), dot(rows[2], r)));
+}
+
 /// The interpolated value sum_i N_i(pc) f_i.
 SQ_REAL_FUNCTION Real interpolate(int shape, SQ_IN_ARRAY(Real, values, 8), SqVec3 pc)
 {

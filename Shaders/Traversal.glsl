@@ -116,9 +116,7 @@ float sampleValue(vec3 p)
     return clamp(sampleValues[0] + dot(sampleGradient, p - sampleVertices[0]), sampleLow, sampleHigh);
   if (sampleAffine)
   {
-    const vec3 r = p - sampleVertices[0];
-    samplePcoords = clampToParametricDomain(sampleShape,
-      vec3(dot(sampleInverseRows[0], r), dot(sampleInverseRows[1], r), dot(sampleInverseRows[2], r)));
+    samplePcoords = affineParametricPoint(sampleShape, sampleInverseRows, sampleVertices[0], p);
   }
   else
   {

@@ -105,9 +105,7 @@ public:
     {
       if (affine_)
       {
-        const glm::dvec3 r = p - vertices_[0];
-        pcoords_ = clampToParametricDomain(
-          shape_, glm::dvec3(glm::dot(inverseRows_[0], r), glm::dot(inverseRows_[1], r), glm::dot(inverseRows_[2], r)));
+        pcoords_ = shared::affineParametricPoint(static_cast<int>(shape_), inverseRows_, vertices_[0], p);
       }
       else
       {

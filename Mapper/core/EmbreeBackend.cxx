@@ -51,12 +51,25 @@ struct HeldBackEntry
   float distance = 0.0f;
 };
 
+void holdBackEntryFaces(const RTCFilterFunctionNArguments* args);
+
 struct ClosestHitContext
 {
   RTCIntersectContext embree; // first member: Embree hands the filter a pointer to it
   const MeshGeometry* geometry = nullptr;
   /// Indexed by the ray's id: 0 for a single ray, its lane for a packet.
   HeldBackEntry* held = nullptr;
+
+  /// A query of `geometry`'s faces; with `heldBack`, entry faces are held back there (the tie
+  /// rule's second query). `coherent`: a packet of neighbouring rays.
+  ClosestHitContext(const MeshGeometry* faces, HeldBackEntry* heldBack, bool coherent)
+    : geometry(faces)
+    , held(heldBack)
+  {
+    rtcInitIntersectContext(&embree);
+    embree.flags = coherent ? RTC_INTERSECT_CONTEXT_FLAG_COHERENT : RTC_INTERSECT_CONTEXT_FLAG_INCOHERENT;
+    embree.filter = heldBack ? holdBackEntryFaces : nullptr;
+  }
 };
 
 void holdBackEntryFaces(const RTCFilterFunctionNArguments* args)
@@ -137,11 +150,7 @@ struct EmbreeClosestHit
   /// The closest hit before `reach`; with `held`, entry faces are held back there instead.
   QueryHit trace(const glm::dvec3& origin, const glm::vec3& direction, HeldBackEntry* held, float reach) const
   {
-    ClosestHitContext context;
-    rtcInitIntersectContext(&context.embree);
-    context.embree.filter = held ? holdBackEntryFaces : nullptr;
-    context.geometry = geometry;
-    context.held = held;
+    ClosestHitContext context(geometry, held, false);
     RTCRayHit rayHit;
     rayHit.ray.org_x = static_cast<float>(origin.x);
     rayHit.ray.org_y = static_cast<float>(origin.y);
@@ -231,12 +240,7 @@ void tracePacket(RTCScene scene, const MeshGeometry& geometry, const FirstQuery*
     packet.hit.primID[i] = RTC_INVALID_GEOMETRY_ID;
     packet.hit.instID[0][i] = RTC_INVALID_GEOMETRY_ID;
   }
-  ClosestHitContext context;
-  rtcInitIntersectContext(&context.embree);
-  context.embree.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
-  context.embree.filter = held ? holdBackEntryFaces : nullptr;
-  context.geometry = &geometry;
-  context.held = held;
+  ClosestHitContext context(&geometry, held, true);
   PacketOf<Width>::intersect(valid, scene, &context.embree, &packet);
   for (int i = 0; i < count; ++i)
   {
@@ -639,9 +643,8 @@ void EmbreeBackend::renderTiles(const RenderRequest& request, RenderResult& resu
 
   // A row of a tile at a time: its rays, and their first queries as packets where the kernel's
   // first query is known before its traversal (firstQueryDistance).
-  constexpr bool Packets = Method != TraversalMethod::Point &&
-    (Integrate == Integration::Exact || Mode == Sampling::Fixed);
-  const bool packets = Packets && request.queryPackets && packetWidth_ > 0;
+  const bool packets =
+    firstQueryKnownAhead<Method, Mode, Integrate>() && request.queryPackets && packetWidth_ > 0;
   auto work = [&](int worker) {
     TileCounters& c = counters[worker];
     CellSampler<Centering> sampler(geometry_->mesh, *field_);

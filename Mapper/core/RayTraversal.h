@@ -872,17 +872,24 @@ inline double firstExactDistance(const TraversalContext& context, double tEnter)
   return std::max(0.0, tEnter - context.faceTolerance);
 }
 
-/// The distance along the ray of the first query that traceRay (fixed steps, segment query or
-/// hybrid) or traceRayExact makes, so that a backend can trace the first queries of neighbouring
+/// Whether a kernel's first query is known before its traversal: with fixed steps (segment
+/// query or hybrid) and with exact integration; not with adaptive sampling (it passes over empty
+/// macrocells first) nor with point query (it asks along its own direction).
+template <TraversalMethod Method, Sampling Mode, Integration Integrate>
+constexpr bool firstQueryKnownAhead()
+{
+  return Method != TraversalMethod::Point && (Integrate == Integration::Exact || Mode == Sampling::Fixed);
+}
+
+/// The distance along the ray of the first query that traceRay or traceRayExact makes, for
+/// kernels firstQueryKnownAhead, so that a backend can trace the first queries of neighbouring
 /// rays together (EmbreeBackend's packets). False where the ray makes none (it misses the box,
-/// no sample lies in it) or where it is not known before the traversal (adaptive sampling
-/// passes over empty macrocells first; point query asks along its own direction).
+/// no sample lies in it) or the kernel's is not known ahead.
 template <TraversalMethod Method, Sampling Mode, Integration Integrate>
 inline bool firstQueryDistance(const TraversalContext& context, const Ray& ray, double maxDistance, double& t)
 {
   double tEnter, tExit;
-  if (Method == TraversalMethod::Point || (Integrate == Integration::Sampled && Mode != Sampling::Fixed) ||
-    !clipRayToMesh(context, ray, maxDistance, tEnter, tExit))
+  if (!firstQueryKnownAhead<Method, Mode, Integrate>() || !clipRayToMesh(context, ray, maxDistance, tEnter, tExit))
   {
     return false;
   }
