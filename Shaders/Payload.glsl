@@ -1,8 +1,7 @@
-// The payload of one query ray in the ray-tracing-pipeline variant.
+// The payload of one query ray in the ray-tracing-pipeline variant: the closest accepted face
+// (closest-hit shader); a negative distance: none (the miss shader leaves it).
 struct QueryPayload
 {
-  float exitDistance;   // closest (exit) face: see closestFace in TraversePipeline.rgen; negative: none
+  float exitDistance;
   uint exitTriangle;
-  float entryDistance;  // closest entry face (no cell before it); negative: none
-  uint entryTriangle;
 };

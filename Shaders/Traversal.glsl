@@ -21,7 +21,7 @@ uint walkedCells = 0u;
 // The diagnostic build (CMake SQ_LOST_RAY_REPORT): a pixel whose ray is lost hands back, instead
 // of its colour and counters, what its first lost query saw (VulkanFrame.cxx prints it).
 // closestFace sets lostQueryBits: 1 the opaque query hit a face, 2 the tie-rule query was asked,
-// 4 it found an exit face, 8 an entry face; lostQueryDistance: the opaque query's distance.
+// 4 it found an exit face; lostQueryDistance: the opaque query's distance.
 uint lostQueryBits = 0u;
 float lostQueryDistance = -1.0;
 bool lostRecorded = false;

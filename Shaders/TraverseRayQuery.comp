@@ -28,8 +28,9 @@ QueryHit nearestFace(vec3 origin, vec3 direction, float tMin)
 // entry face (an answer "outside the mesh") is checked again with the tie rule (up to the face
 // tolerance beyond the entry face) where the query starts in the box of the rendered cells
 // (outsideBox in SqRayBox.h: from outside it an entry face is the answer), where every
-// candidate comes here: exit faces are committed at once, entry faces are held back and win
-// only when closer than the nearest exit face by more than the face tolerance.
+// candidate comes here: exit faces are committed, entry faces passed over (the nearest of them
+// is the opaque query's answer), and the entry face wins only when closer than the nearest
+// exit face by more than the face tolerance.
 QueryHit closestFace(vec3 origin, vec3 direction)
 {
   const QueryHit closest = nearestFace(origin, direction, 0.0);
@@ -48,36 +49,22 @@ QueryHit closestFace(vec3 origin, vec3 direction)
   rayQueryEXT query;
   rayQueryInitializeEXT(query, faceStructure, gl_RayFlagsNoOpaqueEXT, 0xFF, origin, 0.0, direction,
     closest.distance + frame.faceTolerance);
-  bool entryHit = false;
-  float entryDistance = 0.0;
-  uint entryTriangle = 0u;
   while (rayQueryProceedEXT(query))
   {
-    const uint t = rayQueryGetIntersectionPrimitiveIndexEXT(query, false);
-    const float distance = rayQueryGetIntersectionTEXT(query, false);
-    if (crossing(t, direction).x >= 0)
-    {
+    if (crossing(rayQueryGetIntersectionPrimitiveIndexEXT(query, false), direction).x >= 0)
       rayQueryConfirmIntersectionEXT(query);
-    }
-    else if (!entryHit || distance < entryDistance)
-    {
-      entryHit = true;
-      entryDistance = distance;
-      entryTriangle = t;
-    }
   }
-  QueryHit hit = QueryHit(false, 0.0, 0u);
-  if (rayQueryGetIntersectionTypeEXT(query, true) == gl_RayQueryCommittedIntersectionTriangleEXT)
-  {
-    hit = QueryHit(true, rayQueryGetIntersectionTEXT(query, true),
-      rayQueryGetIntersectionPrimitiveIndexEXT(query, true));
-  }
+  const bool exitHit = rayQueryGetIntersectionTypeEXT(query, true) == gl_RayQueryCommittedIntersectionTriangleEXT;
 #ifdef SQ_LOST_RAY_REPORT
-  lostQueryBits |= 2u | (hit.hit ? 4u : 0u) | (entryHit ? 8u : 0u);
+  lostQueryBits |= 2u | (exitHit ? 4u : 0u);
 #endif
-  if (entryHit && (!hit.hit || entryDistance < hit.distance - frame.faceTolerance))
-    hit = QueryHit(true, entryDistance, entryTriangle);
-  return hit;
+  if (exitHit)
+  {
+    const float exitDistance = rayQueryGetIntersectionTEXT(query, true);
+    if (!(closest.distance < exitDistance - frame.faceTolerance))
+      return QueryHit(true, exitDistance, rayQueryGetIntersectionPrimitiveIndexEXT(query, true));
+  }
+  return closest;
 }
 
 void main()
