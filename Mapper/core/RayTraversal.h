@@ -12,6 +12,7 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <optional>
 #include <vector>
 
 #include <glm/geometric.hpp>
@@ -388,20 +389,58 @@ inline bool cellContains(
   return true;
 }
 
+/// Whether `p` lies in the star-shaped `cell` (FaceSet::CellStarShaped) or within `tolerance` of
+/// it: the ray from the cell's vertex centroid (from which the cell is star-shaped) through `p`
+/// leaves the cell (exitStarShapedCell: its first crossing of a face triangle) no nearer than
+/// `p`, less the tolerance. No answer where that ray finds no exit (rounding at an edge): the
+/// caller falls back to a looser test.
+inline std::optional<bool> starShapedCellHolds(
+  const MeshGeometry& geometry, std::int32_t cell, const glm::dvec3& p, double tolerance)
+{
+  const Mesh& mesh = geometry.mesh;
+  const std::int32_t* ids = mesh.cellVertices(cell);
+  const int n = vertexCount(mesh.cellShapes[cell]);
+  glm::dvec3 centroid(0.0);
+  for (int i = 0; i < n; ++i)
+  {
+    centroid += mesh.points[ids[i]] / static_cast<double>(n); // FaceSet's centroid, term by term
+  }
+  const double distance = glm::length(p - centroid);
+  if (distance <= tolerance)
+  {
+    return true;
+  }
+  const Ray ray{ centroid, (p - centroid) / distance, 0.0 };
+  const CellExit exit = exitStarShapedCell(geometry, cell, ray, 0.0, tolerance);
+  if (exit.face == ~0u)
+  {
+    return std::nullopt;
+  }
+  return distance <= exit.distance + tolerance;
+}
+
 /// Whether a query's claim that `cell` holds `p` stands: by the planes of its face triangles
-/// where the cell is convex (cellContains); otherwise (star-shaped, folded: its planes do not
-/// bound it) by the bounding box of its vertices, widened by `tolerance`, which holds the cell
-/// (a trilinear cell and its triangulated faces lie in its vertices' convex hull). The box
-/// rejects the claims that matter: a query ray from outside the mesh through an edge where a
-/// boundary face meets a face between two cells finds both at one distance, and the tie rule,
-/// made for samples inside a cell, gives the ray to the cell the ray only touches there, however
-/// far away the sample is (a ray grazing a warped hexahedron of a mixed mesh took 34 samples
-/// outside the mesh as that cell's, extrapolated). A claim inside the box stands unchecked.
+/// where the cell is convex (cellContains), along the ray from its centroid where it is
+/// star-shaped (starShapedCellHolds); otherwise (folded: neither bounds it) by the bounding box
+/// of its vertices, widened by `tolerance`, which holds the cell (a trilinear cell and its
+/// triangulated faces lie in its vertices' convex hull). The box rejects the claims that
+/// matter: a query ray from outside the mesh through an edge where a boundary face meets a face
+/// between two cells finds both at one distance, and the tie rule, made for samples inside a
+/// cell, gives the ray to the cell the ray only touches there, however far away the sample is
+/// (a ray grazing a warped hexahedron of a mixed mesh took 34 samples outside the mesh as that
+/// cell's, extrapolated). A claim inside the box of a folded cell stands unchecked.
 inline bool claimHolds(const MeshGeometry& geometry, std::int32_t cell, const glm::dvec3& p, double tolerance)
 {
   if (geometry.faces.convex(cell))
   {
     return cellContains(geometry, cell, p, tolerance);
+  }
+  if (geometry.faces.cellForm[cell] == FaceSet::CellStarShaped)
+  {
+    if (const std::optional<bool> holds = starShapedCellHolds(geometry, cell, p, tolerance))
+    {
+      return *holds;
+    }
   }
   const Mesh& mesh = geometry.mesh;
   const std::int32_t* ids = mesh.cellVertices(cell);

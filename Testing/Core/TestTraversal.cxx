@@ -1,6 +1,7 @@
 // Point location and the two traversal methods on meshes with known answers.
 #include <gtest/gtest.h>
 
+#include <optional>
 #include <random>
 
 #include <sched.h>
@@ -154,6 +155,96 @@ TEST(Traversal, HybridWalksThroughStarShapedCells)
   EXPECT_EQ(h.stats.lostRays, 0u);
   EXPECT_GT(2 * h.stats.walkedCells, h.stats.cellsCrossed); // most transitions walked
   EXPECT_LT(4 * h.stats.queriesTotal, a.stats.queriesTotal);
+}
+
+// Whether p lies inside the polyhedron bounded by `cell`'s face triangles, by the parity of the
+// triangles a ray from p crosses (Moller-Trumbore in double): independent of the centroid and
+// of exitStarShapedCell. Unset where two ray directions disagree (p next to the boundary).
+std::optional<bool> insideByParity(const sq::MeshGeometry& geometry, std::int32_t cell, const glm::dvec3& p)
+{
+  const sq::FaceSet& faces = geometry.faces;
+  const auto crossings = [&](const glm::dvec3& d) {
+    int count = 0;
+    const sq::IndexRange entries = faces.cellFaceRange(cell);
+    for (std::uint32_t k = entries.begin; k < entries.end; ++k)
+    {
+      const sq::IndexRange triangles = faces.triangleRange(faces.cellFace(k));
+      for (std::uint32_t t = triangles.begin; t < triangles.end; ++t)
+      {
+        const glm::u32vec3& v = faces.triangles[t];
+        const glm::dvec3 a = geometry.mesh.points[v.x], e1 = geometry.mesh.points[v.y] - a,
+                         e2 = geometry.mesh.points[v.z] - a;
+        const glm::dvec3 h = glm::cross(d, e2);
+        const double det = glm::dot(e1, h);
+        if (std::abs(det) < 1e-14)
+          continue;
+        const glm::dvec3 s = p - a;
+        const double u = glm::dot(s, h) / det;
+        const glm::dvec3 q = glm::cross(s, e1);
+        const double w = glm::dot(d, q) / det;
+        count += u >= 0.0 && w >= 0.0 && u + w <= 1.0 && glm::dot(e2, q) / det > 0.0 ? 1 : 0;
+      }
+    }
+    return count % 2 == 1;
+  };
+  const bool first = crossings(glm::normalize(glm::dvec3(0.31, 0.57, 0.76)));
+  const bool second = crossings(glm::normalize(glm::dvec3(-0.62, 0.21, 0.45)));
+  if (first != second)
+    return std::nullopt;
+  return first;
+}
+
+// A query's claim that a star-shaped cell holds a point is checked along the ray from the
+// cell's centroid (claimHolds, starShapedCellHolds), no longer by its vertices' box alone: over
+// points drawn in the boxes of the warped cells of the test above, claimHolds agrees with the
+// parity of the cell's own triangles wherever a point is clear of them (a millionth of the
+// spacing; the face tolerance is a millionth of the diagonal), and the box alone would have
+// accepted points outside (the case it left open).
+TEST(Traversal, AClaimOnAStarShapedCellIsCheckedAgainstItsTriangles)
+{
+  auto geometry = sq::MeshGeometry::build(
+    sqtest::jitterPoints(sqtest::boxOfHexahedra(6, glm::dvec3(0), glm::dvec3(1)), 1.0 / 6, 0.1, 11));
+  const sq::Mesh& mesh = geometry->mesh;
+  const double tolerance = geometry->faceTolerance();
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  std::size_t checked = 0, outsideInBox = 0;
+  for (std::size_t c = 0; c < mesh.cellCount(); ++c)
+  {
+    if (geometry->faces.cellForm[c] != sq::FaceSet::CellStarShaped)
+      continue;
+    const std::int32_t* ids = mesh.cellVertices(c);
+    glm::dvec3 lower = mesh.points[ids[0]], upper = lower;
+    for (int i = 1; i < 8; ++i)
+    {
+      lower = glm::min(lower, mesh.points[ids[i]]);
+      upper = glm::max(upper, mesh.points[ids[i]]);
+    }
+    for (int i = 0; i < 40; ++i)
+    {
+      const glm::dvec3 p = lower + glm::dvec3(unit(rng), unit(rng), unit(rng)) * (upper - lower);
+      const std::optional<bool> inside = insideByParity(*geometry, static_cast<std::int32_t>(c), p);
+      // Clear of the boundary: the same verdict a spacing / 1e6 to either side along x, y, z.
+      bool clear = inside.has_value();
+      for (int axis = 0; axis < 3 && clear; ++axis)
+      {
+        for (double side : { -1.0, 1.0 })
+        {
+          glm::dvec3 q = p;
+          q[axis] += side * 1e-6 / 6.0;
+          clear = clear && insideByParity(*geometry, static_cast<std::int32_t>(c), q) == inside;
+        }
+      }
+      if (!clear)
+        continue;
+      ++checked;
+      outsideInBox += *inside ? 0 : 1;
+      EXPECT_EQ(sq::claimHolds(*geometry, static_cast<std::int32_t>(c), p, tolerance), *inside)
+        << "cell " << c << " point (" << p.x << ", " << p.y << ", " << p.z << ")";
+    }
+  }
+  EXPECT_GT(checked, 1000u);
+  EXPECT_GT(outsideInBox, 100u); // points the box alone accepted
 }
 
 // exitTetrahedron takes a tetrahedron's planes from its own vertices, exitCell from its faces'
