@@ -41,38 +41,29 @@ bool trackEmbreeMemory(void* userPtr, ssize_t bytes, bool /*post*/)
 // point and the entry face of its neighbour coincide; the nearest of the two is a matter of float
 // rounding, and taking the entry face would call a point inside a cell "outside the mesh". So an
 // exit face (a cell before it) wins over an entry face (none before it) that is not closer by
-// more than `tieTolerance`. Entry faces are held back in the filter and compared after the
-// traversal, which then runs on at most to the exit face of the cell behind the entry face.
+// more than `tieTolerance`. The plain closest hit comes first; where it is an entry face, a
+// second query whose filter passes entry faces over finds the nearest exit face, at most the
+// tolerance beyond it, and the two are compared (the nearest entry face is the plain hit itself).
 
-/// The nearest entry face a filtered query held back, for one ray.
-struct HeldBackEntry
-{
-  bool hit = false;
-  float distance = 0.0f;
-};
-
-void holdBackEntryFaces(const RTCFilterFunctionNArguments* args);
+void passOverEntryFaces(const RTCFilterFunctionNArguments* args);
 
 struct ClosestHitContext
 {
   RTCIntersectContext embree; // first member: Embree hands the filter a pointer to it
   const MeshGeometry* geometry = nullptr;
-  /// Indexed by the ray's id: 0 for a single ray, its lane for a packet.
-  HeldBackEntry* held = nullptr;
 
-  /// A query of `geometry`'s faces; with `heldBack`, entry faces are held back there (the tie
+  /// A query of `geometry`'s faces; with `exitFacesOnly`, entry faces are passed over (the tie
   /// rule's second query). `coherent`: a packet of neighbouring rays.
-  ClosestHitContext(const MeshGeometry* faces, HeldBackEntry* heldBack, bool coherent)
+  ClosestHitContext(const MeshGeometry* faces, bool exitFacesOnly, bool coherent)
     : geometry(faces)
-    , held(heldBack)
   {
     rtcInitIntersectContext(&embree);
     embree.flags = coherent ? RTC_INTERSECT_CONTEXT_FLAG_COHERENT : RTC_INTERSECT_CONTEXT_FLAG_INCOHERENT;
-    embree.filter = heldBack ? holdBackEntryFaces : nullptr;
+    embree.filter = exitFacesOnly ? passOverEntryFaces : nullptr;
   }
 };
 
-void holdBackEntryFaces(const RTCFilterFunctionNArguments* args)
+void passOverEntryFaces(const RTCFilterFunctionNArguments* args)
 {
   auto* context = reinterpret_cast<ClosestHitContext*>(args->context);
   for (unsigned i = 0; i < args->N; ++i)
@@ -84,25 +75,18 @@ void holdBackEntryFaces(const RTCFilterFunctionNArguments* args)
     const std::uint32_t triangle = RTCHitN_primID(args->hit, args->N, i);
     const glm::vec3 direction(RTCRayN_dir_x(args->ray, args->N, i), RTCRayN_dir_y(args->ray, args->N, i),
       RTCRayN_dir_z(args->ray, args->N, i));
-    if (context->geometry->crossing(triangle, direction).cellBefore >= 0)
+    if (context->geometry->crossing(triangle, direction).cellBefore < 0)
     {
-      continue; // an exit face: Embree keeps it as the closest hit so far
+      args->valid[i] = 0; // an entry face; an exit face Embree keeps as the closest hit so far
     }
-    HeldBackEntry& held = context->held[RTCRayN_id(args->ray, args->N, i)];
-    const float distance = RTCRayN_tfar(args->ray, args->N, i); // the candidate's distance
-    if (!held.hit || distance < held.distance)
-    {
-      held = { true, distance };
-    }
-    args->valid[i] = 0;
   }
 }
 
-/// A query's answer from its plain closest hit and, where that is an entry face, the filtered
-/// query's hit and the entry face it held back.
-inline QueryHit tieRuleAnswer(const QueryHit& plain, const QueryHit& exit, const HeldBackEntry& held, float tieTolerance)
+/// A query's answer from its plain closest hit, an entry face, and the nearest exit face the
+/// filtered query found: the entry face only where it is closer by more than the tolerance.
+inline QueryHit tieRuleAnswer(const QueryHit& plain, const QueryHit& exit, float tieTolerance)
 {
-  return exit.hit && !(held.hit && held.distance < exit.distance - tieTolerance) ? exit : plain;
+  return exit.hit && !(plain.distance < exit.distance - tieTolerance) ? exit : plain;
 }
 
 struct EmbreeClosestHit
@@ -116,18 +100,17 @@ struct EmbreeClosestHit
   {
     // First the plain closest hit. From inside a cell it is normally that cell's exit face,
     // and the query is done; only an entry face (an answer "outside the mesh") is checked
-    // again with the filter that holds entry faces back, so the tie rule costs a second query
+    // again with the filter that passes entry faces over, so the tie rule costs a second query
     // only where the ray is outside the mesh or at a crack. That query reaches only the tie
     // tolerance beyond the entry face: the entry face is the closest face, so an exit face
     // farther than that loses to it anyway.
-    const QueryHit plain = trace(origin, direction, nullptr, std::numeric_limits<float>::infinity());
+    const QueryHit plain = trace(origin, direction, false, std::numeric_limits<float>::infinity());
     if (!needsTieRule(plain, glm::vec3(origin), direction))
     {
       return plain;
     }
-    HeldBackEntry held;
-    const QueryHit exit = trace(origin, direction, &held, plain.distance + tieTolerance);
-    return tieRuleAnswer(plain, exit, held, tieTolerance);
+    const QueryHit exit = trace(origin, direction, true, plain.distance + tieTolerance);
+    return tieRuleAnswer(plain, exit, tieTolerance);
   }
 
   /// The plain hit is an entry face and the query starts in the box of the rendered cells
@@ -147,10 +130,10 @@ struct EmbreeClosestHit
     return true;
   }
 
-  /// The closest hit before `reach`; with `held`, entry faces are held back there instead.
-  QueryHit trace(const glm::dvec3& origin, const glm::vec3& direction, HeldBackEntry* held, float reach) const
+  /// The closest hit before `reach`; with `exitFacesOnly`, the closest exit face.
+  QueryHit trace(const glm::dvec3& origin, const glm::vec3& direction, bool exitFacesOnly, float reach) const
   {
-    ClosestHitContext context(geometry, held, false);
+    ClosestHitContext context(geometry, exitFacesOnly, false);
     RTCRayHit rayHit;
     rayHit.ray.org_x = static_cast<float>(origin.x);
     rayHit.ray.org_y = static_cast<float>(origin.y);
@@ -210,11 +193,12 @@ struct PacketOf<16>
   }
 };
 
-/// One packet of the rays wanted[i] of queries[0 .. count), each reaching reach[i]; with `held`,
-/// entry faces are held back there (the tie rule's second query). The hits go into hits[i].
+/// One packet of the rays wanted[i] of queries[0 .. count), each reaching reach[i]; with
+/// `exitFacesOnly`, entry faces are passed over (the tie rule's second query). The hits go into
+/// hits[i].
 template <int Width>
 void tracePacket(RTCScene scene, const MeshGeometry& geometry, const FirstQuery* queries, const bool* wanted,
-  const float* reach, HeldBackEntry* held, QueryHit* hits, int count)
+  const float* reach, bool exitFacesOnly, QueryHit* hits, int count)
 {
   alignas(64) typename PacketOf<Width>::RayHit packet;
   alignas(64) int valid[Width];
@@ -240,7 +224,7 @@ void tracePacket(RTCScene scene, const MeshGeometry& geometry, const FirstQuery*
     packet.hit.primID[i] = RTC_INVALID_GEOMETRY_ID;
     packet.hit.instID[0][i] = RTC_INVALID_GEOMETRY_ID;
   }
-  ClosestHitContext context(&geometry, held, true);
+  ClosestHitContext context(&geometry, exitFacesOnly, true);
   PacketOf<Width>::intersect(valid, scene, &context.embree, &packet);
   for (int i = 0; i < count; ++i)
   {
@@ -259,14 +243,13 @@ void tracePackets(const EmbreeClosestHit& query, FirstQuery* queries, int count)
   bool wanted[Width] = {};
   float reach[Width] = {};
   QueryHit plain[Width], exit[Width];
-  HeldBackEntry held[Width];
   bool anyTie = false;
   for (int i = 0; i < count; ++i)
   {
     wanted[i] = queries[i].traced;
     reach[i] = std::numeric_limits<float>::infinity();
   }
-  tracePacket<Width>(query.scene, *query.geometry, queries, wanted, reach, nullptr, plain, count);
+  tracePacket<Width>(query.scene, *query.geometry, queries, wanted, reach, false, plain, count);
   for (int i = 0; i < count; ++i)
   {
     wanted[i] = wanted[i] && query.needsTieRule(plain[i], queries[i].origin, queries[i].direction);
@@ -275,11 +258,11 @@ void tracePackets(const EmbreeClosestHit& query, FirstQuery* queries, int count)
   }
   if (anyTie)
   {
-    tracePacket<Width>(query.scene, *query.geometry, queries, wanted, reach, held, exit, count);
+    tracePacket<Width>(query.scene, *query.geometry, queries, wanted, reach, true, exit, count);
   }
   for (int i = 0; i < count; ++i)
   {
-    queries[i].answer = wanted[i] ? tieRuleAnswer(plain[i], exit[i], held[i], query.tieTolerance) : plain[i];
+    queries[i].answer = wanted[i] ? tieRuleAnswer(plain[i], exit[i], query.tieTolerance) : plain[i];
   }
 }
 

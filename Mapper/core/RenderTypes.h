@@ -166,7 +166,7 @@ struct RenderStats
   /// walking from the last cell crossed); every such query is recovered by that walk.
   std::uint64_t lostRays = 0;
   /// Queries whose first answer, the plain closest face, was an entry face (outside the mesh,
-  /// or a crack) and which were asked again with the tie rule that holds entry faces back: the
+  /// or a crack) and which were asked again with the tie rule that passes entry faces over: the
   /// only queries that run the per-candidate filter (Embree) or any-hit shader (Vulkan).
   std::uint64_t tieRuleQueries = 0;
   std::uint64_t nanPixels = 0; ///< pixels whose computed color was not finite (written as 0)
