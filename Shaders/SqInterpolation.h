@@ -23,13 +23,61 @@ SQ_REAL_FUNCTION SqMat3 cellJacobian(int shape, SQ_IN_ARRAY(SqVec3, vertices, 8)
   return jacobian;
 }
 
-/// Newton's iteration for the parametric point of p, from `start`. Stops when the update falls
-/// under `tolerance` (parametric units, so relative to the cell size: `converged`), after
+/// The cell's map x(r, s, t) = sum_i N_i(r, s, t) x_i written in monomials,
+///   x = c[0] + r c[1] + s c[2] + t c[3] + rs c[4] + rt c[5] + st c[6] + rst c[7]:
+/// every linear shape's functions (shapeFunctions) have degree at most one in each of r, s and t
+/// (the hexahedron's trilinear ones; the wedge's (1 - r - s)(1 - t), r t, ...; the pyramid's
+/// bilinear base times 1 - t, and t; the tetrahedron's linear ones), so expanding them gives the
+/// coefficients as sums of vertices, zero where the shape has no such term. Newton's iteration
+/// then evaluates the map and its Jacobian from these eight vectors instead of eight shape
+/// functions and their 24 derivatives at every iterate (a third of the arithmetic), and a caller
+/// that inverts many points in one cell (CellSampler) computes them once.
+SQ_REAL_FUNCTION void cellMapCoefficients(int shape, SQ_IN_ARRAY(SqVec3, v, 8), SQ_OUT_ARRAY(SqVec3, c, 8))
+{
+  for (int i = 0; i < 8; ++i)
+    c[i] = SqVec3(Real(0));
+  c[0] = v[0];
+  c[1] = v[1] - v[0];
+  if (shape == SQ_SHAPE_TETRAHEDRON)
+  {
+    c[2] = v[2] - v[0];
+    c[3] = v[3] - v[0];
+  }
+  else if (shape == SQ_SHAPE_HEXAHEDRON)
+  {
+    c[2] = v[3] - v[0];
+    c[3] = v[4] - v[0];
+    c[4] = v[0] - v[1] + v[2] - v[3];
+    c[5] = v[0] - v[1] - v[4] + v[5];
+    c[6] = v[0] - v[3] - v[4] + v[7];
+    c[7] = v[1] - v[0] - v[2] + v[3] + v[4] - v[5] + v[6] - v[7];
+  }
+  else if (shape == SQ_SHAPE_WEDGE)
+  {
+    c[2] = v[2] - v[0];
+    c[3] = v[3] - v[0];
+    c[5] = v[0] - v[1] - v[3] + v[4];
+    c[6] = v[0] - v[2] - v[3] + v[5];
+  }
+  else // pyramid
+  {
+    c[2] = v[3] - v[0];
+    c[3] = v[4] - v[0];
+    c[4] = v[0] - v[1] + v[2] - v[3];
+    c[5] = v[0] - v[1];
+    c[6] = v[0] - v[3];
+    c[7] = v[1] - v[0] - v[2] + v[3];
+  }
+}
+
+/// Newton's iteration for the parametric point of p in the cell whose map has the monomial
+/// coefficients c (cellMapCoefficients), from `start`. Stops when the update falls under
+/// `tolerance` (parametric units, so relative to the cell size: `converged`), after
 /// `maxIterations`, or where the Jacobian is singular, |det J| <= singular * the product of its
 /// columns' lengths (a pyramid's apex, a collapsed cell: the clamped estimate still interpolates
 /// a bounded value). The iterate stays within [-0.5, 1.5]^3 so that a poor start cannot diverge;
 /// the result is clamped into the parametric domain.
-SQ_REAL_FUNCTION SqVec3 invertCellMap(int shape, SQ_IN_ARRAY(SqVec3, vertices, 8), SqVec3 p, SqVec3 start,
+SQ_REAL_FUNCTION SqVec3 invertCellMapCoefficients(int shape, SQ_IN_ARRAY(SqVec3, c, 8), SqVec3 p, SqVec3 start,
   Real tolerance, Real singular, int maxIterations, SQ_OUT(int) iterations, SQ_OUT(bool) converged)
 {
   SqVec3 pc = start;
@@ -37,29 +85,36 @@ SQ_REAL_FUNCTION SqVec3 invertCellMap(int shape, SQ_IN_ARRAY(SqVec3, vertices, 8
   converged = false;
   for (int it = 0; it < maxIterations && !converged; ++it)
   {
-    Real w[8];
-    SqVec3 d[8];
-    shapeFunctions(shape, pc, w);
-    shapeDerivatives(shape, pc, d);
-    SqVec3 x = SqVec3(Real(0));
-    for (int i = 0; i < vertexCount(shape); ++i)
-      x += w[i] * vertices[i];
-    const SqMat3 jacobian = cellJacobian(shape, vertices, d);
+    const Real r = pc.x, s = pc.y, t = pc.z;
+    const Real rs = r * s, rt = r * t, st = s * t;
+    const SqVec3 x = c[0] + r * c[1] + s * c[2] + t * c[3] + rs * c[4] + rt * c[5] + st * (c[6] + r * c[7]);
+    // The Jacobian's columns dx/dr, dx/ds, dx/dt, differentiating the monomials.
+    const SqVec3 a = c[1] + s * c[4] + t * c[5] + st * c[7];
+    const SqVec3 b = c[2] + r * c[4] + t * c[6] + rt * c[7];
+    const SqVec3 d = c[3] + r * c[5] + s * c[6] + rs * c[7];
     iterations = it + 1;
-    // J^-1 (p - x) by Cramer's rule on J's columns a, b, c: the rows of J^-1 are b x c, c x a,
-    // a x b over det J = a . (b x c), one determinant for the singularity test and the solve.
-    const SqVec3 bc = cross(jacobian[1], jacobian[2]), ca = cross(jacobian[2], jacobian[0]),
-                 ab = cross(jacobian[0], jacobian[1]);
-    const Real det = dot(jacobian[0], bc);
-    const Real scale = length(jacobian[0]) * length(jacobian[1]) * length(jacobian[2]);
+    // J^-1 (p - x) by Cramer's rule on J's columns a, b, d: the rows of J^-1 are b x d, d x a,
+    // a x b over det J = a . (b x d), one determinant for the singularity test and the solve.
+    const SqVec3 bd = cross(b, d), da = cross(d, a), ab = cross(a, b);
+    const Real det = dot(a, bd);
+    const Real scale = length(a) * length(b) * length(d);
     if (!(abs(det) > singular * scale))
       break;
-    const SqVec3 r = p - x;
-    const SqVec3 update = SqVec3(dot(r, bc), dot(r, ca), dot(r, ab)) / det;
+    const SqVec3 residual = p - x;
+    const SqVec3 update = SqVec3(dot(residual, bd), dot(residual, da), dot(residual, ab)) / det;
     pc = clamp(pc + update, SqVec3(Real(-0.5)), SqVec3(Real(1.5)));
     converged = max(abs(update.x), max(abs(update.y), abs(update.z))) < tolerance;
   }
   return clampToParametricDomain(shape, pc);
+}
+
+/// invertCellMapCoefficients from the cell's vertices.
+SQ_REAL_FUNCTION SqVec3 invertCellMap(int shape, SQ_IN_ARRAY(SqVec3, vertices, 8), SqVec3 p, SqVec3 start,
+  Real tolerance, Real singular, int maxIterations, SQ_OUT(int) iterations, SQ_OUT(bool) converged)
+{
+  SqVec3 c[8];
+  cellMapCoefficients(shape, vertices, c);
+  return invertCellMapCoefficients(shape, c, p, start, tolerance, singular, maxIterations, iterations, converged);
 }
 
 /// Whether a hexahedron's or a wedge's map is affine (a parallelepiped, every cell of a box grid

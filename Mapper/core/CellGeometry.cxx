@@ -140,11 +140,19 @@ glm::dvec3 clampToParametricDomain(CellShape shape, const glm::dvec3& pc)
 ParametricResult parametricCoordinates(
   CellShape shape, const glm::dvec3* v, const glm::dvec3& p, const glm::dvec3& start)
 {
+  glm::dvec3 map[8];
+  shared::cellMapCoefficients(static_cast<int>(shape), v, map);
+  return parametricCoordinatesFromMap(shape, map, p, start);
+}
+
+ParametricResult parametricCoordinatesFromMap(
+  CellShape shape, const glm::dvec3* mapCoefficients, const glm::dvec3& p, const glm::dvec3& start)
+{
   // Shaders/SqInterpolation.h, shared with the shaders; double's tolerances: updates under
   // 1e-10 parametric units, singular below 1e-14 of the columns' lengths, 20 steps.
   ParametricResult result;
-  result.pcoords = shared::invertCellMap(
-    static_cast<int>(shape), v, p, start, 1e-10, 1e-14, 20, result.iterations, result.converged);
+  result.pcoords = shared::invertCellMapCoefficients(
+    static_cast<int>(shape), mapCoefficients, p, start, 1e-10, 1e-14, 20, result.iterations, result.converged);
   return result;
 }
 

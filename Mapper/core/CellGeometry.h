@@ -71,4 +71,10 @@ struct ParametricResult
 ParametricResult parametricCoordinates(
   CellShape shape, const glm::dvec3* vertices, const glm::dvec3& p, const glm::dvec3& start);
 
+/// parametricCoordinates for a cell given by its map's eight monomial coefficients
+/// (shared::cellMapCoefficients of Shaders/SqInterpolation.h), for a caller that inverts many
+/// points in one cell and computes them once (CellSampler).
+ParametricResult parametricCoordinatesFromMap(
+  CellShape shape, const glm::dvec3* mapCoefficients, const glm::dvec3& p, const glm::dvec3& start);
+
 } // namespace sq

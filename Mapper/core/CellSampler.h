@@ -4,8 +4,8 @@
 // Segment query takes many samples in one cell, so the sampler is prepared once per cell and
 // then evaluated per sample: a tetrahedron's linear field becomes value = f0 + g . (p - x0); a
 // parallelepiped's or a straight prism's parametric point is linear in p; another hexahedron or
-// wedge, or a pyramid, keeps its vertices and warm-starts Newton's iteration from the previous
-// sample's parametric coordinates.
+// wedge, or a pyramid, keeps its map in monomials and warm-starts Newton's iteration from the
+// previous samples' parametric coordinates.
 #pragma once
 
 #include <algorithm>
@@ -85,6 +85,10 @@ public:
       // A parallelepiped's or a straight prism's parametric point is linear in p (to 1e-9 of
       // the cell in double).
       affine_ = shared::affineCellInverse(static_cast<int>(shape_), vertices_, 1e-9, inverseRows_);
+      if (!affine_)
+      {
+        shared::cellMapCoefficients(static_cast<int>(shape_), vertices_, map_);
+      }
     }
     pcoords_ = parametricCenter(shape_);
     samplesInCell_ = 0;
@@ -109,7 +113,7 @@ public:
       }
       else
       {
-        pcoords_ = parametricCoordinates(shape_, vertices_, p, newtonStart(p)).pcoords;
+        pcoords_ = parametricCoordinatesFromMap(shape_, map_, p, newtonStart(p)).pcoords;
       }
       v = shared::interpolate(static_cast<int>(shape_), vertexValues_, pcoords_);
     }
@@ -164,6 +168,8 @@ private:
   /// A hexahedron or wedge whose map is affine: J^-1's rows (shared::affineCellInverse).
   bool affine_ = false;
   glm::dvec3 inverseRows_[3];
+  /// Any other hexahedron, wedge or pyramid: its map in monomials, for Newton's iteration.
+  glm::dvec3 map_[8];
   glm::dvec3 pcoords_{ 0.0 };
   // The last two samples in the cell and the parametric point before the last (newtonStart).
   glm::dvec3 lastPoint_{ 0.0 }, previousPoint_{ 0.0 }, previousPcoords_{ 0.0 };

@@ -92,6 +92,42 @@ TEST_P(Interpolation, NewtonConvergesAndRecoversParametricCoordinates)
   }
 }
 
+// Newton's iteration reads the cell's map in monomials (shared::cellMapCoefficients): the
+// expansion must be the shape functions' map itself, at any point (a polynomial identity, so
+// inside and outside the parametric domain), for strongly warped cells whose every coefficient
+// is non-zero.
+TEST_P(Interpolation, MapInMonomialsIsTheShapeFunctionsMap)
+{
+  const sq::CellShape shape = GetParam();
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> anywhere(-0.5, 1.5);
+  for (int trial = 0; trial < 10; ++trial)
+  {
+    const sq::Mesh mesh = distorted(shape, rng, 0.3);
+    std::vector<glm::dvec3> v(mesh.points.begin(), mesh.points.end());
+    glm::dvec3 c[8];
+    sq::shared::cellMapCoefficients(static_cast<int>(shape), v.data(), c);
+    for (int s = 0; s < 50; ++s)
+    {
+      const glm::dvec3 pc(anywhere(rng), anywhere(rng), anywhere(rng));
+      double w[8];
+      sq::shapeFunctions(shape, pc, w);
+      glm::dvec3 expected(0.0);
+      for (int k = 0; k < sq::vertexCount(shape); ++k)
+        expected += w[k] * v[k];
+      const double r = pc.x, t = pc.z, u = pc.y;
+      const double monomials[8] = { 1.0, r, u, t, r * u, r * t, u * t, r * u * t };
+      glm::dvec3 x(0.0);
+      for (int k = 0; k < 8; ++k)
+        x += monomials[k] * c[k];
+      // Both are sums of a few products of numbers of order 1 in double: rounding near 1e-15;
+      // a wrong coefficient is off by the distortion (order 0.1).
+      EXPECT_NEAR(glm::length(x - expected), 0.0, 1e-12)
+        << sq::cellShapeName(shape) << " trial " << trial << " point " << s;
+    }
+  }
+}
+
 TEST_P(Interpolation, PointsOutsideGiveBoundedValues)
 {
   const sq::CellShape shape = GetParam();
