@@ -281,7 +281,10 @@ inline CellExit exitStarShapedCell(const MeshGeometry& geometry, std::int32_t ce
     std::uint32_t triangle, face;
   };
   constexpr int MaxTriangles = 12; // a hexahedron's; wedges 8, pyramids 6
+  // Each crossing is written once where it is found; the sort moves one-byte indices (moving
+  // the records themselves stalled on store forwarding: a third of this function's time).
   Crossing crossings[MaxTriangles];
+  std::uint8_t order[MaxTriangles];
   int count = 0;
   const IndexRange entries = faces.cellFaceRange(cell);
   for (std::uint32_t k = entries.begin; k < entries.end; ++k)
@@ -296,21 +299,28 @@ inline CellExit exitStarShapedCell(const MeshGeometry& geometry, std::int32_t ce
       const double distance = glm::dot(normal, mesh.points[faces.triangles[t].x] - ray.origin) / along;
       if (along != 0.0 && distance > from - tolerance)
       {
+        Crossing& c = crossings[count];
+        c.distance = distance;
+        c.normal = normal;
+        c.sign = sign;
+        c.leaving = along > 0.0;
+        c.triangle = t;
+        c.face = f;
         int i = count++;
-        for (; i > 0 && crossings[i - 1].distance > distance; --i)
+        for (; i > 0 && crossings[order[i - 1]].distance > distance; --i)
         {
-          crossings[i] = crossings[i - 1];
+          order[i] = order[i - 1];
         }
-        crossings[i] = { distance, normal, sign, along > 0.0, t, f };
+        order[i] = static_cast<std::uint8_t>(count - 1);
       }
     }
   }
   CellExit exit{ std::numeric_limits<double>::max(), -1 };
   std::uint32_t exitFace = ~0u;
   bool exitInside = false, clear = true;
-  for (int i = 0; i < count && crossings[i].distance <= exit.distance + tolerance; ++i)
+  for (int i = 0; i < count && crossings[order[i]].distance <= exit.distance + tolerance; ++i)
   {
-    const Crossing& c = crossings[i];
+    const Crossing& c = crossings[order[i]];
     // How far the plane's crossing lies inside each edge (of the triangle's own winding), times
     // |edge| |normal| (no square roots): inside the triangle where every margin exceeds the
     // tolerance, touching it where none falls below minus the tolerance.
