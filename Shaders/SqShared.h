@@ -26,7 +26,7 @@ using uint = std::uint32_t;
 #define SQ_BINDING_POINTS 2          // vec4 per point: local-frame position
 #define SQ_BINDING_TRIANGLES 3       // TriangleRecord per triangle
 #define SQ_BINDING_FACES 4           // FaceRecord per face
-#define SQ_BINDING_CELLS 5           // uvec4 per cell: first vertex, shape | convex << 8, first face, face count
+#define SQ_BINDING_CELLS 5           // uvec4 per cell: first vertex, shape | convex << 8 | star-shaped << 9, first face, face count
 #define SQ_BINDING_CONNECTIVITY 6    // int vertex ids of the cells
 #define SQ_BINDING_CELL_FACES 7      // int per (cell, face): face id, negated-minus-one if inward
 #define SQ_BINDING_SCALARS 8         // float per point or per cell
@@ -65,9 +65,10 @@ using uint = std::uint32_t;
 // direction) and the face it belongs to.
 struct TriangleRecord
 {
-  vec4 normal;      // xyz: unit normal; w: 0
-  ivec4 face;       // x: face index, y: first vertex id (a point on the triangle's plane),
-                    // z: 1 where the face is folded (FaceSet::folded), w: 0
+  vec4 normal;      // xyz: unit normal; w: 1 where the face is folded (FaceSet::folded), else 0
+  ivec4 face;       // x: face index; y, z, w: the triangle's vertex ids in its winding (y: a
+                    // point on its plane; all three: the point-in-triangle test of a
+                    // star-shaped cell's exit)
 };
 
 // One unique face: the cells on its two sides (-1: outside the mesh) and its triangles.

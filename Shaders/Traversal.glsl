@@ -200,7 +200,7 @@ CellExit exitCell(int cell, vec3 origin, vec3 direction, float entry, float tole
         exit.distance = distance;
         exit.cellAfter = face.x == cell ? face.y : face.x;
         nearest = k;
-        folded = triangles[t].face.z != 0;
+        folded = triangles[t].normal.w != 0.0;
       }
       else if (k != nearest)
         runnerUp = min(runnerUp, distance);
@@ -233,11 +233,136 @@ bool cellConvex(int cell)
   return (cells[cell].y & 0x100u) != 0u;
 }
 
-// claimHolds of RayTraversal.h: a convex cell by its planes, any other by its vertices' box.
+// FaceSet::CellStarShaped: not convex, star-shaped from its vertices' centroid.
+bool cellStarShaped(int cell)
+{
+  return (cells[cell].y & 0x200u) != 0u;
+}
+
+// FaceSet::walkable: convex or star-shaped.
+bool cellWalkable(int cell)
+{
+  return (cells[cell].y & 0x300u) != 0u;
+}
+
+// exitStarShapedCell of RayTraversal.h: where a ray inside the star-shaped `cell` at `from`
+// first crosses one of its face triangles leaving it, with the point-in-triangle test; clear
+// where that crossing lies inside its triangle by more than `tolerance`, beyond `from` by more,
+// no other face's triangle comes within `tolerance` of it, no exit lies within `tolerance` of
+// `from`, and its face is not folded. No exit found: distance 3.0e38.
+CellExit exitStarShapedCell(int cell, vec3 origin, vec3 direction, float from, float tolerance)
+{
+  // The planes' crossings beyond from - tolerance, nearest first: at most a hexahedron's 12.
+  float distances[12];
+  int crossed[12];  // the triangle
+  uint entries[12]; // its cell-face entry (the face's cells and which way its normal points)
+  int count = 0;
+  const uvec4 c = cells[cell];
+  for (uint k = c.z; k < c.z + c.w; ++k)
+  {
+    float sign;
+    const ivec4 face = cellFace(k, sign);
+    for (int t = face.z; t < face.z + face.w && count < 12; ++t)
+    {
+      const vec3 normal = sign * triangles[t].normal.xyz;
+      const float along = dot(normal, direction);
+      const float distance = dot(normal, points[triangles[t].face.y].xyz - origin) / along;
+      if (along != 0.0 && distance > from - tolerance)
+      {
+        int i = count++;
+        for (; i > 0 && distances[i - 1] > distance; --i)
+        {
+          distances[i] = distances[i - 1];
+          crossed[i] = crossed[i - 1];
+          entries[i] = entries[i - 1];
+        }
+        distances[i] = distance;
+        crossed[i] = t;
+        entries[i] = k;
+      }
+    }
+  }
+  CellExit exit = CellExit(3.0e38, -1, false);
+  int exitFace = -1;
+  bool exitInside = false, exitFolded = false, clear = true;
+  for (int i = 0; i < count && distances[i] <= exit.distance + tolerance; ++i)
+  {
+    float sign;
+    const ivec4 face = cellFace(entries[i], sign);
+    const int t = crossed[i];
+    const ivec4 record = triangles[t].face;
+    // How far the crossing lies inside each edge of the triangle's own winding, times |edge|
+    // (a unit normal): inside where every margin exceeds the tolerance, touching where none
+    // falls below minus the tolerance.
+    const vec3 corners[3] = vec3[3](points[record.y].xyz, points[record.z].xyz, points[record.w].xyz);
+    const vec3 p = origin + distances[i] * direction;
+    bool touching = true, inside = true;
+    for (int e = 0; e < 3 && touching; ++e)
+    {
+      const vec3 edge = corners[(e + 1) % 3] - corners[e];
+      const float margin = dot(cross(edge, p - corners[e]), triangles[t].normal.xyz);
+      const float slackSquared = tolerance * tolerance * dot(edge, edge);
+      touching = margin > 0.0 || margin * margin < slackSquared;
+      inside = inside && margin > 0.0 && margin * margin > slackSquared;
+    }
+    if (!touching)
+      continue;
+    const bool leaving = sign * dot(triangles[t].normal.xyz, direction) > 0.0;
+    if (distances[i] <= from + tolerance)
+      clear = clear && !leaving; // an exit here: the ray only touches the cell; an entry is the way in
+    else if (exitFace < 0 && leaving)
+    {
+      exit.distance = distances[i];
+      exit.cellAfter = face.x == cell ? face.y : face.x;
+      exitFace = record.x;
+      exitInside = inside;
+      exitFolded = triangles[t].normal.w != 0.0;
+    }
+    else if (record.x != exitFace)
+      clear = false; // another face at the exit (an edge or vertex), or a way in before it
+  }
+  exit.clear = clear && exitFace >= 0 && exitInside && !exitFolded;
+  return exit;
+}
+
+// exitWalkableCell of RayTraversal.h: a walkable cell's exit, entered or sampled at `from`.
+CellExit exitWalkableCell(int cell, vec3 origin, vec3 direction, float from, float tolerance)
+{
+  if (cellStarShaped(cell))
+    return exitStarShapedCell(cell, origin, direction, from, tolerance);
+  return exitCell(cell, origin, direction, from, tolerance);
+}
+
+// starShapedCellHolds of RayTraversal.h: whether p lies in the star-shaped `cell`, along the ray
+// from its vertices' centroid through p: 1 yes, 0 no, -1 no answer (that ray found no exit).
+int starShapedCellHolds(int cell, vec3 p, float tolerance)
+{
+  const uvec4 c = cells[cell];
+  const int n = vertexCount(int(c.y & 0xFFu));
+  vec3 center = vec3(0.0);
+  for (int i = 0; i < n; ++i)
+    center += points[connectivity[c.x + i]].xyz / float(n);
+  const float distance = length(p - center);
+  if (distance <= tolerance)
+    return 1;
+  const CellExit exit = exitStarShapedCell(cell, center, (p - center) / distance, 0.0, tolerance);
+  if (exit.distance >= 3.0e38)
+    return -1;
+  return distance <= exit.distance + tolerance ? 1 : 0;
+}
+
+// claimHolds of RayTraversal.h: a convex cell by its planes, a star-shaped one along the ray
+// from its centroid, any other (or where that ray finds no exit) by its vertices' box.
 bool claimHolds(int cell, vec3 p, float tolerance)
 {
   if (cellConvex(cell))
     return cellContains(cell, p, tolerance);
+  if (cellStarShaped(cell))
+  {
+    const int holds = starShapedCellHolds(cell, p, tolerance);
+    if (holds >= 0)
+      return holds == 1;
+  }
   const uvec4 c = cells[cell];
   const int n = vertexCount(int(c.y & 0xFFu));
   vec3 lower = points[connectivity[c.x]].xyz, upper = lower;
@@ -335,6 +460,7 @@ float segmentEnd = -3.0e38;
 int segmentCellAfter = -1;
 float segmentCellAfterEntry = 0.0;
 bool segmentExitClear = false; // hybrid: the exit came from the cell's own planes, clear
+float segmentQueriedFrom = 0.0; // where the last query that found the cell was made from
 
 int locateSegment(float t, vec3 p, vec3 origin, vec3 direction, float faceTolerance, inout uvec4 counts)
 {
@@ -406,6 +532,7 @@ int locateSegment(float t, vec3 p, vec3 origin, vec3 direction, float faceTolera
   segmentCellAfter = crossed.y;
   segmentCellAfterEntry = hitDistance;
   segmentExitClear = false;
+  segmentQueriedFrom = t;
   return FoundInCell;
 }
 
@@ -451,20 +578,23 @@ bool walkToSample(float t, vec3 origin, vec3 direction, float faceTolerance, ino
       return true;
     }
   }
-  if (segmentCellAfter < 0 || !cellConvex(segmentCell))
+  if (segmentCellAfter < 0 || !cellWalkable(segmentCell))
     return false;
   if (!segmentExitClear)
   {
-    const CellExit exit = exitCell(segmentCell, origin, direction, -3.0e38, faceTolerance);
+    // A convex cell's planes from anywhere on the ray's line, a star-shaped cell's triangles
+    // from the sample the query was made from.
+    const float from = cellConvex(segmentCell) ? -3.0e38 : segmentQueriedFrom;
+    const CellExit exit = exitWalkableCell(segmentCell, origin, direction, from, faceTolerance);
     if (!exit.clear || exit.cellAfter != segmentCellAfter || abs(exit.distance - segmentEnd) > faceTolerance)
       return false;
   }
   for (int i = 0; i < 64; ++i) // MaxWalk of RayTraversal.h
   {
     const int next = segmentCellAfter;
-    if (next < 0 || !cellConvex(next))
+    if (next < 0 || !cellWalkable(next))
       return false;
-    const CellExit exit = exitCell(next, origin, direction, segmentEnd, faceTolerance);
+    const CellExit exit = exitWalkableCell(next, origin, direction, segmentEnd, faceTolerance);
     if (!exit.clear)
       return false;
     ++walkedCells;

@@ -222,6 +222,7 @@ TEST(VulkanBackend, MatchesEmbreeOnEveryBundledMesh)
   }
   std::cout << "Vulkan device: " << vulkan->device().name << " ("
             << sq::vulkanQueryPathName(vulkan->queryPath()) << ")\n";
+  int meshesWithStarShapedCells = 0;
   for (const char* name : BundledMeshes)
   {
     CoreScene scene;
@@ -236,18 +237,17 @@ TEST(VulkanBackend, MatchesEmbreeOnEveryBundledMesh)
       scene.request.method = method;
       const sq::RenderResult cpu = scene.backend.render(scene.request);
       const sq::RenderResult gpu = vulkan->render(scene.request);
-      // The GPU walks through convex cells only; the CPU also through star-shaped ones.
-      const bool sameWalks = method != sq::TraversalMethod::Hybrid || starShapedCells(*scene.geometry) == 0;
-      if (method == sq::TraversalMethod::Hybrid && sameWalks)
+      if (method == sq::TraversalMethod::Hybrid)
       {
-        // Walks and queries are decided alike (the GPU's float planes against the CPU's
-        // doubles may tip an exit's clearness): the same split to 1% of the cells crossed.
+        // Walks and queries are decided alike, through convex and star-shaped cells on both
+        // (the GPU's float planes and triangle tests against the CPU's doubles may tip an
+        // exit's clearness): the same split to 1% of the cells crossed.
         EXPECT_NEAR(double(gpu.stats.walkedCells), double(cpu.stats.walkedCells),
           0.01 * double(cpu.stats.cellsCrossed) + 2) << name;
-      }
-      else if (method == sq::TraversalMethod::Hybrid)
-      {
-        EXPECT_LE(gpu.stats.walkedCells, cpu.stats.walkedCells + 0.01 * double(cpu.stats.cellsCrossed) + 2) << name;
+        if (starShapedCells(*scene.geometry) > 0)
+        {
+          meshesWithStarShapedCells += 1;
+        }
       }
       const ResultDifference d = compareResults(cpu, gpu, 8.0 / 255.0);
       const std::string what = std::string(name) + " " + sq::traversalMethodName(method);
@@ -256,19 +256,15 @@ TEST(VulkanBackend, MatchesEmbreeOnEveryBundledMesh)
       EXPECT_EQ(gpu.stats.backend, "vulkan");
       // Rays grazing the bounding box may count on one side only (float rounding, as above).
       EXPECT_NEAR(double(gpu.stats.rays), double(cpu.stats.rays), 0.005 * double(cpu.stats.rays) + 2) << what;
-      if (sameWalks)
-      {
-        EXPECT_NEAR(double(gpu.stats.queriesTotal), double(cpu.stats.queriesTotal),
-          0.005 * double(cpu.stats.queriesTotal)) << what;
-      }
-      else
-      {
-        EXPECT_GE(double(gpu.stats.queriesTotal), 0.995 * double(cpu.stats.queriesTotal)) << what;
-      }
+      EXPECT_NEAR(double(gpu.stats.queriesTotal), double(cpu.stats.queriesTotal),
+        0.005 * double(cpu.stats.queriesTotal)) << what;
       EXPECT_EQ(gpu.stats.lostRays, 0u) << what;
       EXPECT_EQ(gpu.stats.nanPixels, 0u) << what;
     }
   }
+  // The split above covers the GPU's walk through star-shaped cells only if some mesh has them
+  // (can.vtu's and disk_out_ref's curved hexahedra).
+  EXPECT_GT(meshesWithStarShapedCells, 0);
   EXPECT_EQ(vulkan->validationMessages(), 0u) << vulkan->lastValidationMessage();
 }
 

@@ -84,9 +84,11 @@ void Scene::setGeometry(std::shared_ptr<const MeshGeometry> g, const BuildProgre
   for (std::size_t t = 0; t < fs.triangles.size(); ++t)
   {
     // The unit normal in float: the shaders' planes (the CPU computes them in double from the points).
-    triangleData[t].normal = glm::vec4(glm::vec3(glm::normalize(g->triangleNormal(static_cast<std::uint32_t>(t)))), 0.0f);
     const std::uint32_t face = fs.faceOfTriangle(static_cast<std::uint32_t>(t));
-    triangleData[t].face = glm::ivec4(static_cast<int>(face), static_cast<int>(fs.triangles[t].x), fs.folded(face) ? 1 : 0, 0);
+    triangleData[t].normal = glm::vec4(glm::vec3(glm::normalize(g->triangleNormal(static_cast<std::uint32_t>(t)))),
+      fs.folded(face) ? 1.0f : 0.0f);
+    triangleData[t].face = glm::ivec4(static_cast<int>(face), static_cast<int>(fs.triangles[t].x),
+      static_cast<int>(fs.triangles[t].y), static_cast<int>(fs.triangles[t].z));
   }
   std::vector<gpu::FaceRecord> faceData(fs.faces.size());
   for (std::size_t f = 0; f < fs.faces.size(); ++f)
@@ -103,7 +105,8 @@ void Scene::setGeometry(std::shared_ptr<const MeshGeometry> g, const BuildProgre
     const auto shape = static_cast<std::uint32_t>(mesh.cellShapes[c]);
     const IndexRange entries = fs.cellFaceRange(c);
     cellData[c] = glm::uvec4(static_cast<std::uint32_t>(mesh.cellOffsets[c]),
-      shape | (fs.convex(c) ? 0x100u : 0u), entries.begin, entries.end - entries.begin);
+      shape | (fs.convex(c) ? 0x100u : 0u) | (fs.cellForm[c] == FaceSet::CellStarShaped ? 0x200u : 0u),
+      entries.begin, entries.end - entries.begin);
     if (entries.end > entries.begin)
     {
       shapeMask_ |= 1u << shape;
