@@ -162,6 +162,7 @@ struct CellExit
   float distance;
   int cellAfter;
   bool clear; // CellExit::clear of RayTraversal.h: a walk may follow it
+  float normalCosine; // CellExit::normalCosine (exitStarShapedCell)
 };
 
 // Entry k of the cell-face list (SQ_BINDING_CELL_FACES): the face's record (inner cell, outer
@@ -177,7 +178,7 @@ ivec4 cellFace(uint k, out float outward)
 // exitCell of RayTraversal.h, with `clear` judged against `tolerance`.
 CellExit exitCell(int cell, vec3 origin, vec3 direction, float entry, float tolerance)
 {
-  CellExit exit = CellExit(3.0e38, -1, false);
+  CellExit exit = CellExit(3.0e38, -1, false, 1.0);
   float runnerUp = 3.0e38; // the nearest exit plane of another face
   uint nearest = 0xFFFFFFFFu; // its cell-face entry
   bool folded = false;
@@ -190,7 +191,7 @@ CellExit exitCell(int cell, vec3 origin, vec3 direction, float entry, float tole
     {
       const vec3 normal = sign * triangles[t].normal.xyz;
       const float along = dot(normal, direction);
-      if (!(along > 0.0))
+      if (!(along > SQ_IN_PLANE_COSINE)) // a plane the ray lies in is no exit (exitCell of RayTraversal.h)
         continue;
       const vec3 onPlane = points[triangles[t].face.y].xyz;
       const float distance = dot(normal, onPlane - origin) / along;
@@ -282,7 +283,7 @@ CellExit exitStarShapedCell(int cell, vec3 origin, vec3 direction, float from, f
       }
     }
   }
-  CellExit exit = CellExit(3.0e38, -1, false);
+  CellExit exit = CellExit(3.0e38, -1, false, 1.0);
   int exitFace = -1;
   bool exitInside = false, exitFolded = false, clear = true;
   for (int i = 0; i < count && distances[i] <= exit.distance + tolerance; ++i)
@@ -313,6 +314,7 @@ CellExit exitStarShapedCell(int cell, vec3 origin, vec3 direction, float from, f
     else if (exitFace < 0 && leaving)
     {
       exit.distance = distances[i];
+      exit.normalCosine = sign * dot(triangles[t].normal.xyz, direction);
       exit.cellAfter = face.x == cell ? face.y : face.x;
       exitFace = record.x;
       exitInside = inside;
@@ -348,7 +350,7 @@ int starShapedCellHolds(int cell, vec3 p, float tolerance)
   const CellExit exit = exitStarShapedCell(cell, center, (p - center) / distance, 0.0, tolerance);
   if (exit.distance >= 3.0e38)
     return -1;
-  return distance <= exit.distance + tolerance ? 1 : 0;
+  return (distance - exit.distance) * exit.normalCosine <= tolerance ? 1 : 0;
 }
 
 // claimHolds of RayTraversal.h: a convex cell by its planes, a star-shaped one along the ray
@@ -472,6 +474,15 @@ int locateSegment(float t, vec3 p, vec3 origin, vec3 direction, float faceTolera
   {
     crossed = crossing(hit.triangle, direction);
     hitDistance = t + hit.distance;
+  }
+  if (hit.hit && hit.distance <= faceTolerance && abs(dot(triangles[hit.triangle].normal.xyz, direction)) <= SQ_IN_PLANE_COSINE)
+  {
+    // The query ray lies in the plane of the face it hit: the face's inner cell holds the
+    // sample, its exit from its other planes (locateSegment of RayTraversal.h).
+    const int side = faces[triangles[hit.triangle].face.x].cells.x;
+    const CellExit exit = exitCell(side, origin, direction, t, 0.0);
+    crossed = ivec2(side, exit.cellAfter);
+    hitDistance = exit.distance;
   }
   if (crossed.x < 0 && crossed.y >= 0 && hit.distance <= faceTolerance)
   {
@@ -665,7 +676,10 @@ vec4 traceExact(vec3 origin, vec3 direction, float tEnter, float tExit, inout uv
       break;
     if (found == FoundOutside)
     {
-      t = from = segmentCellAfterEntry;
+      // Resume the integral at the re-entry, the next query at least a nudge ahead
+      // (traceRayExact of RayTraversal.h says why).
+      from = segmentCellAfterEntry;
+      t = max(from, t + nudge);
       haveCarried = false;
       continue;
     }

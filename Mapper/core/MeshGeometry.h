@@ -8,6 +8,7 @@
 
 #include "FaceSet.h"
 #include "Mesh.h"
+#include "SqShared.h"
 
 namespace sq
 {
@@ -28,6 +29,11 @@ struct MeshGeometry
   /// ~1e-7 of the mesh's size, so 1e-6 of the bounding-box diagonal (about 16 float ulps)
   /// separates "on the face" from "before the face".
   double faceTolerance() const { return 1e-6 * glm::length(boundsUpper - boundsLower); }
+  /// A ray whose direction makes a cosine of at most this with a face's normal lies in the face's
+  /// plane: across the whole mesh (no longer than its diagonal) its distance from the plane
+  /// changes by less than the face tolerance, so it runs along the face rather than crossing it.
+  /// (SQ_IN_PLANE_COSINE of Shaders/SqShared.h, the shaders' too.)
+  static constexpr double InPlaneCosine = SQ_IN_PLANE_COSINE;
 
   /// The normal of triangle `t` of the face set by the right-hand rule, not normalised: it
   /// points out of its face's inner cell.

@@ -136,6 +136,9 @@ struct CellExit
   bool clear = false;
   /// The face the ray leaves through (~0u where none faces along the ray).
   std::uint32_t face = ~0u;
+  /// exitStarShapedCell: the cosine between the ray and the exit triangle's outward normal, the
+  /// distance from the face per unit of distance along the ray beyond the exit.
+  double normalCosine = 1.0;
 };
 
 inline CellExit exitCell(const MeshGeometry& geometry, std::int32_t cell, const Ray& ray,
@@ -157,9 +160,12 @@ inline CellExit exitCell(const MeshGeometry& geometry, std::int32_t cell, const 
     for (std::uint32_t t = triangles.begin; t < triangles.end; ++t)
     {
       // Not normalised: the plane's distance along the ray is a ratio of two of its products.
+      // A plane the ray lies in (MeshGeometry::InPlaneCosine) is no exit: where the ray is on it,
+      // its crossing is anywhere along the ray; where it is not, it lies beyond the mesh.
       const glm::dvec3 normal = sign * geometry.triangleNormal(t);
       const double along = glm::dot(normal, ray.direction);
-      if (!(along > 0.0))
+      if (!(along > 0.0) ||
+        along * along <= MeshGeometry::InPlaneCosine * MeshGeometry::InPlaneCosine * glm::dot(normal, normal))
       {
         continue;
       }
@@ -348,6 +354,7 @@ inline CellExit exitStarShapedCell(const MeshGeometry& geometry, std::int32_t ce
     else if (exitFace == ~0u && c.leaving)
     {
       exit.distance = c.distance;
+      exit.normalCosine = glm::dot(c.normal, ray.direction) / std::sqrt(normalSquared);
       exit.cellAfter = faces.faces[c.face].innerCell == cell ? faces.faces[c.face].outerCell : faces.faces[c.face].innerCell;
       exitFace = c.face;
       exitInside = inside;
@@ -402,8 +409,12 @@ inline bool cellContains(
 /// Whether `p` lies in the star-shaped `cell` (FaceSet::CellStarShaped) or within `tolerance` of
 /// it: the ray from the cell's vertex centroid (from which the cell is star-shaped) through `p`
 /// leaves the cell (exitStarShapedCell: its first crossing of a face triangle) no nearer than
-/// `p`, less the tolerance. No answer where that ray finds no exit (rounding at an edge): the
-/// caller falls back to a looser test.
+/// `p`, or `p` lies beyond that triangle by no more than the tolerance from its plane (along the
+/// ray that is tolerance / cosine: a point just outside a face seen obliquely from the centroid
+/// is as near the cell as one seen head-on; measured along the ray alone, points within the
+/// tolerance of a face were refused, and exact integration, whose queries start a tolerance
+/// before a face, crept along such a face a tolerance per query). No answer where that ray
+/// finds no exit (rounding at an edge): the caller falls back to a looser test.
 inline std::optional<bool> starShapedCellHolds(
   const MeshGeometry& geometry, std::int32_t cell, const glm::dvec3& p, double tolerance)
 {
@@ -426,7 +437,7 @@ inline std::optional<bool> starShapedCellHolds(
   {
     return std::nullopt;
   }
-  return distance <= exit.distance + tolerance;
+  return (distance - exit.distance) * exit.normalCosine <= tolerance;
 }
 
 /// Whether a query's claim that `cell` holds `p` stands: by the planes of its face triangles
@@ -646,6 +657,24 @@ SQ_HOT_LOOP inline SegmentFound locateSegment(const TraversalContext& context, c
   {
     crossing = geometry.crossing(hit.triangle, direction);
     hitDistance = t + hit.distance;
+  }
+  if (hit.hit && hit.distance <= context.faceTolerance)
+  {
+    const glm::dvec3 normal = geometry.triangleNormal(hit.triangle);
+    const double along = glm::dot(normal, glm::dvec3(direction));
+    if (along * along <= MeshGeometry::InPlaneCosine * MeshGeometry::InPlaneCosine * glm::dot(normal, normal))
+    {
+      // The query ray lies in the plane of the face it hit (a view along a mesh's grid planes):
+      // it runs along that face between its two cells, the hit could be anywhere on it and ends
+      // nothing. Either cell holds the sample; the one on the face's inner side, whose exit its
+      // other planes give (exitCell passes over the plane the ray lies in). Taking the hit as
+      // the exit instead made a zero-length segment per query, and exact integration, whose
+      // next query starts two tolerances on, crept along the face.
+      const std::int32_t side = geometry.faces.faces[geometry.faces.faceOfTriangle(hit.triangle)].innerCell;
+      const CellExit exit = exitCell(geometry, side, ray, t);
+      crossing = { side, exit.cellAfter };
+      hitDistance = exit.distance;
+    }
   }
   if (crossing.cellBefore < 0 && crossing.cellAfter >= 0 &&
     hit.distance <= context.faceTolerance)
@@ -1112,7 +1141,11 @@ SQ_HOT_LOOP inline RayOutcome traceRayExact(const TraversalContext& context, con
     }
     if (found == SegmentFound::Outside)
     {
-      t = from = segment.cellAfterEntry;
+      // The integral resumes at the re-entry; the next query at least a nudge ahead, so that a
+      // ray running along boundary faces, each re-entry found within a tolerance of the last,
+      // cannot creep a tolerance per query.
+      from = segment.cellAfterEntry;
+      t = std::max(from, t + nudge);
       carried = std::numeric_limits<float>::quiet_NaN();
       continue;
     }

@@ -10,7 +10,9 @@ add_executable(sq_mapper_tests TestMapperBehaviour.cxx)
 target_link_libraries(sq_mapper_tests PRIVATE sq_vtk_test_scenes GTest::gtest_main)
 vtk_module_autoinit(TARGETS sq_mapper_tests sq_vtk_test_scenes MODULES
   VTK::RenderingOpenGL2 VTK::RenderingVolumeOpenGL2 VTK::InteractionStyle)
-gtest_discover_tests(sq_mapper_tests TEST_PREFIX "mapper." DISCOVERY_TIMEOUT 60)
+# A frame that hangs is a failure, not a stalled run (the longest of these tests takes under a
+# minute here).
+gtest_discover_tests(sq_mapper_tests TEST_PREFIX "mapper." DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 
 # VTK-style regression-image tests: one function per image, one driver (create_test_sourcelist),
 # each compared with Testing/Data/Baseline/<Test>.png by vtkRegressionTestImage. A failing or

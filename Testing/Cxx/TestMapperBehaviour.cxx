@@ -200,6 +200,63 @@ TEST(BundledMeshes, SegmentPointAndHybridAgreeAndQueryLessInThatOrder)
   }
 }
 
+// Exact integration from VTK's default view (down the z axis, as ResetCamera frames a scene):
+// there the rays of a mesh with faces parallel to z (disk_out_ref's wall of warped hexahedra)
+// run along boundary faces. A query starts a face tolerance before each face; where each
+// re-entry was found within a tolerance of the last and the claim of the cell behind it was
+// refused (a point within the tolerance of a star-shaped cell, measured along the ray from its
+// centroid), the ray crept on by a tolerance per query: disk_out_ref took minutes per frame.
+// Each cell crossed costs one query, each stretch of the ray inside the mesh one more to find
+// it and one for the tie rule at its entry: allowed are 2 queries per cell crossed and 8 per
+// ray (a creeping ray makes thousands).
+TEST(BundledMeshes, ExactIntegrationDownTheAxisMakesAQueryPerCellCrossed)
+{
+  std::vector<std::unique_ptr<sq::Backend>> gpu; // the Vulkan core too, where it runs
+#ifdef SQ_HAVE_VULKAN
+  try
+  {
+    gpu.push_back(std::make_unique<sq::VulkanBackend>(sq::VulkanOptions()));
+  }
+  catch (const std::exception& e)
+  {
+    FAIL() << "no Vulkan ray-tracing device (lavapipe from mesa-vulkan-drivers >= 23): " << e.what();
+  }
+#endif
+  for (const char* name : BundledMeshes)
+  {
+    CoreScene scene;
+    ASSERT_TRUE(loadCoreScene(name, scene, 64)) << name;
+    const glm::dvec3 lower = scene.geometry->boundsLower, upper = scene.geometry->boundsUpper;
+    const glm::dvec3 centre = 0.5 * (lower + upper);
+    const double diagonal = glm::length(upper - lower);
+    scene.request.camera = sq::Camera::lookAt(centre + glm::dvec3(0.0, 0.0, 2.0 * diagonal), centre,
+      glm::dvec3(0, 1, 0), 30.0, 0.0, 0.05 * diagonal, 5.0 * diagonal, 40, 40);
+    scene.request.integration = sq::Integration::Exact;
+    scene.request.step = scene.geometry->meanCellSize / 2.0; // validated, not used by exact integration
+    std::vector<sq::Backend*> backends{ &scene.backend };
+    for (const std::unique_ptr<sq::Backend>& b : gpu)
+    {
+      b->setGeometry(scene.geometry);
+      b->setScalars(scene.field);
+      b->setTransferFunction(scene.transferFunction);
+      backends.push_back(b.get());
+    }
+    for (sq::Backend* backend : backends)
+    {
+      for (sq::TraversalMethod method : { sq::TraversalMethod::Segment, sq::TraversalMethod::Hybrid })
+      {
+        scene.request.method = method;
+        const sq::RenderResult result = backend->render(scene.request);
+        const std::string what =
+          std::string(name) + " " + result.stats.backend + " " + sq::traversalMethodName(method);
+        EXPECT_LE(double(result.stats.queriesTotal),
+          2.0 * double(result.stats.cellsCrossed) + 8.0 * double(result.stats.rays)) << what;
+        EXPECT_EQ(result.stats.nanPixels, 0u) << what;
+      }
+    }
+  }
+}
+
 #ifdef SQ_HAVE_VULKAN
 // The Vulkan core against the Embree core on every bundled mesh, both methods, with the
 // validation layer on: same images, same query counts, and no validation message.
