@@ -160,12 +160,9 @@ inline CellExit exitCell(const MeshGeometry& geometry, std::int32_t cell, const 
     for (std::uint32_t t = triangles.begin; t < triangles.end; ++t)
     {
       // Not normalised: the plane's distance along the ray is a ratio of two of its products.
-      // A plane the ray lies in (MeshGeometry::InPlaneCosine) is no exit: where the ray is on it,
-      // its crossing is anywhere along the ray; where it is not, it lies beyond the mesh.
       const glm::dvec3 normal = sign * geometry.triangleNormal(t);
       const double along = glm::dot(normal, ray.direction);
-      if (!(along > 0.0) ||
-        along * along <= MeshGeometry::InPlaneCosine * MeshGeometry::InPlaneCosine * glm::dot(normal, normal))
+      if (!(along > 0.0))
       {
         continue;
       }
@@ -173,6 +170,13 @@ inline CellExit exitCell(const MeshGeometry& geometry, std::int32_t cell, const 
       const double distance = glm::dot(normal, a - ray.origin) / along;
       if (distance < exit.distance)
       {
+        // A plane the ray lies in (MeshGeometry::InPlaneCosine) is no exit: where the ray is on
+        // it, its crossing is anywhere along the ray; where it is not, it lies beyond the mesh.
+        // Tested only for a plane that would be the nearest (a few per cell, not all).
+        if (along * along <= MeshGeometry::InPlaneCosine * MeshGeometry::InPlaneCosine * glm::dot(normal, normal))
+        {
+          continue;
+        }
         runnerUp = f == nearestFace ? runnerUp : exit.distance;
         exit.distance = distance;
         exit.cellAfter = face.innerCell == cell ? face.outerCell : face.innerCell;
