@@ -117,47 +117,43 @@ SQ_REAL_FUNCTION SqVec3 invertCellMap(int shape, SQ_IN_ARRAY(SqVec3, vertices, 8
   return invertCellMapCoefficients(shape, c, p, start, tolerance, singular, maxIterations, iterations, converged);
 }
 
-/// Whether a hexahedron's or a wedge's map is affine (a parallelepiped, every cell of a box grid
-/// or a voxel; a prism whose top is its base translated, a straight extrusion): then
-/// x(r, s, t) = x0 + r a + s b + t c along three edges from x0 (hexahedron x1, x3, x4; wedge x1,
-/// x2, x3), the map's other coefficients vanishing: for VTK's hexahedron those of rs, rt, st and
-/// rst (x0 - x1 + x2 - x3, x0 - x1 - x4 + x5, x0 - x3 - x4 + x7, -x0 + x1 - x2 + x3 + x4 - x5 + x6
-/// - x7), for its wedge those of rt and st (x0 - x1 - x3 + x4, x0 - x2 - x3 + x5). Where each is
-/// within `tolerance` of the longest of the three edges and they are not flat (|det| above
-/// `tolerance` of their lengths' product), `rows` are J^-1's rows (Cramer's rule) and the
-/// parametric point of p is (rows[0] . (p - x0), rows[1] . (p - x0), rows[2] . (p - x0)): no
-/// Newton iteration, and to `tolerance` what Newton's would converge to. False for other shapes.
-SQ_REAL_FUNCTION bool affineCellInverse(int shape, SQ_IN_ARRAY(SqVec3, v, 8), Real tolerance, SQ_OUT_ARRAY(SqVec3, rows, 3))
+/// Whether a hexahedron's or a wedge's map, given in monomials (cellMapCoefficients), is affine
+/// (a parallelepiped, every cell of a box grid or a voxel; a prism whose top is its base
+/// translated, a straight extrusion): then x(r, s, t) = c[0] + r c[1] + s c[2] + t c[3], the
+/// coefficients of rs, rt, st and rst (the twist: for VTK's hexahedron x0 - x1 + x2 - x3,
+/// x0 - x1 - x4 + x5, x0 - x3 - x4 + x7 and x1 - x0 - x2 + x3 + x4 - x5 + x6 - x7; the wedge
+/// has those of rt and st alone) vanishing. Where each is within `tolerance` of the longest of the
+/// edges c[1], c[2], c[3] and they are not flat (|det| above `tolerance` of their lengths'
+/// product), `rows` are J^-1's rows (Cramer's rule) and the parametric point of p is
+/// (rows[0] . (p - c[0]), rows[1] . (p - c[0]), rows[2] . (p - c[0])): no Newton iteration, and
+/// to `tolerance` what Newton's would converge to. False for other shapes.
+SQ_REAL_FUNCTION bool affineMapInverse(int shape, SQ_IN_ARRAY(SqVec3, c, 8), Real tolerance, SQ_OUT_ARRAY(SqVec3, rows, 3))
 {
   if (shape != SQ_SHAPE_HEXAHEDRON && shape != SQ_SHAPE_WEDGE)
     return false;
-  const bool hexahedron = shape == SQ_SHAPE_HEXAHEDRON;
-  const SqVec3 a = v[1] - v[0], b = (hexahedron ? v[3] : v[2]) - v[0], c = (hexahedron ? v[4] : v[3]) - v[0];
-  Real twist;
-  if (hexahedron)
-  {
-    const SqVec3 rs = v[0] - v[1] + v[2] - v[3], rt = v[0] - v[1] - v[4] + v[5], st = v[0] - v[3] - v[4] + v[7];
-    const SqVec3 rst = v[1] - v[0] - v[2] + v[3] + v[4] - v[5] + v[6] - v[7];
-    twist = max(max(dot(rs, rs), dot(rt, rt)), max(dot(st, st), dot(rst, rst)));
-  }
-  else
-  {
-    const SqVec3 rt = v[0] - v[1] - v[3] + v[4], st = v[0] - v[2] - v[3] + v[5];
-    twist = max(dot(rt, rt), dot(st, st));
-  }
+  const SqVec3 a = c[1], b = c[2], d = c[3];
+  const Real twist = max(max(dot(c[4], c[4]), dot(c[5], c[5])), max(dot(c[6], c[6]), dot(c[7], c[7])));
   // The twist first: most cells of a warped mesh stop here, before the inverse is worked out.
-  if (!(twist <= tolerance * tolerance * max(dot(a, a), max(dot(b, b), dot(c, c)))))
+  if (!(twist <= tolerance * tolerance * max(dot(a, a), max(dot(b, b), dot(d, d)))))
     return false;
-  rows[0] = cross(b, c);
-  rows[1] = cross(c, a);
+  rows[0] = cross(b, d);
+  rows[1] = cross(d, a);
   rows[2] = cross(a, b);
   const Real det = dot(a, rows[0]);
-  if (!(abs(det) > tolerance * length(a) * length(b) * length(c)))
+  if (!(abs(det) > tolerance * length(a) * length(b) * length(d)))
     return false;
   rows[0] /= det;
   rows[1] /= det;
   rows[2] /= det;
   return true;
+}
+
+/// affineMapInverse from the cell's vertices.
+SQ_REAL_FUNCTION bool affineCellInverse(int shape, SQ_IN_ARRAY(SqVec3, v, 8), Real tolerance, SQ_OUT_ARRAY(SqVec3, rows, 3))
+{
+  SqVec3 c[8];
+  cellMapCoefficients(shape, v, c);
+  return affineMapInverse(shape, c, tolerance, rows);
 }
 
 /// The parametric point of p in a cell whose map is affine (affineCellInverse gave `rows`; x0 its

@@ -83,12 +83,9 @@ public:
     else
     {
       // A parallelepiped's or a straight prism's parametric point is linear in p (to 1e-9 of
-      // the cell in double).
-      affine_ = shared::affineCellInverse(static_cast<int>(shape_), vertices_, 1e-9, inverseRows_);
-      if (!affine_)
-      {
-        shared::cellMapCoefficients(static_cast<int>(shape_), vertices_, map_);
-      }
+      // the cell in double); any other cell's map is inverted by Newton from its monomials.
+      shared::cellMapCoefficients(static_cast<int>(shape_), vertices_, map_);
+      affine_ = shared::affineMapInverse(static_cast<int>(shape_), map_, 1e-9, inverseRows_);
     }
     pcoords_ = parametricCenter(shape_);
     samplesInCell_ = 0;
@@ -165,10 +162,10 @@ private:
   double low_ = 0.0, high_ = 0.0;
   bool finite_ = true;
   glm::dvec3 gradient_{ 0.0 };
-  /// A hexahedron or wedge whose map is affine: J^-1's rows (shared::affineCellInverse).
+  /// A hexahedron or wedge whose map is affine: J^-1's rows (shared::affineMapInverse).
   bool affine_ = false;
   glm::dvec3 inverseRows_[3];
-  /// Any other hexahedron, wedge or pyramid: its map in monomials, for Newton's iteration.
+  /// A hexahedron, wedge or pyramid: its map in monomials (the affine test's and Newton's).
   glm::dvec3 map_[8];
   glm::dvec3 pcoords_{ 0.0 };
   // The last two samples in the cell and the parametric point before the last (newtonStart).
