@@ -156,7 +156,7 @@ SQ_REAL_FUNCTION bool affineCellInverse(int shape, SQ_IN_ARRAY(SqVec3, v, 8), Re
   return affineMapInverse(shape, c, tolerance, rows);
 }
 
-/// The parametric point of p in a cell whose map is affine (affineCellInverse gave `rows`; x0 its
+/// The parametric point of p in a cell whose map is affine (affineMapInverse gave `rows`; x0 its
 /// vertex 0), clamped to the shape's domain as Newton's answer is.
 SQ_REAL_FUNCTION SqVec3 affineParametricPoint(int shape, SQ_IN_ARRAY(SqVec3, rows, 3), SqVec3 x0, SqVec3 p)
 {

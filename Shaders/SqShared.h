@@ -61,12 +61,12 @@ using uint = std::uint32_t;
 #define SQ_WORKGROUP_SIZE 8     // 8 x 8 pixels per workgroup (compute path)
 #define SQ_FINISH_GROUP_SIZE 256 // pixels per workgroup of FinishFrame.comp, one GroupCounts each
 
-// One triangle of the face set: the unit normal of its face (the inner cell's outward
-// direction) and the face it belongs to.
 // MeshGeometry::InPlaneCosine: a ray whose direction makes at most this cosine with a face's
 // unit normal lies in the face's plane.
 #define SQ_IN_PLANE_COSINE 1e-6
 
+// One triangle of the face set: the unit normal of its face (the inner cell's outward
+// direction) and the face it belongs to.
 struct TriangleRecord
 {
   vec4 normal;      // xyz: unit normal; w: 1 where the face is folded (FaceSet::folded), else 0

@@ -308,13 +308,14 @@ CellExit exitStarShapedCell(int cell, vec3 origin, vec3 direction, float from, f
     }
     if (!touching)
       continue;
-    const bool leaving = sign * dot(triangles[t].normal.xyz, direction) > 0.0;
+    const float cosine = sign * dot(triangles[t].normal.xyz, direction); // outward normal . ray
+    const bool leaving = cosine > 0.0;
     if (distances[i] <= from + tolerance)
       clear = clear && !leaving; // an exit here: the ray only touches the cell; an entry is the way in
     else if (exitFace < 0 && leaving)
     {
       exit.distance = distances[i];
-      exit.normalCosine = sign * dot(triangles[t].normal.xyz, direction);
+      exit.normalCosine = cosine;
       exit.cellAfter = face.x == cell ? face.y : face.x;
       exitFace = record.x;
       exitInside = inside;

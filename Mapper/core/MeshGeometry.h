@@ -34,6 +34,12 @@ struct MeshGeometry
   /// changes by less than the face tolerance, so it runs along the face rather than crossing it.
   /// (SQ_IN_PLANE_COSINE of Shaders/SqShared.h, the shaders' too.)
   static constexpr double InPlaneCosine = SQ_IN_PLANE_COSINE;
+  /// Whether a ray of `direction` (unit) lies in the plane of normal `normal` (any length).
+  static bool liesInPlane(const glm::dvec3& normal, const glm::dvec3& direction)
+  {
+    const double along = glm::dot(normal, direction);
+    return along * along <= InPlaneCosine * InPlaneCosine * glm::dot(normal, normal);
+  }
 
   /// The normal of triangle `t` of the face set by the right-hand rule, not normalised: it
   /// points out of its face's inner cell.

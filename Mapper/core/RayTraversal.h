@@ -173,7 +173,7 @@ inline CellExit exitCell(const MeshGeometry& geometry, std::int32_t cell, const 
         // A plane the ray lies in (MeshGeometry::InPlaneCosine) is no exit: where the ray is on
         // it, its crossing is anywhere along the ray; where it is not, it lies beyond the mesh.
         // Tested only for a plane that would be the nearest (a few per cell, not all).
-        if (along * along <= MeshGeometry::InPlaneCosine * MeshGeometry::InPlaneCosine * glm::dot(normal, normal))
+        if (MeshGeometry::liesInPlane(normal, ray.direction))
         {
           continue;
         }
@@ -664,9 +664,7 @@ SQ_HOT_LOOP inline SegmentFound locateSegment(const TraversalContext& context, c
   }
   if (hit.hit && hit.distance <= context.faceTolerance)
   {
-    const glm::dvec3 normal = geometry.triangleNormal(hit.triangle);
-    const double along = glm::dot(normal, glm::dvec3(direction));
-    if (along * along <= MeshGeometry::InPlaneCosine * MeshGeometry::InPlaneCosine * glm::dot(normal, normal))
+    if (MeshGeometry::liesInPlane(geometry.triangleNormal(hit.triangle), glm::dvec3(direction)))
     {
       // The query ray lies in the plane of the face it hit (a view along a mesh's grid planes):
       // it runs along that face between its two cells, the hit could be anywhere on it and ends
