@@ -325,10 +325,16 @@ TEST(Traversal, TheThreadCountChangesNothingButTheTime)
 }
 
 // The first queries of a tile row traced as one Embree packet (RenderRequest::queryPackets)
-// answer what each ray's own first query would: the same image to the bit and the same counts,
-// for both methods that take them, sampled and exact, on a mesh whose rays start outside it and
-// re-enter it (the U shape: the tie rule's second query follows a packet's entry face) and on one
-// cracked between every other cell.
+// answer what each ray's own first query would: the same image and the same counts, for both
+// methods that take them, sampled and exact, on a mesh whose rays start outside it and re-enter
+// it (the U shape: the tie rule's second query follows a packet's entry face) and on one cracked
+// between every other cell. Embree's packet and single-ray kernels are not the same code (which
+// one runs depends on the CPU: with AVX2 and no AVX-512 a packet of 16 is split into 8-wide
+// ones): a hit distance may differ in its last float bits, and a ray through an edge may be
+// answered by either triangle there. Sampled frames do not see it (samples sit at fixed
+// distances); exact integration takes a re-entry's distance from the hit, so its segments move
+// by that rounding: 1.5e-7 to 2.1e-7 of a pixel seen with AVX2, bit for bit equal with AVX-512.
+// A wrong cell or a lost segment costs a pixel a cell's contribution, 1e-3 and more here.
 TEST(Traversal, FirstQueriesTracedAsPacketsChangeNothing)
 {
   const sq::Mesh box = sqtest::boxOfTetrahedra(4, glm::dvec3(0), glm::dvec3(1));
@@ -351,9 +357,14 @@ TEST(Traversal, FirstQueriesTracedAsPacketsChangeNothing)
         const std::string which =
           std::string(sq::traversalMethodName(method)) + ", " + sq::integrationName(integration);
         EXPECT_GT(single.stats.queriesTotal, 0u) << which;
-        EXPECT_EQ(largestDifference(single, packets), 0.0) << which;
+        const bool exact = integration == sq::Integration::Exact;
+        EXPECT_LE(largestDifference(single, packets), exact ? 1e-6 : 0.0) << which;
         EXPECT_EQ(packets.stats.queriesTotal, single.stats.queriesTotal) << which;
-        EXPECT_EQ(packets.stats.tieRuleQueries, single.stats.tieRuleQueries) << which;
+        // An edge answered by the other triangle may be an entry face, which the tie rule asks
+        // again (2 of 239 and 293 seen with AVX2): within 2%, where the query count is equal.
+        EXPECT_NEAR(static_cast<double>(packets.stats.tieRuleQueries),
+          static_cast<double>(single.stats.tieRuleQueries), 0.02 * single.stats.tieRuleQueries)
+          << which;
         EXPECT_EQ(packets.stats.samplesTotal, single.stats.samplesTotal) << which;
         EXPECT_EQ(packets.stats.walkedCells, single.stats.walkedCells) << which;
         EXPECT_EQ(packets.stats.lostRays, 0u) << which;
