@@ -188,6 +188,23 @@ SQ_REAL_FUNCTION SqVec3 tetrahedronGradient(SQ_IN_ARRAY(SqVec3, v, 8), SQ_IN_ARR
   return ((f[1] - f[0]) * n1 + (f[2] - f[0]) * n2 + (f[3] - f[0]) * n3) / dot(e1, n1);
 }
 
+/// The linear interpolant of a triangle's vertex values fa, fb, fc where a ray crosses the
+/// triangle's plane, its corners a, b, c given relative to a point of the ray, by the ray's own
+/// barycentric weights: the signed volumes d . (b x c), d . (c x a), d . (a x b) (their sum is d . ((b - a) x (c - a)), the plane's normal along the ray, so no crossing point
+/// is formed; Moller and Trumbore's weights, written as triple products). Where the ray runs
+/// parallel to the plane the weights are undefined: that sum is zero and so is the result's
+/// denominator, which the caller excludes (a walk leaves a cell only through a face it crosses).
+/// Each weight is of the corners' distance from that point times the triangle's size, their sum
+/// of the size squared: a point near the crossing keeps them from cancelling.
+SQ_REAL_FUNCTION Real triangleValueAlongRay(SqVec3 a, SqVec3 b, SqVec3 c, SqVec3 direction,
+  Real fa, Real fb, Real fc)
+{
+  const Real wa = dot(direction, cross(b, c));
+  const Real wb = dot(direction, cross(c, a));
+  const Real wc = dot(direction, cross(a, b));
+  return (wa * fa + wb * fb + wc * fc) / (wa + wb + wc);
+}
+
 /// The interpolant's gradient at parametric point pc: J^-T times the parametric gradient (the
 /// chain rule on f(x(r, s, t))); zero where J is singular (a pyramid's apex).
 SQ_REAL_FUNCTION SqVec3 interpolantGradient(int shape, SQ_IN_ARRAY(SqVec3, vertices, 8),

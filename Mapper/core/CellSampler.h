@@ -61,38 +61,21 @@ public:
   {
   }
 
+  /// The cell the next value() calls are in. Its setup (the vertices, the gradient or the map)
+  /// waits for the first value(): exact integration along a walk takes a tetrahedron's values
+  /// from its faces (RayTraversal.h, exitFaceValue) and never asks most cells for one.
   void prepare(std::int32_t cell)
   {
-    shape_ = mesh_.cellShapes[cell];
-    const std::int32_t* ids = mesh_.cellVertices(cell);
-    const int n = vertexCount(shape_);
-    for (int i = 0; i < n; ++i)
-    {
-      vertices_[i] = mesh_.points[ids[i]];
-      vertexValues_[i] = values_[ids[i]];
-    }
-    low_ = *std::min_element(vertexValues_, vertexValues_ + n);
-    high_ = *std::max_element(vertexValues_, vertexValues_ + n);
-    // A non-finite vertex value makes the whole cell's samples NaN: the integrator skips them.
-    finite_ = std::all_of(
-      vertexValues_, vertexValues_ + n, [](double x) { return std::isfinite(x); });
-    if (shape_ == CellShape::Tetrahedron)
-    {
-      gradient_ = shared::tetrahedronGradient(vertices_, vertexValues_);
-    }
-    else
-    {
-      // A parallelepiped's or a straight prism's parametric point is linear in p (to 1e-9 of
-      // the cell in double); any other cell's map is inverted by Newton from its monomials.
-      shared::cellMapCoefficients(static_cast<int>(shape_), vertices_, map_);
-      affine_ = shared::affineMapInverse(static_cast<int>(shape_), map_, 1e-9, inverseRows_);
-    }
-    pcoords_ = parametricCenter(shape_);
-    samplesInCell_ = 0;
+    cell_ = cell;
+    prepared_ = false;
   }
 
   float value(const glm::dvec3& p)
   {
+    if (!prepared_)
+    {
+      setUp();
+    }
     if (!finite_)
     {
       return std::numeric_limits<float>::quiet_NaN();
@@ -129,6 +112,38 @@ public:
   }
 
 private:
+  void setUp()
+  {
+    prepared_ = true;
+    const std::int32_t cell = cell_;
+    shape_ = mesh_.cellShapes[cell];
+    const std::int32_t* ids = mesh_.cellVertices(cell);
+    const int n = vertexCount(shape_);
+    for (int i = 0; i < n; ++i)
+    {
+      vertices_[i] = mesh_.points[ids[i]];
+      vertexValues_[i] = values_[ids[i]];
+    }
+    low_ = *std::min_element(vertexValues_, vertexValues_ + n);
+    high_ = *std::max_element(vertexValues_, vertexValues_ + n);
+    // A non-finite vertex value makes the whole cell's samples NaN: the integrator skips them.
+    finite_ = std::all_of(
+      vertexValues_, vertexValues_ + n, [](double x) { return std::isfinite(x); });
+    if (shape_ == CellShape::Tetrahedron)
+    {
+      gradient_ = shared::tetrahedronGradient(vertices_, vertexValues_);
+    }
+    else
+    {
+      // A parallelepiped's or a straight prism's parametric point is linear in p (to 1e-9 of
+      // the cell in double); any other cell's map is inverted by Newton from its monomials.
+      shared::cellMapCoefficients(static_cast<int>(shape_), vertices_, map_);
+      affine_ = shared::affineMapInverse(static_cast<int>(shape_), map_, 1e-9, inverseRows_);
+    }
+    pcoords_ = parametricCenter(shape_);
+    samplesInCell_ = 0;
+  }
+
   /// Where Newton's iteration for p starts: the previous sample's parametric point, or from the
   /// second sample in the cell on, the line through the last two extrapolated to p (a ray's
   /// samples in one cell lie on a line, and the cell's map is smooth: exact for an affine map,
@@ -156,6 +171,8 @@ private:
 
   const Mesh& mesh_;
   const float* values_;
+  std::int32_t cell_ = 0;
+  bool prepared_ = false;
   CellShape shape_ = CellShape::Tetrahedron;
   glm::dvec3 vertices_[8];
   double vertexValues_[8];

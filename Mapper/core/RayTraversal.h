@@ -1097,6 +1097,35 @@ SQ_HOT_LOOP inline RayOutcome traceRay(const TraversalContext& context, const Qu
   return outcome;
 }
 
+/// Point data, exact integration: the value where a walk leaves tetrahedron `segment.cell`
+/// through its exit face, from that face's three vertex values at the ray's crossing
+/// (shared::triangleValueAlongRay), clamped to their range as the sampler clamps; NaN where the
+/// exit is not a face a walk found in a tetrahedron (the sampler answers there). A tetrahedron's
+/// field is linear, so this is its value at the exit, without the cell's gradient: along a walk,
+/// whose entry value is carried from the last cell, a tetrahedron then needs no setup at all
+/// (CellSampler::prepare was a sixth of exact frames on tetrahedra, `perf`). The entry and exit
+/// faces hold all four vertices, so a non-finite vertex value still reaches one end.
+inline float exitFaceValue(const TraversalContext& context, const Ray& ray, const SegmentState& segment)
+{
+  const MeshGeometry& geometry = *context.geometry;
+  const Mesh& mesh = geometry.mesh;
+  if (!segment.exitClear || segment.endFace == ~0u ||
+    mesh.cellShapes[segment.cell] != CellShape::Tetrahedron)
+  {
+    return std::numeric_limits<float>::quiet_NaN();
+  }
+  const FaceSet& faces = geometry.faces;
+  const glm::u32vec3 corner = faces.triangles[faces.triangleRange(segment.endFace).begin];
+  const float* values = context.field->values.data();
+  const double fa = values[corner.x], fb = values[corner.y], fc = values[corner.z];
+  // Relative to the crossing on the ray, where the weights do not cancel (their comment).
+  const glm::dvec3 exit = ray.origin + segment.end * ray.direction;
+  const double v = shared::triangleValueAlongRay(mesh.points[corner.x] - exit,
+    mesh.points[corner.y] - exit, mesh.points[corner.z] - exit, ray.direction, fa, fb, fc);
+  const double low = std::min(fa, std::min(fb, fc)), high = std::max(fa, std::max(fb, fc));
+  return static_cast<float>(v < low ? low : (v > high ? high : v));
+}
+
 /// Integration::Exact along one ray (segment query or hybrid): one query per cell crossed (the
 /// hybrid method walks where it can), from just beyond the last exit; each cell's segment, from
 /// where the ray entered it to its exit, is integrated in closed form (PreIntegration.h). No
@@ -1162,7 +1191,13 @@ SQ_HOT_LOOP inline RayOutcome traceRayExact(const TraversalContext& context, con
       const float v0 = Centering == ScalarCentering::Point && std::isfinite(carried)
         ? carried
         : sampler.value(ray.origin + from * ray.direction);
-      const float v1 = sampler.value(ray.origin + to * ray.direction);
+      float v1 = Centering == ScalarCentering::Point && walked && to == segment.end
+        ? exitFaceValue(context, ray, segment)
+        : std::numeric_limits<float>::quiet_NaN();
+      if (!std::isfinite(v1))
+      {
+        v1 = sampler.value(ray.origin + to * ray.direction);
+      }
       carried = v1;
       int pieces = 1;
       float vMid = 0.0f;

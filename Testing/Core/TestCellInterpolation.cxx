@@ -229,6 +229,44 @@ TEST(Interpolation, AStraightPrismIsInvertedInClosedForm)
   EXPECT_FALSE(sq::shared::affineCellInverse(SQ_SHAPE_WEDGE, grown, 1e-9, rows));
 }
 
+TEST(Interpolation, ATriangleValueAlongARayIsTheLinearFieldWhereTheRayCrosses)
+{
+  // Random triangles and rays that cross their planes, far from the ray's origin (the camera),
+  // the corners taken relative to the origin (the worst point of the ray: the weights' rounding
+  // grows with the distance over the triangle's size, 1e3 here) and relative to the crossing.
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  for (int trial = 0; trial < 200; ++trial)
+  {
+    const glm::dvec3 centre(1000.0 + unit(rng), 200.0 * unit(rng), 300.0 * unit(rng));
+    const glm::dvec3 a = centre + glm::dvec3(unit(rng), unit(rng), unit(rng));
+    const glm::dvec3 b = centre + glm::dvec3(unit(rng), unit(rng), unit(rng));
+    const glm::dvec3 c = centre + glm::dvec3(unit(rng), unit(rng), unit(rng));
+    // A point of the plane, inside the triangle or up to one triangle beyond its edges.
+    const double u = 1.5 * unit(rng), v = 1.5 * unit(rng);
+    const glm::dvec3 target = a + u * (b - a) + v * (c - a);
+    const glm::dvec3 origin(unit(rng), unit(rng), unit(rng));
+    const glm::dvec3 direction = glm::normalize(target - origin);
+    const glm::dvec3 normal = glm::cross(b - a, c - a);
+    if (std::abs(glm::dot(normal, direction)) < 1e-3 * glm::length(normal))
+    {
+      continue; // nearly in the plane: the crossing itself is ill-conditioned
+    }
+    const double fa = linearField(a), fb = linearField(b), fc = linearField(c);
+    const double fromOrigin =
+      sq::shared::triangleValueAlongRay(a - origin, b - origin, c - origin, direction, fa, fb, fc);
+    const double fromCrossing =
+      sq::shared::triangleValueAlongRay(a - target, b - target, c - target, direction, fa, fb, fc);
+    // The field is of order 1e3 and its slope 3.6: relative rounding of the weights near 1e-16
+    // times the distance over the size (1e3 from the origin, 1 from the crossing) and the
+    // crossing's conditioning (1e3 at worst): 1e-9 of the value; a wrong weight is off by the
+    // field's change across the triangle (order 1).
+    const double expected = linearField(target);
+    EXPECT_NEAR(fromOrigin, expected, 1e-9 * std::abs(expected)) << "trial " << trial;
+    EXPECT_NEAR(fromCrossing, expected, 1e-12 * std::abs(expected)) << "trial " << trial;
+  }
+}
+
 TEST(Interpolation, CellDataIsConstantPerCell)
 {
   const sq::Mesh mesh = sqtest::boxOfHexahedra(2, glm::dvec3(0), glm::dvec3(1));
