@@ -72,8 +72,18 @@ vec3 sampleGradient;
 vec3 samplePcoords;
 bool sampleAffine; // a parallelepiped or straight prism: samplePcoords from sampleInverseRows, no Newton
 vec3 sampleInverseRows[3];
+// The cell whose setup waits for the first sampleValue (CellSampler::prepare): exact
+// integration along a walk takes a tetrahedron's values from its faces (exitFaceValue) and
+// never asks most cells for one. -1: the sampler is set up.
+int samplePendingCell = -1;
 
 void prepareCell(int cell)
+{
+  samplePendingCell = cell;
+}
+
+// CellSampler::setUp: the cell's vertices and values, and its gradient or its affine inverse.
+void setUpSampler(int cell)
 {
   if (CellData != 0)
   {
@@ -108,6 +118,11 @@ void prepareCell(int cell)
 
 float sampleValue(vec3 p)
 {
+  if (samplePendingCell >= 0)
+  {
+    setUpSampler(samplePendingCell);
+    samplePendingCell = -1;
+  }
   if (CellData != 0)
     return sampleConstant;
   if (!sampleFinite)
@@ -163,6 +178,7 @@ struct CellExit
   int cellAfter;
   bool clear; // CellExit::clear of RayTraversal.h: a walk may follow it
   float normalCosine; // CellExit::normalCosine (exitStarShapedCell)
+  int triangle; // the exit's triangle (its vertex ids: exitFaceValue); -1: none
 };
 
 // Entry k of the cell-face list (SQ_BINDING_CELL_FACES): the face's record (inner cell, outer
@@ -178,7 +194,7 @@ ivec4 cellFace(uint k, out float outward)
 // exitCell of RayTraversal.h, with `clear` judged against `tolerance`.
 CellExit exitCell(int cell, vec3 origin, vec3 direction, float entry, float tolerance)
 {
-  CellExit exit = CellExit(3.0e38, -1, false, 1.0);
+  CellExit exit = CellExit(3.0e38, -1, false, 1.0, -1);
   float runnerUp = 3.0e38; // the nearest exit plane of another face
   uint nearest = 0xFFFFFFFFu; // its cell-face entry
   bool folded = false;
@@ -200,6 +216,7 @@ CellExit exitCell(int cell, vec3 origin, vec3 direction, float entry, float tole
         runnerUp = k == nearest ? runnerUp : exit.distance;
         exit.distance = distance;
         exit.cellAfter = face.x == cell ? face.y : face.x;
+        exit.triangle = t;
         nearest = k;
         folded = triangles[t].normal.w != 0.0;
       }
@@ -283,7 +300,7 @@ CellExit exitStarShapedCell(int cell, vec3 origin, vec3 direction, float from, f
       }
     }
   }
-  CellExit exit = CellExit(3.0e38, -1, false, 1.0);
+  CellExit exit = CellExit(3.0e38, -1, false, 1.0, -1);
   int exitFace = -1;
   bool exitInside = false, exitFolded = false, clear = true;
   for (int i = 0; i < count && distances[i] <= exit.distance + tolerance; ++i)
@@ -317,6 +334,7 @@ CellExit exitStarShapedCell(int cell, vec3 origin, vec3 direction, float from, f
       exit.distance = distances[i];
       exit.normalCosine = cosine;
       exit.cellAfter = face.x == cell ? face.y : face.x;
+      exit.triangle = t;
       exitFace = record.x;
       exitInside = inside;
       exitFolded = triangles[t].normal.w != 0.0;
@@ -463,6 +481,7 @@ float segmentEnd = -3.0e38;
 int segmentCellAfter = -1;
 float segmentCellAfterEntry = 0.0;
 bool segmentExitClear = false; // hybrid: the exit came from the cell's own planes, clear
+int segmentEndTriangle = -1; // hybrid: the exit's triangle where a walk found it (SegmentState::endFace)
 float segmentQueriedFrom = 0.0; // where the last query that found the cell was made from
 
 int locateSegment(float t, vec3 p, vec3 origin, vec3 direction, float faceTolerance, inout uvec4 counts)
@@ -556,6 +575,7 @@ void walkInto(int cell, CellExit exit)
   segmentCellAfter = exit.cellAfter;
   segmentCellAfterEntry = exit.distance;
   segmentExitClear = true;
+  segmentEndTriangle = exit.triangle;
 }
 
 // enterAfterQuery of RayTraversal.h (hybrid): after a query found the sample outside the mesh,
@@ -649,6 +669,22 @@ void integrateSegment(float s0, float s1, float len, inout vec4 result)
   result = integrateLinearSegment(x0, x1, len, result);
 }
 
+// exitFaceValue of RayTraversal.h: where a walk leaves a tetrahedron through a face it found,
+// the face's three vertex values at the ray's crossing (relative to the crossing, where the
+// weights do not cancel), clamped to their range; NaN elsewhere (the sampler answers there).
+float exitFaceValue(vec3 origin, vec3 direction)
+{
+  const int shape = (Shapes == 1) ? SQ_SHAPE_TETRAHEDRON : int(cells[segmentCell].y & 0xFFu);
+  if (!segmentExitClear || segmentEndTriangle < 0 || shape != SQ_SHAPE_TETRAHEDRON)
+    return uintBitsToFloat(0x7fc00000u);
+  const ivec4 record = triangles[segmentEndTriangle].face;
+  const vec3 exit = origin + segmentEnd * direction;
+  const float fa = scalars[record.y], fb = scalars[record.z], fc = scalars[record.w];
+  const float v = triangleValueAlongRay(points[record.y].xyz - exit, points[record.z].xyz - exit,
+    points[record.w].xyz - exit, direction, fa, fb, fc);
+  return clamp(v, min(fa, min(fb, fc)), max(fa, max(fb, fc)));
+}
+
 // traceRayExact of RayTraversal.h: one query per cell crossed, each cell's whole segment
 // integrated in closed form.
 vec4 traceExact(vec3 origin, vec3 direction, float tEnter, float tExit, inout uvec4 counts)
@@ -693,7 +729,12 @@ vec4 traceExact(vec3 origin, vec3 direction, float tEnter, float tExit, inout uv
       float v0 = carried;
       if (CellData != 0 || !haveCarried)
         v0 = sampleValue(origin + from * direction);
-      const float v1 = sampleValue(origin + to * direction);
+      // A walked tetrahedron's end value from its exit face (exitFaceValue), without its setup.
+      float v1 = uintBitsToFloat(0x7fc00000u);
+      if (CellData == 0 && walked && to == segmentEnd)
+        v1 = exitFaceValue(origin, direction);
+      if (isnan(v1) || isinf(v1))
+        v1 = sampleValue(origin + to * direction);
       carried = v1;
       haveCarried = !isnan(v1) && !isinf(v1);
       int pieces = 1;
