@@ -19,7 +19,9 @@ done
 mkdir -p "$out"
 { nvidia-smi --query-gpu=name,driver_version --format=csv 2>/dev/null; nproc; "$bin/sq-core-bench" --list-devices; } > "$out/gpu.txt" 2>&1
 (time timeout 300 "$bin/sq_hard_case_tests" --gtest_filter='*ulkan*') > "$out/hard.txt" 2>&1
-(time timeout 200 "$bin/sq_core_tests" --gtest_filter='*ulkan*:*Vulkan*') > "$out/core.txt" 2>&1
+# The core's tests run on every backend the build has (sqtest::backendsHere), Vulkan among them:
+# no filter (a name filter on "Vulkan" matches none of them).
+(time timeout 300 "$bin/sq_core_tests") > "$out/core.txt" 2>&1
 if [ -n "$baseline" ]; then
   for run in 1 2; do
     for bench in "$baseline" "$bin/sq-core-bench"; do
