@@ -190,8 +190,9 @@ SQ_REAL_FUNCTION SqVec3 tetrahedronGradient(SQ_IN_ARRAY(SqVec3, v, 8), SQ_IN_ARR
 
 /// The linear interpolant of a triangle's vertex values fa, fb, fc where a ray crosses the
 /// triangle's plane, its corners a, b, c given relative to a point of the ray, by the ray's own
-/// barycentric weights: the signed volumes d . (b x c), d . (c x a), d . (a x b) (their sum is d . ((b - a) x (c - a)), the plane's normal along the ray, so no crossing point
-/// is formed; Moller and Trumbore's weights, written as triple products). Where the ray runs
+/// barycentric weights: the signed volumes d . (b x c), d . (c x a), d . (a x b) (their sum is
+/// d . ((b - a) x (c - a)), the plane's normal along the ray, so no crossing point is formed;
+/// Moller and Trumbore's weights, written as triple products). Where the ray runs
 /// parallel to the plane the weights are undefined: that sum is zero and so is the result's
 /// denominator, which the caller excludes (a walk leaves a cell only through a face it crosses).
 /// Each weight is of the corners' distance from that point times the triangle's size, their sum

@@ -2,10 +2,10 @@
 // methods and what they guarantee").
 //
 // Segment query takes many samples in one cell, so the sampler is set up once per cell (on the
-// first value asked in it) and then evaluated per sample: a tetrahedron's linear field becomes value = f0 + g . (p - x0); a
-// parallelepiped's or a straight prism's parametric point is linear in p; another hexahedron or
-// wedge, or a pyramid, keeps its map in monomials and warm-starts Newton's iteration from the
-// previous samples' parametric coordinates.
+// first value asked in it) and then evaluated per sample: a tetrahedron's linear field becomes
+// value = f0 + g . (p - x0); a parallelepiped's or a straight prism's parametric point is linear
+// in p; another hexahedron or wedge, or a pyramid, keeps its map in monomials and warm-starts
+// Newton's iteration from the previous samples' parametric coordinates.
 #pragma once
 
 #include <algorithm>
