@@ -20,7 +20,7 @@
 //                 Embree: frames with each ray's first query alone against the first queries of a
 //                 tile row as one packet (RenderRequest::queryPackets), segment query and hybrid,
 //                 sampled at the default step and exact; frames alternate, medians and ratio
-//   sq-core-bench --list-devices     (the Vulkan devices and their ray-tracing extensions)
+//   sq-core-bench --list-devices     (the Vulkan devices, their ray-tracing extensions and buffer limits)
 // Exit status: 0 done, 1 bad arguments, 2 a mesh could not be read or built, 3 a backend could
 // not be set up (each named on stderr, out of memory included).
 //
@@ -228,7 +228,9 @@ int main(int argc, char* argv[])
         std::cout << d.index << ": " << d.name << " (" << d.type << ", " << d.driver
                   << "): VK_KHR_acceleration_structure " << d.accelerationStructure
                   << ", VK_KHR_ray_query " << d.rayQuery << ", VK_KHR_ray_tracing_pipeline "
-                  << d.rayTracingPipeline << "\n";
+                  << d.rayTracingPipeline << "; maxStorageBufferRange " << d.maxStorageBufferRange
+                  << ", maxMemoryAllocationSize " << d.maxMemoryAllocationSize << ", maxBufferSize "
+                  << d.maxBufferSize << "\n";
 #else
       std::cout << "this build has no Vulkan core\n";
 #endif

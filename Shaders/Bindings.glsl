@@ -1,4 +1,7 @@
-// Descriptor declarations and specialization constants shared by every traversal shader.
+// Descriptor declarations, specialization constants and the accessors of the mesh's arrays,
+// shared by every traversal shader.
+#extension GL_EXT_buffer_reference : require
+#extension GL_EXT_buffer_reference_uvec2 : require
 
 #include "SqShared.h"
 
@@ -10,16 +13,10 @@ layout(constant_id = SQ_SPEC_SAMPLING) const int Adaptive = 0;
 layout(constant_id = SQ_SPEC_INTEGRATION) const int Exact = 0;
 layout(constant_id = SQ_SPEC_SHADING) const int Shade = 0;
 layout(constant_id = SQ_SPEC_CLIP_PLANES) const int ClipPlanes = 0;
+layout(constant_id = SQ_SPEC_CHUNK_BITS) const int ChunkBits = 0;
 
 layout(set = 0, binding = SQ_BINDING_TLAS) uniform accelerationStructureEXT faceStructure;
 layout(std140, set = 0, binding = SQ_BINDING_FRAME) uniform Frame { FrameParams frame; };
-layout(std430, set = 0, binding = SQ_BINDING_POINTS) readonly buffer Points { vec4 points[]; };
-layout(std430, set = 0, binding = SQ_BINDING_TRIANGLES) readonly buffer Triangles { TriangleRecord triangles[]; };
-layout(std430, set = 0, binding = SQ_BINDING_FACES) readonly buffer Faces { FaceRecord faces[]; };
-layout(std430, set = 0, binding = SQ_BINDING_CELLS) readonly buffer Cells { uvec4 cells[]; };
-layout(std430, set = 0, binding = SQ_BINDING_CONNECTIVITY) readonly buffer Connectivity { int connectivity[]; };
-layout(std430, set = 0, binding = SQ_BINDING_CELL_FACES) readonly buffer CellFaces { int cellFaces[]; };
-layout(std430, set = 0, binding = SQ_BINDING_SCALARS) readonly buffer Scalars { float scalars[]; };
 layout(std430, set = 0, binding = SQ_BINDING_STEP_TABLE) readonly buffer StepTable { vec4 stepTable[]; };
 layout(std430, set = 0, binding = SQ_BINDING_DEPTH) readonly buffer Depth { float depthNdc[]; };
 layout(std430, set = 0, binding = SQ_BINDING_COLOR) writeonly buffer Color { vec4 color[]; };
@@ -29,10 +26,87 @@ layout(std430, set = 0, binding = SQ_BINDING_PREINTEGRATION) readonly buffer Pre
 layout(std430, set = 0, binding = SQ_BINDING_TRANSFER_KNOTS) readonly buffer TransferKnots { TransferKnot transferKnots[]; };
 layout(std430, set = 0, binding = SQ_BINDING_TRANSFER_INTERVALS) readonly buffer TransferIntervals { int transferIntervals[]; };
 
+// ---- the mesh's arrays (SQ_ARRAY_* of SqShared.h), one chunk each or split into chunks ----
+
+layout(buffer_reference, std430, buffer_reference_align = 16) readonly buffer Vec4Chunk { vec4 at[]; };
+layout(buffer_reference, std430, buffer_reference_align = 16) readonly buffer IVec4Chunk { ivec4 at[]; };
+layout(buffer_reference, std430, buffer_reference_align = 16) readonly buffer UVec4Chunk { uvec4 at[]; };
+layout(buffer_reference, std430, buffer_reference_align = 16) readonly buffer TriangleChunk { TriangleRecord at[]; };
+layout(buffer_reference, std430, buffer_reference_align = 4) readonly buffer IntChunk { int at[]; };
+layout(buffer_reference, std430, buffer_reference_align = 4) readonly buffer FloatChunk { float at[]; };
+
+// The address of the chunk of `array` that holds element `index` (of 2^elementBits bytes), and
+// in `index` the element's place in that chunk. With ChunkBits 0 every array is one chunk, and
+// this is a constant read of the frame's block.
+uvec2 chunkOf(uint array, uint elementBits, inout uint index)
+{
+  uint chunk = 0u;
+  if (ChunkBits != 0)
+  {
+    const uint shift = uint(ChunkBits) - elementBits;
+    chunk = index >> shift;
+    index &= (1u << shift) - 1u;
+  }
+  const uvec4 pair = frame.meshChunks[(array * SQ_MAX_CHUNKS + chunk) >> 1];
+  return (chunk & 1u) == 0u ? pair.xy : pair.zw;
+}
+
+vec3 meshPoint(uint id)
+{
+  return Vec4Chunk(chunkOf(SQ_ARRAY_POINTS, 4u, id)).at[id].xyz;
+}
+
+// TriangleRecord::normal: xyz the unit normal, w 1 where the face is folded.
+vec4 triangleNormal(uint t)
+{
+  return TriangleChunk(chunkOf(SQ_ARRAY_TRIANGLES, 5u, t)).at[t].normal;
+}
+
+// TriangleRecord::face: x the face, yzw the triangle's vertex ids in its winding.
+ivec4 triangleRecord(uint t)
+{
+  return TriangleChunk(chunkOf(SQ_ARRAY_TRIANGLES, 5u, t)).at[t].face;
+}
+
+// FaceRecord::cells: inner cell, outer cell (-1 outside), first triangle, triangle count.
+ivec4 faceRecord(uint f)
+{
+  return IVec4Chunk(chunkOf(SQ_ARRAY_FACES, 4u, f)).at[f];
+}
+
+// First vertex, shape | convex << 8 | star-shaped << 9, first cell-face entry, face count.
+uvec4 cellRecord(uint cell)
+{
+  return UVec4Chunk(chunkOf(SQ_ARRAY_CELLS, 4u, cell)).at[cell];
+}
+
+int connectivityAt(uint k)
+{
+  return IntChunk(chunkOf(SQ_ARRAY_CONNECTIVITY, 2u, k)).at[k];
+}
+
+// Entry k of the cell-face list: the face id, or -id - 1 where its normal points into the cell.
+int cellFaceEntry(uint k)
+{
+  return IntChunk(chunkOf(SQ_ARRAY_CELL_FACES, 2u, k)).at[k];
+}
+
+float scalarAt(uint i)
+{
+  return FloatChunk(chunkOf(SQ_ARRAY_SCALARS, 2u, i)).at[i];
+}
+
+// The triangle a query hit: the instance's bottom-level structure holds frame.structures.x
+// triangles (all of them where there is one).
+uint hitTriangle(uint instance, uint primitive)
+{
+  return instance * frame.structures.x + primitive;
+}
+
 // How a ray of direction `d` crossing triangle `t` relates to the cells on its two sides
 // (MeshGeometry::crossing).
 ivec2 crossing(uint t, vec3 d)
 {
-  const ivec4 face = faces[triangles[t].face.x].cells;
-  return dot(triangles[t].normal.xyz, d) > 0.0 ? ivec2(face.x, face.y) : ivec2(face.y, face.x);
+  const ivec4 face = faceRecord(triangleRecord(t).x);
+  return dot(triangleNormal(t).xyz, d) > 0.0 ? ivec2(face.x, face.y) : ivec2(face.y, face.x);
 }

@@ -20,27 +20,34 @@ using uvec4 = glm::uvec4;
 using uint = std::uint32_t;
 #endif
 
-// Descriptor bindings of set 0.
+// Descriptor bindings of set 0. The mesh's own arrays are no bindings: the shaders reach them
+// through buffer device addresses (SQ_ARRAY_*), which no binding's range limits.
 #define SQ_BINDING_TLAS 0
 #define SQ_BINDING_FRAME 1
-#define SQ_BINDING_POINTS 2          // vec4 per point: local-frame position
-#define SQ_BINDING_TRIANGLES 3       // TriangleRecord per triangle
-#define SQ_BINDING_FACES 4           // FaceRecord per face
-#define SQ_BINDING_CELLS 5           // uvec4 per cell: first vertex, shape | convex << 8 | star-shaped << 9, first face, face count
-#define SQ_BINDING_CONNECTIVITY 6    // int vertex ids of the cells
-#define SQ_BINDING_CELL_FACES 7      // int per (cell, face): face id, negated-minus-one if inward
-#define SQ_BINDING_SCALARS 8         // float per point or per cell
-#define SQ_BINDING_STEP_TABLE 9      // vec4 per entry: rgb, opacity of one step
-#define SQ_BINDING_DEPTH 10          // float NDC depth per pixel (only with opaque geometry)
-#define SQ_BINDING_COLOR 11          // vec4 per pixel: premultiplied RGBA
-#define SQ_BINDING_COUNTS 12         // PixelCounts per pixel
-#define SQ_BINDING_MACROCELLS 13     // uint per macrocell: stride in minimum steps, 0 empty (adaptive sampling)
-#define SQ_BINDING_PREINTEGRATION 14 // float M(a, b) table, PreIntegration.h (exact integration)
-#define SQ_BINDING_TRANSFER_KNOTS 15 // TransferKnot per knot of the piecewise linear transfer function
-#define SQ_BINDING_TRANSFER_INTERVALS 16 // int per step table entry: the knot interval holding it
-#define SQ_BINDING_COLOR8 17         // uint per pixel: RGBA8 (FinishFrame.comp), R in the low byte
-#define SQ_BINDING_GROUP_COUNTS 18   // GroupCounts per SQ_FINISH_GROUP_SIZE pixels (FinishFrame.comp)
-#define SQ_BINDING_END 19            // one past the last binding
+#define SQ_BINDING_STEP_TABLE 2      // vec4 per entry: rgb, opacity of one step
+#define SQ_BINDING_DEPTH 3           // float NDC depth per pixel (only with opaque geometry)
+#define SQ_BINDING_COLOR 4           // vec4 per pixel: premultiplied RGBA
+#define SQ_BINDING_COUNTS 5          // PixelCounts per pixel
+#define SQ_BINDING_MACROCELLS 6      // uint per macrocell: stride in minimum steps, 0 empty (adaptive sampling)
+#define SQ_BINDING_PREINTEGRATION 7  // float M(a, b) table, PreIntegration.h (exact integration)
+#define SQ_BINDING_TRANSFER_KNOTS 8  // TransferKnot per knot of the piecewise linear transfer function
+#define SQ_BINDING_TRANSFER_INTERVALS 9 // int per step table entry: the knot interval holding it
+#define SQ_BINDING_COLOR8 10         // uint per pixel: RGBA8 (FinishFrame.comp), R in the low byte
+#define SQ_BINDING_GROUP_COUNTS 11   // GroupCounts per SQ_FINISH_GROUP_SIZE pixels (FinishFrame.comp)
+#define SQ_BINDING_END 12            // one past the last binding
+
+// The mesh's arrays on the device (Documentation/ARCHITECTURE.md, "Device limits"), each in
+// chunks of 2^ChunkBits bytes (SQ_SPEC_CHUNK_BITS; one chunk where ChunkBits is 0) whose
+// addresses FrameParams::meshChunks holds; read through the accessors of Bindings.glsl.
+#define SQ_ARRAY_POINTS 0            // vec4 per point: local-frame position
+#define SQ_ARRAY_TRIANGLES 1         // TriangleRecord per triangle
+#define SQ_ARRAY_FACES 2             // FaceRecord per face
+#define SQ_ARRAY_CELLS 3             // uvec4 per cell: first vertex, shape | convex << 8 | star-shaped << 9, first face, face count
+#define SQ_ARRAY_CONNECTIVITY 4      // int vertex ids of the cells
+#define SQ_ARRAY_CELL_FACES 5        // int per (cell, face): face id, negated-minus-one if inward
+#define SQ_ARRAY_SCALARS 6           // float per point or per cell
+#define SQ_ARRAY_COUNT 7
+#define SQ_MAX_CHUNKS 64             // chunks of one array at the most (even: two addresses per uvec4)
 
 // Specialization constants: the kernel compiles to only the work the scene needs.
 #define SQ_SPEC_METHOD 0        // 0 segment query, 1 point query, 2 hybrid
@@ -51,7 +58,8 @@ using uint = std::uint32_t;
 #define SQ_SPEC_INTEGRATION 5   // 0 sampled, 1 exact (segment query, fixed sampling only)
 #define SQ_SPEC_SHADING 6       // 1: gradient shading (point data, sampled integration)
 #define SQ_SPEC_CLIP_PLANES 7   // number of clipping planes, 0 to SQ_MAX_CLIP_PLANES
-#define SQ_SPEC_COUNT 8
+#define SQ_SPEC_CHUNK_BITS 8    // log2 of the bytes of one chunk of the mesh's arrays; 0: each array one chunk
+#define SQ_SPEC_COUNT 9
 
 #define SQ_MAX_CLIP_PLANES 6    // as VTK's mappers (vtkOpenGLPolyDataMapper, the GPU ray cast)
 #define SQ_MAX_LIGHTS 8         // as OpenGL's fixed-function lights, which VTK's light kit fits
@@ -151,6 +159,13 @@ struct FrameParams
   vec4 lightDiffuse[SQ_MAX_LIGHTS];    // rgb: colour times intensity
   vec4 lightSpecular[SQ_MAX_LIGHTS];
   uvec4 lightCount;                    // x: the lights in use
+  // The mesh's arrays: chunk c of array a (SQ_ARRAY_*) starts at the device address in
+  // meshChunks[(a * SQ_MAX_CHUNKS + c) / 2], .xy for an even c and .zw for an odd one (the low
+  // and the high 32 bits).
+  uvec4 meshChunks[SQ_ARRAY_COUNT * SQ_MAX_CHUNKS / 2];
+  // x: the triangles of each bottom-level acceleration structure but the last (a hit's triangle
+  // is its instance times x plus its primitive); yzw: 0.
+  uvec4 structures;
 };
 
 #ifdef __cplusplus
@@ -159,12 +174,13 @@ static_assert(sizeof(FaceRecord) == 16, "std430 layout of FaceRecord");
 static_assert(sizeof(PixelCounts) == 16, "std430 layout of PixelCounts");
 static_assert(sizeof(GroupCounts) == 48, "std430 layout of GroupCounts");
 static_assert(sizeof(TransferKnot) == 32, "std430 layout of TransferKnot");
-static_assert(sizeof(FrameParams) == 64 + 47 * 16, "std140 layout of FrameParams");
+static_assert(sizeof(FrameParams) == 64 + 48 * 16 + SQ_ARRAY_COUNT * SQ_MAX_CHUNKS * 8, "std140 layout of FrameParams");
 // std140 packs the eight scalars after pointQueryDirection into two 16-byte slots.
 static_assert(offsetof(FrameParams, tableScalarMin) == 112 && offsetof(FrameParams, height) == 140 &&
     offsetof(FrameParams, nearCorner) == 144 && offsetof(FrameParams, transferScalarMin) == 288 &&
     offsetof(FrameParams, shading) == 304 && offsetof(FrameParams, clipPlanes) == 320 &&
-    offsetof(FrameParams, lightDirections) == 416 && offsetof(FrameParams, lightCount) == 800,
+    offsetof(FrameParams, lightDirections) == 416 && offsetof(FrameParams, lightCount) == 800 &&
+    offsetof(FrameParams, meshChunks) == 816,
   "std140 offsets of FrameParams");
 } // namespace sq::gpu
 #endif

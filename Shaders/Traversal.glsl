@@ -87,10 +87,10 @@ void setUpSampler(int cell)
 {
   if (CellData != 0)
   {
-    sampleConstant = scalars[cell];
+    sampleConstant = scalarAt(cell);
     return;
   }
-  const uvec4 c = cells[cell];
+  const uvec4 c = cellRecord(cell);
   sampleShape = (Shapes == 1) ? SQ_SHAPE_TETRAHEDRON : int(c.y & 0xFFu);
   const int n = vertexCount(sampleShape);
   sampleLow = 1e38;
@@ -98,9 +98,9 @@ void setUpSampler(int cell)
   sampleFinite = true;
   for (int i = 0; i < n; ++i)
   {
-    const int id = connectivity[c.x + i];
-    sampleVertices[i] = points[id].xyz;
-    sampleValues[i] = scalars[id];
+    const int id = connectivityAt(c.x + i);
+    sampleVertices[i] = meshPoint(id);
+    sampleValues[i] = scalarAt(id);
     sampleLow = min(sampleLow, sampleValues[i]);
     sampleHigh = max(sampleHigh, sampleValues[i]);
     sampleFinite = sampleFinite && !isnan(sampleValues[i]) && !isinf(sampleValues[i]);
@@ -195,9 +195,9 @@ struct CellExit
 // the cell (FaceSet::cellFaceOutward; the buffer is FaceSet::cellFaces as it is).
 ivec4 cellFace(uint k, out float outward)
 {
-  const int code = cellFaces[k];
+  const int code = cellFaceEntry(k);
   outward = code >= 0 ? 1.0 : -1.0;
-  return faces[code >= 0 ? code : -code - 1].cells;
+  return faceRecord(code >= 0 ? code : -code - 1);
 }
 
 // exitCell of RayTraversal.h, with `clear` judged against `tolerance`.
@@ -207,18 +207,18 @@ CellExit exitCell(int cell, vec3 origin, vec3 direction, float entry, float tole
   float runnerUp = 3.0e38; // the nearest exit plane of another face
   uint nearest = 0xFFFFFFFFu; // its cell-face entry
   bool folded = false;
-  const uvec4 c = cells[cell];
+  const uvec4 c = cellRecord(cell);
   for (uint k = c.z; k < c.z + c.w; ++k)
   {
     float sign;
     const ivec4 face = cellFace(k, sign);
     for (int t = face.z; t < face.z + face.w; ++t)
     {
-      const vec3 normal = sign * triangles[t].normal.xyz;
+      const vec3 normal = sign * triangleNormal(t).xyz;
       const float along = dot(normal, direction);
       if (!(along > SQ_IN_PLANE_COSINE)) // a plane the ray lies in is no exit (exitCell of RayTraversal.h)
         continue;
-      const vec3 onPlane = points[triangles[t].face.y].xyz;
+      const vec3 onPlane = meshPoint(triangleRecord(t).y);
       const float distance = dot(normal, onPlane - origin) / along;
       if (distance < exit.distance)
       {
@@ -227,7 +227,7 @@ CellExit exitCell(int cell, vec3 origin, vec3 direction, float entry, float tole
         exit.cellAfter = face.x == cell ? face.y : face.x;
         exit.triangle = t;
         nearest = k;
-        folded = triangles[t].normal.w != 0.0;
+        folded = triangleNormal(t).w != 0.0;
       }
       else if (k != nearest)
         runnerUp = min(runnerUp, distance);
@@ -241,14 +241,14 @@ CellExit exitCell(int cell, vec3 origin, vec3 direction, float entry, float tole
 
 bool cellContains(int cell, vec3 p, float tolerance)
 {
-  const uvec4 c = cells[cell];
+  const uvec4 c = cellRecord(cell);
   for (uint k = c.z; k < c.z + c.w; ++k)
   {
     float sign;
     const ivec4 face = cellFace(k, sign);
     for (int t = face.z; t < face.z + face.w; ++t)
     {
-      if (dot(sign * triangles[t].normal.xyz, p - points[triangles[t].face.y].xyz) > tolerance)
+      if (dot(sign * triangleNormal(t).xyz, p - meshPoint(triangleRecord(t).y)) > tolerance)
         return false;
     }
   }
@@ -257,19 +257,19 @@ bool cellContains(int cell, vec3 p, float tolerance)
 
 bool cellConvex(int cell)
 {
-  return (cells[cell].y & 0x100u) != 0u;
+  return (cellRecord(cell).y & 0x100u) != 0u;
 }
 
 // FaceSet::CellStarShaped: not convex, star-shaped from its vertices' centroid.
 bool cellStarShaped(int cell)
 {
-  return (cells[cell].y & 0x200u) != 0u;
+  return (cellRecord(cell).y & 0x200u) != 0u;
 }
 
 // FaceSet::walkable: convex or star-shaped.
 bool cellWalkable(int cell)
 {
-  return (cells[cell].y & 0x300u) != 0u;
+  return (cellRecord(cell).y & 0x300u) != 0u;
 }
 
 // exitStarShapedCell of RayTraversal.h: where a ray inside the star-shaped `cell` at `from`
@@ -284,16 +284,16 @@ CellExit exitStarShapedCell(int cell, vec3 origin, vec3 direction, float from, f
   int crossed[12];  // the triangle
   uint entries[12]; // its cell-face entry (the face's cells and which way its normal points)
   int count = 0;
-  const uvec4 c = cells[cell];
+  const uvec4 c = cellRecord(cell);
   for (uint k = c.z; k < c.z + c.w; ++k)
   {
     float sign;
     const ivec4 face = cellFace(k, sign);
     for (int t = face.z; t < face.z + face.w && count < 12; ++t)
     {
-      const vec3 normal = sign * triangles[t].normal.xyz;
+      const vec3 normal = sign * triangleNormal(t).xyz;
       const float along = dot(normal, direction);
-      const float distance = dot(normal, points[triangles[t].face.y].xyz - origin) / along;
+      const float distance = dot(normal, meshPoint(triangleRecord(t).y) - origin) / along;
       if (along != 0.0 && distance > from - tolerance)
       {
         int i = count++;
@@ -317,24 +317,24 @@ CellExit exitStarShapedCell(int cell, vec3 origin, vec3 direction, float from, f
     float sign;
     const ivec4 face = cellFace(entries[i], sign);
     const int t = crossed[i];
-    const ivec4 record = triangles[t].face;
+    const ivec4 record = triangleRecord(t);
     // How far the crossing lies inside each edge of the triangle's own winding, times |edge|
     // (a unit normal): inside where every margin exceeds the tolerance, touching where none
     // falls below minus the tolerance.
-    const vec3 corners[3] = vec3[3](points[record.y].xyz, points[record.z].xyz, points[record.w].xyz);
+    const vec3 corners[3] = vec3[3](meshPoint(record.y), meshPoint(record.z), meshPoint(record.w));
     const vec3 p = origin + distances[i] * direction;
     bool touching = true, inside = true;
     for (int e = 0; e < 3 && touching; ++e)
     {
       const vec3 edge = corners[(e + 1) % 3] - corners[e];
-      const float margin = dot(cross(edge, p - corners[e]), triangles[t].normal.xyz);
+      const float margin = dot(cross(edge, p - corners[e]), triangleNormal(t).xyz);
       const float slackSquared = tolerance * tolerance * dot(edge, edge);
       touching = margin > 0.0 || margin * margin < slackSquared;
       inside = inside && margin > 0.0 && margin * margin > slackSquared;
     }
     if (!touching)
       continue;
-    const float cosine = sign * dot(triangles[t].normal.xyz, direction); // outward normal . ray
+    const float cosine = sign * dot(triangleNormal(t).xyz, direction); // outward normal . ray
     const bool leaving = cosine > 0.0;
     if (distances[i] <= from + tolerance)
       clear = clear && !leaving; // an exit here: the ray only touches the cell; an entry is the way in
@@ -346,7 +346,7 @@ CellExit exitStarShapedCell(int cell, vec3 origin, vec3 direction, float from, f
       exit.triangle = t;
       exitFace = record.x;
       exitInside = inside;
-      exitFolded = triangles[t].normal.w != 0.0;
+      exitFolded = triangleNormal(t).w != 0.0;
     }
     else if (record.x != exitFace)
       clear = false; // another face at the exit (an edge or vertex), or a way in before it
@@ -367,11 +367,11 @@ CellExit exitWalkableCell(int cell, vec3 origin, vec3 direction, float from, flo
 // from its vertices' centroid through p: 1 yes, 0 no, -1 no answer (that ray found no exit).
 int starShapedCellHolds(int cell, vec3 p, float tolerance)
 {
-  const uvec4 c = cells[cell];
+  const uvec4 c = cellRecord(cell);
   const int n = vertexCount(int(c.y & 0xFFu));
   vec3 center = vec3(0.0);
   for (int i = 0; i < n; ++i)
-    center += points[connectivity[c.x + i]].xyz / float(n);
+    center += meshPoint(connectivityAt(c.x + i)) / float(n);
   const float distance = length(p - center);
   if (distance <= tolerance)
     return 1;
@@ -393,12 +393,12 @@ bool claimHolds(int cell, vec3 p, float tolerance)
     if (holds >= 0)
       return holds == 1;
   }
-  const uvec4 c = cells[cell];
+  const uvec4 c = cellRecord(cell);
   const int n = vertexCount(int(c.y & 0xFFu));
-  vec3 lower = points[connectivity[c.x]].xyz, upper = lower;
+  vec3 lower = meshPoint(connectivityAt(c.x)), upper = lower;
   for (int i = 1; i < n; ++i)
   {
-    const vec3 v = points[connectivity[c.x + i]].xyz;
+    const vec3 v = meshPoint(connectivityAt(c.x + i));
     lower = min(lower, v);
     upper = max(upper, v);
   }
@@ -429,7 +429,7 @@ int searchAround(int start, vec3 p, float tolerance)
     const int cell = queue[head];
     if (cellConvex(cell) && cellContains(cell, p, tolerance))
       return cell;
-    const uvec4 c = cells[cell];
+    const uvec4 c = cellRecord(cell);
     for (uint k = c.z; k < c.z + c.w && size < 32; ++k)
     {
       float sign;
@@ -504,11 +504,11 @@ int locateSegment(float t, vec3 p, vec3 origin, vec3 direction, float faceTolera
     crossed = crossing(hit.triangle, direction);
     hitDistance = t + hit.distance;
   }
-  if (hit.hit && hit.distance <= faceTolerance && abs(dot(triangles[hit.triangle].normal.xyz, direction)) <= SQ_IN_PLANE_COSINE)
+  if (hit.hit && hit.distance <= faceTolerance && abs(dot(triangleNormal(hit.triangle).xyz, direction)) <= SQ_IN_PLANE_COSINE)
   {
     // The query ray lies in the plane of the face it hit: the face's inner cell holds the
     // sample, its exit from its other planes (locateSegment of RayTraversal.h).
-    const int side = faces[triangles[hit.triangle].face.x].cells.x;
+    const int side = faceRecord(triangleRecord(hit.triangle).x).x;
     const CellExit exit = exitCell(side, origin, direction, t, 0.0);
     crossed = ivec2(side, exit.cellAfter);
     hitDistance = exit.distance;
@@ -683,14 +683,14 @@ void integrateSegment(float s0, float s1, float len, inout vec4 result)
 // weights do not cancel), clamped to their range; NaN elsewhere (the sampler answers there).
 float exitFaceValue(vec3 origin, vec3 direction)
 {
-  const int shape = (Shapes == 1) ? SQ_SHAPE_TETRAHEDRON : int(cells[segmentCell].y & 0xFFu);
+  const int shape = (Shapes == 1) ? SQ_SHAPE_TETRAHEDRON : int(cellRecord(segmentCell).y & 0xFFu);
   if (!segmentExitClear || segmentEndTriangle < 0 || shape != SQ_SHAPE_TETRAHEDRON)
     return uintBitsToFloat(0x7fc00000u);
-  const ivec4 record = triangles[segmentEndTriangle].face;
+  const ivec4 record = triangleRecord(segmentEndTriangle);
   const vec3 exit = origin + segmentEnd * direction;
-  const float fa = scalars[record.y], fb = scalars[record.z], fc = scalars[record.w];
-  const float v = triangleValueAlongRay(points[record.y].xyz - exit, points[record.z].xyz - exit,
-    points[record.w].xyz - exit, direction, fa, fb, fc);
+  const float fa = scalarAt(record.y), fb = scalarAt(record.z), fc = scalarAt(record.w);
+  const float v = triangleValueAlongRay(meshPoint(record.y) - exit, meshPoint(record.z) - exit,
+    meshPoint(record.w) - exit, direction, fa, fb, fc);
   return clamp(v, min(fa, min(fb, fc)), max(fa, max(fb, fc)));
 }
 

@@ -4,6 +4,7 @@
 #extension GL_EXT_ray_tracing : require
 #extension GL_GOOGLE_include_directive : require
 
+#include "Bindings.glsl"
 #include "Payload.glsl"
 
 layout(location = 0) rayPayloadInEXT QueryPayload payload;
@@ -11,5 +12,5 @@ layout(location = 0) rayPayloadInEXT QueryPayload payload;
 void main()
 {
   payload.exitDistance = gl_HitTEXT;
-  payload.exitTriangle = gl_PrimitiveID;
+  payload.exitTriangle = hitTriangle(gl_InstanceID, gl_PrimitiveID);
 }

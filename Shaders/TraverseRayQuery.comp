@@ -9,6 +9,12 @@
 
 layout(local_size_x = SQ_WORKGROUP_SIZE, local_size_y = SQ_WORKGROUP_SIZE) in;
 
+// The triangle of the query's committed (true) or candidate (false) intersection, from its
+// instance's structure and its primitive there (a macro: `committed` must be a constant).
+#define intersectionTriangle(query, committed)                                                   \
+  hitTriangle(rayQueryGetIntersectionInstanceIdEXT(query, committed),                              \
+    rayQueryGetIntersectionPrimitiveIndexEXT(query, committed))
+
 // The nearest face beyond tMin whatever its side: an opaque query (the hardware's closest hit).
 QueryHit nearestFace(vec3 origin, vec3 direction, float tMin)
 {
@@ -19,7 +25,7 @@ QueryHit nearestFace(vec3 origin, vec3 direction, float tMin)
   }
   if (rayQueryGetIntersectionTypeEXT(query, true) != gl_RayQueryCommittedIntersectionTriangleEXT)
     return QueryHit(false, 0.0, 0u);
-  return QueryHit(true, rayQueryGetIntersectionTEXT(query, true), rayQueryGetIntersectionPrimitiveIndexEXT(query, true));
+  return QueryHit(true, rayQueryGetIntersectionTEXT(query, true), intersectionTriangle(query, true));
 }
 
 // The closest face, with the tie rule of the Embree backend (EmbreeBackend.cxx,
@@ -51,7 +57,7 @@ QueryHit closestFace(vec3 origin, vec3 direction)
     closest.distance + frame.faceTolerance);
   while (rayQueryProceedEXT(query))
   {
-    if (crossing(rayQueryGetIntersectionPrimitiveIndexEXT(query, false), direction).x >= 0)
+    if (crossing(intersectionTriangle(query, false), direction).x >= 0)
       rayQueryConfirmIntersectionEXT(query);
   }
   const bool exitHit = rayQueryGetIntersectionTypeEXT(query, true) == gl_RayQueryCommittedIntersectionTriangleEXT;
@@ -62,7 +68,7 @@ QueryHit closestFace(vec3 origin, vec3 direction)
   {
     const float exitDistance = rayQueryGetIntersectionTEXT(query, true);
     if (!(closest.distance < exitDistance - frame.faceTolerance))
-      return QueryHit(true, exitDistance, rayQueryGetIntersectionPrimitiveIndexEXT(query, true));
+      return QueryHit(true, exitDistance, intersectionTriangle(query, true));
   }
   return closest;
 }

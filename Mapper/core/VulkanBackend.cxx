@@ -138,4 +138,9 @@ int VulkanBackend::accelerationStructureBuilds() const
   return impl_->scene.accelerationStructureBuilds();
 }
 
+VulkanMeshLayout VulkanBackend::meshLayout() const
+{
+  return impl_->scene.layout();
+}
+
 } // namespace sq

@@ -35,6 +35,12 @@ struct VulkanDeviceInfo
   bool accelerationStructure = false;
   bool rayQuery = false;
   bool rayTracingPipeline = false;
+  /// What one buffer may hold (Documentation/ARCHITECTURE.md, "Device limits"): the range one
+  /// storage-buffer binding reaches, the largest allocation the driver promises, and the largest
+  /// buffer where the device reports it (VK_KHR_maintenance4; 0 where it does not).
+  std::uint64_t maxStorageBufferRange = 0;
+  std::uint64_t maxMemoryAllocationSize = 0;
+  std::uint64_t maxBufferSize = 0;
   bool usable() const { return accelerationStructure && (rayQuery || rayTracingPipeline); }
   bool isGpu() const { return type != "CPU"; }
 };
@@ -50,6 +56,23 @@ struct VulkanOptions
   bool validation = false;
   /// Only a GPU will do (BackendKind::Auto's test): throw when the chosen device is a CPU.
   bool requireGpu = false;
+  /// For tests only: what one device buffer may hold, below the device's own limits, so that a
+  /// small mesh takes the path of one past them (its arrays split into chunks, its triangles into
+  /// several acceleration structures). 0: the device's limits.
+  std::uint64_t bufferLimitForTesting = 0;
+};
+
+/// How the mesh lies in device memory (Documentation/ARCHITECTURE.md, "Device limits").
+struct VulkanMeshLayout
+{
+  /// Bytes of one chunk of the mesh's arrays; 0 where each array is one buffer.
+  std::uint64_t chunkBytes = 0;
+  /// The most chunks of one array (1 where each array is one buffer).
+  std::uint32_t mostChunks = 0;
+  /// Bottom-level acceleration structures over the triangles (one TLAS instance each).
+  std::uint32_t accelerationStructures = 0;
+  /// What one buffer may hold here: the least of the device's limits (and the test's cap).
+  std::uint64_t bufferLimit = 0;
 };
 
 class VulkanBackend final : public Backend
@@ -82,6 +105,8 @@ public:
   /// Times the scalars and the step table were uploaded (to test that only they are).
   int scalarUploads() const;
   int accelerationStructureBuilds() const;
+  /// How the last setGeometry laid the mesh out (no chunks and no structures before one).
+  VulkanMeshLayout meshLayout() const;
 
 private:
   struct Impl;

@@ -2,6 +2,7 @@
 
 #include <glm/geometric.hpp>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <map>
@@ -484,6 +485,15 @@ double chord(const sq::Ray& ray, const glm::dvec3& lower, const glm::dvec3& uppe
     t1 = std::min(t1, std::max(u, v));
   }
   return std::max(0.0, t1 - std::max(t0, 0.0));
+}
+
+double largestDifference(const sq::RenderResult& a, const sq::RenderResult& b)
+{
+  double largest = 0.0;
+  for (std::size_t i = 0; i < a.rgba.size(); ++i)
+    for (int k = 0; k < 4; ++k)
+      largest = std::max(largest, double(std::abs(a.rgba[i][k] - b.rgba[i][k])));
+  return largest;
 }
 
 std::vector<sq::BackendKind> backendsHere()

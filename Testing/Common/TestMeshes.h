@@ -86,6 +86,9 @@ std::vector<float> cellField(const sq::Mesh& mesh, const std::function<double(co
 /// tests do not reuse the renderer's own clipping); 0 when it misses.
 double chord(const sq::Ray& ray, const glm::dvec3& lower, const glm::dvec3& upper);
 
+/// The largest difference over RGBA of two float images of one size.
+double largestDifference(const sq::RenderResult& a, const sq::RenderResult& b);
+
 /// The backends this build has: Embree, and Vulkan where it is built in.
 std::vector<sq::BackendKind> backendsHere();
 

@@ -5,6 +5,7 @@ add_executable(sq_core_tests
   TestBadInput.cxx
   TestBuildProgress.cxx
   TestCellInterpolation.cxx
+  TestDeviceLimits.cxx
   TestFaceSet.cxx
   TestShading.cxx
   TestTraversal.cxx)

@@ -76,16 +76,6 @@ void setUp(Scene& scene, sq::Mesh mesh, double stepFraction)
   scene.request.step = stepFraction * scene.geometry->meanCellSize;
 }
 
-// The largest difference over RGBA of two images of one size.
-double largestDifference(const sq::RenderResult& a, const sq::RenderResult& b)
-{
-  double largest = 0.0;
-  for (std::size_t i = 0; i < a.rgba.size(); ++i)
-    for (int k = 0; k < 4; ++k)
-      largest = std::max(largest, double(std::abs(a.rgba[i][k] - b.rgba[i][k])));
-  return largest;
-}
-
 // Segment and point query sample the same positions in the same cells: their images agree up
 // to float rounding of positions right at faces, where a sample may be given to either of the
 // two cells (same value for point data, to 1e-6). The largest difference allowed, 1e-4, is two
@@ -111,13 +101,13 @@ TEST(Traversal, SegmentPointAndHybridGiveTheSameImage)
     // The hybrid method takes the same samples in the same cells as segment query (a walked
     // exit is the plane the query's face lies in): the same image to float rounding, fewer
     // queries, and every cell crossed either queried or walked into.
-    EXPECT_LT(largestDifference(a, h), 1e-4) << "mesh " << which;
+    EXPECT_LT(sqtest::largestDifference(a, h), 1e-4) << "mesh " << which;
     EXPECT_EQ(h.stats.samplesTotal, a.stats.samplesTotal) << "mesh " << which;
     EXPECT_EQ(h.stats.cellsCrossed, a.stats.cellsCrossed) << "mesh " << which;
     EXPECT_LT(h.stats.queriesTotal, a.stats.queriesTotal) << "mesh " << which;
     EXPECT_GT(h.stats.walkedCells, 0u) << "mesh " << which;
     EXPECT_EQ(h.stats.lostRays, 0u);
-    EXPECT_LT(largestDifference(a, b), 1e-4) << "mesh " << which;
+    EXPECT_LT(sqtest::largestDifference(a, b), 1e-4) << "mesh " << which;
     EXPECT_EQ(a.stats.samplesTotal, b.stats.samplesTotal) << "mesh " << which;
     EXPECT_EQ(a.stats.lostRays, 0u);
     // One query per cell crossed (plus re-entries) instead of one per sample.
@@ -149,7 +139,7 @@ TEST(Traversal, HybridWalksThroughStarShapedCells)
   hybrid.request.method = sq::TraversalMethod::Hybrid;
   const sq::RenderResult a = segment.backend.render(segment.request);
   const sq::RenderResult h = hybrid.backend.render(hybrid.request);
-  EXPECT_LT(largestDifference(a, h), 1e-4);
+  EXPECT_LT(sqtest::largestDifference(a, h), 1e-4);
   EXPECT_EQ(h.stats.samplesTotal, a.stats.samplesTotal);
   EXPECT_EQ(h.stats.cellsCrossed, a.stats.cellsCrossed);
   EXPECT_EQ(h.stats.lostRays, 0u);
@@ -317,7 +307,7 @@ TEST(Traversal, TheThreadCountChangesNothingButTheTime)
   {
     scene.request.threads = threads;
     const sq::RenderResult other = scene.backend.render(scene.request);
-    EXPECT_EQ(largestDifference(one, other), 0.0) << threads << " threads";
+    EXPECT_EQ(sqtest::largestDifference(one, other), 0.0) << threads << " threads";
     EXPECT_EQ(other.stats.samplesTotal, one.stats.samplesTotal);
     EXPECT_EQ(other.stats.queriesTotal, one.stats.queriesTotal);
     EXPECT_EQ(other.stats.walkedCells, one.stats.walkedCells);
@@ -358,7 +348,7 @@ TEST(Traversal, FirstQueriesTracedAsPacketsChangeNothing)
           std::string(sq::traversalMethodName(method)) + ", " + sq::integrationName(integration);
         EXPECT_GT(single.stats.queriesTotal, 0u) << which;
         const bool exact = integration == sq::Integration::Exact;
-        EXPECT_LE(largestDifference(single, packets), exact ? 1e-6 : 0.0) << which;
+        EXPECT_LE(sqtest::largestDifference(single, packets), exact ? 1e-6 : 0.0) << which;
         EXPECT_EQ(packets.stats.queriesTotal, single.stats.queriesTotal) << which;
         // An edge answered by the other triangle may be an entry face, which the tie rule asks
         // again (2 of 239 and 293 seen with AVX2): within 2%, where the query count is equal.
@@ -400,7 +390,7 @@ TEST(Traversal, CracksBetweenUnconnectedCellsAreNotHoles)
       const sq::RenderResult b = scene.backend.render(scene.request);
       // The same tolerance as SegmentPointAndHybridGiveTheSameImage: only samples right at the
       // coincident faces may go to the other cell, with the same (continuous) value.
-      EXPECT_LT(largestDifference(a, b), 1e-4) << "shape " << shape << " method " << int(method);
+      EXPECT_LT(sqtest::largestDifference(a, b), 1e-4) << "shape " << shape << " method " << int(method);
       EXPECT_EQ(a.stats.samplesTotal, b.stats.samplesTotal) << "shape " << shape;
       EXPECT_EQ(b.stats.lostRays, 0u);
     }

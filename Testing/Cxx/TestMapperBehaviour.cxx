@@ -418,7 +418,8 @@ TEST(Backends, ReportHostAndDeviceBytesApart)
     }
     else
     {
-      // At least the triangles' indices and the points went to the device.
+      // At least as many bytes as the triangles' indices went to the device (their records
+      // are 32 bytes each).
       EXPECT_GE(stats.deviceBytes, faces.triangles.size() * sizeof(glm::u32vec3));
       EXPECT_EQ(stats.accelerationStructureBytes, stats.deviceBytes);
     }

@@ -66,12 +66,20 @@ std::vector<VkExtensionProperties> deviceExtensions(VkPhysicalDevice device)
 
 VulkanDeviceInfo describe(VkPhysicalDevice device, int index)
 {
+  const std::vector<VkExtensionProperties> extensions = deviceExtensions(device);
+  VkPhysicalDeviceMaintenance4Properties maintenance4{ VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_MAINTENANCE_4_PROPERTIES };
+  VkPhysicalDeviceMaintenance3Properties maintenance3{ VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_MAINTENANCE_3_PROPERTIES };
+  const bool hasMaintenance4 = hasExtension(extensions, VK_KHR_MAINTENANCE_4_EXTENSION_NAME);
+  maintenance3.pNext = hasMaintenance4 ? &maintenance4 : nullptr;
   VkPhysicalDeviceDriverProperties driver{ VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_DRIVER_PROPERTIES };
+  driver.pNext = &maintenance3;
   VkPhysicalDeviceProperties2 properties{ VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_PROPERTIES_2 };
   properties.pNext = &driver;
   vkGetPhysicalDeviceProperties2(device, &properties);
-  const std::vector<VkExtensionProperties> extensions = deviceExtensions(device);
   VulkanDeviceInfo info;
+  info.maxStorageBufferRange = properties.properties.limits.maxStorageBufferRange;
+  info.maxMemoryAllocationSize = maintenance3.maxMemoryAllocationSize;
+  info.maxBufferSize = hasMaintenance4 ? maintenance4.maxBufferSize : 0;
   info.index = index;
   info.name = properties.properties.deviceName;
   info.type = deviceTypeName(properties.properties.deviceType);
@@ -159,6 +167,7 @@ void Instance::reset()
 }
 
 Context::Context(const VulkanOptions& options)
+  : bufferLimitForTesting_(options.bufferLimitForTesting)
 {
   const bool validation = options.validation || environment("SQ_VULKAN_VALIDATION") == "1";
   bool validationEnabled = false;
@@ -408,7 +417,8 @@ VkShaderStageFlags Context::stages() const
   // Compute on both paths: the frame's finishing pass (FinishFrame.comp) is a compute shader.
   return path_ == VulkanQueryPath::RayQuery
     ? VK_SHADER_STAGE_COMPUTE_BIT
-    : VK_SHADER_STAGE_RAYGEN_BIT_KHR | VK_SHADER_STAGE_ANY_HIT_BIT_KHR | VK_SHADER_STAGE_COMPUTE_BIT;
+    : VK_SHADER_STAGE_RAYGEN_BIT_KHR | VK_SHADER_STAGE_ANY_HIT_BIT_KHR | VK_SHADER_STAGE_CLOSEST_HIT_BIT_KHR |
+      VK_SHADER_STAGE_COMPUTE_BIT;
 }
 
 std::uint32_t Context::memoryType(std::uint32_t bits, VkMemoryPropertyFlags wanted) const
@@ -424,8 +434,48 @@ std::uint32_t Context::memoryType(std::uint32_t bits, VkMemoryPropertyFlags want
 }
 
 
-Buffer Context::createBuffer(VkDeviceSize size, VkBufferUsageFlags usage, bool hostVisible) const
+VkDeviceSize Context::bufferLimit() const
 {
+  VkDeviceSize limit = std::min<VkDeviceSize>(info_.maxStorageBufferRange, info_.maxMemoryAllocationSize);
+  if (info_.maxBufferSize > 0)
+  {
+    limit = std::min<VkDeviceSize>(limit, info_.maxBufferSize);
+  }
+  if (bufferLimitForTesting_ > 0)
+  {
+    limit = std::min<VkDeviceSize>(limit, bufferLimitForTesting_);
+  }
+  return limit;
+}
+
+std::string Context::describeBufferLimit() const
+{
+  std::ostringstream text;
+  text << "one buffer of the Vulkan device '" << info_.name << "' holds at most " << bufferLimit()
+       << " bytes (maxStorageBufferRange " << info_.maxStorageBufferRange << ", maxMemoryAllocationSize "
+       << info_.maxMemoryAllocationSize;
+  if (info_.maxBufferSize > 0)
+  {
+    text << ", maxBufferSize " << info_.maxBufferSize;
+  }
+  if (bufferLimitForTesting_ > 0)
+  {
+    text << ", the test's cap " << bufferLimitForTesting_;
+  }
+  text << ")";
+  return text.str();
+}
+
+Buffer Context::createBuffer(VkDeviceSize size, VkBufferUsageFlags usage, bool hostVisible, const char* what) const
+{
+  if (size > bufferLimit())
+  {
+    // Past the limit a binding would not reach its end, an allocation may fail or not: refused
+    // here, by name, never left to the driver.
+    std::ostringstream message;
+    message << what << " needs " << size << " bytes, but " << describeBufferLimit();
+    throw std::runtime_error(message.str());
+  }
   Buffer b;
   b.size = std::max<VkDeviceSize>(size, 16);
   VkBufferCreateInfo info{ VK_STRUCTURE_TYPE_BUFFER_CREATE_INFO };
@@ -467,14 +517,14 @@ Buffer Context::createBuffer(VkDeviceSize size, VkBufferUsageFlags usage, bool h
 }
 
 
-Buffer Context::upload(const void* data, VkDeviceSize bytes, VkBufferUsageFlags usage) const
+Buffer Context::upload(const void* data, VkDeviceSize bytes, VkBufferUsageFlags usage, const char* what) const
 {
-  Buffer target = createBuffer(bytes, usage | VK_BUFFER_USAGE_TRANSFER_DST_BIT, false);
+  Buffer target = createBuffer(bytes, usage | VK_BUFFER_USAGE_TRANSFER_DST_BIT, false, what);
   if (bytes == 0)
   {
     return target;
   }
-  Buffer staging = createBuffer(bytes, VK_BUFFER_USAGE_TRANSFER_SRC_BIT, true);
+  Buffer staging = createBuffer(bytes, VK_BUFFER_USAGE_TRANSFER_SRC_BIT, true, what);
   std::memcpy(staging.mapped, data, bytes);
   submitAndWait([&](VkCommandBuffer commands) {
     VkBufferCopy region{ 0, 0, bytes };

@@ -35,13 +35,20 @@ public:
   const VulkanDeviceInfo& info() const { return info_; }
   const VkPhysicalDeviceAccelerationStructurePropertiesKHR& structureProperties() const { return asProperties_; }
   const VkPhysicalDeviceRayTracingPipelinePropertiesKHR& pipelineProperties() const { return rtProperties_; }
-  /// The shader stages that read the descriptors: compute (ray query) or raygen + any-hit, and
-  /// compute (the finishing pass) on both paths.
+  /// The shader stages that read the descriptors: compute (ray query) or raygen, any-hit and
+  /// closest-hit, and compute (the finishing pass) on both paths.
   VkShaderStageFlags stages() const;
 
-  Buffer createBuffer(VkDeviceSize size, VkBufferUsageFlags usage, bool hostVisible) const;
+  /// What one buffer may hold: the least of maxStorageBufferRange, maxMemoryAllocationSize,
+  /// maxBufferSize (where reported) and VulkanOptions::bufferLimitForTesting (where set).
+  VkDeviceSize bufferLimit() const;
+  /// "one buffer of the Vulkan device 'NAME' holds at most N bytes (each limit)", for errors.
+  std::string describeBufferLimit() const;
+  /// A buffer of `size` bytes; throws std::runtime_error naming `what` where the size is past
+  /// bufferLimit().
+  Buffer createBuffer(VkDeviceSize size, VkBufferUsageFlags usage, bool hostVisible, const char* what) const;
   /// A device-local buffer holding `bytes`, filled through a host-visible staging buffer.
-  Buffer upload(const void* data, VkDeviceSize bytes, VkBufferUsageFlags usage) const;
+  Buffer upload(const void* data, VkDeviceSize bytes, VkBufferUsageFlags usage, const char* what) const;
   /// Records with `record(VkCommandBuffer)`, submits, and waits for the queue to finish.
   template <class Record>
   void submitAndWait(Record record) const;
@@ -75,6 +82,7 @@ private:
   std::uint64_t messages_ = 0;
   std::string lastMessage_;
 
+  VkDeviceSize bufferLimitForTesting_ = 0;
   Instance instance_;
   VkPhysicalDevice physical_ = VK_NULL_HANDLE;
   VulkanDeviceInfo info_;

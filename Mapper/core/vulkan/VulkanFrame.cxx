@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cstdio>
 #include <cstring>
+#include <string>
 
 #include "Backend.h"
 #include "RayTraversal.h" // pointQueryDirection
@@ -13,12 +14,12 @@ namespace sq::vulkan
 
 Frame::Frame(const Context& context)
   : context_(context)
-  , frame_(context.createBuffer(sizeof(gpu::FrameParams), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT, true))
+  , frame_(context.createBuffer(sizeof(gpu::FrameParams), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT, true, "the frame's parameters"))
 {
 }
 
 // A buffer of at least `bytes`: kept while large enough, else replaced.
-void Frame::ensureBuffer(Buffer& b, VkDeviceSize bytes, VkBufferUsageFlags usage, bool hostVisible)
+void Frame::ensureBuffer(Buffer& b, VkDeviceSize bytes, VkBufferUsageFlags usage, bool hostVisible, const char* what)
 {
   if (b && b.size >= bytes)
   {
@@ -26,7 +27,7 @@ void Frame::ensureBuffer(Buffer& b, VkDeviceSize bytes, VkBufferUsageFlags usage
   }
   context_.waitIdle();
   b = Buffer{};
-  b = context_.createBuffer(bytes, usage, hostVisible);
+  b = context_.createBuffer(bytes, usage, hostVisible, what);
 }
 
 #if SQ_LOST_RAY_REPORT
@@ -86,6 +87,7 @@ RenderResult Frame::render(const RenderRequest& original, const Scene& scene, Pi
   key.exact = exact ? 1 : 0;
   key.shade = request.shading.enabled && !cellData ? 1 : 0;
   key.clipPlanes = static_cast<int>(request.clipPlanes.size());
+  key.chunkBits = static_cast<int>(scene.chunkBits());
   const Pipeline& pipeline = pipelines.pipelineFor(key);
 
   const auto start = std::chrono::steady_clock::now();
@@ -112,22 +114,28 @@ void Frame::allocate(const RenderRequest& request)
   const std::size_t pixels = static_cast<std::size_t>(width) * height;
   const bool hasDepth = !request.depthNdc.empty();
   const VkBufferUsageFlags storage = VK_BUFFER_USAGE_STORAGE_BUFFER_BIT;
-  ensureBuffer(depth_, hasDepth ? pixels * sizeof(float) : 16, storage, true);
+  // A buffer past the device's limit names the image's size (an image of 16384 x 16384 pixels
+  // needs 4 GiB of float colour).
+  const std::string image = " of an image of " + std::to_string(width) + " x " + std::to_string(height) + " pixels";
+  const std::string depth = "the opaque geometry's depth" + image, color = "the colour" + image,
+                    counts = "the counters" + image, color8 = "the 8-bit colour" + image;
+  ensureBuffer(depth_, hasDepth ? pixels * sizeof(float) : 16, storage, true, depth.c_str());
   if (hasDepth)
   {
     std::memcpy(depth_.mapped, request.depthNdc.data(), pixels * sizeof(float));
   }
   const VkBufferUsageFlags source = storage | VK_BUFFER_USAGE_TRANSFER_SRC_BIT;
-  ensureBuffer(color_, pixels * sizeof(glm::vec4), source, false);
-  ensureBuffer(counts_, pixels * sizeof(gpu::PixelCounts), source, false);
-  ensureBuffer(color8_, pixels * sizeof(gpu::uint), source, false);
-  ensureBuffer(groups_, groupCount(pixels) * sizeof(gpu::GroupCounts), source, false);
+  ensureBuffer(color_, pixels * sizeof(glm::vec4), source, false, color.c_str());
+  ensureBuffer(counts_, pixels * sizeof(gpu::PixelCounts), source, false, counts.c_str());
+  ensureBuffer(color8_, pixels * sizeof(gpu::uint), source, false, color8.c_str());
+  ensureBuffer(groups_, groupCount(pixels) * sizeof(gpu::GroupCounts), source, false, counts.c_str());
   // The host gets what the request asks for: one form of the colour, the per-pixel counters only
   // for a query-count image; the statistics come from the groups' sums.
   const VkBufferUsageFlags destination = VK_BUFFER_USAGE_TRANSFER_DST_BIT;
-  ensureBuffer(colorReadback_, pixels * colorBytes(request.imageFormat), destination, true);
-  ensureBuffer(countsReadback_, request.queryCounts ? pixels * sizeof(gpu::PixelCounts) : 16, destination, true);
-  ensureBuffer(groupsReadback_, groupCount(pixels) * sizeof(gpu::GroupCounts), destination, true);
+  ensureBuffer(colorReadback_, pixels * colorBytes(request.imageFormat), destination, true, color.c_str());
+  ensureBuffer(countsReadback_, request.queryCounts ? pixels * sizeof(gpu::PixelCounts) : 16, destination, true,
+    counts.c_str());
+  ensureBuffer(groupsReadback_, groupCount(pixels) * sizeof(gpu::GroupCounts), destination, true, counts.c_str());
 }
 
 gpu::FrameParams Frame::params(const RenderRequest& request, const Scene& scene) const

@@ -22,7 +22,7 @@ public:
   RenderResult render(const RenderRequest& request, const Scene& scene, Pipelines& pipelines);
 
 private:
-  void ensureBuffer(Buffer& b, VkDeviceSize bytes, VkBufferUsageFlags usage, bool hostVisible);
+  void ensureBuffer(Buffer& b, VkDeviceSize bytes, VkBufferUsageFlags usage, bool hostVisible, const char* what);
   void allocate(const RenderRequest& request);
   gpu::FrameParams params(const RenderRequest& request, const Scene& scene) const;
   void writeDescriptors(const Scene& scene, VkDescriptorSet set, bool adaptive, bool exact) const;

@@ -98,18 +98,18 @@ Pipelines::Pipelines(const Context& context)
 const Pipeline& Pipelines::pipelineFor(const PipelineKey& k)
 {
   const int method = k.method, cellData = k.cellData, hasDepth = k.hasDepth, shapes = k.shapes,
-    adaptive = k.adaptive, exact = k.exact, shade = k.shade, clipPlanes = k.clipPlanes;
+    adaptive = k.adaptive, exact = k.exact, shade = k.shade, clipPlanes = k.clipPlanes, chunkBits = k.chunkBits;
   // Bits: method 0-1 (0, 1, 2), cell data 2, depth 3, shapes 4-7, adaptive 8, exact 9, shade 10,
-  // clipping planes 11-13 (at most SQ_MAX_CLIP_PLANES = 6).
+  // clipping planes 11-13 (at most SQ_MAX_CLIP_PLANES = 6), chunk bits 14-19 (at most 63).
   const std::uint32_t key = method | (cellData << 2) | (hasDepth << 3) | (shapes << 4) | (adaptive << 8) |
-    (exact << 9) | (shade << 10) | (clipPlanes << 11);
+    (exact << 9) | (shade << 10) | (clipPlanes << 11) | (chunkBits << 14);
   auto found = pipelines_.find(key);
   if (found != pipelines_.end())
   {
     return found->second;
   }
   const std::int32_t values[SQ_SPEC_COUNT] = { method, cellData, hasDepth, shapes, adaptive, exact, shade,
-    clipPlanes };
+    clipPlanes, chunkBits };
   VkSpecializationMapEntry entries[SQ_SPEC_COUNT];
   for (std::uint32_t i = 0; i < SQ_SPEC_COUNT; ++i)
   {
@@ -117,7 +117,7 @@ const Pipeline& Pipelines::pipelineFor(const PipelineKey& k)
   }
   static_assert(SQ_SPEC_METHOD == 0 && SQ_SPEC_CELL_DATA == 1 && SQ_SPEC_DEPTH == 2 &&
       SQ_SPEC_SHAPES == 3 && SQ_SPEC_SAMPLING == 4 && SQ_SPEC_INTEGRATION == 5 && SQ_SPEC_SHADING == 6 &&
-      SQ_SPEC_CLIP_PLANES == 7,
+      SQ_SPEC_CLIP_PLANES == 7 && SQ_SPEC_CHUNK_BITS == 8,
     "specialization constant ids are the indices of `values`");
   VkSpecializationInfo specialization{ SQ_SPEC_COUNT, entries, sizeof(values), values };
   Pipeline p;
@@ -193,7 +193,7 @@ void Pipelines::createRayTracingPipeline(Pipeline& p, const VkSpecializationInfo
   check(context_.getGroupHandles(device, pipeline, 0, 3, handles.size(), handles.data()),
     "vkGetRayTracingShaderGroupHandlesKHR");
   p.shaderBindingTable = context_.createBuffer(3 * region + rtProperties.shaderGroupBaseAlignment,
-    VK_BUFFER_USAGE_SHADER_BINDING_TABLE_BIT_KHR, true);
+    VK_BUFFER_USAGE_SHADER_BINDING_TABLE_BIT_KHR, true, "the shader binding table");
   const VkDeviceSize baseAlignment = rtProperties.shaderGroupBaseAlignment;
   const VkDeviceAddress base =
     (p.shaderBindingTable.address + baseAlignment - 1) / baseAlignment * baseAlignment;

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <chrono>
 #include <cstring>
+#include <sstream>
+#include <stdexcept>
 #include <vector>
 
 #include "PreIntegration.h"
@@ -10,28 +12,42 @@
 namespace sq::vulkan
 {
 
-Scene::Scene(const Context& context)
-  : context_(context)
-  , placeholder_(context.createBuffer(16, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, true))
+namespace
 {
-}
 
-void Scene::releaseGeometry()
+constexpr VkBufferUsageFlags BuildInput = VK_BUFFER_USAGE_ACCELERATION_STRUCTURE_BUILD_INPUT_READ_ONLY_BIT_KHR;
+
+// log2 of the largest power of two not above `value` (value >= 1).
+std::uint32_t floorLog2(std::uint64_t value)
 {
-  context_.waitIdle();
-  tlas_.reset();
-  blas_.reset();
-  for (Buffer* b : { &points_, &indices_, &triangles_, &faces_, &cells_, &connectivity_, &cellFaces_,
-         &blasBuffer_, &tlasBuffer_, &instances_ })
+  std::uint32_t bits = 0;
+  while ((value >> (bits + 1)) != 0)
   {
-    *b = Buffer{};
+    ++bits;
   }
-  geometry_.reset();
-  structureBytes_ = 0;
+  return bits;
 }
 
-DeviceObject<VkAccelerationStructureKHR> Scene::buildStructure(VkAccelerationStructureTypeKHR type,
-  const VkAccelerationStructureGeometryKHR& geometryInfo, std::uint32_t primitiveCount, Buffer& storage)
+// The face triangles of one bottom-level structure: float positions with a vec4's stride,
+// 32-bit indices (addresses 0 where only the sizes are asked, which ignores them).
+VkAccelerationStructureGeometryKHR triangleGeometry(VkDeviceAddress vertices, std::uint32_t maxVertex, VkDeviceAddress indices)
+{
+  VkAccelerationStructureGeometryKHR geometry{ VK_STRUCTURE_TYPE_ACCELERATION_STRUCTURE_GEOMETRY_KHR };
+  geometry.geometryType = VK_GEOMETRY_TYPE_TRIANGLES_KHR;
+  auto& triangles = geometry.geometry.triangles;
+  triangles = { VK_STRUCTURE_TYPE_ACCELERATION_STRUCTURE_GEOMETRY_TRIANGLES_DATA_KHR };
+  triangles.vertexFormat = VK_FORMAT_R32G32B32_SFLOAT;
+  triangles.vertexData.deviceAddress = vertices;
+  triangles.vertexStride = sizeof(glm::vec4);
+  triangles.maxVertex = maxVertex;
+  triangles.indexType = VK_INDEX_TYPE_UINT32;
+  triangles.indexData.deviceAddress = indices;
+  return geometry;
+}
+
+// A build of one structure of `type` over `geometry`, made for tracing fast.
+VkAccelerationStructureBuildGeometryInfoKHR buildInfo(
+  VkAccelerationStructureTypeKHR type, const VkAccelerationStructureGeometryKHR& geometry)
 {
   VkAccelerationStructureBuildGeometryInfoKHR build{
     VK_STRUCTURE_TYPE_ACCELERATION_STRUCTURE_BUILD_GEOMETRY_INFO_KHR
@@ -40,22 +56,72 @@ DeviceObject<VkAccelerationStructureKHR> Scene::buildStructure(VkAccelerationStr
   build.flags = VK_BUILD_ACCELERATION_STRUCTURE_PREFER_FAST_TRACE_BIT_KHR;
   build.mode = VK_BUILD_ACCELERATION_STRUCTURE_MODE_BUILD_KHR;
   build.geometryCount = 1;
-  build.pGeometries = &geometryInfo;
-  VkAccelerationStructureBuildSizesInfoKHR sizes{ VK_STRUCTURE_TYPE_ACCELERATION_STRUCTURE_BUILD_SIZES_INFO_KHR };
-  const VkDevice device = context_.device();
-  context_.getBuildSizes(device, VK_ACCELERATION_STRUCTURE_BUILD_TYPE_DEVICE_KHR, &build, &primitiveCount, &sizes);
+  build.pGeometries = &geometry;
+  return build;
+}
+
+// "a mesh of N cells (M triangles)", for errors.
+std::string describeMesh(const MeshGeometry& geometry)
+{
+  std::ostringstream text;
+  text << "a mesh of " << geometry.mesh.cellCount() << " cells (" << geometry.faces.triangles.size() << " triangles)";
+  return text.str();
+}
+
+} // namespace
+
+std::uint64_t Scene::ChunkedArray::bytes() const
+{
+  std::uint64_t total = 0;
+  for (const Buffer& chunk : chunks)
+  {
+    total += chunk.size;
+  }
+  return total;
+}
+
+Scene::Scene(const Context& context)
+  : context_(context)
+  , placeholder_(context.createBuffer(16, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, true, "a placeholder"))
+{
+}
+
+void Scene::releaseGeometry()
+{
+  context_.waitIdle();
+  tlas_.reset();
+  tlasBuffer_ = Buffer{};
+  blases_.clear();
+  blasBuffers_.clear();
+  for (ChunkedArray& array : arrays_)
+  {
+    array.chunks.clear();
+  }
+  geometry_.reset();
+  structureBytes_ = 0;
+}
+
+DeviceObject<VkAccelerationStructureKHR> Scene::buildStructure(VkAccelerationStructureTypeKHR type,
+  const VkAccelerationStructureGeometryKHR& geometryInfo, std::uint32_t primitiveCount, Buffer& storage)
+{
+  const VkAccelerationStructureBuildSizesInfoKHR sizes = structureSizes(type, geometryInfo, primitiveCount);
+  const bool bottom = type == VK_ACCELERATION_STRUCTURE_TYPE_BOTTOM_LEVEL_KHR;
   storage = context_.createBuffer(sizes.accelerationStructureSize,
-    VK_BUFFER_USAGE_ACCELERATION_STRUCTURE_STORAGE_BIT_KHR, false);
+    VK_BUFFER_USAGE_ACCELERATION_STRUCTURE_STORAGE_BIT_KHR, false,
+    bottom ? "a bottom-level acceleration structure" : "the top-level acceleration structure");
   VkAccelerationStructureCreateInfoKHR createInfo{ VK_STRUCTURE_TYPE_ACCELERATION_STRUCTURE_CREATE_INFO_KHR };
   createInfo.buffer = storage.get();
   createInfo.size = sizes.accelerationStructureSize;
   createInfo.type = type;
+  const VkDevice device = context_.device();
   VkAccelerationStructureKHR handle = VK_NULL_HANDLE;
   check(context_.createAS(device, &createInfo, nullptr, &handle), "vkCreateAccelerationStructureKHR");
   DeviceObject<VkAccelerationStructureKHR> structure(device, handle, context_.destroyAS);
   const VkDeviceSize alignment =
     std::max<VkDeviceSize>(1, context_.structureProperties().minAccelerationStructureScratchOffsetAlignment);
-  const Buffer scratch = context_.createBuffer(sizes.buildScratchSize + alignment, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, false);
+  const Buffer scratch = context_.createBuffer(sizes.buildScratchSize + alignment, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT,
+    false, "an acceleration structure's build scratch");
+  VkAccelerationStructureBuildGeometryInfoKHR build = buildInfo(type, geometryInfo);
   build.dstAccelerationStructure = handle;
   build.scratchData.deviceAddress = (scratch.address + alignment - 1) / alignment * alignment;
   VkAccelerationStructureBuildRangeInfoKHR range{ primitiveCount, 0, 0, 0 };
@@ -65,6 +131,55 @@ DeviceObject<VkAccelerationStructureKHR> Scene::buildStructure(VkAccelerationStr
   return structure;
 }
 
+VkAccelerationStructureBuildSizesInfoKHR Scene::structureSizes(VkAccelerationStructureTypeKHR type,
+  const VkAccelerationStructureGeometryKHR& geometryInfo, std::uint32_t primitiveCount) const
+{
+  VkAccelerationStructureBuildGeometryInfoKHR build = buildInfo(type, geometryInfo);
+  VkAccelerationStructureBuildSizesInfoKHR sizes{ VK_STRUCTURE_TYPE_ACCELERATION_STRUCTURE_BUILD_SIZES_INFO_KHR };
+  context_.getBuildSizes(context_.device(), VK_ACCELERATION_STRUCTURE_BUILD_TYPE_DEVICE_KHR, &build, &primitiveCount, &sizes);
+  return sizes;
+}
+
+void Scene::chooseChunks(const MeshGeometry& geometry, const std::array<HostArray, SQ_ARRAY_COUNT>& arrays)
+{
+  const VkDeviceSize limit = context_.bufferLimit();
+  chunkBits_ = 0;
+  if (std::all_of(arrays.begin(), arrays.end(), [&](const HostArray& a) { return a.bytes() <= limit; }))
+  {
+    return;
+  }
+  // The largest power of two one buffer may hold: a whole number of elements of every array
+  // (each a power of two, 32 bytes at the most), and the shaders find an element's chunk by a
+  // shift.
+  chunkBits_ = floorLog2(limit);
+  const std::uint64_t chunkBytes = std::uint64_t(1) << chunkBits_;
+  for (const HostArray& a : arrays)
+  {
+    if (chunkBytes < sizeof(gpu::TriangleRecord) || (a.bytes() + chunkBytes - 1) / chunkBytes > SQ_MAX_CHUNKS)
+    {
+      std::ostringstream message;
+      message << describeMesh(geometry) << " needs " << a.bytes() << " bytes of " << a.what
+              << ", more than the " << SQ_MAX_CHUNKS << " chunks of " << chunkBytes
+              << " bytes the shaders address, and " << context_.describeBufferLimit();
+      throw std::runtime_error(message.str());
+    }
+  }
+}
+
+void Scene::uploadArray(int array, const HostArray& source, VkBufferUsageFlags extraUsage)
+{
+  ChunkedArray& target = arrays_[array];
+  target.chunks.clear();
+  const std::uint64_t total = source.bytes();
+  const std::uint64_t chunk = chunkBits_ > 0 ? std::uint64_t(1) << chunkBits_ : std::max<std::uint64_t>(total, 1);
+  const auto* bytes = static_cast<const std::uint8_t*>(source.data);
+  for (std::uint64_t begin = 0; begin < total || target.chunks.empty(); begin += chunk)
+  {
+    const std::uint64_t size = std::min(chunk, total - begin);
+    target.chunks.push_back(context_.upload(bytes + begin, size, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | extraUsage, source.what));
+  }
+}
+
 void Scene::setGeometry(std::shared_ptr<const MeshGeometry> g, const BuildProgress& progress)
 {
   releaseGeometry();
@@ -72,8 +187,6 @@ void Scene::setGeometry(std::shared_ptr<const MeshGeometry> g, const BuildProgre
   const auto start = std::chrono::steady_clock::now();
   const FaceSet& fs = g->faces;
   const Mesh& mesh = g->mesh;
-  const VkBufferUsageFlags storage = VK_BUFFER_USAGE_STORAGE_BUFFER_BIT;
-  const VkBufferUsageFlags buildInput = VK_BUFFER_USAGE_ACCELERATION_STRUCTURE_BUILD_INPUT_READ_ONLY_BIT_KHR;
 
   std::vector<glm::vec4> pointData(mesh.pointCount());
   for (std::size_t i = 0; i < mesh.pointCount(); ++i)
@@ -112,20 +225,33 @@ void Scene::setGeometry(std::shared_ptr<const MeshGeometry> g, const BuildProgre
       shapeMask_ |= 1u << shape;
     }
   }
+  // Indexed by SQ_ARRAY_*. The cell-face list is the face set's own encoding: the face id, or
+  // -id - 1 where its normal points into the cell. The scalars come with setScalars, 4 bytes per
+  // point or per cell: planned here for the larger of the two counts.
+  const std::array<HostArray, SQ_ARRAY_COUNT> arrays = { {
+    { pointData.data(), sizeof(glm::vec4), pointData.size(), "points" },
+    { triangleData.data(), sizeof(gpu::TriangleRecord), triangleData.size(), "triangle records" },
+    { faceData.data(), sizeof(gpu::FaceRecord), faceData.size(), "face records" },
+    { cellData.data(), sizeof(glm::uvec4), cellData.size(), "cell records" },
+    { mesh.connectivity.data(), sizeof(std::int32_t), mesh.connectivity.size(), "connectivity" },
+    { fs.cellFaces.data(), sizeof(std::int32_t), fs.cellFaces.size(), "cell faces" },
+    { nullptr, sizeof(float), std::max(mesh.pointCount(), mesh.cellCount()), "scalars" },
+  } };
+  chooseChunks(*g, arrays); // a mesh past what the shaders address is refused before any upload
 
   progress.report(0.2);
   try
   {
-    points_ = context_.upload(pointData.data(), pointData.size() * sizeof(glm::vec4), storage | buildInput);
-    indices_ = context_.upload(fs.triangles.data(), fs.triangles.size() * sizeof(glm::u32vec3), buildInput);
-    triangles_ = context_.upload(triangleData.data(), triangleData.size() * sizeof(gpu::TriangleRecord), storage);
-    faces_ = context_.upload(faceData.data(), faceData.size() * sizeof(gpu::FaceRecord), storage);
-    cells_ = context_.upload(cellData.data(), cellData.size() * sizeof(glm::uvec4), storage);
-    connectivity_ = context_.upload(mesh.connectivity.data(), mesh.connectivity.size() * sizeof(std::int32_t), storage);
-    // The face set's own encoding: the face id, or -id - 1 where its normal points into the cell.
-    cellFaces_ = context_.upload(fs.cellFaces.data(), fs.cellFaces.size() * sizeof(std::int32_t), storage);
+    for (int a = 0; a < SQ_ARRAY_COUNT; ++a)
+    {
+      if (a != SQ_ARRAY_SCALARS)
+      {
+        // The points are the acceleration structures' vertices too where they are one chunk.
+        uploadArray(a, arrays[a], a == SQ_ARRAY_POINTS ? BuildInput : 0);
+      }
+    }
     progress.report(0.4);
-    buildStructures(static_cast<std::uint32_t>(mesh.pointCount()), static_cast<std::uint32_t>(fs.triangles.size()));
+    buildStructures(*g, progress.part(0.4, 1.0));
     progress.report(1.0); // a stop here still keeps nothing
   }
   catch (...)
@@ -133,51 +259,166 @@ void Scene::setGeometry(std::shared_ptr<const MeshGeometry> g, const BuildProgre
     releaseGeometry();
     throw;
   }
-  structureBytes_ += points_.size + indices_.size + triangles_.size + faces_.size + cells_.size +
-    connectivity_.size + cellFaces_.size;
+  for (int a = 0; a < SQ_ARRAY_COUNT; ++a)
+  {
+    structureBytes_ += a != SQ_ARRAY_SCALARS ? arrays_[a].bytes() : 0;
+  }
   geometry_ = std::move(g);
   ++asBuilds_;
   const auto stop = std::chrono::steady_clock::now();
   buildSeconds_ = geometry_->faceSetSeconds + std::chrono::duration<double>(stop - start).count();
+  scalarsDirty_ = field_ != nullptr; // into this geometry's chunks
   macrocellCache_.geometryOrScalarsChanged();
   macrocellsDirty_ = true;
 }
 
-// The BLAS over the face triangles (already uploaded) and a TLAS with one instance of it.
-void Scene::buildStructures(std::uint32_t pointCount, std::uint32_t triangleCount)
+// The triangles of each bottom-level structure: all of them where one structure's storage, build
+// scratch, indices and vertices fit in one buffer (and the device's primitive count), else the
+// largest power of two that does.
+std::uint32_t Scene::trianglesPerStructure(const MeshGeometry& geometry, bool sharedVertices) const
 {
-  const VkBufferUsageFlags buildInput = VK_BUFFER_USAGE_ACCELERATION_STRUCTURE_BUILD_INPUT_READ_ONLY_BIT_KHR;
-  // BLAS over the face triangles. Not opaque: the traversal shaders see every candidate
-  // and apply the exit-face tie rule.
-  VkAccelerationStructureGeometryKHR triangleGeometry{ VK_STRUCTURE_TYPE_ACCELERATION_STRUCTURE_GEOMETRY_KHR };
-  triangleGeometry.geometryType = VK_GEOMETRY_TYPE_TRIANGLES_KHR;
-  auto& tri = triangleGeometry.geometry.triangles;
-  tri = { VK_STRUCTURE_TYPE_ACCELERATION_STRUCTURE_GEOMETRY_TRIANGLES_DATA_KHR };
-  tri.vertexFormat = VK_FORMAT_R32G32B32_SFLOAT;
-  tri.vertexData.deviceAddress = points_.address;
-  tri.vertexStride = sizeof(glm::vec4);
-  tri.maxVertex = pointCount - 1;
-  tri.indexType = VK_INDEX_TYPE_UINT32;
-  tri.indexData.deviceAddress = indices_.address;
-  blas_ = buildStructure(VK_ACCELERATION_STRUCTURE_TYPE_BOTTOM_LEVEL_KHR, triangleGeometry, triangleCount, blasBuffer_);
-
-  // TLAS: one instance, identity transform (the mesh is already in its local frame).
-  VkAccelerationStructureDeviceAddressInfoKHR addressInfo{
-    VK_STRUCTURE_TYPE_ACCELERATION_STRUCTURE_DEVICE_ADDRESS_INFO_KHR
+  const std::uint64_t triangleCount = geometry.faces.triangles.size(), pointCount = geometry.mesh.pointCount();
+  const VkDeviceSize limit = context_.bufferLimit();
+  const VkPhysicalDeviceAccelerationStructurePropertiesKHR& properties = context_.structureProperties();
+  const VkDeviceSize alignment = std::max<VkDeviceSize>(1, properties.minAccelerationStructureScratchOffsetAlignment);
+  const auto fits = [&](std::uint64_t n) {
+    const std::uint64_t vertices = sharedVertices ? pointCount : 3 * n;
+    if (n > properties.maxPrimitiveCount || n * sizeof(glm::u32vec3) > limit || vertices * sizeof(glm::vec4) > limit)
+    {
+      return false;
+    }
+    const VkAccelerationStructureBuildSizesInfoKHR sizes = structureSizes(VK_ACCELERATION_STRUCTURE_TYPE_BOTTOM_LEVEL_KHR,
+      triangleGeometry(0, static_cast<std::uint32_t>(std::max<std::uint64_t>(vertices, 1) - 1), 0),
+      static_cast<std::uint32_t>(n));
+    return sizes.accelerationStructureSize <= limit && sizes.buildScratchSize + alignment <= limit;
   };
-  addressInfo.accelerationStructure = blas_.get();
-  VkAccelerationStructureInstanceKHR instance{};
-  instance.transform.matrix[0][0] = instance.transform.matrix[1][1] = instance.transform.matrix[2][2] = 1.0f;
-  instance.mask = 0xFF;
-  instance.flags = VK_GEOMETRY_INSTANCE_TRIANGLE_FACING_CULL_DISABLE_BIT_KHR;
-  instance.accelerationStructureReference = context_.getASAddress(context_.device(), &addressInfo);
-  instances_ = context_.createBuffer(sizeof(instance), buildInput, true);
-  std::memcpy(instances_.mapped, &instance, sizeof(instance));
+  if (fits(triangleCount))
+  {
+    return static_cast<std::uint32_t>(std::max<std::uint64_t>(triangleCount, 1));
+  }
+  std::uint64_t n = std::uint64_t(1) << floorLog2(triangleCount);
+  n = n == triangleCount ? n / 2 : n;
+  while (n > 1 && !fits(n))
+  {
+    n /= 2;
+  }
+  const std::uint64_t structures = (triangleCount + n - 1) / n;
+  if (!fits(n) || structures > properties.maxInstanceCount)
+  {
+    std::ostringstream message;
+    message << describeMesh(geometry) << " needs " << structures << " bottom-level acceleration structures of "
+            << n << " triangles (the device instances at most " << properties.maxInstanceCount << "), and "
+            << context_.describeBufferLimit();
+    throw std::runtime_error(message.str());
+  }
+  return static_cast<std::uint32_t>(n);
+}
+
+// The bottom-level structures over the face triangles (already uploaded), each over the next
+// trianglesPerStructure_ of them, and a TLAS with one instance of each.
+void Scene::buildStructures(const MeshGeometry& geometry, const BuildProgress& progress)
+{
+  const FaceSet& fs = geometry.faces;
+  const auto triangleCount = static_cast<std::uint32_t>(fs.triangles.size());
+  const auto pointCount = static_cast<std::uint32_t>(geometry.mesh.pointCount());
+  // The points' one chunk serves as every structure's vertices; where they are in several, each
+  // structure gets its own copy of the vertices its triangles use.
+  const bool sharedVertices = arrays_[SQ_ARRAY_POINTS].chunks.size() == 1;
+  trianglesPerStructure_ = trianglesPerStructure(geometry, sharedVertices);
+  const std::uint32_t count = std::max(1u, (triangleCount + trianglesPerStructure_ - 1) / trianglesPerStructure_);
+  std::vector<std::uint32_t> ownIndex(sharedVertices ? 0 : pointCount, ~0u); // a point's index among a structure's own
+  for (std::uint32_t k = 0; k < count; ++k)
+  {
+    const std::uint32_t begin = k * trianglesPerStructure_;
+    const std::uint32_t end = std::min(triangleCount, begin + trianglesPerStructure_);
+    const glm::u32vec3* indices = fs.triangles.data() + begin;
+    VkDeviceAddress vertices = arrays_[SQ_ARRAY_POINTS].chunks[0].address;
+    std::uint32_t maxVertex = std::max(pointCount, 1u) - 1;
+    std::vector<glm::u32vec3> ownIndices;
+    std::vector<glm::vec4> ownPoints;
+    Buffer vertexBuffer;
+    if (!sharedVertices)
+    {
+      for (std::uint32_t t = begin; t < end; ++t)
+      {
+        glm::u32vec3 local;
+        for (int v = 0; v < 3; ++v)
+        {
+          const std::uint32_t id = fs.triangles[t][v];
+          if (ownIndex[id] == ~0u)
+          {
+            ownIndex[id] = static_cast<std::uint32_t>(ownPoints.size());
+            ownPoints.push_back(glm::vec4(glm::vec3(geometry.mesh.points[id]), 1.0f));
+          }
+          local[v] = ownIndex[id];
+        }
+        ownIndices.push_back(local);
+      }
+      for (std::uint32_t t = begin; t < end; ++t)
+      {
+        for (int v = 0; v < 3; ++v)
+        {
+          ownIndex[fs.triangles[t][v]] = ~0u;
+        }
+      }
+      indices = ownIndices.data();
+      vertexBuffer = context_.upload(ownPoints.data(), ownPoints.size() * sizeof(glm::vec4), BuildInput,
+        "an acceleration structure's vertices");
+      vertices = vertexBuffer.address;
+      maxVertex = static_cast<std::uint32_t>(std::max<std::size_t>(ownPoints.size(), 1) - 1);
+    }
+    // The indices are only read by the build: freed once it is done.
+    const Buffer indexBuffer = context_.upload(indices, static_cast<VkDeviceSize>(end - begin) * sizeof(glm::u32vec3),
+      BuildInput, "an acceleration structure's triangle indices");
+    blasBuffers_.emplace_back();
+    blases_.push_back(buildStructure(VK_ACCELERATION_STRUCTURE_TYPE_BOTTOM_LEVEL_KHR,
+      triangleGeometry(vertices, maxVertex, indexBuffer.address), end - begin, blasBuffers_.back()));
+    progress.report(static_cast<double>(k + 1) / (count + 1));
+  }
+  buildInstances();
+}
+
+// The TLAS: one instance of each bottom-level structure, identity transform (the mesh is
+// already in its local frame); a hit's instance index says which structure.
+void Scene::buildInstances()
+{
+  std::vector<VkAccelerationStructureInstanceKHR> instances(blases_.size());
+  for (std::size_t k = 0; k < blases_.size(); ++k)
+  {
+    VkAccelerationStructureDeviceAddressInfoKHR addressInfo{
+      VK_STRUCTURE_TYPE_ACCELERATION_STRUCTURE_DEVICE_ADDRESS_INFO_KHR
+    };
+    addressInfo.accelerationStructure = blases_[k].get();
+    VkAccelerationStructureInstanceKHR& instance = instances[k];
+    instance = {};
+    instance.transform.matrix[0][0] = instance.transform.matrix[1][1] = instance.transform.matrix[2][2] = 1.0f;
+    instance.instanceCustomIndex = static_cast<std::uint32_t>(k);
+    instance.mask = 0xFF;
+    instance.flags = VK_GEOMETRY_INSTANCE_TRIANGLE_FACING_CULL_DISABLE_BIT_KHR;
+    instance.accelerationStructureReference = context_.getASAddress(context_.device(), &addressInfo);
+  }
+  const VkDeviceSize bytes = instances.size() * sizeof(VkAccelerationStructureInstanceKHR);
+  const Buffer instanceBuffer = context_.createBuffer(bytes, BuildInput, true, "the acceleration structures' instances");
+  std::memcpy(instanceBuffer.mapped, instances.data(), bytes);
   VkAccelerationStructureGeometryKHR instanceGeometry{ VK_STRUCTURE_TYPE_ACCELERATION_STRUCTURE_GEOMETRY_KHR };
   instanceGeometry.geometryType = VK_GEOMETRY_TYPE_INSTANCES_KHR;
   instanceGeometry.geometry.instances = { VK_STRUCTURE_TYPE_ACCELERATION_STRUCTURE_GEOMETRY_INSTANCES_DATA_KHR };
-  instanceGeometry.geometry.instances.data.deviceAddress = instances_.address;
-  tlas_ = buildStructure(VK_ACCELERATION_STRUCTURE_TYPE_TOP_LEVEL_KHR, instanceGeometry, 1, tlasBuffer_);
+  instanceGeometry.geometry.instances.data.deviceAddress = instanceBuffer.address;
+  tlas_ = buildStructure(VK_ACCELERATION_STRUCTURE_TYPE_TOP_LEVEL_KHR, instanceGeometry,
+    static_cast<std::uint32_t>(instances.size()), tlasBuffer_);
+}
+
+VulkanMeshLayout Scene::layout() const
+{
+  VulkanMeshLayout layout;
+  layout.chunkBytes = chunkBits_ > 0 ? std::uint64_t(1) << chunkBits_ : 0;
+  for (int a = 0; a < SQ_ARRAY_COUNT; ++a)
+  {
+    layout.mostChunks = std::max(layout.mostChunks, static_cast<std::uint32_t>(arrays_[a].chunks.size()));
+  }
+  layout.accelerationStructures = static_cast<std::uint32_t>(blases_.size());
+  layout.bufferLimit = context_.bufferLimit();
+  return layout;
 }
 
 void Scene::setScalars(std::shared_ptr<const ScalarField> field)
@@ -203,9 +444,8 @@ void Scene::prepare(const RenderRequest& request)
   // Scalars and the step table go up only when they changed.
   if (scalarsDirty_)
   {
-    context_.waitIdle();
-    scalars_ = Buffer{}; // freed before its successor is allocated
-    scalars_ = context_.upload(field_->values.data(), field_->values.size() * sizeof(float), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT);
+    context_.waitIdle(); // the last frame's chunks are freed before their successors are allocated
+    uploadArray(SQ_ARRAY_SCALARS, { field_->values.data(), sizeof(float), field_->values.size(), "scalars" });
     scalarsDirty_ = false;
     ++uploads_;
   }
@@ -219,7 +459,7 @@ void Scene::prepare(const RenderRequest& request)
     context_.waitIdle();
     stepTable_ = Buffer{}; // freed before its successor is allocated
     stepTable_ = context_.upload(table.entries().data(), table.entries().size() * sizeof(glm::vec4),
-      VK_BUFFER_USAGE_STORAGE_BUFFER_BIT);
+      VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, "the step table");
     tableRangeMin_ = static_cast<float>(table.rangeMin());
     tableScale_ = static_cast<float>(table.scale());
     tableLast_ = static_cast<float>(table.entries().size() - 1);
@@ -233,7 +473,8 @@ void Scene::prepare(const RenderRequest& request)
     const std::vector<std::uint32_t> strides(grid.strides.begin(), grid.strides.end());
     context_.waitIdle();
     macrocells_ = Buffer{}; // freed before its successor is allocated
-    macrocells_ = context_.upload(strides.data(), strides.size() * sizeof(std::uint32_t), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT);
+    macrocells_ = context_.upload(strides.data(), strides.size() * sizeof(std::uint32_t),
+      VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, "the macrocells' strides");
     macrocellLower_ = gpu::vec4(glm::vec3(grid.lower), 0.0f);
     macrocellSize_ = gpu::vec4(glm::vec3(grid.size), 0.0f);
     macrocellDims_ = gpu::vec4(glm::vec3(grid.dims), 0.0f);
@@ -242,7 +483,8 @@ void Scene::prepare(const RenderRequest& request)
   if (exact && !preIntegration_)
   {
     const std::vector<float>& values = PreIntegrationTable::instance().values();
-    preIntegration_ = context_.upload(values.data(), values.size() * sizeof(float), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT);
+    preIntegration_ = context_.upload(values.data(), values.size() * sizeof(float), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT,
+      "the pre-integration table");
   }
   if (exact && knotsDirty_)
   {
@@ -251,9 +493,11 @@ void Scene::prepare(const RenderRequest& request)
     context_.waitIdle();
     transferKnots_ = Buffer{}; // freed before their successors are allocated
     transferIntervals_ = Buffer{};
-    transferKnots_ = context_.upload(knots.data(), knots.size() * sizeof(gpu::TransferKnot), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT);
+    transferKnots_ = context_.upload(knots.data(), knots.size() * sizeof(gpu::TransferKnot),
+      VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, "the transfer function's knots");
     transferIntervals_ = context_.upload(transfer.intervalOfEntry().data(),
-      transfer.intervalOfEntry().size() * sizeof(int), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT);
+      transfer.intervalOfEntry().size() * sizeof(int), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT,
+      "the transfer function's intervals");
     transferParams_ = gpu::vec4(static_cast<float>(transfer.rangeMin()), static_cast<float>(transfer.scale()),
       transfer.last(), static_cast<float>(transfer.scalarTolerance()));
     knotsDirty_ = false;
@@ -262,6 +506,18 @@ void Scene::prepare(const RenderRequest& request)
 
 void Scene::fillFrameParams(gpu::FrameParams& params) const
 {
+  for (int a = 0; a < SQ_ARRAY_COUNT; ++a)
+  {
+    for (std::size_t c = 0; c < arrays_[a].chunks.size(); ++c)
+    {
+      const VkDeviceAddress address = arrays_[a].chunks[c].address;
+      const std::size_t slot = static_cast<std::size_t>(a) * SQ_MAX_CHUNKS + c;
+      gpu::uvec4& pair = params.meshChunks[slot / 2];
+      pair[static_cast<int>(slot % 2) * 2] = static_cast<gpu::uint>(address);
+      pair[static_cast<int>(slot % 2) * 2 + 1] = static_cast<gpu::uint>(address >> 32);
+    }
+  }
+  params.structures = gpu::uvec4(trianglesPerStructure_, 0u, 0u, 0u);
   params.tableScalarMin = tableRangeMin_;
   params.tableEntriesPerUnit = tableScale_;
   params.tableLastEntry = tableLast_;
@@ -278,13 +534,6 @@ const Buffer& Scene::buffer(std::uint32_t binding, bool adaptive, bool exact) co
 {
   switch (binding)
   {
-    case SQ_BINDING_POINTS: return points_;
-    case SQ_BINDING_TRIANGLES: return triangles_;
-    case SQ_BINDING_FACES: return faces_;
-    case SQ_BINDING_CELLS: return cells_;
-    case SQ_BINDING_CONNECTIVITY: return connectivity_;
-    case SQ_BINDING_CELL_FACES: return cellFaces_;
-    case SQ_BINDING_SCALARS: return scalars_;
     case SQ_BINDING_STEP_TABLE: return stepTable_;
     case SQ_BINDING_MACROCELLS: return adaptive ? macrocells_ : placeholder_;
     case SQ_BINDING_PREINTEGRATION: return exact ? preIntegration_ : placeholder_;

@@ -1,12 +1,17 @@
-// What the GPU holds of a scene: the mesh (points, face triangles, faces, cells, connectivity,
-// cell faces) and its acceleration structures (one BLAS over the face triangles, one TLAS
-// instance), the scalars, the step table, and what adaptive sampling (macrocell strides) and
-// exact integration (pre-integration table, transfer-function knots) need. Each part is
-// uploaded when what it is made from changed, and only for a frame that uses it.
+// What the GPU holds of a scene: the mesh's arrays (points, face triangles, faces, cells,
+// connectivity, cell faces; each in chunks where it is larger than one buffer may be) and the
+// acceleration structures over the triangles (as many bottom-level structures as their size
+// needs, one TLAS instance each), the scalars, the step table, and what adaptive sampling
+// (macrocell strides) and exact integration (pre-integration table, transfer-function knots)
+// need. Each part is uploaded when what it is made from changed, and only for a frame that uses
+// it (Documentation/ARCHITECTURE.md, "The Vulkan core" and "Device limits").
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <memory>
+#include <string>
+#include <vector>
 
 #include "Macrocells.h"
 #include "MeshGeometry.h"
@@ -40,39 +45,70 @@ public:
   const MeshGeometry* geometry() const { return geometry_.get(); }
   const ScalarField* field() const { return field_.get(); }
   const TransferFunction* transferFunction() const { return hasTransferFunction_ ? &transferFunction_ : nullptr; }
-  /// The scene's fields of FrameParams (step table, macrocell grid, transfer-function table).
+  /// The scene's fields of FrameParams (the mesh's chunk addresses, triangles per acceleration
+  /// structure, step table, macrocell grid, transfer-function table).
   void fillFrameParams(gpu::FrameParams& params) const;
-  /// The buffer bound at `binding` (SQ_BINDING_POINTS ... SQ_BINDING_TRANSFER_INTERVALS, not
-  /// the frame's own); a 16-byte placeholder where the frame does not use a feature.
+  /// The buffer bound at `binding` (SQ_BINDING_STEP_TABLE, SQ_BINDING_MACROCELLS ...
+  /// SQ_BINDING_TRANSFER_INTERVALS, not the frame's own); a 16-byte placeholder where the frame
+  /// does not use a feature.
   const Buffer& buffer(std::uint32_t binding, bool adaptive, bool exact) const;
   const VkAccelerationStructureKHR* tlas() const { return tlas_.address(); }
   std::uint32_t shapeMask() const { return shapeMask_; }
+  /// SQ_SPEC_CHUNK_BITS: log2 of a chunk's bytes, 0 where every array is one buffer.
+  std::uint32_t chunkBits() const { return chunkBits_; }
+  VulkanMeshLayout layout() const;
   double buildSeconds() const { return buildSeconds_; }
   std::uint64_t structureBytes() const { return structureBytes_; }
   int uploads() const { return uploads_; }
   int accelerationStructureBuilds() const { return asBuilds_; }
 
 private:
+  /// One of the mesh's arrays (SQ_ARRAY_*): a buffer per chunk.
+  struct ChunkedArray
+  {
+    std::vector<Buffer> chunks;
+    std::uint64_t bytes() const;
+  };
+  /// A host array of the mesh as the device holds it (element bytes, count, the bytes).
+  struct HostArray
+  {
+    const void* data = nullptr;
+    std::size_t elementBytes = 0;
+    std::size_t count = 0;
+    const char* what = "";
+    std::uint64_t bytes() const { return static_cast<std::uint64_t>(elementBytes) * count; }
+  };
+  /// Chooses chunkBits_ for arrays of these sizes; throws naming the mesh, the array and the
+  /// limit where one would need more than SQ_MAX_CHUNKS chunks.
+  void chooseChunks(const MeshGeometry& geometry, const std::array<HostArray, SQ_ARRAY_COUNT>& arrays);
+  /// arrays_[array] filled from `source`, in chunks of 2^chunkBits_ bytes (one where chunkBits_ is 0).
+  void uploadArray(int array, const HostArray& source, VkBufferUsageFlags extraUsage = 0);
   DeviceObject<VkAccelerationStructureKHR> buildStructure(VkAccelerationStructureTypeKHR type,
     const VkAccelerationStructureGeometryKHR& geometryInfo, std::uint32_t primitiveCount, Buffer& storage);
-  void buildStructures(std::uint32_t pointCount, std::uint32_t triangleCount);
-  void uploadTables(const RenderRequest& request);
+  VkAccelerationStructureBuildSizesInfoKHR structureSizes(VkAccelerationStructureTypeKHR type,
+    const VkAccelerationStructureGeometryKHR& geometryInfo, std::uint32_t primitiveCount) const;
+  std::uint32_t trianglesPerStructure(const MeshGeometry& geometry, bool sharedVertices) const;
+  void buildStructures(const MeshGeometry& geometry, const BuildProgress& progress);
+  void buildInstances();
 
   const Context& context_;
 
   // Geometry, with its acceleration structures after the buffers they are built over.
   std::shared_ptr<const MeshGeometry> geometry_;
-  Buffer points_, indices_, triangles_, faces_, cells_, connectivity_, cellFaces_;
-  Buffer blasBuffer_, tlasBuffer_, instances_;
-  DeviceObject<VkAccelerationStructureKHR> blas_, tlas_;
+  std::array<ChunkedArray, SQ_ARRAY_COUNT> arrays_;
+  std::uint32_t chunkBits_ = 0;
+  std::uint32_t trianglesPerStructure_ = 0;
+  std::vector<Buffer> blasBuffers_;
+  std::vector<DeviceObject<VkAccelerationStructureKHR>> blases_;
+  Buffer tlasBuffer_;
+  DeviceObject<VkAccelerationStructureKHR> tlas_;
   double buildSeconds_ = 0.0;
   std::uint64_t structureBytes_ = 0;
   int asBuilds_ = 0;
   std::uint32_t shapeMask_ = 0;
 
-  // Scalars and transfer function.
+  // Scalars (arrays_[SQ_ARRAY_SCALARS]) and transfer function.
   std::shared_ptr<const ScalarField> field_;
-  Buffer scalars_;
   bool scalarsDirty_ = false;
   TransferFunction transferFunction_;
   bool hasTransferFunction_ = false;

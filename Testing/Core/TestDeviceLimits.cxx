@@ -1,0 +1,169 @@
+// The Vulkan core past what one device buffer may hold (Documentation/ARCHITECTURE.md, "Device
+// limits"): a mesh whose arrays are larger is split into chunks and its triangles into several
+// acceleration structures, and renders as it does whole; what cannot be split is refused by
+// name. A test-only cap (VulkanOptions::bufferLimitForTesting) puts a small mesh past it.
+#include <gtest/gtest.h>
+
+#ifdef SQ_HAVE_VULKAN
+
+#include <cmath>
+#include <memory>
+#include <stdexcept>
+#include <string>
+
+#include "MeshGeometry.h"
+#include "TestMeshes.h"
+#include "VulkanBackend.h"
+
+namespace
+{
+
+// Bytes: the arrays below need 2 to 25 chunks of it; the largest fixed table, the
+// pre-integration table (256 x 256 floats), just fits.
+constexpr std::uint64_t Cap = 256 * 1024;
+
+struct Scene
+{
+  std::shared_ptr<const sq::MeshGeometry> geometry;
+  std::shared_ptr<sq::ScalarField> field = std::make_shared<sq::ScalarField>();
+  sq::TransferFunction transferFunction;
+  sq::RenderRequest request;
+};
+
+// A box of 93,750 Kuhn tetrahedra: 17,576 points (281,216 bytes as vec4), about 190,000
+// triangle records of 32 bytes, 95,000 faces and cells of 16 bytes: every array but the scalars
+// is past the cap, the points too, so each acceleration structure gets its own vertices.
+Scene boxScene(sq::ScalarCentering centering)
+{
+  Scene scene;
+  sq::Mesh mesh = sqtest::boxOfTetrahedra(25, glm::dvec3(0.0), glm::dvec3(1.0));
+  const auto f = [](const glm::dvec3& p) { return std::sin(4.0 * p.x) + p.y * p.z; };
+  scene.field->setValues(centering,
+    centering == sq::ScalarCentering::Point ? sqtest::pointField(mesh, f) : sqtest::cellField(mesh, f));
+  scene.geometry = sq::MeshGeometry::build(std::move(mesh));
+  scene.transferFunction = sq::TransferFunction::ramp(scene.field->rangeMin, scene.field->rangeMax,
+    glm::vec3(0.1f, 0.2f, 0.9f), glm::vec3(0.9f, 0.3f, 0.1f), 0.05f, 0.9f);
+  scene.transferFunction.unitDistance = 0.5;
+  const glm::dvec3 centre(0.5);
+  scene.request.camera = sq::Camera::lookAt(centre + glm::dvec3(1.2, -2.1, 1.4), centre, glm::dvec3(0, 0, 1), 30.0,
+    0.0, 0.1, 10.0, 48, 48); // 48 x 48 pixels: 36,864 bytes of float colour
+  scene.request.step = 0.25 * scene.geometry->meanCellSize;
+  return scene;
+}
+
+void give(sq::Backend& backend, const Scene& scene)
+{
+  backend.setGeometry(scene.geometry);
+  backend.setScalars(scene.field);
+  backend.setTransferFunction(scene.transferFunction);
+}
+
+std::unique_ptr<sq::VulkanBackend> vulkan(std::uint64_t cap, bool validation)
+{
+  sq::VulkanOptions options;
+  options.validation = validation;
+  options.bufferLimitForTesting = cap;
+  return std::make_unique<sq::VulkanBackend>(options);
+}
+
+// Split and whole: the same samples in the same cells, the same queries, and the same image.
+// Three kernels read every array and the structures' hits between them (each kernel is a
+// pipeline compiled twice, a second or two each on lavapipe): hybrid sampled (the walk),
+// segment query with exact integration (the exit face's values) on point data, point query on
+// cell data.
+TEST(VulkanDeviceLimits, AMeshPastTheLimitIsSplitAndRendersAsWhole)
+{
+  const std::unique_ptr<sq::VulkanBackend> whole = vulkan(0, false), split = vulkan(Cap, true);
+  struct Kernel
+  {
+    sq::ScalarCentering centering;
+    sq::TraversalMethod method;
+    sq::Integration integration;
+  };
+  const Kernel kernels[] = {
+    { sq::ScalarCentering::Point, sq::TraversalMethod::Hybrid, sq::Integration::Sampled },
+    { sq::ScalarCentering::Point, sq::TraversalMethod::Segment, sq::Integration::Exact },
+    { sq::ScalarCentering::Cell, sq::TraversalMethod::Point, sq::Integration::Sampled },
+  };
+  for (const Kernel& kernel : kernels)
+  {
+    Scene scene = boxScene(kernel.centering);
+    give(*whole, scene);
+    give(*split, scene);
+    const sq::VulkanMeshLayout wholeLayout = whole->meshLayout(), splitLayout = split->meshLayout();
+    EXPECT_EQ(wholeLayout.chunkBytes, 0u);
+    EXPECT_EQ(wholeLayout.mostChunks, 1u);
+    EXPECT_EQ(wholeLayout.accelerationStructures, 1u);
+    EXPECT_EQ(splitLayout.bufferLimit, Cap);
+    EXPECT_EQ(splitLayout.chunkBytes, Cap);
+    EXPECT_GT(splitLayout.mostChunks, 10u);
+    EXPECT_GT(splitLayout.accelerationStructures, 10u);
+    scene.request.method = kernel.method;
+    scene.request.integration = kernel.integration;
+    const sq::RenderResult a = whole->render(scene.request), b = split->render(scene.request);
+    const std::string what = std::string(sq::traversalMethodName(kernel.method)) +
+      (kernel.integration == sq::Integration::Exact ? " exact" : " sampled");
+    EXPECT_GT(a.stats.samplesTotal, 0u) << what;
+    EXPECT_EQ(b.stats.samplesTotal, a.stats.samplesTotal) << what;
+    EXPECT_EQ(b.stats.queriesTotal, a.stats.queriesTotal) << what;
+    EXPECT_EQ(b.stats.cellsCrossed, a.stats.cellsCrossed) << what;
+    EXPECT_EQ(b.stats.walkedCells, a.stats.walkedCells) << what;
+    EXPECT_EQ(b.stats.lostRays, 0u) << what;
+    // The structures hold the same float triangles: each query's answer, and so every
+    // sample, is the same as from one structure.
+    EXPECT_EQ(sqtest::largestDifference(a, b), 0.0) << what;
+  }
+  EXPECT_EQ(split->validationMessages(), 0u) << split->lastValidationMessage();
+}
+
+// An array that would need more chunks than the shaders address is refused before anything
+// goes to the device, naming the mesh, the array and the limit; the backend goes on.
+TEST(VulkanDeviceLimits, AMeshThatCannotBeSplitIsRefusedByName)
+{
+  const std::unique_ptr<sq::VulkanBackend> backend = vulkan(64 * 1024, false); // triangle records: ~93 chunks
+  const Scene scene = boxScene(sq::ScalarCentering::Point);
+  try
+  {
+    backend->setGeometry(scene.geometry);
+    FAIL() << "a mesh needing more than SQ_MAX_CHUNKS chunks was taken";
+  }
+  catch (const std::runtime_error& e)
+  {
+    const std::string message = e.what();
+    EXPECT_NE(message.find("93750 cells"), std::string::npos) << message;
+    EXPECT_NE(message.find("triangle records"), std::string::npos) << message;
+    EXPECT_NE(message.find("65536"), std::string::npos) << message;
+  }
+  Scene small = boxScene(sq::ScalarCentering::Point);
+  small.geometry = sq::MeshGeometry::build(sqtest::boxOfTetrahedra(2, glm::dvec3(0.0), glm::dvec3(1.0)));
+  small.field->setValues(sq::ScalarCentering::Point,
+    std::vector<float>(small.geometry->mesh.pointCount(), 1.0f));
+  small.request.camera.width = small.request.camera.height = 16;
+  give(*backend, small);
+  EXPECT_GT(backend->render(small.request).stats.samplesTotal, 0u);
+}
+
+// An image whose colour buffer is past the limit: an error naming the image's size, and the
+// next frame of a size that fits renders.
+TEST(VulkanDeviceLimits, AnImagePastTheLimitIsRefusedByName)
+{
+  const std::unique_ptr<sq::VulkanBackend> backend = vulkan(Cap, false);
+  Scene scene = boxScene(sq::ScalarCentering::Point);
+  give(*backend, scene);
+  scene.request.camera.width = scene.request.camera.height = 160; // 409,600 bytes of float colour
+  try
+  {
+    backend->render(scene.request);
+    FAIL() << "an image past the buffer limit was rendered";
+  }
+  catch (const std::runtime_error& e)
+  {
+    EXPECT_NE(std::string(e.what()).find("160 x 160 pixels"), std::string::npos) << e.what();
+  }
+  scene.request.camera.width = scene.request.camera.height = 48;
+  EXPECT_GT(backend->render(scene.request).stats.samplesTotal, 0u);
+}
+
+} // namespace
+
+#endif
