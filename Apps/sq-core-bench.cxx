@@ -352,6 +352,16 @@ int main(int argc, char* argv[])
         backend->setGeometry(geometry);
         backend->setScalars(field);
         backend->setTransferFunction(tf);
+#ifdef SQ_HAVE_VULKAN
+        if (const auto* vulkan = dynamic_cast<const sq::VulkanBackend*>(backend.get()))
+        {
+          // How the mesh lies on the device (ARCHITECTURE.md, "Device limits").
+          const sq::VulkanMeshLayout layout = vulkan->meshLayout();
+          std::cerr << "sq-core-bench: " << path << " on " << device << ": " << layout.accelerationStructures
+                    << " acceleration structure(s), the largest array in " << layout.mostChunks
+                    << " chunk(s); a buffer holds at most " << layout.bufferLimit << " bytes\n";
+        }
+#endif
         if (scale)
         {
           request.step = 0.5 * geometry->meanCellSize; // the mapper's default step

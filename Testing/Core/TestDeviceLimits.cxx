@@ -58,12 +58,25 @@ void give(sq::Backend& backend, const Scene& scene)
   backend.setTransferFunction(scene.transferFunction);
 }
 
+// With the validation layer where it is installed (everywhere the project's install script
+// ran; not on a bare GPU host).
 std::unique_ptr<sq::VulkanBackend> vulkan(std::uint64_t cap, bool validation)
 {
   sq::VulkanOptions options;
   options.validation = validation;
   options.bufferLimitForTesting = cap;
-  return std::make_unique<sq::VulkanBackend>(options);
+  try
+  {
+    return std::make_unique<sq::VulkanBackend>(options);
+  }
+  catch (const std::runtime_error& e)
+  {
+    if (!validation || std::string(e.what()).find("validation layer") == std::string::npos)
+      throw;
+    std::cout << "without validation: " << e.what() << "\n";
+    options.validation = false;
+    return std::make_unique<sq::VulkanBackend>(options);
+  }
 }
 
 // Split and whole: the same samples in the same cells, the same queries, and the same image.

@@ -273,45 +273,47 @@ void Scene::setGeometry(std::shared_ptr<const MeshGeometry> g, const BuildProgre
 }
 
 // The triangles of each bottom-level structure: all of them where one structure's storage, build
-// scratch, indices and vertices fit in one buffer (and the device's primitive count), else the
-// largest power of two that does.
+// scratch, indices and vertices fit in one buffer (and the device's primitive count), else as
+// many in each of the fewest structures of equal size that fit: every structure the TLAS holds
+// more is one more that a query's ray may enter.
 std::uint32_t Scene::trianglesPerStructure(const MeshGeometry& geometry, bool sharedVertices) const
 {
   const std::uint64_t triangleCount = geometry.faces.triangles.size(), pointCount = geometry.mesh.pointCount();
   const VkDeviceSize limit = context_.bufferLimit();
   const VkPhysicalDeviceAccelerationStructurePropertiesKHR& properties = context_.structureProperties();
   const VkDeviceSize alignment = std::max<VkDeviceSize>(1, properties.minAccelerationStructureScratchOffsetAlignment);
-  const auto fits = [&](std::uint64_t n) {
+  // The largest buffer one structure of n triangles needs, and whether the device takes n.
+  const auto largestBuffer = [&](std::uint64_t n) {
     const std::uint64_t vertices = sharedVertices ? pointCount : 3 * n;
-    if (n > properties.maxPrimitiveCount || n * sizeof(glm::u32vec3) > limit || vertices * sizeof(glm::vec4) > limit)
-    {
-      return false;
-    }
     const VkAccelerationStructureBuildSizesInfoKHR sizes = structureSizes(VK_ACCELERATION_STRUCTURE_TYPE_BOTTOM_LEVEL_KHR,
       triangleGeometry(0, static_cast<std::uint32_t>(std::max<std::uint64_t>(vertices, 1) - 1), 0),
       static_cast<std::uint32_t>(n));
-    return sizes.accelerationStructureSize <= limit && sizes.buildScratchSize + alignment <= limit;
+    return std::max({ sizes.accelerationStructureSize, sizes.buildScratchSize + alignment,
+      n * sizeof(glm::u32vec3), sharedVertices ? 0 : vertices * sizeof(glm::vec4) });
   };
+  const auto fits = [&](std::uint64_t n) { return n <= properties.maxPrimitiveCount && largestBuffer(n) <= limit; };
   if (fits(triangleCount))
   {
     return static_cast<std::uint32_t>(std::max<std::uint64_t>(triangleCount, 1));
   }
-  std::uint64_t n = std::uint64_t(1) << floorLog2(triangleCount);
-  n = n == triangleCount ? n / 2 : n;
-  while (n > 1 && !fits(n))
+  // From the count the whole's sizes ask for, one more structure at a time (the sizes grow
+  // about in proportion to the triangles: a few tries).
+  const std::uint64_t most = std::min<std::uint64_t>(triangleCount, properties.maxInstanceCount);
+  std::uint64_t count = std::max<std::uint64_t>(2, std::max((largestBuffer(triangleCount) + limit - 1) / limit,
+    (triangleCount + properties.maxPrimitiveCount - 1) / std::max<std::uint64_t>(1, properties.maxPrimitiveCount)));
+  for (; count <= most; ++count)
   {
-    n /= 2;
+    const std::uint64_t n = (triangleCount + count - 1) / count;
+    if (fits(n))
+    {
+      return static_cast<std::uint32_t>(n);
+    }
   }
-  const std::uint64_t structures = (triangleCount + n - 1) / n;
-  if (!fits(n) || structures > properties.maxInstanceCount)
-  {
-    std::ostringstream message;
-    message << describeMesh(geometry) << " needs " << structures << " bottom-level acceleration structures of "
-            << n << " triangles (the device instances at most " << properties.maxInstanceCount << "), and "
-            << context_.describeBufferLimit();
-    throw std::runtime_error(message.str());
-  }
-  return static_cast<std::uint32_t>(n);
+  std::ostringstream message;
+  message << describeMesh(geometry) << " needs more bottom-level acceleration structures than "
+          << most << " (the device instances at most " << properties.maxInstanceCount << "), and "
+          << context_.describeBufferLimit();
+  throw std::runtime_error(message.str());
 }
 
 // The bottom-level structures over the face triangles (already uploaded), each over the next
