@@ -1,9 +1,10 @@
 // Descriptor declarations, specialization constants and the accessors of the mesh's arrays,
-// shared by every traversal shader.
+// shared by every traversal shader (the face-crossing rule over them: crossing in SqCellExits.h).
 #extension GL_EXT_buffer_reference : require
 #extension GL_EXT_buffer_reference_uvec2 : require
 
 #include "SqShared.h"
+#include "SqCellShapes.h"
 
 layout(constant_id = SQ_SPEC_METHOD) const int Method = 0;
 layout(constant_id = SQ_SPEC_CELL_DATA) const int CellData = 0;
@@ -51,30 +52,23 @@ uvec2 chunkOf(uint array, uint elementBits, inout uint index)
   return (chunk & 1u) == 0u ? pair.xy : pair.zw;
 }
 
-vec3 meshPoint(uint id)
-{
-  return Vec4Chunk(chunkOf(SQ_ARRAY_POINTS, 4u, id)).at[id].xyz;
-}
-
-// TriangleRecord::normal: xyz the unit normal, w 1 where the face is folded.
-vec4 triangleNormal(uint t)
+// The raw records (SqShared.h): a triangle's unit normal and its face and vertex ids, a face's
+// cells and triangles, a cell's first vertex, shape and form, first cell-face entry and count.
+vec4 triangleNormalRecord(uint t)
 {
   return TriangleChunk(chunkOf(SQ_ARRAY_TRIANGLES, 5u, t)).at[t].normal;
 }
 
-// TriangleRecord::face: x the face, yzw the triangle's vertex ids in its winding.
 ivec4 triangleRecord(uint t)
 {
   return TriangleChunk(chunkOf(SQ_ARRAY_TRIANGLES, 5u, t)).at[t].face;
 }
 
-// FaceRecord::cells: inner cell, outer cell (-1 outside), first triangle, triangle count.
 ivec4 faceRecord(uint f)
 {
   return IVec4Chunk(chunkOf(SQ_ARRAY_FACES, 4u, f)).at[f];
 }
 
-// First vertex, shape | convex << 8 | star-shaped << 9, first cell-face entry, face count.
 uvec4 cellRecord(uint cell)
 {
   return UVec4Chunk(chunkOf(SQ_ARRAY_CELLS, 4u, cell)).at[cell];
@@ -91,6 +85,77 @@ int cellFaceEntry(uint k)
   return IntChunk(chunkOf(SQ_ARRAY_CELL_FACES, 2u, k)).at[k];
 }
 
+// ---- the mesh as the traversal reads it (SqCellExits.h lists the accessors; the CPU's are
+// Mapper/core/traversal/CpuScene.h's) ----
+
+vec3 meshPoint(uint id)
+{
+  return Vec4Chunk(chunkOf(SQ_ARRAY_POINTS, 4u, id)).at[id].xyz;
+}
+
+uvec3 triangleVertices(uint t)
+{
+  return uvec3(triangleRecord(t).yzw);
+}
+
+vec3 triangleNormal(uint t) // a unit vector
+{
+  return triangleNormalRecord(t).xyz;
+}
+
+uint triangleFace(uint t)
+{
+  return uint(triangleRecord(t).x);
+}
+
+ivec2 faceCells(uint f)
+{
+  return faceRecord(f).xy;
+}
+
+uvec2 faceTriangles(uint f)
+{
+  const ivec4 record = faceRecord(f);
+  return uvec2(record.z, record.z + (record.w & ~SQ_FACE_FOLDED));
+}
+
+bool faceFolded(uint f)
+{
+  return (faceRecord(f).w & SQ_FACE_FOLDED) != 0;
+}
+
+uvec2 cellFaceEntries(int cell)
+{
+  const uvec4 record = cellRecord(cell);
+  return uvec2(record.z, record.z + record.w);
+}
+
+uint cellFaceAt(uint k)
+{
+  const int code = cellFaceEntry(k);
+  return uint(code >= 0 ? code : -code - 1);
+}
+
+float cellFaceOutward(uint k)
+{
+  return cellFaceEntry(k) >= 0 ? 1.0 : -1.0;
+}
+
+int cellForm(int cell)
+{
+  return int((cellRecord(cell).y >> 8) & 0x7u);
+}
+
+int cellShape(int cell)
+{
+  return Shapes == 1 ? SQ_SHAPE_TETRAHEDRON : int(cellRecord(cell).y & 0xFFu); // Shapes: one bit per shape present
+}
+
+int cellVertex(int cell, int i)
+{
+  return connectivityAt(cellRecord(cell).x + uint(i));
+}
+
 float scalarAt(uint i)
 {
   return FloatChunk(chunkOf(SQ_ARRAY_SCALARS, 2u, i)).at[i];
@@ -103,10 +168,3 @@ uint hitTriangle(uint instance, uint primitive)
   return instance * frame.structures.x + primitive;
 }
 
-// How a ray of direction `d` crossing triangle `t` relates to the cells on its two sides
-// (MeshGeometry::crossing).
-ivec2 crossing(uint t, vec3 d)
-{
-  const ivec4 face = faceRecord(triangleRecord(t).x);
-  return dot(triangleNormal(t).xyz, d) > 0.0 ? ivec2(face.x, face.y) : ivec2(face.y, face.x);
-}

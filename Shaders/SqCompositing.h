@@ -1,6 +1,6 @@
 // One sample's way into the pixel: the step table lookup, the opacity of an optical depth,
 // gradient shading, front-to-back compositing, and adaptive sampling's macrocell stepping. One
-// definition for the CPU (RayTraversal.h, TransferFunction.h, Macrocells.cxx, RenderTypes.cxx)
+// definition for the CPU (SqRayLoops.h, TransferFunction.h, Macrocells.cxx, RenderTypes.cxx)
 // and the GPU (Traversal.glsl).
 #ifndef SQ_COMPOSITING_H
 #define SQ_COMPOSITING_H
@@ -92,7 +92,7 @@ SQ_REAL_FUNCTION Real macrocellExit(SqVec3 origin, SqVec3 direction, SqVec3 lowe
   return max(exit, t);
 }
 
-/// Exact integration of a curved cell (RayTraversal.h traceRayExact): how many linear pieces its
+/// Exact integration of a curved cell (SqRayLoops.h traceSegments): how many linear pieces its
 /// segment needs. The midpoint's distance d from the straight line between the end values, for
 /// a quadratic, shrinks to d / n^2 on n equal pieces; n is chosen so that d / n^2 <= tolerance,
 /// at most 16.

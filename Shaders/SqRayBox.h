@@ -1,6 +1,5 @@
 // Where a ray meets an axis-aligned box (the slab test) and a clipping plane's half-space: one
-// definition for the CPU (RayTraversal.h clipRayToMesh, in double) and the GPU (Traversal.glsl,
-// in float).
+// definition for the CPU (SqRayLoops.h clipRay, in double) and the GPU (the same, in float).
 #ifndef SQ_RAY_BOX_H
 #define SQ_RAY_BOX_H
 

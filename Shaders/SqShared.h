@@ -42,7 +42,7 @@ using uint = std::uint32_t;
 #define SQ_ARRAY_POINTS 0            // vec4 per point: local-frame position
 #define SQ_ARRAY_TRIANGLES 1         // TriangleRecord per triangle
 #define SQ_ARRAY_FACES 2             // FaceRecord per face
-#define SQ_ARRAY_CELLS 3             // uvec4 per cell: first vertex, shape | convex << 8 | star-shaped << 9, first face, face count
+#define SQ_ARRAY_CELLS 3             // uvec4 per cell: first vertex, shape | form << 8 (SQ_CELL_*), first cell-face entry, entries
 #define SQ_ARRAY_CONNECTIVITY 4      // int vertex ids of the cells
 #define SQ_ARRAY_CELL_FACES 5        // int per (cell, face): face id, negated-minus-one if inward
 #define SQ_ARRAY_SCALARS 6           // float per point or per cell
@@ -50,7 +50,7 @@ using uint = std::uint32_t;
 #define SQ_MAX_CHUNKS 64             // chunks of one array at the most (even: two addresses per uvec4)
 
 // Specialization constants: the kernel compiles to only the work the scene needs.
-#define SQ_SPEC_METHOD 0        // 0 segment query, 1 point query, 2 hybrid
+#define SQ_SPEC_METHOD 0        // SQ_METHOD_*
 #define SQ_SPEC_CELL_DATA 1     // 1: cell-centred scalars (no interpolation)
 #define SQ_SPEC_DEPTH 2         // 1: opaque geometry clips rays (depth buffer read)
 #define SQ_SPEC_SHAPES 3        // bit mask of the cell shapes present: 1 tet, 2 hex, 4 wedge, 8 pyramid
@@ -60,6 +60,20 @@ using uint = std::uint32_t;
 #define SQ_SPEC_CLIP_PLANES 7   // number of clipping planes, 0 to SQ_MAX_CLIP_PLANES
 #define SQ_SPEC_CHUNK_BITS 8    // log2 of the bytes of one chunk of the mesh's arrays; 0: each array one chunk
 #define SQ_SPEC_COUNT 9
+
+// The traversal methods (TraversalMethod of RenderTypes.h, SQ_SPEC_METHOD).
+#define SQ_METHOD_SEGMENT 0
+#define SQ_METHOD_POINT 1
+#define SQ_METHOD_HYBRID 2
+
+// How the traversal may treat a cell (FaceSet::CellForm; the cell record's bits 8-10).
+#define SQ_CELL_NOT_WALKABLE 0       // dropped, folded, self-overlapping or missing a face
+#define SQ_CELL_CONVEX 1
+#define SQ_CELL_STAR_SHAPED 2        // not convex, star-shaped from its vertices' centroid
+#define SQ_CELL_TETRAHEDRON 3        // a convex tetrahedron of positive volume (its exit from its vertices)
+#define SQ_CELL_TETRAHEDRON_INVERTED 4 // one of negative volume
+
+#define SQ_NO_FACE 0xFFFFFFFFu       // a face id that names no face
 
 #define SQ_MAX_CLIP_PLANES 6    // as VTK's mappers (vtkOpenGLPolyDataMapper, the GPU ray cast)
 #define SQ_MAX_LIGHTS 8         // as OpenGL's fixed-function lights, which VTK's light kit fits
@@ -77,17 +91,17 @@ using uint = std::uint32_t;
 // direction) and the face it belongs to.
 struct TriangleRecord
 {
-  vec4 normal;      // xyz: unit normal; w: 1 where the face is folded (FaceSet::folded), else 0
-  ivec4 face;       // x: face index; y, z, w: the triangle's vertex ids in its winding (y: a
-                    // point on its plane; all three: the point-in-triangle test of a
-                    // star-shaped cell's exit)
+  vec4 normal;      // xyz: unit normal; w: 0
+  ivec4 face;       // x: face index; y, z, w: the triangle's vertex ids in its winding
 };
 
 // One unique face: the cells on its two sides (-1: outside the mesh) and its triangles.
 struct FaceRecord
 {
-  ivec4 cells;      // x: inner cell, y: outer cell, z: first triangle, w: triangle count
+  ivec4 cells;      // x: inner cell, y: outer cell, z: first triangle, w: triangle count, plus
+                    // SQ_FACE_FOLDED where the face is folded (FaceSet::folded)
 };
+#define SQ_FACE_FOLDED 0x40000000
 
 // One knot of the piecewise linear transfer function (PreIntegration.h).
 struct TransferKnot
@@ -146,7 +160,7 @@ struct FrameParams
   // Exact integration: the transfer function's table coordinates as the step table's
   // (coordinate = (scalar - transferScalarMin) * transferEntriesPerUnit, at most
   // transferLastEntry), and the scalar tolerance that decides how many pieces a curved
-  // cell's segment is cut into (1e-3 of the range, RayTraversal.h curvedSegmentPieces).
+  // cell's segment is cut into (1e-3 of the range, SqCompositing.h curvedSegmentPieces).
   float transferScalarMin;
   float transferEntriesPerUnit;
   float transferLastEntry;

@@ -44,10 +44,7 @@ QueryHit closestFace(vec3 origin, vec3 direction)
   lostQueryBits = closest.hit ? 1u : 0u;
   lostQueryDistance = closest.hit ? closest.distance : -1.0;
 #endif
-  if (!closest.hit)
-    return closest;
-  if (crossing(closest.triangle, direction).x >= 0 ||
-    outsideBox(origin, frame.boundsLower.xyz, frame.boundsUpper.xyz))
+  if (!needsTieRule(closest, origin, direction)) // SqSegments.h
     return closest;
   // The tie-rule query reaches only the tolerance beyond the entry face: a farther exit face
   // loses to it anyway.
@@ -64,13 +61,10 @@ QueryHit closestFace(vec3 origin, vec3 direction)
 #ifdef SQ_LOST_RAY_REPORT
   lostQueryBits |= 2u | (exitHit ? 4u : 0u);
 #endif
+  QueryHit exit = QueryHit(false, 0.0, 0u);
   if (exitHit)
-  {
-    const float exitDistance = rayQueryGetIntersectionTEXT(query, true);
-    if (!(closest.distance < exitDistance - frame.faceTolerance))
-      return QueryHit(true, exitDistance, intersectionTriangle(query, true));
-  }
-  return closest;
+    exit = QueryHit(true, rayQueryGetIntersectionTEXT(query, true), intersectionTriangle(query, true));
+  return tieRuleAnswer(closest, exit, frame.faceTolerance); // SqSegments.h
 }
 
 void main()

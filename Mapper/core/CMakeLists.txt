@@ -4,6 +4,7 @@ add_library(sq_core STATIC
   Backend.cxx
   Camera.cxx
   CellGeometry.cxx
+  DeviceMesh.cxx
   FaceSet.cxx
   Macrocells.cxx
   Mesh.cxx
@@ -20,10 +21,10 @@ target_include_directories(sq_core PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/SegmentQueryVolumeMapper/core>)
 target_link_libraries(sq_core PUBLIC glm::glm embree TBB::tbb Threads::Threads)
-# The math shared with the shaders (Shaders/SqCellShapes.h, SqRayBox.h and their language
-# bridge SqLanguage.h): public, since RayTraversal.h includes it; installed beside the core's headers.
-set(sq_shared_math_headers "${PROJECT_SOURCE_DIR}/Shaders/SqLanguage.h"
-  "${PROJECT_SOURCE_DIR}/Shaders/SqCellShapes.h" "${PROJECT_SOURCE_DIR}/Shaders/SqRayBox.h")
+# The headers shared with the shaders (Shaders/Sq*.h: the boundary's structs, the math and the
+# traversal written once, and their language bridge SqLanguage.h): public, since the core's
+# headers include them (RayTraversal.h, MeshGeometry.h); installed beside the core's headers.
+file(GLOB sq_shared_headers CONFIGURE_DEPENDS "${PROJECT_SOURCE_DIR}/Shaders/Sq*.h")
 target_include_directories(sq_core PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/Shaders>)
 
 if(SQ_ENABLE_VULKAN)
@@ -70,4 +71,6 @@ endif()
 # Installed with the VTK module, so that C++ users can read RenderStats and drive the core.
 install(TARGETS sq_core EXPORT SegmentQueryVolumeMapper ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
 file(GLOB sq_core_headers CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.h)
-install(FILES ${sq_core_headers} ${sq_shared_math_headers} DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/SegmentQueryVolumeMapper/core)
+install(FILES ${sq_core_headers} ${sq_shared_headers} DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/SegmentQueryVolumeMapper/core)
+file(GLOB sq_traversal_headers CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/traversal/*.h)
+install(FILES ${sq_traversal_headers} DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/SegmentQueryVolumeMapper/core/traversal)

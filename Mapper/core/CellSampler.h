@@ -63,7 +63,7 @@ public:
 
   /// The cell the next value() calls are in. Its setup (the vertices, the gradient or the map)
   /// waits for the first value(): exact integration along a walk takes a tetrahedron's values
-  /// from its faces (RayTraversal.h, exitFaceValue) and never asks most cells for one.
+  /// from its faces (Shaders/SqSegments.h, exitFaceValue) and never asks most cells for one.
   void prepare(std::int32_t cell)
   {
     cell_ = cell;

@@ -75,18 +75,11 @@ void passOverEntryFaces(const RTCFilterFunctionNArguments* args)
     const std::uint32_t triangle = RTCHitN_primID(args->hit, args->N, i);
     const glm::vec3 direction(RTCRayN_dir_x(args->ray, args->N, i), RTCRayN_dir_y(args->ray, args->N, i),
       RTCRayN_dir_z(args->ray, args->N, i));
-    if (context->geometry->crossing(triangle, direction).cellBefore < 0)
+    if (traversal::crossing(traversal::MeshScene{ *context->geometry }, triangle, direction).x < 0)
     {
       args->valid[i] = 0; // an entry face; an exit face Embree keeps as the closest hit so far
     }
   }
-}
-
-/// A query's answer from its plain closest hit, an entry face, and the nearest exit face the
-/// filtered query found: the entry face only where it is closer by more than the tolerance.
-inline QueryHit tieRuleAnswer(const QueryHit& plain, const QueryHit& exit, float tieTolerance)
-{
-  return exit.hit && !(plain.distance < exit.distance - tieTolerance) ? exit : plain;
 }
 
 struct EmbreeClosestHit
@@ -110,16 +103,13 @@ struct EmbreeClosestHit
       return plain;
     }
     const QueryHit exit = trace(origin, direction, true, plain.distance + tieTolerance);
-    return tieRuleAnswer(plain, exit, tieTolerance);
+    return traversal::tieRuleAnswer(plain, exit, tieTolerance); // Shaders/SqSegments.h
   }
 
-  /// The plain hit is an entry face and the query starts in the box of the rendered cells
-  /// (shared::outsideBox: from outside it no cell holds the origin): the tie rule asks again
-  /// (counted). In float, as the shaders decide it.
+  /// The plain hit is checked again with the tie rule (Shaders/SqSegments.h): counted.
   bool needsTieRule(const QueryHit& plain, const glm::vec3& origin, const glm::vec3& direction) const
   {
-    if (!plain.hit || geometry->crossing(plain.triangle, direction).cellBefore >= 0 ||
-      shared::outsideBox<float>(origin, glm::vec3(geometry->boundsLower), glm::vec3(geometry->boundsUpper)))
+    if (!traversal::needsTieRule(traversal::MeshScene{ *geometry }, plain, origin, direction))
     {
       return false;
     }
@@ -262,7 +252,7 @@ void tracePackets(const EmbreeClosestHit& query, FirstQuery* queries, int count)
   }
   for (int i = 0; i < count; ++i)
   {
-    queries[i].answer = wanted[i] ? tieRuleAnswer(plain[i], exit[i], query.tieTolerance) : plain[i];
+    queries[i].answer = wanted[i] ? traversal::tieRuleAnswer(plain[i], exit[i], query.tieTolerance) : plain[i];
   }
 }
 
@@ -364,6 +354,8 @@ struct TileCounters
     if (!result.queryCounts.empty())
     {
       result.queryCounts[pixel] = outcome.queries;
+      result.sampleCounts[pixel] = outcome.samples;
+      result.walkedCounts[pixel] = outcome.walkedCells;
     }
     rays += outcome.reachedMesh ? 1 : 0;
     queries += outcome.queries;
@@ -531,7 +523,21 @@ std::int32_t EmbreeBackend::findCell(const glm::dvec3& localPoint) const
   const glm::vec3 direction = pointQueryDirection();
   const QueryHit hit = EmbreeClosestHit{ scene_, geometry_.get(), static_cast<float>(geometry_->faceTolerance()) }(
     localPoint, direction);
-  return hit.hit ? geometry_->crossing(hit.triangle, direction).cellBefore : -1;
+  return hit.hit ? traversal::crossing(traversal::MeshScene{ *geometry_ }, hit.triangle, direction).x : -1;
+}
+
+bool EmbreeBackend::closestFace(const glm::dvec3& origin, const glm::vec3& direction, float& distance,
+  std::uint32_t& triangle) const
+{
+  if (!scene_)
+  {
+    return false;
+  }
+  const QueryHit hit = EmbreeClosestHit{ scene_, geometry_.get(), static_cast<float>(geometry_->faceTolerance()) }(
+    origin, direction);
+  distance = hit.distance;
+  triangle = hit.triangle;
+  return hit.hit;
 }
 
 void EmbreeBackend::setScalars(std::shared_ptr<const ScalarField> field)
@@ -567,6 +573,8 @@ RenderResult EmbreeBackend::render(const RenderRequest& request)
   if (request.queryCounts)
   {
     result.queryCounts.assign(pixels, 0);
+    result.sampleCounts.assign(pixels, 0);
+    result.walkedCounts.assign(pixels, 0);
   }
 
   const auto start = std::chrono::steady_clock::now();

@@ -35,6 +35,11 @@ public:
   /// is outside the mesh (or no geometry is set).
   std::int32_t findCell(const glm::dvec3& localPoint) const;
 
+  /// The traversal's query: the closest face from a point of the local frame along `direction`,
+  /// with the tie rule; false where there is none (or no geometry is set). For tests that drive
+  /// the traversal's pieces themselves (Testing/Cxx/FloatPath.cxx).
+  bool closestFace(const glm::dvec3& origin, const glm::vec3& direction, float& distance, std::uint32_t& triangle) const;
+
   /// Bytes Embree allocated for the BVH (from its memory monitor), last build.
   std::size_t bvhBytes() const { return bvhBytes_; }
 

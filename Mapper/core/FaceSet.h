@@ -53,13 +53,6 @@ struct FaceSetStatistics
   std::size_t bytes = 0; ///< memory held by the FaceSet's arrays
 };
 
-/// How a ray crossing a face relates to the cells on its two sides.
-struct FaceCrossing
-{
-  std::int32_t cellBefore; ///< the cell the ray is in before the face (-1: outside the mesh)
-  std::int32_t cellAfter; ///< the cell the ray enters after the face (-1: outside the mesh)
-};
-
 /// The normal of triangle `t` (point ids of `mesh`) by the right-hand rule, not normalised: for
 /// a face set's triangle it points out of its face's inner cell.
 inline glm::dvec3 triangleNormal(const Mesh& mesh, const glm::u32vec3& t)
@@ -147,7 +140,7 @@ public:
   /// star-shaped from its vertices' centroid (the centroid on the inner side of every face
   /// triangle's plane: a hexahedron with warped faces) with all its faces, none folded, and
   /// every corner turning the same way (cornersAgree of CellGeometry.h). The hybrid traversal
-  /// walks through these (RayTraversal.h exitCell, exitStarShapedCell).
+  /// walks through these (Shaders/SqCellExits.h exitCell, exitStarShapedCell).
   bool walkable(std::size_t c) const { return cellForm[c] != CellNotWalkable; }
   enum CellForm : std::uint8_t
   {
@@ -156,7 +149,7 @@ public:
     CellStarShaped = 2, ///< not convex, star-shaped from its centroid
     /// A convex tetrahedron with all its faces, of positive volume in VTK's winding (its faces
     /// of CellGeometry.cxx point out of it), or of negative volume: the walk takes its exit
-    /// from its four vertices (RayTraversal.h exitTetrahedron) and needs the winding.
+    /// from its four vertices (Shaders/SqCellExits.h exitTetrahedron) and needs the winding.
     CellTetrahedron = 3,
     CellTetrahedronInverted = 4,
   };

@@ -45,15 +45,6 @@ struct MeshGeometry
   /// points out of its face's inner cell.
   glm::dvec3 triangleNormal(std::uint32_t t) const { return sq::triangleNormal(mesh, faces.triangles[t]); }
 
-  /// The crossing of triangle `triangle` by a ray of direction `direction`.
-  FaceCrossing crossing(std::uint32_t triangle, const glm::vec3& direction) const
-  {
-    const Face& face = faces.faces[faces.faceOfTriangle(triangle)];
-    const bool leavingInner = glm::dot(triangleNormal(triangle), glm::dvec3(direction)) > 0.0;
-    return leavingInner ? FaceCrossing{ face.innerCell, face.outerCell }
-                        : FaceCrossing{ face.outerCell, face.innerCell };
-  }
-
   /// Validates `mesh` and builds its faces. Throws std::invalid_argument naming the problem
   /// when the mesh is invalid, has no renderable cell, or spans more than 1e18 or less than
   /// 1e-18 (what single-precision ray tracing holds). Reports to `progress` (the face set);

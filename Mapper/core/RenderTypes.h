@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include <glm/geometric.hpp>
 #include <glm/vec3.hpp>
 #include <glm/vec4.hpp>
 
@@ -121,7 +122,8 @@ struct RenderRequest
   /// Optional per-pixel depth of opaque geometry, normalized device z in [-1, 1], row-major
   /// with y = 0 at the bottom; empty when the scene has no opaque geometry.
   std::vector<float> depthNdc;
-  /// Also return the number of queries each pixel's ray made.
+  /// Also return the number of queries each pixel's ray made, its samples and the cells it walked
+  /// into (RenderResult::queryCounts, sampleCounts, walkedCounts).
   bool queryCounts = false;
   /// RenderResult::rgba (Float) or RenderResult::rgba8 (Unorm8).
   ImageFormat imageFormat = ImageFormat::Float;
@@ -139,6 +141,14 @@ struct RenderRequest
   /// Empty string when usable, else what is wrong.
   std::string validate() const;
 };
+
+/// The fixed direction of point-query rays. Any direction works (Wald et al. 2019); one that
+/// is not aligned with the axes or with the diagonals of axis-aligned grids keeps query rays
+/// away from the edges and faces of structured-looking meshes.
+inline glm::vec3 pointQueryDirection()
+{
+  return glm::normalize(glm::vec3(0.267261f, 0.534522f, 0.801784f)); // (1, 2, 3) / sqrt(14)
+}
 
 /// Per-frame figures (Documentation/ARCHITECTURE.md, "Diagnostics").
 struct RenderStats
@@ -191,8 +201,11 @@ struct RenderResult
   std::vector<glm::vec4> rgba;
   /// The same, 4 bytes per pixel (ImageFormat::Unorm8; else empty).
   std::vector<std::uint8_t> rgba8;
-  /// Queries per pixel (only when RenderRequest::queryCounts is set).
+  /// Queries per pixel, and samples and cells walked into per pixel (only when
+  /// RenderRequest::queryCounts is set; cells walked saturate at 65535 on the GPU).
   std::vector<std::uint32_t> queryCounts;
+  std::vector<std::uint32_t> sampleCounts;
+  std::vector<std::uint32_t> walkedCounts;
   RenderStats stats;
 };
 

@@ -229,7 +229,7 @@ TEST(Traversal, AClaimOnAStarShapedCellIsCheckedAgainstItsTriangles)
         continue;
       ++checked;
       outsideInBox += *inside ? 0 : 1;
-      EXPECT_EQ(sq::claimHolds(*geometry, static_cast<std::int32_t>(c), p, tolerance), *inside)
+      EXPECT_EQ(sq::traversal::claimHolds(sq::traversal::MeshScene{ *geometry }, static_cast<std::int32_t>(c), p, tolerance), *inside)
         << "cell " << c << " point (" << p.x << ", " << p.y << ", " << p.z << ")";
     }
   }
@@ -269,17 +269,19 @@ TEST(Traversal, ATetrahedronsExitFromItsVerticesIsItsFacesExit)
       }
       ray.direction = glm::normalize(glm::dvec3(angle(rng), angle(rng), angle(rng)));
       const auto cell = static_cast<std::int32_t>(c);
-      const sq::CellExit faces = sq::exitCell(*geometry, cell, ray, 0.0, tolerance);
-      const sq::CellExit vertices = sq::exitTetrahedron(*geometry, cell, ray, 0.0, tolerance);
+      const sq::traversal::MeshScene scene{ *geometry };
+      using sq::traversal::CellExit;
+      const CellExit faces = sq::traversal::exitCell(scene, cell, ray.origin, ray.direction, 0.0, tolerance);
+      const CellExit vertices =
+        sq::traversal::exitTetrahedron(scene, cell, ray.origin, ray.direction, 0.0, tolerance, SQ_NO_FACE);
       EXPECT_EQ(vertices.cellAfter, faces.cellAfter) << "cell " << c;
       EXPECT_NEAR(vertices.distance, faces.distance, 1e-12);
       EXPECT_EQ(vertices.clear, faces.clear) << "cell " << c;
       EXPECT_EQ(vertices.face, faces.face) << "cell " << c;
       // The walk skips the face it came in through: where the reversed ray leaves the cell.
-      sq::Ray backwards = ray;
-      backwards.direction = -ray.direction;
-      const sq::CellExit entry = sq::exitCell(*geometry, cell, backwards, 0.0, tolerance);
-      const sq::CellExit skipping = sq::exitTetrahedron(*geometry, cell, ray, 0.0, tolerance, entry.face);
+      const CellExit entry = sq::traversal::exitCell(scene, cell, ray.origin, -ray.direction, 0.0, tolerance);
+      const CellExit skipping =
+        sq::traversal::exitTetrahedron(scene, cell, ray.origin, ray.direction, 0.0, tolerance, entry.face);
       EXPECT_EQ(skipping.face, faces.face) << "cell " << c;
       EXPECT_EQ(skipping.distance, vertices.distance);
       EXPECT_EQ(skipping.clear, vertices.clear);

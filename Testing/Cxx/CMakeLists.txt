@@ -50,7 +50,8 @@ foreach(source IN LISTS sq_image_tests)
 endforeach()
 
 # Hard cases of the bundled meshes (Testing/HARD_CASES.md), both backends.
-add_executable(sq_hard_case_data_tests TestHardCaseData.cxx)
+# Also the float path of the shared traversal against lavapipe, per pixel (FloatPath.h).
+add_executable(sq_hard_case_data_tests TestHardCaseData.cxx TestFloatPath.cxx FloatPath.cxx)
 target_link_libraries(sq_hard_case_data_tests PRIVATE sq_vtk_test_scenes sq_hard_case_check GTest::gtest_main)
 vtk_module_autoinit(TARGETS sq_hard_case_data_tests MODULES
   VTK::RenderingOpenGL2 VTK::RenderingVolumeOpenGL2 VTK::InteractionStyle)

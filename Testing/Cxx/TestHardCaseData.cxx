@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <memory>
 
 #include "HardCaseCheck.h"
 #include "MeshGeometry.h"
@@ -13,8 +14,13 @@
 #include "vtkSegmentQueryConversion.h"
 #include "vtkSegmentQueryVolumeMapper.h"
 
+#include "vtkDataSetTriangleFilter.h"
+#include "vtkFloatArray.h"
+#include "vtkImageData.h"
+#include "vtkPointData.h"
 #include "vtkRenderWindow.h"
 #include "vtkRenderer.h"
+#include "vtkShrinkFilter.h"
 #include "vtkTransform.h"
 #include "vtkTransformFilter.h"
 #include "vtkUnstructuredGrid.h"
@@ -72,6 +78,87 @@ TEST_P(DataHardCase, CanFoldedHexahedra)
   c.referenceTolerance = 2.0 * (1.0 - std::exp(-c.step / unitDistance));
   std::cout << "| can.vtu tolerance | " << c.referenceTolerance << " |\n";
   sqtest::checkHardCase(c, GetParam());
+}
+
+// A 4 x 4 x 4 block of voxels split into tetrahedra by VTK's vtkDataSetTriangleFilter, with a
+// linear point field; with `cracked`, every cell then given its own copies of its points
+// (vtkShrinkFilter with factor 1: each face coincident with its neighbour's, no two cells
+// connected), as a writer that does not merge points leaves a mesh.
+vtkSmartPointer<vtkUnstructuredGrid> blockOfVoxelTetrahedra(bool cracked)
+{
+  vtkNew<vtkImageData> voxels;
+  voxels->SetDimensions(5, 5, 5);
+  vtkNew<vtkDataSetTriangleFilter> tetrahedra;
+  tetrahedra->SetInputData(voxels);
+  vtkNew<vtkShrinkFilter> shrink;
+  shrink->SetShrinkFactor(1.0);
+  shrink->SetInputConnection(tetrahedra->GetOutputPort());
+  vtkAlgorithm* last = cracked ? static_cast<vtkAlgorithm*>(shrink) : tetrahedra;
+  last->Update();
+  auto grid = vtkSmartPointer<vtkUnstructuredGrid>::New();
+  grid->DeepCopy(vtkUnstructuredGrid::SafeDownCast(last->GetOutputDataObject(0)));
+  vtkNew<vtkFloatArray> field;
+  field->SetName("f");
+  for (vtkIdType i = 0; i < grid->GetNumberOfPoints(); ++i)
+  {
+    double x[3];
+    grid->GetPoint(i, x);
+    field->InsertNextValue(static_cast<float>(x[0] + 2.0 * x[1] + 3.0 * x[2]));
+  }
+  grid->GetPointData()->SetScalars(field);
+  return grid;
+}
+
+// That block cracked between all its cells, seen straight down a grid axis from VTK's default
+// view direction (sq-render --azimuth 0 --elevation 0), 65 x 65 pixels: the middle column's rays
+// run in the grid plane x = 2, along the edges where the tetrahedra's diagonal faces meet it. A
+// query from there hit such a face at its edge, of a cell the ray only touches further on; with
+// no neighbours to step back to, the query asked again turned about the x axis, stayed in the
+// plane, and the samples up to that face were taken as outside the mesh (Embree: 18,094 of
+// 18,217 samples at sq-render's default size, lavapipe's query answered otherwise). The cracked
+// block must take every sample the merged one takes, and give its image.
+TEST_P(DataHardCase, CracksBetweenAllCellsSeenDownAGridAxis)
+{
+  sqtest::HardCase c;
+  c.name = "cracks_down_a_grid_axis";
+  std::string error;
+  ASSERT_TRUE(vtkSegmentQueryConversion::ConvertForCore(blockOfVoxelTetrahedra(true), "f", false, c.mesh, c.field, error))
+    << error;
+  sq::Mesh merged;
+  sq::ScalarField mergedField;
+  ASSERT_TRUE(vtkSegmentQueryConversion::ConvertForCore(blockOfVoxelTetrahedra(false), "f", false, merged, mergedField,
+    error)) << error;
+  ASSERT_EQ(c.mesh.cellCount(), merged.cellCount());
+  ASSERT_GT(c.mesh.pointCount(), 4 * merged.pointCount()); // no point shared
+  c.camera = sqtest::orbitCamera(c.mesh, glm::dvec3(0, 0, 1), 65); // the middle column in x = 2
+  c.step = 0.5 * sq::MeshGeometry::build(sq::Mesh(c.mesh))->meanCellSize; // sq-render's default
+  c.clean = merged;
+  c.cleanField = mergedField;
+  c.cleanCamera = c.camera;
+  c.cleanStep = c.step;
+  sqtest::checkHardCase(c, GetParam());
+  // Every sample, by every method: the counts the merged block makes.
+  for (sq::TraversalMethod method :
+    { sq::TraversalMethod::Segment, sq::TraversalMethod::Point, sq::TraversalMethod::Hybrid })
+  {
+    std::uint64_t samples[2] = { 0, 0 };
+    int i = 0;
+    for (const sq::Mesh* mesh : { &c.mesh, &merged })
+    {
+      std::unique_ptr<sq::Backend> backend = sq::createBackend(GetParam());
+      backend->setGeometry(sq::MeshGeometry::build(sq::Mesh(*mesh)));
+      backend->setScalars(std::make_shared<sq::ScalarField>(i == 0 ? c.field : mergedField));
+      backend->setTransferFunction(sq::TransferFunction::ramp(mergedField.rangeMin, mergedField.rangeMax,
+        glm::vec3(0.0f), glm::vec3(1.0f), 0.0f, 1.0f));
+      sq::RenderRequest request;
+      request.camera = c.camera.build();
+      request.step = c.step;
+      request.method = method;
+      samples[i++] = backend->render(request).stats.samplesTotal;
+    }
+    EXPECT_GT(samples[1], 0u);
+    EXPECT_EQ(samples[0], samples[1]) << sq::traversalMethodName(method);
+  }
 }
 
 INSTANTIATE_TEST_SUITE_P(Data, DataHardCase, ::testing::ValuesIn(sqtest::backendsOfThisBuild()),

@@ -108,21 +108,8 @@ std::size_t starShapedCells(const sq::MeshGeometry& geometry)
 // frames it with a perspective camera from an oblique direction.
 bool loadCoreScene(const std::string& name, CoreScene& scene, int size)
 {
-  vtkSmartPointer<vtkUnstructuredGrid> grid = sqtest::readData(name);
-  if (!grid)
-    return false;
-  std::string array, association, error;
-  if (!sqapp::ChooseScalars(grid, array, association, error))
-  {
-    sqapp::AddDistanceToCenterArray(grid);
-    array = "DistanceToCenter";
-    association = "point";
-  }
   sq::Mesh mesh;
-  const bool converted = vtkSegmentQueryConversion::ConvertForCore(
-    grid, array, association == "cell", mesh, *scene.field, error);
-  EXPECT_TRUE(converted) << name << ": " << error;
-  if (!converted)
+  if (!sqtest::readDataForCore(name, mesh, *scene.field))
     return false;
   scene.geometry = sq::MeshGeometry::build(std::move(mesh));
   scene.backend.setGeometry(scene.geometry);

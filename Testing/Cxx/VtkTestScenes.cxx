@@ -1,5 +1,7 @@
 #include "VtkTestScenes.h"
 
+#include "vtkSegmentQueryConversion.h"
+
 #include "SceneSetup.h"
 
 #include "vtkAbstractVolumeMapper.h"
@@ -70,6 +72,24 @@ vtkSmartPointer<vtkUnstructuredGrid> readData(const std::string& name)
     sqapp::ReadUnstructuredGrid(dataDirectory() + "/" + name, error);
   EXPECT_TRUE(grid) << error;
   return grid;
+}
+
+bool readDataForCore(const std::string& name, sq::Mesh& mesh, sq::ScalarField& field)
+{
+  vtkSmartPointer<vtkUnstructuredGrid> grid = readData(name);
+  if (!grid)
+    return false;
+  std::string array, association, error;
+  if (!sqapp::ChooseScalars(grid, array, association, error))
+  {
+    sqapp::AddDistanceToCenterArray(grid);
+    array = "DistanceToCenter";
+    association = "point";
+  }
+  const bool converted =
+    vtkSegmentQueryConversion::ConvertForCore(grid, array, association == "cell", mesh, field, error);
+  EXPECT_TRUE(converted) << name << ": " << error;
+  return converted;
 }
 
 void VolumeScene::setUp(vtkAbstractVolumeMapper* mapper, const double range[2],

@@ -32,6 +32,11 @@ vtkSmartPointer<vtkUnstructuredGrid> toVtkGrid(
 /// Reads Data/<name>; fails the calling test (returns nullptr) when it cannot.
 vtkSmartPointer<vtkUnstructuredGrid> readData(const std::string& name);
 
+/// Reads Data/<name> and converts it as the mapper does (tessellating cells the cores do not take)
+/// with sq-render's choice of array (a mesh without one gets DistanceToCenter); fails the calling
+/// test (returns false) when it cannot.
+bool readDataForCore(const std::string& name, sq::Mesh& mesh, sq::ScalarField& field);
+
 /// A renderer + offscreen-capable window + volume with `mapper`, the default transfer function
 /// of sq-render over the scalar range, and the camera reset then turned by azimuth/elevation.
 struct VolumeScene

@@ -7,7 +7,7 @@
 #include <string>
 
 #include "Backend.h"
-#include "RayTraversal.h" // pointQueryDirection
+#include "DeviceMesh.h"
 
 namespace sq::vulkan
 {
@@ -153,21 +153,13 @@ gpu::FrameParams Frame::params(const RenderRequest& request, const Scene& scene)
   params.earlyTerminationOpacity = request.earlyTerminationOpacity;
   params.width = static_cast<gpu::uint>(width);
   params.height = static_cast<gpu::uint>(height);
-  {
-    // Near and far points of the pixel rays, affine in the pixel centre (the unprojection's w
-    // does not depend on x, y for perspective and parallel projections).
-    const Ray r00 = request.camera.pixelRay(0, 0), r10 = request.camera.pixelRay(1, 0),
-              r01 = request.camera.pixelRay(0, 1);
-    auto farPoint = [](const Ray& r) { return r.origin + r.farDistance * r.direction; };
-    const glm::dvec3 nearDx = r10.origin - r00.origin, nearDy = r01.origin - r00.origin;
-    const glm::dvec3 farDx = farPoint(r10) - farPoint(r00), farDy = farPoint(r01) - farPoint(r00);
-    params.nearCorner = glm::vec4(glm::vec3(r00.origin - 0.5 * (nearDx + nearDy)), 0.0f);
-    params.nearDx = glm::vec4(glm::vec3(nearDx), 0.0f);
-    params.nearDy = glm::vec4(glm::vec3(nearDy), 0.0f);
-    params.farCorner = glm::vec4(glm::vec3(farPoint(r00) - 0.5 * (farDx + farDy)), 0.0f);
-    params.farDx = glm::vec4(glm::vec3(farDx), 0.0f);
-    params.farDy = glm::vec4(glm::vec3(farDy), 0.0f);
-  }
+  const DevicePixelRays rays = devicePixelRays(request.camera);
+  params.nearCorner = rays.nearCorner;
+  params.nearDx = rays.nearDx;
+  params.nearDy = rays.nearDy;
+  params.farCorner = rays.farCorner;
+  params.farDx = rays.farDx;
+  params.farDy = rays.farDy;
   params.shading = gpu::vec4(request.shading.ambient, request.shading.diffuse, request.shading.specular,
     request.shading.specularPower);
   const std::vector<Light>& lights = request.shading.shiningLights();
@@ -301,10 +293,14 @@ RenderResult Frame::readBack(const RenderRequest& request) const
   if (request.queryCounts)
   {
     result.queryCounts.resize(pixels);
+    result.sampleCounts.resize(pixels);
+    result.walkedCounts.resize(pixels);
     const auto* pixelCounts = static_cast<const gpu::PixelCounts*>(countsReadback_.mapped);
     for (std::size_t i = 0; i < pixels; ++i)
     {
       result.queryCounts[i] = pixelCounts[i].counts.x;
+      result.sampleCounts[i] = pixelCounts[i].counts.y;
+      result.walkedCounts[i] = pixelCounts[i].counts.w >> 16; // PixelCounts (SqShared.h)
     }
   }
   return result;

@@ -7,6 +7,7 @@
 #include <stdexcept>
 #include <vector>
 
+#include "DeviceMesh.h"
 #include "PreIntegration.h"
 
 namespace sq::vulkan
@@ -188,51 +189,16 @@ void Scene::setGeometry(std::shared_ptr<const MeshGeometry> g, const BuildProgre
   const FaceSet& fs = g->faces;
   const Mesh& mesh = g->mesh;
 
-  std::vector<glm::vec4> pointData(mesh.pointCount());
-  for (std::size_t i = 0; i < mesh.pointCount(); ++i)
-  {
-    pointData[i] = glm::vec4(glm::vec3(mesh.points[i]), 1.0f);
-  }
-  std::vector<gpu::TriangleRecord> triangleData(fs.triangles.size());
-  for (std::size_t t = 0; t < fs.triangles.size(); ++t)
-  {
-    // The unit normal in float: the shaders' planes (the CPU computes them in double from the points).
-    const std::uint32_t face = fs.faceOfTriangle(static_cast<std::uint32_t>(t));
-    triangleData[t].normal = glm::vec4(glm::vec3(glm::normalize(g->triangleNormal(static_cast<std::uint32_t>(t)))),
-      fs.folded(face) ? 1.0f : 0.0f);
-    triangleData[t].face = glm::ivec4(static_cast<int>(face), static_cast<int>(fs.triangles[t].x),
-      static_cast<int>(fs.triangles[t].y), static_cast<int>(fs.triangles[t].z));
-  }
-  std::vector<gpu::FaceRecord> faceData(fs.faces.size());
-  for (std::size_t f = 0; f < fs.faces.size(); ++f)
-  {
-    const Face& face = fs.faces[f];
-    const IndexRange triangles = fs.triangleRange(static_cast<std::uint32_t>(f));
-    faceData[f].cells = glm::ivec4(face.innerCell, face.outerCell, static_cast<int>(triangles.begin),
-      static_cast<int>(triangles.end - triangles.begin));
-  }
-  std::vector<glm::uvec4> cellData(mesh.cellCount());
-  shapeMask_ = 0;
-  for (std::size_t c = 0; c < mesh.cellCount(); ++c)
-  {
-    const auto shape = static_cast<std::uint32_t>(mesh.cellShapes[c]);
-    const IndexRange entries = fs.cellFaceRange(c);
-    cellData[c] = glm::uvec4(static_cast<std::uint32_t>(mesh.cellOffsets[c]),
-      shape | (fs.convex(c) ? 0x100u : 0u) | (fs.cellForm[c] == FaceSet::CellStarShaped ? 0x200u : 0u),
-      entries.begin, entries.end - entries.begin);
-    if (entries.end > entries.begin)
-    {
-      shapeMask_ |= 1u << shape;
-    }
-  }
+  const DeviceMesh d = deviceMesh(*g);
+  shapeMask_ = d.shapeMask;
   // Indexed by SQ_ARRAY_*. The cell-face list is the face set's own encoding: the face id, or
   // -id - 1 where its normal points into the cell. The scalars come with setScalars, 4 bytes per
   // point or per cell: planned here for the larger of the two counts.
   const std::array<HostArray, SQ_ARRAY_COUNT> arrays = { {
-    { pointData.data(), sizeof(glm::vec4), pointData.size(), "points" },
-    { triangleData.data(), sizeof(gpu::TriangleRecord), triangleData.size(), "triangle records" },
-    { faceData.data(), sizeof(gpu::FaceRecord), faceData.size(), "face records" },
-    { cellData.data(), sizeof(glm::uvec4), cellData.size(), "cell records" },
+    { d.points.data(), sizeof(glm::vec4), d.points.size(), "points" },
+    { d.triangles.data(), sizeof(gpu::TriangleRecord), d.triangles.size(), "triangle records" },
+    { d.faces.data(), sizeof(gpu::FaceRecord), d.faces.size(), "face records" },
+    { d.cells.data(), sizeof(glm::uvec4), d.cells.size(), "cell records" },
     { mesh.connectivity.data(), sizeof(std::int32_t), mesh.connectivity.size(), "connectivity" },
     { fs.cellFaces.data(), sizeof(std::int32_t), fs.cellFaces.size(), "cell faces" },
     { nullptr, sizeof(float), std::max(mesh.pointCount(), mesh.cellCount()), "scalars" },

@@ -1,0 +1,307 @@
+// The traversal's entry points, one ray each, written once for both cores (SqLanguage.h): the
+// caller has clipped the ray to the mesh's box, its clipping planes and opaque geometry (the
+// stretch tEnter .. tExit) and gives its constants; the scene's kernel constants (SQ_K) select
+// the method (SQ_METHOD_*), cell or point data, fixed or adaptive sampling, shading.
+//   traceSamples   samples at whole multiples of the step from the ray's origin (adaptive
+//                  sampling takes a subset: strides of the macrocells), each in the cell segment
+//                  query, the hybrid walk or point query finds, composited front to back
+//   traceSegments  exact integration (segment query or hybrid): one query or walk per cell
+//                  crossed, each cell's segment integrated in closed form over the transfer
+//                  function's linear pieces (PreIntegration.h)
+//   clipRay        the caller's clipping: the ray's stretch in the box of the rendered cells,
+//                  before maxDistance (the far plane, opaque geometry) and the clipping planes
+// Besides SqSegments.h's, the scene gives: samplerValue(p), samplerGradient() (at the last
+// value's point), stepTableEntry(value) (rgb and opacity of one step, or optical depth of one
+// minimum step with adaptive sampling), shadeColor(rgb, gradient, viewDirection) (the lights),
+// integrateSegment(v0, v1, length, color) (the transfer function's linear pieces), the box
+// boundsLower(), boundsUpper(), the clipping planes clipPlaneCount(), clipPlaneNormal(i),
+// clipPlaneOffset(i) (kept: normal . p + offset >= 0), and the macrocells macrocellLower(),
+// macrocellSize(), macrocellDims(), macrocellStride(index) (MacrocellGrid).
+#ifndef SQ_RAY_LOOPS_H
+#define SQ_RAY_LOOPS_H
+
+#include "SqCompositing.h"
+#include "SqRayBox.h"
+#include "SqSegments.h"
+
+// Samples up to this many steps outside the box are still taken to the query: a sample on a
+// boundary face must not fall off where the ray setup rounds (the GPU's is float); the face
+// tolerance then decides whether it lies on the mesh.
+#define SQ_BOUNDARY_SLACK 1e-3
+// Exact integration: the most segments of one ray (a guard against a pathological mesh).
+#define SQ_MAX_SEGMENTS 1000000
+
+SQ_TRAVERSAL_BEGIN
+
+SQ_SCENE_HOT RayOutcome traceSamples(SQ_SCENE_PARAM SqVec3 origin, SqVec3 direction, Real tEnter, Real tExit,
+  RayConstants constants);
+SQ_SCENE_HOT RayOutcome traceSegments(SQ_SCENE_PARAM SqVec3 origin, SqVec3 direction, Real tEnter, Real tExit,
+  RayConstants constants);
+
+// The ray's stretch inside the box of the rendered cells and before `maxDistance`, cut by the
+// clipping planes (none on a kernel that has none); false where there is none.
+SQ_SCENE_FUNCTION bool clipRay(SQ_SCENE_PARAM SqVec3 origin, SqVec3 direction, Real maxDistance, SQ_OUT(Real) tEnter,
+  SQ_OUT(Real) tExit)
+{
+  if (!clipToBox(origin, direction, boundsLower(SQ_SCENE_ONLY), boundsUpper(SQ_SCENE_ONLY), tEnter, tExit))
+    return false;
+  tExit = min(tExit, maxDistance);
+  for (int i = 0; i < clipPlaneCount(SQ_SCENE_ONLY); ++i)
+  {
+    if (!clipToHalfSpace(origin, direction, clipPlaneNormal(SQ_SCENE i), clipPlaneOffset(SQ_SCENE i), tEnter, tExit))
+      return false;
+  }
+  return tEnter <= tExit;
+}
+
+// Moves the cursor to the macrocell holding p = origin + t direction (no work while it stays).
+SQ_SCENE_FUNCTION void enterMacrocell(SQ_SCENE_PARAM SqVec3 origin, SqVec3 direction, SqVec3 p, Real t,
+  SQ_INOUT(MacrocellCursor) cursor)
+{
+  const SqVec3 lower = macrocellLower(SQ_SCENE_ONLY), size = macrocellSize(SQ_SCENE_ONLY);
+  const SqVec3 dims = macrocellDims(SQ_SCENE_ONLY);
+  const SqVec3 c = macrocellOf(p, lower, size, dims);
+  const uint index = uint((c.z * dims.y + c.y) * dims.x + c.x); // MacrocellGrid::index, x fastest
+  if (index == cursor.index)
+    return;
+  cursor.index = index;
+  cursor.stride = macrocellStride(SQ_SCENE index);
+  cursor.exit = macrocellExit(origin, direction, lower, size, c, t);
+}
+
+// The index of the first sample of a ray that enters the mesh's box at tEnter: samples sit at
+// whole multiples of the step from the ray's origin, so their positions do not depend on where
+// the ray meets the box.
+SQ_FUNCTION SqIndex firstSampleIndex(Real tEnter, Real step)
+{
+  return SqIndex(ceil(tEnter / step - SQ_BOUNDARY_SLACK));
+}
+
+// Where exact integration's first query starts: just before the box, so that a cell whose face
+// lies on the box is entered from its face.
+SQ_FUNCTION Real firstExactDistance(Real tEnter, Real faceTolerance)
+{
+  return max(Real(0.0), tEnter - faceTolerance);
+}
+
+// Adaptive sampling: sets nextK, the index of the sample after sample k (at distance t, point p),
+// from the macrocell's stride, cut at the macrocell's exit so that a finer neighbour starts on
+// time. False where the macrocell is empty: sample k is skipped, nextK is the first sample beyond
+// the macrocell, and a query after the jump does not chain with the last exit face (cells were
+// passed unseen).
+SQ_SCENE_FUNCTION bool nextAdaptiveSample(SQ_SCENE_PARAM SqVec3 origin, SqVec3 direction, SqVec3 p, Real t, Real step,
+  SqIndex k, SQ_INOUT(MacrocellCursor) macrocell, SQ_INOUT(SegmentState) segment, SQ_INOUT(SqIndex) nextK)
+{
+  enterMacrocell(SQ_SCENE origin, direction, p, t, macrocell);
+  const SqIndex exitK = SqIndex(ceil(macrocell.exit / step));
+  if (macrocell.stride == 0)
+  {
+    nextK = max(k + 1, exitK);
+    if (Real(nextK) * step >= segment.end)
+      segment.cellAfter = -1;
+    return false;
+  }
+  nextK = k + SqIndex(macrocell.stride);
+  if (Real(nextK) * step > macrocell.exit)
+    nextK = max(k + 1, exitK);
+  return true;
+}
+
+// Point query for the sample at p: its cell (the sampler prepared where it changes from the last
+// sample's `cell`), or -1 outside the mesh.
+SQ_SCENE_HOT int pointQueryCell(SQ_SCENE_PARAM SqVec3 p, vec3 queryDirection, int cell, Real faceTolerance,
+  SQ_INOUT(RayOutcome) outcome)
+{
+  const QueryHit hit = closestFace(SQ_SCENE p, queryDirection);
+  ++outcome.queries;
+  if (!hit.hit)
+    return -1;
+  const ivec2 crossed = crossing(SQ_SCENE hit.triangle, queryDirection);
+  // A sample on a boundary face belongs to the mesh (closed cells, as in segment query): the face
+  // it lies on is where the query ray enters the mesh.
+  int sampleCell = crossed.x >= 0 || Real(hit.distance) > faceTolerance ? crossed.x : crossed.y;
+  // Checked where the cell changes from the previous sample's (see locateSegment).
+  if (sampleCell >= 0 && sampleCell != cell && !claimHolds(SQ_SCENE sampleCell, p, faceTolerance))
+    sampleCell = recoverCell(SQ_SCENE p, queryDirection, sampleCell, faceTolerance, outcome);
+  if (sampleCell >= 0 && sampleCell != cell)
+  {
+    ++outcome.cellsCrossed;
+    samplerPrepare(SQ_SCENE sampleCell);
+  }
+  return sampleCell;
+}
+
+// One sample at p in the sampler's cell, weighing `steps` steps (adaptive sampling), composited
+// behind the ray's colour. True once the ray's opacity reaches early termination.
+SQ_SCENE_HOT bool addSample(SQ_SCENE_PARAM SqVec3 p, vec3 viewDirection, SqIndex steps, float earlyTerminationOpacity,
+  SQ_INOUT(RayOutcome) outcome)
+{
+  ++outcome.samples;
+  const float value = samplerValue(SQ_SCENE p);
+  if (!isFiniteValue(value))
+    return false; // NaN scalars are transparent
+  const vec4 entry = stepTableEntry(SQ_SCENE value);
+  if (!(entry.a > 0.0f))
+    return false;
+  float alpha = entry.a;
+  if (SQ_K(Adaptive) != 0)
+    alpha = opacityOfDepth(entry.a * float(steps));
+  vec3 rgb = vec3(entry);
+  if (SQ_K(Shade) != 0)
+    rgb = shadeColor(SQ_SCENE rgb, samplerGradient(SQ_SCENE_ONLY), viewDirection);
+  outcome.color = compositeBehind(outcome.color, rgb, alpha);
+  return outcome.color.a >= earlyTerminationOpacity;
+}
+
+SQ_SCENE_HOT RayOutcome traceSamples(SQ_SCENE_PARAM SqVec3 origin, SqVec3 direction, Real tEnter, Real tExit,
+  RayConstants constants)
+{
+  RayOutcome outcome = noOutcome();
+  outcome.reachedMesh = true;
+  const Real step = constants.step;
+  const vec3 viewDirection = vec3(direction);
+  const vec3 queryDirection = SQ_K(Method) == SQ_METHOD_POINT ? pointQueryDirection() : viewDirection;
+  SqIndex k = firstSampleIndex(tEnter, step);
+  // The next sample's index: k + 1 for fixed steps; adaptive sampling takes the macrocell's
+  // stride. A sample's weight is the distance to the next one (in steps: nextK - k).
+  SqIndex nextK = k + 1;
+  MacrocellCursor macrocell;
+  macrocell.index = 0xFFFFFFFFu;
+  macrocell.exit = 0.0;
+  macrocell.stride = 1;
+  SegmentState segment = noSegment(); // segment query and hybrid
+  int cell = -1;                      // point query: the last sample's cell
+  for (;; k = nextK)
+  {
+    const Real t = Real(k) * step;
+    if (t > tExit + SQ_BOUNDARY_SLACK * step)
+      break;
+    const SqVec3 p = origin + t * direction;
+    nextK = k + 1;
+    if (SQ_K(Adaptive) != 0)
+    {
+      if (!nextAdaptiveSample(SQ_SCENE origin, direction, p, t, step, k, macrocell, segment, nextK))
+        continue;
+    }
+    if (SQ_K(Method) != SQ_METHOD_POINT)
+    {
+      // The calls with side effects stay out of && and ?: (explicit branches, whatever a compiler
+      // makes of short-circuit evaluation).
+      bool walked = false;
+      if (SQ_K(Method) == SQ_METHOD_HYBRID && (segment.cell >= 0 ? t >= segment.end : segment.cellAfter >= 0))
+        walked = walkToSample(SQ_SCENE t, origin, direction, constants.faceTolerance, segment, outcome);
+      if (!walked && (segment.cell < 0 || t >= segment.end))
+      {
+        const int found = locateSegment(SQ_SCENE t, p, origin, direction, queryDirection, constants.faceTolerance,
+          segment, outcome);
+        if (found == SQ_FOUND_NOTHING_AHEAD)
+          break;
+        if (found == SQ_FOUND_OUTSIDE)
+        {
+          // Outside the mesh: the hit is where the ray re-enters. On at the first sample at or
+          // beyond it.
+          nextK = max(k + 1, SqIndex(ceil(segment.cellAfterEntry / step - SQ_BOUNDARY_SLACK)));
+          continue;
+        }
+      }
+    }
+    else
+    {
+      const int sampleCell = pointQueryCell(SQ_SCENE p, queryDirection, cell, constants.faceTolerance, outcome);
+      if (sampleCell < 0)
+        continue;
+      cell = sampleCell;
+    }
+    if (addSample(SQ_SCENE p, viewDirection, nextK - k, constants.earlyTerminationOpacity, outcome))
+      break;
+  }
+  return outcome;
+}
+
+SQ_SCENE_HOT RayOutcome traceSegments(SQ_SCENE_PARAM SqVec3 origin, SqVec3 direction, Real tEnter, Real tExit,
+  RayConstants constants)
+{
+  RayOutcome outcome = noOutcome();
+  outcome.reachedMesh = true;
+  const vec3 queryDirection = vec3(direction);
+  const Real faceTolerance = constants.faceTolerance;
+  // Each query starts this far beyond the last exit face, inside the next cell: a query from on
+  // the face could report that face again. A cell thinner than this along the ray is passed; the
+  // stretch is integrated with the next cell.
+  const Real nudge = Real(2.0) * faceTolerance;
+  SegmentState segment = noSegment();
+  Real t = firstExactDistance(tEnter, faceTolerance);
+  Real from = t; // how far along the ray the integral has come
+  // Point data: the value where the last segment ended, at `from`. A walk crosses a face the two
+  // cells share (FaceSet matches faces by their vertices), on which both interpolate the same
+  // vertex values: the next segment starts from it instead of evaluating the new cell there
+  // again (a Newton solve in a hexahedron). NaN: none (after a query, which may have crossed a
+  // crack, or a skipped stretch).
+  float carried = SQ_NAN;
+  for (int guard = 0; guard < SQ_MAX_SEGMENTS && t <= tExit; ++guard)
+  {
+    const SqVec3 p = origin + t * direction;
+    bool walked = false;
+    if (SQ_K(Method) == SQ_METHOD_HYBRID)
+      walked = walkToSample(SQ_SCENE t, origin, direction, faceTolerance, segment, outcome);
+    int found = SQ_FOUND_IN_CELL;
+    if (!walked)
+      found = locateSegment(SQ_SCENE t, p, origin, direction, queryDirection, faceTolerance, segment, outcome);
+    if (found == SQ_FOUND_NOTHING_AHEAD)
+      break;
+    if (found == SQ_FOUND_OUTSIDE)
+    {
+      // The integral resumes at the re-entry; the next query at least a nudge ahead, so that a
+      // ray running along boundary faces, each re-entry found within a tolerance of the last,
+      // cannot creep a tolerance per query.
+      from = segment.cellAfterEntry;
+      t = max(from, t + nudge);
+      carried = SQ_NAN;
+      continue;
+    }
+    const Real to = min(segment.end, tExit);
+    if (!walked)
+      carried = SQ_NAN;
+    if (to > from)
+    {
+      ++outcome.samples;
+      float v0 = carried;
+      if (SQ_K(CellData) != 0 || !isFiniteValue(carried))
+        v0 = samplerValue(SQ_SCENE origin + from * direction);
+      // A walked tetrahedron's end value from its exit face (exitFaceValue), without its setup.
+      float v1 = SQ_NAN;
+      if (SQ_K(CellData) == 0 && walked && to == segment.end)
+        v1 = exitFaceValue(SQ_SCENE origin, direction, segment);
+      if (!isFiniteValue(v1))
+        v1 = samplerValue(SQ_SCENE origin + to * direction);
+      carried = v1;
+      // A curved cell's segment is cut into pieces along which the scalar is nearly linear.
+      int pieces = 1;
+      if (SQ_K(CellData) == 0 && cellShape(SQ_SCENE segment.cell) != SQ_SHAPE_TETRAHEDRON)
+        pieces = curvedSegmentPieces(v0, samplerValue(SQ_SCENE origin + Real(0.5) * (from + to) * direction), v1,
+          constants.curvedSegmentTolerance);
+      if (isFiniteValue(v0) && isFiniteValue(v1)) // NaN scalars are transparent
+      {
+        const float segmentLength = float(to - from);
+        float va = v0;
+        for (int i = 1; i <= pieces; ++i)
+        {
+          float vb = v1;
+          if (i < pieces)
+            vb = samplerValue(SQ_SCENE origin + (from + (to - from) * Real(i) / Real(pieces)) * direction);
+          integrateSegment(SQ_SCENE va, vb, segmentLength / float(pieces), outcome.color);
+          va = vb;
+        }
+      }
+    }
+    from = max(from, to);
+    if (to >= tExit || outcome.color.a >= constants.earlyTerminationOpacity)
+      break;
+    t = max(t, segment.end) + nudge;
+  }
+  return outcome;
+}
+
+SQ_TRAVERSAL_END
+
+#endif // SQ_RAY_LOOPS_H
