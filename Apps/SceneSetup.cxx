@@ -1,5 +1,7 @@
 #include "SceneSetup.h"
 
+#include "vtkSegmentQueryConversion.h"
+
 #include "vtkAppendFilter.h"
 #include "vtkCamera.h"
 #include "vtkCellData.h"
@@ -258,6 +260,24 @@ void ScalarRange(vtkUnstructuredGrid* grid, const std::string& name,
   {
     a->GetRange(range, a->GetNumberOfComponents() > 1 ? -1 : 0);
   }
+}
+
+vtkSmartPointer<vtkVolumeProperty> DefaultLook(vtkUnstructuredGrid* grid, const std::string& name,
+  const std::string& association, double maxOpacity, double unitDistance)
+{
+  double range[2] = { 0.0, 1.0 }, mean = 0.5, bounds[6];
+  grid->GetBounds(bounds);
+  if (vtkDataArray* a = findArray(grid, name, association))
+  {
+    vtkSegmentQueryConversion::SummarizeScalars(a, 0, 0, range, mean);
+  }
+  auto property = vtkSmartPointer<vtkVolumeProperty>::New();
+  vtkSegmentQueryConversion::ApplyDefaultTransferFunction(property, range, mean, bounds, maxOpacity);
+  if (unitDistance > 0.0)
+  {
+    property->SetScalarOpacityUnitDistance(unitDistance);
+  }
+  return property;
 }
 
 vtkSmartPointer<vtkVolumeProperty> DefaultProperty(

@@ -33,7 +33,14 @@ void AddDistanceToCenterArray(vtkUnstructuredGrid* grid);
 void ScalarRange(vtkUnstructuredGrid* grid, const std::string& name,
   const std::string& association, double range[2]);
 
-/// The default transfer function, a documented ramp over `range`:
+/// sq-render's volume property: the default look for the chosen array (vectors by magnitude)
+/// over the grid's box (vtkSegmentQueryConversion::ApplyDefaultTransferFunction), with
+/// `maxOpacity` at the top of the range and, where `unitDistance` > 0, that unit distance.
+vtkSmartPointer<vtkVolumeProperty> DefaultLook(vtkUnstructuredGrid* grid, const std::string& name,
+  const std::string& association, double maxOpacity, double unitDistance);
+
+/// The tests' and benchmarks' fixed scene (their figures and images were measured with it), a
+/// documented ramp over `range`:
 /// color: ParaView's "Cool to Warm" map (blue (0.23, 0.30, 0.75) at range[0], gray (0.87, 0.87,
 /// 0.87) at the middle, red (0.71, 0.02, 0.15) at range[1]);
 /// opacity: linear from 0 at range[0] to `maxOpacity` at range[1];
@@ -41,8 +48,8 @@ void ScalarRange(vtkUnstructuredGrid* grid, const std::string& name,
 vtkSmartPointer<vtkVolumeProperty> DefaultProperty(
   const double range[2], double maxOpacity, double unitDistance);
 
-/// The default opacity unit distance: an eighth of the bounding-box diagonal, relative to the
-/// mesh's size (as ParaView's default is) so that a scaled mesh renders the same image.
+/// The tests' and benchmarks' opacity unit distance: an eighth of the bounding-box diagonal,
+/// relative to the mesh's size so that a scaled mesh renders the same image.
 double DefaultUnitDistance(vtkUnstructuredGrid* grid);
 
 /// Mean cell size of a grid's 3D cells: cube root of (bounding box volume / 3D cell count).

@@ -63,10 +63,15 @@ the frame's statistics.
   --integration sampled|exact
                              point samples (default) or each cell's segment integrated in
                              closed form (needs --method segment or hybrid; no step)
+  --no-jitter                sampled integration: every ray's samples at the same distances
+                             (default: each pixel's shifted by its own fraction of the step, so
+                             that slices of samples show no bands)
   --azimuth DEG, --elevation DEG, --zoom F
                              camera: VTK's ResetCamera view, then these (defaults 0, 0, 1)
-  --opacity A                opacity at the top of the range (default 1; linear ramp from 0)
-  --unit-distance U          scalar opacity unit distance (default: the bounding box diagonal / 8)
+  --opacity A                opacity at the top of the range (default 1; linear ramp from 0;
+                             colours: matplotlib's Inferno over the range)
+  --unit-distance U          scalar opacity unit distance (default: a ray across the mesh's box
+                             through values of the mean's opacity gathers an optical depth of 4)
   --background R,G,B         background color (default 0,0,0)
   --frames N                 render N frames, report the last (default 2: the first builds)
   --out image.png            rendered image (default sq-render.png)
@@ -104,6 +109,7 @@ struct Options
   std::string stats;
   std::string queryImage;
   bool progress = false;
+  bool jitter = true;
 };
 
 // --progress: one line per tenth of the build reached, timed from the build's first report.
@@ -207,6 +213,7 @@ Options parseArguments(int argc, char* argv[])
     else if (arg == "--stats") o.stats = value();
     else if (arg == "--query-image") o.queryImage = value();
     else if (arg == "--progress") o.progress = true;
+    else if (arg == "--no-jitter") o.jitter = false;
     else if (!arg.empty() && arg[0] == '-') badArguments("unknown option " + arg);
     else if (o.input.empty()) o.input = arg;
     else badArguments("more than one input file: '" + o.input + "' and '" + arg + "'");
@@ -306,11 +313,8 @@ int main(int argc, char* argv[])
       return 2;
     }
   }
-  double range[2];
-  sqapp::ScalarRange(grid, arrayName, association, range);
-  const double unitDistance =
-    o.unitDistance > 0.0 ? o.unitDistance : sqapp::DefaultUnitDistance(grid);
-  vtkSmartPointer<vtkVolumeProperty> property = sqapp::DefaultProperty(range, o.opacity, unitDistance);
+  vtkSmartPointer<vtkVolumeProperty> property =
+    sqapp::DefaultLook(grid, arrayName, association, o.opacity, o.unitDistance);
 
   vtkSmartPointer<vtkAbstractVolumeMapper> mapper;
   vtkNew<vtkSegmentQueryVolumeMapper> ours;
@@ -334,6 +338,7 @@ int main(int argc, char* argv[])
     }
     if (o.integration == "exact")
       ours->SetIntegrationToExact();
+    ours->SetUseJittering(o.jitter);
     ours->SetGenerateQueryCountImage(!o.queryImage.empty());
     if (o.progress)
       ours->AddObserver(vtkCommand::ProgressEvent, &progressPrinter, &ProgressPrinter::Print);

@@ -18,6 +18,7 @@
 
 #include "Parallel.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <limits>
@@ -517,6 +518,95 @@ std::string UnhonouredSettings(vtkVolumeProperty* property)
     list += (list.empty() ? "" : ", ") + name;
   }
   return list.empty() ? list : "vtkVolumeProperty settings not honoured: " + list;
+}
+
+bool SummarizeScalars(vtkDataArray* array, int vectorMode, int component, double range[2], double& mean)
+{
+  const int components = array ? array->GetNumberOfComponents() : 0;
+  if (components == 0 || (vectorMode == 1 && component >= components))
+  {
+    return false;
+  }
+  double sum = 0.0;
+  std::size_t count = 0;
+  range[0] = std::numeric_limits<double>::max();
+  range[1] = -std::numeric_limits<double>::max();
+  for (vtkIdType i = 0; i < array->GetNumberOfTuples(); ++i)
+  {
+    double v = 0.0;
+    if (components == 1 || vectorMode == 1)
+    {
+      v = array->GetComponent(i, components == 1 ? 0 : component);
+    }
+    else
+    {
+      for (int c = 0; c < components; ++c)
+      {
+        const double x = array->GetComponent(i, c);
+        v += x * x;
+      }
+      v = std::sqrt(v);
+    }
+    if (std::isfinite(v))
+    {
+      range[0] = std::min(range[0], v);
+      range[1] = std::max(range[1], v);
+      sum += v;
+      ++count;
+    }
+  }
+  mean = count > 0 ? sum / static_cast<double>(count) : 0.0;
+  return count > 0;
+}
+
+namespace
+{
+// matplotlib's Inferno (Smith and van der Walt, 2015; CC0), entries 0, 16, ..., 240 and 255 of
+// its 256: position in [0, 1], r, g, b.
+constexpr double Inferno[17][4] = { { 0.0000, 0.001462, 0.000466, 0.013866 },
+  { 0.0627, 0.042253, 0.028139, 0.141141 }, { 0.1255, 0.129285, 0.047293, 0.290788 },
+  { 0.1882, 0.238273, 0.036621, 0.396353 }, { 0.2510, 0.341500, 0.062325, 0.429425 },
+  { 0.3137, 0.441207, 0.099338, 0.431594 }, { 0.3765, 0.540920, 0.134729, 0.415123 },
+  { 0.4392, 0.640135, 0.171438, 0.381065 }, { 0.5020, 0.735683, 0.215906, 0.330245 },
+  { 0.5647, 0.822386, 0.275197, 0.266085 }, { 0.6275, 0.894305, 0.353399, 0.193584 },
+  { 0.6902, 0.946965, 0.449191, 0.115272 }, { 0.7529, 0.978422, 0.557937, 0.034931 },
+  { 0.8157, 0.987874, 0.675267, 0.065257 }, { 0.8784, 0.974638, 0.797692, 0.206332 },
+  { 0.9412, 0.947594, 0.917399, 0.410665 }, { 1.0000, 0.988362, 0.998364, 0.644924 } };
+} // namespace
+
+double DefaultUnitDistance(const double range[2], double mean, const double bounds[6])
+{
+  const double dx = bounds[1] - bounds[0], dy = bounds[3] - bounds[2], dz = bounds[5] - bounds[4];
+  double across = std::cbrt(std::max(0.0, dx) * std::max(0.0, dy) * std::max(0.0, dz));
+  if (!(across > 0.0))
+  {
+    across = std::max({ dx, dy, dz, 1e-30 });
+  }
+  const double span = range[1] - range[0];
+  const double share = span > 0.0 ? std::clamp((mean - range[0]) / span, 1.0 / 32.0, 1.0) : 1.0;
+  // Optical depth across the box at the mean's opacity (the ramp's, up to an opacity of 1):
+  // share * across / unit = 4.
+  return std::max(share * across / 4.0, 1e-30);
+}
+
+void ApplyDefaultTransferFunction(
+  vtkVolumeProperty* property, const double range[2], double mean, const double bounds[6], double maxOpacity)
+{
+  const double lo = range[0];
+  const double hi = range[1] > range[0] ? range[1] : range[0] + 1.0;
+  vtkNew<vtkColorTransferFunction> color;
+  for (const auto& point : Inferno)
+  {
+    color->AddRGBPoint(lo + point[0] * (hi - lo), point[1], point[2], point[3]);
+  }
+  vtkNew<vtkPiecewiseFunction> opacity;
+  opacity->AddPoint(lo, 0.0);
+  opacity->AddPoint(hi, maxOpacity);
+  property->SetColor(color);
+  property->SetScalarOpacity(opacity);
+  property->SetScalarOpacityUnitDistance(DefaultUnitDistance(range, mean, bounds));
+  property->SetInterpolationTypeToLinear();
+  property->ShadeOff();
 }
 
 sq::TransferFunction ConvertTransferFunction(

@@ -104,6 +104,32 @@ SQSEGMENTQUERYVOLUMEMAPPER_EXPORT bool ConvertForCore(vtkUnstructuredGrid* grid,
 SQSEGMENTQUERYVOLUMEMAPPER_EXPORT sq::TransferFunction ConvertTransferFunction(
   vtkVolumeProperty* property, const double range[2], int tableSize = 1024);
 
+/// The range and mean of an array's finite values, read as the mapper reads them: one component
+/// or the magnitude (VectorModes of vtkSegmentQueryVolumeMapper: MAGNITUDE 0, COMPONENT 1).
+/// False where it has no finite value.
+SQSEGMENTQUERYVOLUMEMAPPER_EXPORT bool SummarizeScalars(
+  vtkDataArray* array, int vectorMode, int component, double range[2], double& mean);
+
+/// The default look (README, "The default look"): matplotlib's Inferno over `range` (a
+/// perceptually uniform sequential map from black to pale yellow: on VTK's black background the
+/// low values fade into it and the high ones glow; 17 of its 256 colours), opacity rising
+/// linearly from 0 at the low end of the range to `maxOpacity` at the high end (ParaView's
+/// ramp), linear interpolation, no shading, and DefaultUnitDistance. For sq-render, the
+/// quickstart and the examples; tests and benchmarks keep their own fixed scene.
+SQSEGMENTQUERYVOLUMEMAPPER_EXPORT void ApplyDefaultTransferFunction(vtkVolumeProperty* property,
+  const double range[2], double mean, const double bounds[6], double maxOpacity = 1.0);
+
+/// The default look's scalar opacity unit distance: where a ray across the box `bounds` (the
+/// cube root of its volume; its longest side where it is flat) through values whose opacity is
+/// the mean's, on the ramp up to 1, gathers an optical depth of 4 (2% of the light behind
+/// passes; a lower maximum opacity makes the look as much lighter). Structure, not a
+/// haze, whatever the histogram: most of bluntfin_tet's values lie in the lowest fifth of its
+/// range, and the diagonal / 8 of before left its shock a dim blue smear. The mean's share of the
+/// range counts as at least 1/32, so that values nearly all at the low end do not make the rare
+/// high ones a wall.
+SQSEGMENTQUERYVOLUMEMAPPER_EXPORT double DefaultUnitDistance(
+  const double range[2], double mean, const double bounds[6]);
+
 /// The settings of `property` the mapper does not honour, named for one warning (empty when it
 /// honours all that are set): gradient opacity (a gradient opacity function other than 1
 /// everywhere, not disabled), nearest interpolation (cells are always interpolated linearly), a

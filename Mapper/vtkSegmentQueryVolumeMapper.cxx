@@ -186,6 +186,38 @@ vtkIdType vtkSegmentQueryVolumeMapper::GetLastNaNPixels() const
   return static_cast<vtkIdType>(this->Internals->Stats.nanPixels);
 }
 
+bool vtkSegmentQueryVolumeMapper::ApplyDefaultTransferFunction(vtkVolumeProperty* property)
+{
+  vtkInternals& in = *this->Internals;
+  if (!property)
+  {
+    in.LastError = "ApplyDefaultTransferFunction: no volume property given";
+    vtkErrorMacro(<< in.LastError);
+    return false;
+  }
+  if (vtkAlgorithm* producer = this->GetInputAlgorithm())
+  {
+    producer->Update();
+  }
+  vtkDataSet* input = vtkDataSet::SafeDownCast(this->GetInputDataObject(0, 0));
+  int cellFlag = 0;
+  vtkDataArray* scalars = input
+    ? vtkAbstractMapper::GetScalars(input, this->ScalarMode, this->ArrayAccessMode, this->ArrayId, this->ArrayName, cellFlag)
+    : nullptr;
+  double range[2], mean = 0.0, bounds[6];
+  if (!scalars || !vtkSegmentQueryConversion::SummarizeScalars(scalars, this->VectorMode, this->VectorComponent, range, mean))
+  {
+    in.LastError = std::string("ApplyDefaultTransferFunction: ") +
+      (!input ? "the mapper has no input" : !scalars ? "the input has no scalars to render (SelectScalarArray and ScalarMode)"
+                                                     : "the scalars have no finite value");
+    vtkErrorMacro(<< in.LastError);
+    return false;
+  }
+  input->GetBounds(bounds);
+  vtkSegmentQueryConversion::ApplyDefaultTransferFunction(property, range, mean, bounds);
+  return true;
+}
+
 const char* vtkSegmentQueryVolumeMapper::GetLastErrorMessage()
 {
   return this->Internals->LastError.c_str();
@@ -783,6 +815,7 @@ bool vtkSegmentQueryVolumeMapper::vtkFrame::Request()
   request.integration =
     m.Integration == EXACT_INTEGRATION ? sq::Integration::Exact : sq::Integration::Sampled;
   this->Shading(this->Volume->GetProperty());
+  request.jitter = m.UseJittering != 0 && request.integration == sq::Integration::Sampled;
   request.earlyTerminationOpacity = static_cast<float>(m.EarlyRayTerminationOpacity);
   request.queryCounts = m.GenerateQueryCountImage != 0;
   request.imageFormat = m.GenerateFloatImage ? sq::ImageFormat::Float : sq::ImageFormat::Unorm8;
@@ -847,6 +880,7 @@ void vtkSegmentQueryVolumeMapper::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "MaximumImageSampleDistance: " << this->MaximumImageSampleDistance << "\n";
   os << indent << "AutoAdjustSampleDistances: " << this->AutoAdjustSampleDistances << "\n";
   os << indent << "IntermixIntersectingGeometry: " << this->IntermixIntersectingGeometry << "\n";
+  os << indent << "UseJittering: " << this->UseJittering << "\n";
   os << indent << "EarlyRayTerminationOpacity: " << this->EarlyRayTerminationOpacity << "\n";
   os << indent << "VectorMode: " << this->VectorMode << "\n";
   os << indent << "VectorComponent: " << this->VectorComponent << "\n";

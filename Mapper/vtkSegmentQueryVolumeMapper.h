@@ -38,6 +38,7 @@
 
 class vtkImageData;
 class vtkRayCastImageDisplayHelper;
+class vtkVolumeProperty;
 
 namespace sq
 {
@@ -175,6 +176,16 @@ public:
   ///@}
 
   ///@{
+  /// Shift each pixel's samples along its ray by its own fraction of the sample distance (on by
+  /// default), so that the samples of neighbouring rays do not lie on the same distances and show
+  /// no bands (vtkGPUVolumeRayCastMapper's UseJittering). The pattern is fixed, the same every
+  /// frame: images stay reproducible. Exact integration takes no samples and ignores it.
+  vtkSetClampMacro(UseJittering, vtkTypeBool, 0, 1);
+  vtkGetMacro(UseJittering, vtkTypeBool);
+  vtkBooleanMacro(UseJittering, vtkTypeBool);
+  ///@}
+
+  ///@{
   /// A ray stops once its opacity reaches this (0.99, as VTK's ray cast mapper).
   vtkSetClampMacro(EarlyRayTerminationOpacity, double, 0.01, 1.0);
   vtkGetMacro(EarlyRayTerminationOpacity, double);
@@ -193,6 +204,14 @@ public:
   vtkSetClampMacro(VectorComponent, int, 0, 3);
   vtkGetMacro(VectorComponent, int);
   ///@}
+
+  /// Gives `property` the default look for this mapper's input and the scalars it is set to
+  /// render (updating the input first): matplotlib's Inferno over their range, opacity rising
+  /// linearly from 0 to 1 over it, and a unit distance at which a ray across the input's box
+  /// through values of the mean's opacity gathers an optical depth of 4 (README, "The default
+  /// look"). What sq-render and the examples show; ParaView keeps its own colour and opacity maps.
+  /// False, with an error naming the problem, where there is no input or no such scalars.
+  bool ApplyDefaultTransferFunction(vtkVolumeProperty* property);
 
   ///@{
   /// Worker threads of the CPU core; 0 uses every hardware thread.
@@ -270,6 +289,7 @@ protected:
   float MaximumImageSampleDistance = 10.0f;
   vtkTypeBool AutoAdjustSampleDistances = 0;
   vtkTypeBool IntermixIntersectingGeometry = 1;
+  vtkTypeBool UseJittering = 1;
   double EarlyRayTerminationOpacity = 0.99;
   int VectorMode = MAGNITUDE;
   int VectorComponent = 0;

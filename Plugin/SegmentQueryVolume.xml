@@ -59,6 +59,13 @@
         <Documentation>Exact: each cell's segment integrated in closed form (segment query,
           fixed sampling).</Documentation>
       </IntVectorProperty>
+      <IntVectorProperty name="SegmentQueryJittering" label="Jittering"
+        command="SetUseJittering" number_of_elements="1" default_values="1">
+        <BooleanDomain name="bool"/>
+        <Documentation>Shift each pixel's samples by its own fraction of the sample distance (a
+          fixed pattern, the same every frame), so that slices of samples show no bands. Sampled
+          integration only.</Documentation>
+      </IntVectorProperty>
       <IntVectorProperty name="SegmentQueryCountImage" label="Query Count Image"
         command="SetGenerateQueryCountImage" number_of_elements="1" default_values="0"
         panel_visibility="advanced">
@@ -111,6 +118,7 @@
             <Property name="SegmentQueryIntegration"/>
             <Property name="SegmentQuerySampleDistance"/>
             <Property name="SegmentQuerySampleDistanceFactor"/>
+            <Property name="SegmentQueryJittering"/>
             <Property name="SegmentQueryCountImage"/>
             <Property name="SegmentQueryEarlyTermination"/>
             <Property name="SegmentQueryVulkanDevice"/>

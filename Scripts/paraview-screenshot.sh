@@ -3,7 +3,8 @@
 # panel beside the view (Testing/ParaView/GuiScreenshot.py), captured with ImageMagick's
 # `import`; xdotool closes the welcome dialog, widens the panel and scrolls it to the "Segment
 # Query" group. Builds the plugin first when it is not built (Scripts/paraview-plugin.sh);
-# installs imagemagick and xdotool.
+# installs imagemagick, xdotool and Qt's SVG support (libqt5svg5: ParaView's toolbar icons are
+# SVG; without it they are drawn blank).
 #   paraview-screenshot.sh [OUT.png]                   bluntfin_tet as Segment Query Volume
 #                                                      (default Documentation/paraview_gui.png)
 #   paraview-screenshot.sh --build-progress [OUT.png]  10M tetrahedra (ParaView's Wavelet,
@@ -12,7 +13,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 source Scripts/packages.sh
-sq_require_packages paraview-screenshot imagemagick xdotool xvfb xauth
+sq_require_packages paraview-screenshot imagemagick xdotool xvfb xauth libqt5svg5
 if [ ! -f build-paraview/lib/paraview-5.11/plugins/SegmentQueryVolume/SegmentQueryVolume.so ]; then
   bash Scripts/paraview-plugin.sh
 fi

@@ -38,13 +38,16 @@ SQ_SCENE_HOT RayOutcome traceSamples(SQ_SCENE_PARAM SqVec3 origin, SqVec3 direct
 SQ_SCENE_HOT RayOutcome traceSegments(SQ_SCENE_PARAM SqVec3 origin, SqVec3 direction, Real tEnter, Real tExit,
   RayConstants constants);
 
-// The ray's stretch inside the box of the rendered cells and before `maxDistance`, cut by the
-// clipping planes (none on a kernel that has none); false where there is none.
-SQ_SCENE_FUNCTION bool clipRay(SQ_SCENE_PARAM SqVec3 origin, SqVec3 direction, Real maxDistance, SQ_OUT(Real) tEnter,
-  SQ_OUT(Real) tExit)
+// The ray's stretch inside the box of the rendered cells, beyond `nearDistance` (the near plane,
+// where jittering moved the ray's origin back) and before `maxDistance` (the far plane, opaque
+// geometry), cut by the clipping planes (none on a kernel that has none); false where there is
+// none.
+SQ_SCENE_FUNCTION bool clipRay(SQ_SCENE_PARAM SqVec3 origin, SqVec3 direction, Real nearDistance, Real maxDistance,
+  SQ_OUT(Real) tEnter, SQ_OUT(Real) tExit)
 {
   if (!clipToBox(origin, direction, boundsLower(SQ_SCENE_ONLY), boundsUpper(SQ_SCENE_ONLY), tEnter, tExit))
     return false;
+  tEnter = max(tEnter, nearDistance);
   tExit = min(tExit, maxDistance);
   for (int i = 0; i < clipPlaneCount(SQ_SCENE_ONLY); ++i)
   {
@@ -67,6 +70,19 @@ SQ_SCENE_FUNCTION void enterMacrocell(SQ_SCENE_PARAM SqVec3 origin, SqVec3 direc
   cursor.index = index;
   cursor.stride = macrocellStride(SQ_SCENE index);
   cursor.exit = macrocellExit(origin, direction, lower, size, c, t);
+}
+
+// Jittering (RenderRequest::jitter): the fraction of a step by which pixel (x, y) moves its ray's
+// origin back, so that its samples lie that far along from its neighbours'. Roberts' R2
+// sequence over the pixel grid (x a1 + y a2 mod 1, a1 = 1 / g, a2 = 1 / g^2 for g the plastic
+// number 1.3247...: M. Roberts, "The unreasonable effectiveness of quasirandom sequences", 2018),
+// a dither mask whose neighbouring values are far apart, as blue noise's are; in 32-bit fixed
+// point, so that both cores compute it to the bit. The same every frame: images stay
+// reproducible.
+SQ_FUNCTION float sampleJitter(uint x, uint y)
+{
+  const uint h = x * 3242174889u + y * 2447445413u; // a1, a2 times 2^32
+  return float(h >> 8) * (1.0f / 16777216.0f);
 }
 
 // The index of the first sample of a ray that enters the mesh's box at tEnter: samples sit at

@@ -59,7 +59,8 @@ using uint = std::uint32_t;
 #define SQ_SPEC_SHADING 6       // 1: gradient shading (point data, sampled integration)
 #define SQ_SPEC_CLIP_PLANES 7   // number of clipping planes, 0 to SQ_MAX_CLIP_PLANES
 #define SQ_SPEC_CHUNK_BITS 8    // log2 of the bytes of one chunk of the mesh's arrays; 0: each array one chunk
-#define SQ_SPEC_COUNT 9
+#define SQ_SPEC_JITTER 9        // 1: each pixel's samples shifted by its fraction of the step (sampled integration)
+#define SQ_SPEC_COUNT 10
 
 // The traversal methods (TraversalMethod of RenderTypes.h, SQ_SPEC_METHOD).
 #define SQ_METHOD_SEGMENT 0

@@ -270,18 +270,23 @@ void tracePixel(uvec2 pixelXY)
   const uint pixel = pixelXY.y * width + pixelXY.x;
   const vec2 ndc = 2.0 * (vec2(pixelXY) + 0.5) / vec2(width, height) - 1.0;
   const vec2 centre = vec2(pixelXY) + 0.5;
-  const vec3 origin = frame.nearCorner.xyz + centre.x * frame.nearDx.xyz + centre.y * frame.nearDy.xyz;
-  const vec3 span = frame.farCorner.xyz + centre.x * frame.farDx.xyz + centre.y * frame.farDy.xyz - origin;
+  const vec3 nearPoint = frame.nearCorner.xyz + centre.x * frame.nearDx.xyz + centre.y * frame.nearDy.xyz;
+  const vec3 span = frame.farCorner.xyz + centre.x * frame.farDx.xyz + centre.y * frame.farDy.xyz - nearPoint;
   const float farDistance = length(span);
   const vec3 direction = farDistance > 0.0 ? span / farDistance : vec3(0.0, 0.0, -1.0);
   float maxDistance = farDistance;
   if (HasDepth != 0)
-    maxDistance = min(maxDistance, dot(unproject(ndc, depthNdc[pixel]) - origin, direction));
+    maxDistance = min(maxDistance, dot(unproject(ndc, depthNdc[pixel]) - nearPoint, direction));
+  // Jittering (EmbreeBackend's setUpRow): the origin moved back by the pixel's fraction of a
+  // step, distances measured from there.
+  const float back = Jitter != 0 ? sampleJitter(pixelXY.x, pixelXY.y) * frame.step : 0.0;
+  const vec3 origin = nearPoint - back * direction;
+  maxDistance += back;
 
   cellSampler.pendingCell = -1;
   RayOutcome outcome = noOutcome();
   float tEnter, tExit;
-  if (clipRay(origin, direction, maxDistance, tEnter, tExit))
+  if (clipRay(origin, direction, back, maxDistance, tEnter, tExit))
   {
     RayConstants constants;
     constants.step = frame.step;

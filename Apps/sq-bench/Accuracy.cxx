@@ -22,6 +22,7 @@
 
 #include "vtkAxis.h"
 #include "vtkCamera.h"
+#include "vtkChartLegend.h"
 #include "vtkChartXY.h"
 #include "vtkContextScene.h"
 #include "vtkContextView.h"
@@ -30,6 +31,7 @@
 #include "vtkPNGWriter.h"
 #include "vtkPen.h"
 #include "vtkPlot.h"
+#include "vtkPlotPoints.h"
 #include "vtkPointData.h"
 #include "vtkTable.h"
 #include "vtkUnstructuredGrid.h"
@@ -47,8 +49,13 @@ struct Row
   std::string mesh, mapper, method;
   std::string mode = "-"; // ours: fixed, adaptive or exact
   double stepFactor = 0.0; // 0: the mapper's own sampling
+  std::string backend = "-"; // ours: embree or vulkan
+  std::string jitter = "-"; // ours, sampled: on or off
   double seconds = 0.0;
   double rmse = 0.0, maxAbs = 0.0, psnr = 0.0;
+  // The RMSE after a 7 x 7 box filter (sq::lowPassRmse): the error seen as bands and rings,
+  // which jittering turns into grain.
+  double lowPass = 0.0;
   // Ours only: the mapper's float RGBA image (GetLastImage) against the reference's RGBA, the
   // accuracy of the integration itself, below the window's 8-bit steps. -1: not available.
   double rmseRgba = -1.0, maxAbsRgba = -1.0;
@@ -71,17 +78,16 @@ void measureRgba(vtkImageData* image, const sq::ReferenceImage& reference, Row& 
   row.maxAbsRgba = largest;
 }
 
-void measure(const std::vector<float>& rgb, const std::vector<double>& reference, Row& row)
+void measure(const std::vector<float>& rgb, const std::vector<double>& reference, const Options& o, Row& row)
 {
-  double sum = 0.0, largest = 0.0;
+  std::vector<double> error(rgb.size());
   for (std::size_t i = 0; i < rgb.size(); ++i)
-  {
-    const double e = std::abs(double(rgb[i]) - reference[i]);
-    sum += e * e;
-    largest = std::max(largest, e);
-  }
-  row.rmse = std::sqrt(sum / double(rgb.size()));
-  row.maxAbs = largest;
+    error[i] = double(rgb[i]) - reference[i];
+  row.rmse = sq::lowPassRmse(error, o.width, o.height, 3, 0);
+  row.lowPass = sq::lowPassRmse(error, o.width, o.height, 3, 3);
+  row.maxAbs = 0.0;
+  for (const double e : error)
+    row.maxAbs = std::max(row.maxAbs, std::abs(e));
   row.psnr = row.rmse > 0.0 ? 20.0 * std::log10(1.0 / row.rmse) : 99.0;
 }
 
@@ -100,24 +106,31 @@ void plot(const std::vector<Row>& rows, const std::string& title, const std::str
 {
   vtkNew<vtkContextView> view;
   view->GetRenderWindow()->SetOffScreenRendering(1);
-  view->GetRenderWindow()->SetSize(800, 560);
+  view->GetRenderWindow()->SetSize(1100, 600);
   view->GetRenderer()->SetBackground(1.0, 1.0, 1.0);
   vtkNew<vtkChartXY> chart;
   view->GetScene()->AddItem(chart);
   chart->SetTitle(title);
   chart->SetShowLegend(true);
+  // The legend beside the plot, not over it: the slow, coarse mappers sit in the top right.
+  chart->GetLegend()->SetInline(false);
+  chart->GetLegend()->SetHorizontalAlignment(vtkChartLegend::RIGHT);
+  chart->GetLegend()->SetVerticalAlignment(vtkChartLegend::TOP);
   chart->GetAxis(vtkAxis::BOTTOM)->SetTitle("render seconds per frame");
   chart->GetAxis(vtkAxis::LEFT)->SetTitle("RMSE against the reference (RGB)");
   chart->GetAxis(vtkAxis::BOTTOM)->SetLogScale(true);
   chart->GetAxis(vtkAxis::LEFT)->SetLogScale(true);
   const std::vector<bool> front = paretoFront(rows);
-  // One series per configuration of ours (method and sampling, or exact integration) and per
-  // VTK mapper, each named in the legend; the Pareto front last, as a line.
+  // One series per configuration of ours (backend, method and sampling, or exact integration;
+  // without jittering named so) and per VTK mapper, each named in the legend; the Pareto front
+  // last, as a line.
   std::vector<std::string> names;
   auto seriesOf = [](const Row& r) {
-    return r.mapper != "ours" ? r.mapper
-      : r.mode == "exact"     ? "ours, " + r.method + ", exact integration"
-                              : "ours, " + r.method + ", " + r.mode;
+    if (r.mapper != "ours")
+      return r.mapper;
+    const std::string ours = "ours (" + r.backend + "), " + r.method + ", ";
+    return r.mode == "exact" ? ours + "exact integration"
+                             : ours + r.mode + (r.jitter == "off" ? ", no jitter" : "");
   };
   for (const Row& r : rows)
     if (std::find(names.begin(), names.end(), seriesOf(r)) == names.end())
@@ -125,7 +138,8 @@ void plot(const std::vector<Row>& rows, const std::string& title, const std::str
   names.push_back("Pareto front");
   const unsigned char palette[][3] = { { 200, 40, 40 }, { 40, 90, 200 }, { 240, 140, 30 },
     { 130, 60, 200 }, { 0, 170, 170 }, { 40, 150, 40 }, { 150, 100, 40 }, { 220, 80, 160 },
-    { 90, 90, 90 }, { 120, 180, 40 }, { 40, 40, 120 }, { 200, 170, 0 } };
+    { 90, 90, 90 }, { 120, 180, 40 }, { 40, 40, 120 }, { 200, 170, 0 }, { 120, 20, 60 },
+    { 100, 200, 230 } };
   constexpr int PaletteSize = sizeof(palette) / sizeof(palette[0]);
   const int seriesCount = static_cast<int>(names.size());
   for (int s = 0; s < seriesCount; ++s)
@@ -155,10 +169,21 @@ void plot(const std::vector<Row>& rows, const std::string& title, const std::str
     }
     vtkPlot* p = chart->AddPlot(isFront ? vtkChart::LINE : vtkChart::POINTS);
     p->SetInputData(table, 0, 1);
+    // Markers tell the families apart where the palette repeats: VTK's mappers squares, ours
+    // circles (Embree) or diamonds (Vulkan), ours without jittering crosses.
+    if (auto* marks = vtkPlotPoints::SafeDownCast(p))
+    {
+      const std::string& n = names[s];
+      marks->SetMarkerStyle(n.rfind("ours", 0) != 0      ? vtkPlotPoints::SQUARE
+          : n.find("no jitter") != std::string::npos     ? vtkPlotPoints::CROSS
+          : n.find("(vulkan)") != std::string::npos      ? vtkPlotPoints::DIAMOND
+                                                         : vtkPlotPoints::CIRCLE);
+      marks->SetMarkerSize(9.0f);
+    }
     const unsigned char black[3] = { 0, 0, 0 };
     const unsigned char* color = isFront ? black : palette[s % PaletteSize];
     p->SetColor(color[0], color[1], color[2], 255);
-    p->SetWidth(isFront ? 1.5f : 4.0f);
+    p->SetWidth(isFront ? 1.5f : 2.0f);
   }
   view->GetRenderWindow()->Render();
   vtkNew<vtkWindowToImageFilter> capture;
@@ -183,14 +208,12 @@ bool accuracyOf(const Options& o, const std::string& path, std::vector<Row>& row
     return false;
   }
   const std::string name = std::filesystem::path(path).stem().string();
-  double range[2];
-  sqapp::ScalarRange(grid, array, association, range);
-  vtkSmartPointer<vtkVolumeProperty> property =
-    sqapp::DefaultProperty(range, 1.0, sqapp::DefaultUnitDistance(grid));
+  vtkSmartPointer<vtkVolumeProperty> property = sqapp::DefaultLook(grid, array, association, 1.0, 0.0);
 
   vtkNew<vtkSegmentQueryVolumeMapper> ours;
   ours->SetInputData(grid);
-  ours->SetBackendToEmbree();
+  ours->SetBackend(o.backends.front() == "vulkan" ? vtkSegmentQueryVolumeMapper::BACKEND_VULKAN
+                                                  : vtkSegmentQueryVolumeMapper::BACKEND_EMBREE);
   ours->SetEarlyRayTerminationOpacity(o.earlyTermination);
   ours->SetScalarMode(association == "cell" ? VTK_SCALAR_MODE_USE_CELL_FIELD_DATA : VTK_SCALAR_MODE_USE_POINT_FIELD_DATA);
   ours->SelectScalarArray(array.c_str());
@@ -229,29 +252,42 @@ bool accuracyOf(const Options& o, const std::string& path, std::vector<Row>& row
     for (int k = 0; k < 3; ++k)
       referenceRgb[3 * i + k] = std::clamp(reference.rgba[i][k], 0.0, 1.0);
 
-  auto measureOurs = [&](const char* method, const char* mode, double factor) {
-    std::cerr << "sq-bench: " << name << ": ours, " << method << ", " << mode << ", step " << factor << "\n";
+  auto measureOurs = [&](const std::string& backend, const char* method, const char* mode, double factor, bool jitter) {
+    std::cerr << "sq-bench: " << name << ": ours (" << backend << "), " << method << ", " << mode << ", step "
+              << factor << (jitter ? "" : ", no jitter") << "\n";
     ours->SetTraversalMethod(std::string(method) == "point" ? vtkSegmentQueryVolumeMapper::POINT_QUERY
         : std::string(method) == "hybrid"                   ? vtkSegmentQueryVolumeMapper::HYBRID
                                                             : vtkSegmentQueryVolumeMapper::SEGMENT_QUERY);
     ours->SetSampling(std::string(mode) == "adaptive" ? vtkSegmentQueryVolumeMapper::ADAPTIVE_SAMPLING
                                                       : vtkSegmentQueryVolumeMapper::FIXED_SAMPLING);
-    ours->SetIntegration(std::string(mode) == "exact" ? vtkSegmentQueryVolumeMapper::EXACT_INTEGRATION
-                                                      : vtkSegmentQueryVolumeMapper::SAMPLED_INTEGRATION);
+    const bool exact = std::string(mode) == "exact";
+    ours->SetIntegration(exact ? vtkSegmentQueryVolumeMapper::EXACT_INTEGRATION
+                               : vtkSegmentQueryVolumeMapper::SAMPLED_INTEGRATION);
+    ours->SetUseJittering(jitter);
     ours->SetAutomaticSampleDistanceFactor(factor);
     ours->GenerateFloatImageOn(); // for measureRgba; the window's image is the same to 8 bits
-    Row row{ name, "ours", method, mode, factor };
+    Row row{ name, "ours", method, mode, factor, backend, exact ? "-" : jitter ? "on" : "off" };
     row.seconds = medianFrameSeconds(window, o.frames);
-    measure(readRgb(window), referenceRgb, row);
+    measure(readRgb(window), referenceRgb, o, row);
     measureRgba(ours->GetLastImage(), reference, row);
     rows.push_back(row);
   };
-  for (const char* mode : { "fixed", "adaptive" })
-    for (const double factor : o.stepFactors)
-      for (const char* method : { "segment", "point", "hybrid" })
-        measureOurs(method, mode, factor);
-  measureOurs("segment", "exact", 1.0);
-  measureOurs("hybrid", "exact", 1.0);
+  // Every method jittered (the default); the hybrid method also without, which says what
+  // jittering does to the error at each step (the methods take the same samples).
+  for (const std::string& backend : o.backends)
+  {
+    ours->SetBackend(backend == "vulkan" ? vtkSegmentQueryVolumeMapper::BACKEND_VULKAN
+                                         : vtkSegmentQueryVolumeMapper::BACKEND_EMBREE);
+    for (const char* mode : { "fixed", "adaptive" })
+      for (const double factor : o.stepFactors)
+      {
+        for (const char* method : { "segment", "point", "hybrid" })
+          measureOurs(backend, method, mode, factor, true);
+        measureOurs(backend, "hybrid", mode, factor, false);
+      }
+    measureOurs(backend, "segment", "exact", 1.0, true);
+    measureOurs(backend, "hybrid", "exact", 1.0, true);
+  }
   ours->SetIntegrationToSampled();
   ours->SetSamplingToFixed();
   vtkSmartPointer<vtkUnstructuredGrid> tetrahedra = sqapp::Tetrahedralize(grid);
@@ -266,7 +302,7 @@ bool accuracyOf(const Options& o, const std::string& path, std::vector<Row>& row
     volume->SetMapper(mapper);
     Row row{ name, vtkName, "-", "-", 0.0 };
     row.seconds = medianFrameSeconds(window, o.frames);
-    measure(readRgb(window), referenceRgb, row);
+    measure(readRgb(window), referenceRgb, o, row);
     rows.push_back(row);
   }
   return true;
@@ -276,11 +312,12 @@ bool accuracyOf(const Options& o, const std::string& path, std::vector<Row>& row
 std::string writeRows(const Options& o, const std::vector<Row>& all)
 {
   std::ofstream csv(o.out + "/accuracy.csv");
-  csv << "mesh,mapper,method,sampling,step_factor,seconds,rmse,max_abs,psnr_db,rmse_rgba_float,max_abs_rgba_float\n";
+  csv << "mesh,mapper,backend,method,sampling,jitter,step_factor,seconds,rmse,low_pass_rmse,max_abs,psnr_db,"
+         "rmse_rgba_float,max_abs_rgba_float\n";
   std::ostringstream md;
-  md << "| mesh | mapper | method | sampling | step / mean cell | seconds | RMSE | max abs | PSNR dB | Pareto | "
-        "RMSE, float RGBA | max abs, float RGBA |\n"
-     << "|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+  md << "| mesh | mapper | method | sampling | jitter | step / mean cell | seconds | RMSE | low-passed RMSE | max abs | "
+        "PSNR dB | Pareto | RMSE, float RGBA | max abs, float RGBA |\n"
+     << "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (const std::string& path : o.meshes)
   {
     std::vector<Row> rows;
@@ -299,12 +336,14 @@ std::string writeRows(const Options& o, const std::vector<Row>& all)
       char floatColumns[64] = "- | -";
       if (r.rmseRgba >= 0.0)
         std::snprintf(floatColumns, sizeof floatColumns, "%.2e | %.2e", r.rmseRgba, r.maxAbsRgba);
-      std::snprintf(line, sizeof line, "| %s | %s | %s | %s | %s | %.4f | %.5f | %.4f | %.2f | %s | %s |\n", r.mesh.c_str(),
-        r.mapper.c_str(), r.method.c_str(), r.mode.c_str(), step.c_str(),
-        r.seconds, r.rmse, r.maxAbs, r.psnr, front[i] ? "yes" : "", floatColumns);
+      const std::string mapper = r.mapper == "ours" ? "ours (" + r.backend + ")" : r.mapper;
+      std::snprintf(line, sizeof line, "| %s | %s | %s | %s | %s | %s | %.4f | %.5f | %.5f | %.4f | %.2f | %s | %s |\n",
+        r.mesh.c_str(), mapper.c_str(), r.method.c_str(), r.mode.c_str(), r.jitter.c_str(), step.c_str(), r.seconds,
+        r.rmse, r.lowPass, r.maxAbs, r.psnr, front[i] ? "yes" : "", floatColumns);
       md << line;
-      csv << r.mesh << "," << r.mapper << "," << r.method << "," << r.mode << "," << r.stepFactor << "," << r.seconds << ","
-          << r.rmse << "," << r.maxAbs << "," << r.psnr << "," << r.rmseRgba << "," << r.maxAbsRgba << "\n";
+      csv << r.mesh << "," << r.mapper << "," << r.backend << "," << r.method << "," << r.mode << "," << r.jitter << ","
+          << r.stepFactor << "," << r.seconds << "," << r.rmse << "," << r.lowPass << "," << r.maxAbs << "," << r.psnr
+          << "," << r.rmseRgba << "," << r.maxAbsRgba << "\n";
     }
   }
   return md.str();
@@ -328,9 +367,9 @@ std::string equalErrorTable(const std::vector<Row>& all)
     char line[512];
     if (best)
     {
-      std::string which = best->method + ", " + best->mode;
+      std::string which = best->backend + ", " + best->method + ", " + best->mode;
       if (best->mode != "exact")
-        which += ", step " + std::to_string(best->stepFactor).substr(0, 5);
+        which += ", step " + std::to_string(best->stepFactor).substr(0, 5) + (best->jitter == "off" ? ", no jitter" : "");
       std::snprintf(line, sizeof line, "| %s | %s | %.4f | %.5f | %s | %.4f | %.5f | %.2fx |\n", v.mesh.c_str(),
         v.mapper.c_str(), v.seconds, v.rmse, which.c_str(), best->seconds, best->rmse,
         best->seconds > 0.0 ? v.seconds / best->seconds : 0.0);

@@ -19,23 +19,28 @@ namespace sqbench
 namespace
 {
 
-const char* Usage = R"(usage: sq-bench accuracy MESH... [--out DIR] [--size WxH] [--frames N]
+const char* Usage = R"(usage: sq-bench accuracy MESH... [--out DIR] [--size WxH] [--frames N] [--backends embree,vulkan]
                 [--step-factors 4,2,1,0.5,0.25,0.125] [--azimuth DEG] [--elevation DEG]
                 [--early-termination A] [--vtk-mappers vtk-raycast,vtk-zsweep,vtk-projected]
        sq-bench paper-table MESH... [--out DIR] [--size WxH] [--frames N] [--backends embree,vulkan]
                 [--min-steps 0.005,0.05,0.1,0.2,0.4,0.8,1.0] [--figure-step 0.1]
-       sq-bench effects MESH [--out DIR] [--size WxH] [--frames N] [--azimuth DEG] [--elevation DEG]
+       sq-bench effects MESH [--out DIR] [--size WxH] [--frames N] [--backends embree,vulkan]
+                [--azimuth DEG] [--elevation DEG]
 
-accuracy: for each mesh, one scene (its first point array, sq-render's default transfer
-function and camera), rendered by ours (Embree; segment query, point query and the hybrid
-method at each step factor x the mean cell size with fixed steps, the same with adaptive
-sampling at that minimum step, and exact integration by segment query and by hybrid) and by
-vtk-raycast, vtk-zsweep and vtk-projected (--vtk-mappers: a subset, e.g. without vtk-zsweep,
-whose frames take minutes on millions of cells); each against the exact
-double-precision reference (per-cell segments integrated in closed form). Writes DIR/accuracy.csv,
-DIR/accuracy.md and DIR/accuracy_<mesh>.png (error against time, log-log, Pareto front), and
-the markdown to stdout. Time: the median of N frames (default 3) after one warm-up frame.
+accuracy: for each mesh, one scene (its first point array, sq-render's default look and
+camera), rendered by ours on each backend (segment query, point query and the hybrid method at
+each step factor x the mean cell size with fixed steps, jittered, and the hybrid method without
+jittering; the same with adaptive sampling at that minimum step; exact integration by segment
+query and by hybrid) and by vtk-raycast, vtk-zsweep and vtk-projected (--vtk-mappers: a subset,
+e.g. without vtk-zsweep, whose frames take minutes on millions of cells); each against the exact
+double-precision reference (per-cell segments integrated in closed form): RMSE of the window's
+RGB, the same after a 7x7 box filter (low-passed: bands and rings, which jittering turns into
+grain), largest difference, PSNR. Writes DIR/accuracy.csv, DIR/accuracy.md and
+DIR/accuracy_<mesh>.png (error against time, log-log, Pareto front), and the markdown to
+stdout. Time: the median of N frames (default 3) after one warm-up frame.
 --early-termination: the opacity at which our rays stop (default 0.99, the mapper's; 1 never).
+--backends (accuracy, paper-table): ours to time; default those that serve here, Embree and,
+where a GPU has Vulkan ray tracing, Vulkan (lavapipe, on the CPU, is named to be timed).
 
 paper-table: the layout of the paper's Table 1 (vertex-centred: the mesh's point array) and
 Table 2 (cell-centred: that array averaged to the cells): frames per second of segment and point
@@ -45,12 +50,18 @@ process). Figure 3: DIR/figure3_<mesh>_<backend>_{render,segment_queries,point_q
 --figure-step, both query images on one colour scale. The scene is PaperTable.h's (the same as
 sq-core-bench --paper-table). Writes DIR/paper_table.md and the markdown to stdout.
 
-effects: the time of each optional effect off and on, by both methods (ours, Embree, default
-step): cell data instead of point data (the point array averaged to cells); opaque geometry in
-the scene (a box through the volume: the depth buffer is read and rays stop at it); the same
-geometry with IntermixIntersectingGeometry off (no depth read: the volume's own cost must be
-that of the empty scene); adaptive sampling with the default step as its minimum; exact
-integration (segment query only); gradient shading. Writes DIR/effects.md and the markdown to stdout.
+effects: the time of each optional effect off and on, by segment query, point query and the
+hybrid method on each backend (--backends; default step): against the plainest scene (point
+data, no geometry, fixed step, no jittering), jittering (the mapper's default); cell data (the
+point array averaged to cells); opaque geometry in the scene (a box through the volume: the
+depth buffer is read and rays stop at it); the same geometry with IntermixIntersectingGeometry
+off (no depth read: the volume's own cost must be that of the empty scene); adaptive sampling
+with the default step as its minimum; exact integration (not point query); gradient shading by
+the headlight and by 3 scene lights; the 3 lights with Shade off (nothing to light: no cost);
+one clipping plane through the centre; six planes around the bounds that cut nothing. Each
+effect's frames alternate with the plainest scene's in 3 blocks of N frames (a warm-up frame
+first), the ratio is of their medians; the plainest scene's own row is the noise. Writes
+DIR/effects.md and the markdown to stdout.
 Exit 0 done, 1 bad arguments, 2 a mesh could not be read or rendered.
 )";
 
@@ -157,6 +168,15 @@ Options parse(int argc, char** argv)
     bad("no mesh given");
   if (o.command == "effects" && o.meshes.size() != 1)
     bad("effects takes one mesh");
+  if (o.backends.empty())
+  {
+    std::string why;
+    for (const sq::BackendKind kind : sq::servingBackends(why))
+      o.backends.push_back(sq::backendKindName(kind));
+    if (o.command != "effects")
+      std::cerr << "sq-bench: backends: " << (why.empty() ? "embree and vulkan"
+          : "embree (vulkan left out: " + why + "; --backends embree,vulkan times it)") << "\n";
+  }
   return o;
 }
 

@@ -30,7 +30,9 @@ struct Options
   double azimuth = 30.0;
   double elevation = 20.0;
   double earlyTermination = 0.99;
-  std::vector<std::string> backends{ "embree", "vulkan" };
+  /// Our backends to time; from the command line, else those that serve here
+  /// (sq::servingBackends: Vulkan only where a GPU has ray tracing), parse() saying which.
+  std::vector<std::string> backends;
   std::vector<std::string> vtkMappers{ "vtk-raycast", "vtk-zsweep", "vtk-projected" };
   std::vector<double> minSteps{ 0.005, 0.05, 0.1, 0.2, 0.4, 0.8, 1.0 };
   double figureStep = 0.1;

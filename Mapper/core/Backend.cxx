@@ -91,6 +91,7 @@ void finishRenderStats(RenderStats& stats, BackendKind kind, const RenderRequest
   stats.sampling = samplingName(request.sampling);
   stats.integration = integrationName(request.integration);
   stats.shaded = request.shading.enabled;
+  stats.jittered = request.jitter && request.integration == Integration::Sampled;
   stats.width = request.camera.width;
   stats.height = request.camera.height;
   stats.renderSeconds = renderSeconds;
@@ -134,13 +135,11 @@ std::unique_ptr<Backend> createBackend(BackendKind kind, const std::string& vulk
   throw std::runtime_error("unknown backend");
 }
 
-std::unique_ptr<Backend> createAutomaticBackend(const std::string& vulkanDevice, std::string& why)
+std::string whyNoVulkanGpu()
 {
-  why.clear();
 #ifdef SQ_HAVE_VULKAN
-  // Whether this machine has a GPU with ray tracing is asked once per process: every probe
-  // loads all the Vulkan drivers installed, which a mapper created per frame or per test
-  // should not pay for again.
+  // Asked once per process: every probe loads all the Vulkan drivers installed, which a mapper
+  // created per frame or per test should not pay for again.
   static const std::string noGpu = []() -> std::string {
     std::string error;
     const std::vector<VulkanDeviceInfo> devices = VulkanBackend::listDevices(&error);
@@ -157,6 +156,17 @@ std::unique_ptr<Backend> createAutomaticBackend(const std::string& vulkanDevice,
     }
     return devices.empty() ? "no Vulkan device" : "no GPU with Vulkan ray tracing (only CPU devices such as '" + devices.front().name + "')";
   }();
+  return noGpu;
+#else
+  return "this build has no Vulkan core";
+#endif
+}
+
+std::unique_ptr<Backend> createAutomaticBackend(const std::string& vulkanDevice, std::string& why)
+{
+  why.clear();
+#ifdef SQ_HAVE_VULKAN
+  const std::string noGpu = whyNoVulkanGpu();
   if (!noGpu.empty() && vulkanDevice.empty())
   {
     why = noGpu;
@@ -175,9 +185,17 @@ std::unique_ptr<Backend> createAutomaticBackend(const std::string& vulkanDevice,
   }
 #else
   (void)vulkanDevice;
-  why = "this build has no Vulkan core";
+  why = whyNoVulkanGpu();
 #endif
   return std::make_unique<EmbreeBackend>();
+}
+
+std::vector<BackendKind> servingBackends(std::string& why)
+{
+  why = whyNoVulkanGpu();
+  if (why.empty())
+    return { BackendKind::Embree, BackendKind::Vulkan };
+  return { BackendKind::Embree };
 }
 
 std::string backendDeviceName(const Backend& backend)

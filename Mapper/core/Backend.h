@@ -6,6 +6,7 @@
 #include <memory>
 #include <string>
 #include <type_traits>
+#include <vector>
 
 #include "BuildProgress.h"
 #include "MeshGeometry.h"
@@ -127,6 +128,14 @@ std::unique_ptr<Backend> createBackend(BackendKind kind, const std::string& vulk
 /// The backend "auto" stands for: Vulkan on a GPU with ray tracing, else Embree. `why` says
 /// why Vulkan was not taken (empty when it was).
 std::unique_ptr<Backend> createAutomaticBackend(const std::string& vulkanDevice, std::string& why);
+
+/// Empty where this machine has a GPU with Vulkan ray tracing, else why not (asked once per
+/// process).
+std::string whyNoVulkanGpu();
+
+/// The backends worth timing here: Embree, and Vulkan where a GPU has ray tracing (lavapipe
+/// runs on the CPU Embree already uses, far slower); `why` says why Vulkan is not among them.
+std::vector<BackendKind> servingBackends(std::string& why);
 
 /// What a backend runs on, for tables: "cpu (N threads)" for Embree; the Vulkan device's name,
 /// query path and driver.

@@ -15,6 +15,9 @@ struct Ray
   glm::dvec3 origin{ 0.0 }; ///< on the near plane, in the mesh's local frame
   glm::dvec3 direction{ 0.0, 0.0, -1.0 }; ///< unit length
   double farDistance = 0.0; ///< distance from origin to the far plane along direction
+  /// Distance from origin before which nothing is taken: 0, or where jittering moved the origin
+  /// back (RenderRequest::jitter), the near plane.
+  double nearDistance = 0.0;
 };
 
 struct Camera

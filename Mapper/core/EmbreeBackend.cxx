@@ -282,19 +282,32 @@ struct TileRow
   FirstQuery first[Size];
 };
 
-/// The rays of pixels x0 .. x0 + count - 1 of image row y, none of them traced ahead yet.
+/// The rays of pixels x0 .. x0 + count - 1 of image row y, none of them traced ahead yet; with
+/// jittering, each ray's origin moved back by its pixel's fraction of the step
+/// (traversal::sampleJitter), its distances measured from there (Traversal.glsl's tracePixel does
+/// the same).
 void setUpRow(const RenderRequest& request, int x0, int y, int count, TileRow& row)
 {
   const int width = request.camera.width;
+  const bool jitter = request.jitter && request.integration == Integration::Sampled;
   for (int i = 0; i < count; ++i)
   {
     const int x = x0 + i;
-    row.rays[i] = request.camera.pixelRay(x, y);
-    row.maxDistances[i] = row.rays[i].farDistance;
+    Ray& ray = row.rays[i];
+    ray = request.camera.pixelRay(x, y);
+    row.maxDistances[i] = ray.farDistance;
     if (!request.depthNdc.empty())
     {
       row.maxDistances[i] = std::min(row.maxDistances[i],
-        request.camera.distanceAtDepth(row.rays[i], x, y, request.depthNdc[static_cast<std::size_t>(y) * width + x]));
+        request.camera.distanceAtDepth(ray, x, y, request.depthNdc[static_cast<std::size_t>(y) * width + x]));
+    }
+    if (jitter)
+    {
+      const double back = traversal::sampleJitter(std::uint32_t(x), std::uint32_t(y)) * request.step;
+      ray.origin -= back * ray.direction;
+      ray.nearDistance = back;
+      ray.farDistance += back;
+      row.maxDistances[i] += back;
     }
     row.first[i].traced = false;
   }

@@ -37,14 +37,14 @@ template <ScalarCentering Centering, TraversalMethod Method, class Query>
 RayOutcome traceRayExact(const TraversalContext& context, const Query& query, const Ray& ray, double maxDistance,
   CellSampler<Centering>& sampler);
 
-/// The stretch of the ray inside the mesh's bounding box and before `maxDistance` (the far plane
-/// or opaque geometry), cut by the clipping planes (Shaders/SqRayLoops.h clipRay); false when
-/// there is none.
+/// The stretch of the ray inside the mesh's bounding box, beyond ray.nearDistance and before
+/// `maxDistance` (the far plane or opaque geometry), cut by the clipping planes
+/// (Shaders/SqRayLoops.h clipRay); false when there is none.
 inline bool clipRayToMesh(
   const TraversalContext& context, const Ray& ray, double maxDistance, double& tEnter, double& tExit)
 {
-  return traversal::clipRay(traversal::FrameScene{ *context.geometry, context }, ray.origin, ray.direction, maxDistance,
-    tEnter, tExit);
+  return traversal::clipRay(traversal::FrameScene{ *context.geometry, context }, ray.origin, ray.direction,
+    ray.nearDistance, maxDistance, tEnter, tExit);
 }
 
 /// The constants of a frame's rays, as the shared loops take them.

@@ -172,6 +172,7 @@ std::string RenderStats::toJson(const std::string& mapperName) const
        << "  \"sampling\": \"" << sampling << "\",\n"
        << "  \"integration\": \"" << integration << "\",\n"
        << "  \"shaded\": " << (shaded ? "true" : "false") << ",\n"
+       << "  \"jittered\": " << (jittered ? "true" : "false") << ",\n"
        << "  \"mapper\": \"" << mapperName << "\",\n"
        << "  \"width\": " << width << ",\n"
        << "  \"height\": " << height << ",\n"

@@ -117,6 +117,11 @@ struct RenderRequest
   Integration integration = Integration::Sampled;
   /// Gradient shading; refused with cell data and with exact integration (validate()).
   Shading shading;
+  /// Sampled integration: each pixel's samples shifted along its ray by its own fraction of the
+  /// step (sampleJitter of Shaders/SqRayLoops.h: the same every frame), so that the samples of
+  /// neighbouring rays do not lie on the same distances and their slices show no bands (VTK's
+  /// GPU ray cast mapper's UseJittering). Exact integration takes no samples: not used there.
+  bool jitter = false;
   /// A ray stops once its accumulated opacity reaches this (VTK's ray cast mapper uses 0.99).
   float earlyTerminationOpacity = 0.99f;
   /// Optional per-pixel depth of opaque geometry, normalized device z in [-1, 1], row-major
@@ -158,6 +163,7 @@ struct RenderStats
   std::string sampling;
   std::string integration;
   bool shaded = false;
+  bool jittered = false; ///< samples shifted per pixel (RenderRequest::jitter, sampled integration)
   std::string device; ///< the Vulkan device's name (empty for Embree)
   int width = 0;
   int height = 0;

@@ -56,6 +56,7 @@ public:
   void SetAutomaticSampleDistanceFactor(double factor);
   void SetSampling(int sampling);
   void SetIntegration(int integration);
+  void SetUseJittering(int on);
   void SetEarlyRayTerminationOpacity(double opacity);
   void SetGenerateQueryCountImage(int on);
   void SetNumberOfThreads(int threads);

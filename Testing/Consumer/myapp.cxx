@@ -1,17 +1,13 @@
 // The README's "Using it from C++" example, whole: renders MESH's point array ARRAY offscreen
-// with segment query and adaptive sampling and prints the frame statistics.
+// with segment query and adaptive sampling in the default look and prints the frame statistics.
 //   myapp MESH.vtu ARRAY
 // Exit 0 when a frame was rendered (the statistics name the segment method and at least one
 // query was made), 1 otherwise.
 #include "vtkSegmentQueryVolumeMapper.h"
 
-#include <vtkColorTransferFunction.h>
 #include <vtkNew.h>
-#include <vtkPointData.h>
-#include <vtkPiecewiseFunction.h>
 #include <vtkRenderWindow.h>
 #include <vtkRenderer.h>
-#include <vtkUnstructuredGrid.h>
 #include <vtkVolume.h>
 #include <vtkVolumeProperty.h>
 #include <vtkXMLUnstructuredGridReader.h>
@@ -28,9 +24,6 @@ int main(int argc, char** argv)
   }
   vtkNew<vtkXMLUnstructuredGridReader> reader;
   reader->SetFileName(argv[1]);
-  reader->Update();
-  double range[2];
-  reader->GetOutput()->GetPointData()->GetArray(argv[2])->GetRange(range);
 
   vtkNew<vtkSegmentQueryVolumeMapper> mapper;
   mapper->SetInputConnection(reader->GetOutputPort());
@@ -41,15 +34,14 @@ int main(int argc, char** argv)
   mapper->SetSamplingToAdaptive();
   mapper->GenerateQueryCountImageOn();
 
-  vtkNew<vtkColorTransferFunction> color;
-  color->AddRGBPoint(range[0], 0.23, 0.30, 0.75);
-  color->AddRGBPoint(range[1], 0.71, 0.02, 0.15);
-  vtkNew<vtkPiecewiseFunction> opacity;
-  opacity->AddPoint(range[0], 0.0);
-  opacity->AddPoint(range[1], 1.0);
+  // The default look (README, "The default look"): Inferno over the range, an opacity ramp,
+  // a unit distance from the mesh's size and the mean value.
   vtkNew<vtkVolumeProperty> property;
-  property->SetColor(color);
-  property->SetScalarOpacity(opacity);
+  if (!mapper->ApplyDefaultTransferFunction(property))
+  {
+    std::cerr << mapper->GetLastErrorMessage() << "\n";
+    return 1;
+  }
   vtkNew<vtkVolume> volume;
   volume->SetMapper(mapper);
   volume->SetProperty(property);

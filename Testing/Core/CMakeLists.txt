@@ -7,6 +7,7 @@ add_executable(sq_core_tests
   TestCellInterpolation.cxx
   TestDeviceLimits.cxx
   TestFaceSet.cxx
+  TestJittering.cxx
   TestShading.cxx
   TestTraversal.cxx)
 target_link_libraries(sq_core_tests PRIVATE sq_core sq_test_meshes GTest::gtest_main)

@@ -93,13 +93,16 @@ void traceAll(const sq::EmbreeBackend& embree, const sq::MeshGeometry& geometry,
     {
       // tracePixel of Traversal.glsl: the ray from the corners, in float.
       const glm::vec2 centre = glm::vec2(float(x), float(y)) + 0.5f;
-      const vec3 origin = vec3(rays.nearCorner) + centre.x * vec3(rays.nearDx) + centre.y * vec3(rays.nearDy);
-      const vec3 span = vec3(rays.farCorner) + centre.x * vec3(rays.farDx) + centre.y * vec3(rays.farDy) - origin;
+      const vec3 nearPoint = vec3(rays.nearCorner) + centre.x * vec3(rays.nearDx) + centre.y * vec3(rays.nearDy);
+      const vec3 span = vec3(rays.farCorner) + centre.x * vec3(rays.farDx) + centre.y * vec3(rays.farDy) - nearPoint;
       const float farDistance = glm::length(span);
       const vec3 direction = farDistance > 0.0f ? span / farDistance : vec3(0.0f, 0.0f, -1.0f);
+      const bool jitter = request.jitter && request.integration == sq::Integration::Sampled;
+      const float back = jitter ? sampleJitter(std::uint32_t(x), std::uint32_t(y)) * constants.step : 0.0f;
+      const vec3 origin = nearPoint - back * direction;
       RayOutcome outcome = noOutcome();
       float tEnter, tExit;
-      if (clipRay(scene, origin, direction, farDistance, tEnter, tExit))
+      if (clipRay(scene, origin, direction, back, farDistance + back, tEnter, tExit))
       {
         outcome = request.integration == sq::Integration::Exact
           ? traceSegments(scene, origin, direction, tEnter, tExit, constants)

@@ -1044,6 +1044,73 @@ TEST(Mapper, AdaptiveSamplingAndExactIntegrationOptions)
   EXPECT_STREQ(mapper->GetLastErrorMessage(), "");
 }
 
+// The default look for the mapper's input: Inferno's ends at the range's ends, the opacity
+// ramp from 0 to 1 over it, and the unit distance at which a ray across the box through values
+// of the mean's opacity gathers an optical depth of 4: for x over the unit box (range [0, 1],
+// mean 1/2 by symmetry of the grid's points) (1/2) * 1 / 4 = 1/8. Without input or scalars,
+// false and an error that says which.
+TEST(Mapper, TheDefaultTransferFunctionFollowsTheInputsRangeMeanAndSize)
+{
+  vtkNew<vtkSegmentQueryVolumeMapper> mapper;
+  vtkNew<vtkVolumeProperty> property;
+  EXPECT_FALSE(mapper->ApplyDefaultTransferFunction(property));
+  EXPECT_NE(std::string(mapper->GetLastErrorMessage()).find("no input"), std::string::npos);
+
+  mapper->SetInputData(sqtest::toVtkGrid(sqtest::boxOfTetrahedra(8, glm::dvec3(0), glm::dvec3(1)),
+    [](const glm::dvec3& p) { return p.x; }));
+  ASSERT_TRUE(mapper->ApplyDefaultTransferFunction(property));
+  double rgb[3];
+  property->GetRGBTransferFunction()->GetColor(0.0, rgb);
+  EXPECT_NEAR(rgb[0], 0.001462, 1e-6); // Inferno's first colour (matplotlib's table)
+  EXPECT_NEAR(rgb[2], 0.013866, 1e-6);
+  property->GetRGBTransferFunction()->GetColor(1.0, rgb);
+  EXPECT_NEAR(rgb[0], 0.988362, 1e-6); // and its last
+  EXPECT_NEAR(rgb[2], 0.644924, 1e-6);
+  EXPECT_DOUBLE_EQ(property->GetScalarOpacity()->GetValue(0.0), 0.0);
+  EXPECT_DOUBLE_EQ(property->GetScalarOpacity()->GetValue(1.0), 1.0);
+  EXPECT_NEAR(property->GetScalarOpacity()->GetValue(0.25), 0.25, 1e-12);
+  EXPECT_NEAR(property->GetScalarOpacityUnitDistance(), 0.125, 1e-9);
+  EXPECT_EQ(property->GetShade(), 0);
+
+  mapper->SelectScalarArray("no such array");
+  mapper->SetScalarModeToUsePointFieldData();
+  EXPECT_FALSE(mapper->ApplyDefaultTransferFunction(property));
+  EXPECT_NE(std::string(mapper->GetLastErrorMessage()).find("no scalars"), std::string::npos);
+}
+
+// UseJittering: on by default for sampled integration, the statistics say whether a frame was
+// jittered, the image is the same every frame, and turning it off changes the image (the
+// samples move) but not how many there are to within a sample per ray; exact integration
+// ignores it.
+TEST(Mapper, JitteringIsOnForSampledIntegrationAndTheSameEveryFrame)
+{
+  vtkNew<vtkSegmentQueryVolumeMapper> mapper;
+  mapper->SetInputData(sqtest::toVtkGrid(sqtest::boxOfTetrahedra(8, glm::dvec3(0), glm::dvec3(1)),
+    [](const glm::dvec3& p) { return p.x + p.y * p.z; }));
+  sqtest::VolumeScene scene;
+  const double range[2] = { 0.0, 2.0 };
+  scene.setUp(mapper, range, 0.3, 48, 48, 20.0, 10.0);
+  EXPECT_TRUE(mapper->GetUseJittering());
+  const std::vector<unsigned char> jittered = scene.renderPixels();
+  const sq::RenderStats on = mapper->GetLastRenderStatistics();
+  EXPECT_TRUE(on.jittered);
+  EXPECT_NE(mapper->GetLastRenderStatisticsJSON().find("\"jittered\": true"), std::string::npos);
+  EXPECT_EQ(sqtest::compareImages(jittered, scene.renderPixels(), 0).maximum, 0);
+
+  mapper->UseJitteringOff();
+  const std::vector<unsigned char> aligned = scene.renderPixels();
+  const sq::RenderStats off = mapper->GetLastRenderStatistics();
+  EXPECT_FALSE(off.jittered);
+  EXPECT_GT(sqtest::compareImages(jittered, aligned, 0).mean, 0.0);
+  const double rays = double(on.width) * on.height;
+  EXPECT_NEAR(double(on.samplesTotal), double(off.samplesTotal), rays);
+
+  mapper->UseJitteringOn();
+  mapper->SetIntegrationToExact();
+  scene.renderPixels();
+  EXPECT_FALSE(mapper->GetLastRenderStatistics().jittered);
+}
+
 // vtkVolumeProperty's Shade through the mapper: point data is lit (the image changes, the
 // statistics say so); cell data renders unshaded with a warning saying why.
 TEST(Mapper, ShadeLightsPointDataAndWarnsForCellData)

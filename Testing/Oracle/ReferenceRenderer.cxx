@@ -637,4 +637,44 @@ RgbaDifference compareToReference(
   return difference(image, reference.rgba, threshold, &reference.ambiguity);
 }
 
+double lowPassRmse(const std::vector<double>& error, int width, int height, int channels, int radius)
+{
+  // Separable box: rows, then columns, each a running sum over the pixels inside the image.
+  const std::size_t w = static_cast<std::size_t>(width), h = static_cast<std::size_t>(height);
+  const std::size_t c = static_cast<std::size_t>(channels);
+  if (error.size() != w * h * c || error.empty())
+    return 0.0;
+  auto boxAlong = [&](const std::vector<double>& in, std::size_t count, std::size_t lines, std::size_t stride,
+                    std::size_t lineStride) {
+    std::vector<double> out(in.size(), 0.0);
+    for (std::size_t line = 0; line < lines; ++line)
+      for (std::size_t k = 0; k < c; ++k)
+        for (std::size_t i = 0; i < count; ++i)
+        {
+          const std::size_t from = i >= std::size_t(radius) ? i - radius : 0;
+          const std::size_t to = std::min(count - 1, i + radius);
+          double sum = 0.0;
+          for (std::size_t j = from; j <= to; ++j)
+            sum += in[line * lineStride + j * stride + k];
+          out[line * lineStride + i * stride + k] = sum / double(to - from + 1);
+        }
+    return out;
+  };
+  const std::vector<double> rows = boxAlong(error, w, h, c, w * c);
+  const std::vector<double> both = boxAlong(rows, h, w, w * c, c);
+  double sum = 0.0;
+  for (double e : both)
+    sum += e * e;
+  return std::sqrt(sum / double(both.size()));
+}
+
+std::vector<double> rgbaError(const std::vector<glm::vec4>& image, const std::vector<glm::dvec4>& reference)
+{
+  std::vector<double> error(4 * std::min(image.size(), reference.size()));
+  for (std::size_t i = 0; i < error.size() / 4; ++i)
+    for (int k = 0; k < 4; ++k)
+      error[4 * i + k] = double(image[i][k]) - reference[i][k];
+  return error;
+}
+
 } // namespace sq

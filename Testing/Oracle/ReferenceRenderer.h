@@ -79,4 +79,13 @@ RgbaDifference compareToReference(const std::vector<glm::vec4>& image, const Ref
 RgbaDifference compareRgba(const std::vector<glm::vec4>& image, const std::vector<glm::vec4>& other,
   double threshold);
 
+/// The root mean square of `error` (an image's difference from a reference, `channels` values
+/// per pixel, row-major) after a box filter of (2 radius + 1)^2 pixels, clipped at the borders:
+/// the error a viewer sees as structure, bands and rings, rather than as grain. Error that is
+/// uncorrelated from pixel to pixel drops by about the box's width; coherent error does not.
+double lowPassRmse(const std::vector<double>& error, int width, int height, int channels, int radius);
+
+/// `image` minus `reference`, every RGBA channel (lowPassRmse's input).
+std::vector<double> rgbaError(const std::vector<glm::vec4>& image, const std::vector<glm::dvec4>& reference);
+
 } // namespace sq

@@ -3,8 +3,9 @@
 Query Volume", either $SQ_MESH (bluntfin_tet colored by Density) or, with SQ_MESH=wavelet:H,
 ParaView's Wavelet source of extent [-H, H]^3 tetrahedralized by ParaView's Tetrahedralize filter
 (H = 63: 10,001,880 tetrahedra) colored by RTData, whose face-structure build the progress bar
-then shows. The source stays selected so the Properties panel shows the representation's
-properties."""
+then shows. The representation keeps its defaults (hybrid method, fixed sampling, jittering) and
+ParaView's own colour and opacity maps. The source stays selected so the Properties panel shows
+the representation's properties."""
 import os
 
 from paraview.simple import (ColorBy, GetActiveViewOrCreate, LoadPlugin, Render, SetActiveSource,
@@ -25,7 +26,6 @@ display = Show(source, view)
 display.SetRepresentationType("Segment Query Volume")
 ColorBy(display, ("POINTS", array))
 display.RescaleTransferFunctionToDataRange(True)
-display.SegmentQuerySampling = "Adaptive"
 SetActiveSource(source)
 view.ResetCamera()
 camera = view.GetActiveCamera()

@@ -6,7 +6,8 @@ Writes a 3-step series with vtkXMLUnstructuredGridWriter (the same points and ce
 step, two point arrays) into WORKDIR: hexahedra of a sheared 18 x 17 x 16 block, or ("mixed")
 the same block with every other column of hexahedra split into two wedges. Reads it back with
 ParaView's XML reader, shows it with the representation and checks, after every step, a ColorBy
-change and a Segment Query property edit, the statistics property SegmentQueryStatistics:
+change and a Segment Query property edit, the statistics property SegmentQueryStatistics
+(and that jittering is on by default and off through SegmentQueryJittering):
   - input_cells is the series' cell count (the grid reached the mapper untetrahedralized; with
     MPI ranks, rank 0's share: more than none, fewer than all),
   - geometry_builds stays 1 (one face structure for the whole series),
@@ -184,6 +185,16 @@ def main(argv):
     images(STEPS - 1, "falling")
     display.SegmentQueryMethod = "Point Query"
     images(0, "point_query", "Point Query")
+    # Jittering: on by default, and the property reaches the mapper (its statistics say so).
+    if with_statistics:
+        Render(view)
+        if statistics(display).get("jittered") is not True:
+            fail("the default frame was not jittered: %s" % statistics(display))
+        display.SegmentQueryJittering = 0
+        Render(view)
+        if statistics(display).get("jittered") is not False:
+            fail("SegmentQueryJittering = 0 still jittered: %s" % statistics(display))
+        print("TimeSeriesWithPlugin: jittering on by default, off through SegmentQueryJittering")
 
 
 if __name__ == "__main__":
