@@ -3,7 +3,7 @@ project(SegmentQueryVolumeMapper VERSION 0.1.0 LANGUAGES C CXX
   DESCRIPTION "Ray-guided segment query volume mapper for unstructured grids (VTK, ParaView)")
 
 option(SQ_ENABLE_EMBREE "Build the Embree (CPU) core" ON)
-option(SQ_ENABLE_VULKAN "Build the Vulkan ray-query core (needs libvulkan-dev and glslang-tools)" ON)
+option(SQ_ENABLE_VULKAN "Build the Vulkan ray-query core (needs libvulkan-dev, glslang-tools and spirv-tools)" ON)
 option(SQ_BUILD_PARAVIEW_PLUGIN "Build the ParaView plugin" OFF)
 option(SQ_BUILD_TESTING "Build the tests" ON)
 option(SQ_BUILD_VTK_MODULE "Build the VTK module, sq-render and the VTK-level tests (OFF: the VTK-free core, its tests and sq-core-bench only)" ON)
@@ -58,6 +58,7 @@ find_package(TBB REQUIRED)
 if(SQ_ENABLE_VULKAN)
   find_package(Vulkan REQUIRED)
   find_program(SQ_GLSLANG_VALIDATOR glslangValidator REQUIRED)
+  find_program(SQ_SPIRV_OPT spirv-opt REQUIRED) # spirv-tools: the shaders' SPIR-V optimized
 endif()
 if(SQ_BUILD_PARAVIEW_PLUGIN)
   # The ParaView plugin: a build of its own (ParaView brings its own VTK). The VTK-free core,

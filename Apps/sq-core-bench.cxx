@@ -20,6 +20,11 @@
 //                 Embree: frames with each ray's first query alone against the first queries of a
 //                 tile row as one packet (RenderRequest::queryPackets), segment query and hybrid,
 //                 sampled at the default step and exact; frames alternate, medians and ratio
+//   sq-core-bench MESH... --passes [--size WxH] [--frames N] [--step-factors ...]
+//                 the Vulkan rows, each followed by the GPU time of the frame's passes (device
+//                 timestamps: traversal, finishing pass, copies; medians) and the compiler's
+//                 statistics of its traversal pipeline (VK_KHR_pipeline_executable_properties:
+//                 registers, spills, instructions, where the driver reports them)
 //   sq-core-bench --list-devices     (the Vulkan devices, their ray-tracing extensions and buffer limits)
 // Exit status: 0 done, 1 bad arguments, 2 a mesh could not be read or built, 3 a backend could
 // not be set up (each named on stderr, out of memory included).
@@ -150,9 +155,41 @@ int usage(const std::string& why)
 {
   std::cerr << "sq-core-bench: " << why
             << "\nusage: sq-core-bench MESH.sqmesh... [--size WxH] [--frames N] "
-               "[--backends embree,vulkan] [--step-factors 0.5,0.125] [--vulkan-device D] [--image unorm8|float]\n"
+               "[--backends embree,vulkan] [--step-factors 0.5,0.125] [--vulkan-device D] [--image unorm8|float] [--passes]\n"
                "       sq-core-bench --paper-table MESH.sqmesh... [--min-steps 0.005,...] [--figure-step F] [--out DIR]\n";
   return 1;
+}
+
+// The median of `values`.
+double medianOf(std::vector<double> values)
+{
+  std::sort(values.begin(), values.end());
+  return values.empty() ? 0.0 : values[values.size() / 2];
+}
+
+// --passes: where a Vulkan frame's time goes, and what the compiler made of the traversal.
+void printPasses(const sq::Backend& backend, const std::vector<double>& traversal,
+  const std::vector<double>& finish, const std::vector<double>& copies, double frameSeconds)
+{
+  const double t = medianOf(traversal), f = medianOf(finish), c = medianOf(copies);
+  std::cout << "  passes (GPU timestamps, medians): traversal " << 1e3 * t << " ms, finishing " << 1e3 * f
+            << " ms, copies " << 1e3 * c << " ms; frame " << 1e3 * frameSeconds << " ms, of which outside the passes "
+            << 1e3 * (frameSeconds - t - f - c) << " ms\n";
+#ifdef SQ_HAVE_VULKAN
+  if (const auto* vulkan = dynamic_cast<const sq::VulkanBackend*>(&backend))
+  {
+    std::stringstream lines(vulkan->pipelineStatistics());
+    std::string line;
+    bool any = false;
+    while (std::getline(lines, line))
+    {
+      std::cout << "  pipeline " << line << "\n";
+      any = true;
+    }
+    if (!any)
+      std::cout << "  pipeline: the driver reports no statistics (VK_KHR_pipeline_executable_properties)\n";
+  }
+#endif
 }
 
 } // namespace
@@ -167,7 +204,7 @@ int main(int argc, char* argv[])
 #endif
   std::vector<double> stepFactors = { 0.5, 0.125 };
   std::string vulkanDevice;
-  bool paperTable = false, scale = false, packets = false;
+  bool paperTable = false, scale = false, packets = false, passes = false;
   bool failed = false; // a backend could not be set up: the exit status says so
   sqapp::PaperTableOptions paperOptions;
   std::vector<sqapp::PaperTableRow> paperRows;
@@ -207,6 +244,8 @@ int main(int argc, char* argv[])
       scale = true;
     else if (arg == "--packets")
       packets = true;
+    else if (arg == "--passes")
+      passes = true;
     else if (arg == "--min-steps")
     {
       paperOptions.minSteps.clear();
@@ -326,7 +365,17 @@ int main(int argc, char* argv[])
       std::string device;
       try
       {
-        backend = sq::createBackend(kind, vulkanDevice);
+#ifdef SQ_HAVE_VULKAN
+        if (passes && kind == sq::BackendKind::Vulkan)
+        {
+          sq::VulkanOptions options;
+          options.device = vulkanDevice;
+          options.pipelineStatistics = true;
+          backend = std::make_unique<sq::VulkanBackend>(options);
+        }
+        else
+#endif
+          backend = sq::createBackend(kind, vulkanDevice);
         device = sq::backendDeviceName(*backend);
         if (paperTable)
         {
@@ -394,12 +443,15 @@ int main(int argc, char* argv[])
         {
           request.method = method;
           backend->render(request); // warm-up: pipelines, buffers
-          std::vector<double> seconds;
+          std::vector<double> seconds, traversal, finish, copies;
           sq::RenderStats stats;
           for (int f = 0; f < frames; ++f)
           {
             const sq::RenderResult result = backend->render(request);
             seconds.push_back(result.stats.renderSeconds);
+            traversal.push_back(result.stats.deviceTraversalSeconds);
+            finish.push_back(result.stats.deviceFinishSeconds);
+            copies.push_back(result.stats.deviceCopySeconds);
             stats = result.stats;
           }
           std::sort(seconds.begin(), seconds.end());
@@ -412,6 +464,8 @@ int main(int argc, char* argv[])
                     << " | " << stats.queriesPerRayMean << " | "
                     << (stats.rays ? double(stats.samplesTotal) / stats.rays : 0.0) << " | "
                     << (m >= 1 && fps[0] > 0.0 ? std::to_string(fps[m] / fps[0]) : std::string("")) << " |\n";
+          if (passes && kind == sq::BackendKind::Vulkan)
+            printPasses(*backend, traversal, finish, copies, median);
           std::cout.flush();
         }
       }

@@ -9,7 +9,8 @@
 #               tests among them
 #   scale.txt   1024 x 1024, the default method beside segment and point query: generated 35M
 #               tetrahedra at fixed step 1, 10M at adaptive minimum step 0.5 (the paper's table),
-#               100M at fixed step 1 (frame rate, queries per ray, device bytes)
+#               100M at fixed step 1 (frame rate, queries per ray, device bytes); for 35M the
+#               GPU time of each pass and the pipeline's compiler statistics (--passes)
 #   huge.txt    100M tetrahedra at 256 x 256, Vulkan and Embree (queries per ray of each method),
 #               and the two figure renders compared (RMSE, largest difference, pixels off by more
 #               than 2/255): equal past the 4 GiB of triangle records where the image was wrong
@@ -50,7 +51,7 @@ for gpu in sorted(glob.glob(os.path.join(sys.argv[1], '*vulkan*.ppm'))):
               np.sqrt(np.mean(d ** 2)), d.max(), 100.0 * np.mean(d.max(axis=2) > 2.0 / 255)))
 EOF
 {
-  timeout 100 "$bin/sq-core-bench" generate:tet:35000000 --size 1024x1024 --frames 3 --backends vulkan --step-factors 1.0
+  timeout 100 "$bin/sq-core-bench" generate:tet:35000000 --size 1024x1024 --frames 3 --backends vulkan --step-factors 1.0 --passes
   timeout 80 "$bin/sq-core-bench" --paper-table generate:tet:10000000 --size 1024x1024 --frames 3 --backends vulkan --min-steps 0.5
   timeout 150 "$bin/sq-core-bench" generate:tet:100000000 --size 1024x1024 --frames 3 --backends vulkan --step-factors 1.0
 } > "$out/scale.txt" 2>&1

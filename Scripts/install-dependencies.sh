@@ -24,6 +24,7 @@ packages=(
   libgl1-mesa-dri        # Mesa's software OpenGL used under Xvfb
   libvulkan-dev          # Vulkan loader and headers: the GPU core
   glslang-tools          # glslangValidator: GLSL to SPIR-V at build time
+  spirv-tools            # spirv-opt: the SPIR-V optimized at build time (Mapper/core/CMakeLists.txt)
   vulkan-validationlayers # the Khronos validation layer, used by the tests
   clang libclang-rt-14-dev # clang and libFuzzer: the mesh-ingest fuzzer (Scripts/fuzz.sh)
 )

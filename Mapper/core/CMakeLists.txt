@@ -28,8 +28,14 @@ file(GLOB sq_shared_headers CONFIGURE_DEPENDS "${PROJECT_SOURCE_DIR}/Shaders/Sq*
 target_include_directories(sq_core PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/Shaders>)
 
 if(SQ_ENABLE_VULKAN)
-  # The shaders of Shaders/ compiled to SPIR-V and embedded as uint32_t arrays (glslangValidator
-  # --vn writes a C header), so the library needs no shader files at run time.
+  # The shaders of Shaders/ compiled to SPIR-V, optimized, and embedded as uint32_t arrays
+  # (CMake/EmbedSpirv.cmake writes a C header), so the library needs no shader files at run time.
+  # spirv-opt -O inlines, replaces the traversal's structs (SegmentState, RayOutcome, CellExit)
+  # by their members and forwards their stores before the driver sees the code. NVIDIA's
+  # ray-tracing pipeline compiler left that undone: with the traversal in shared headers (state
+  # in structs passed inout instead of globals) its hybrid walk ran at 0.29x the speed of the
+  # globals' version, and 1.37x with -O (NVIDIA H200, generated 10M tetrahedra, 1024x1024,
+  # step 0.5: 12.0, 3.4 and 16.5 fps; inlining alone: 3.3; Bench/VULKAN_GPU.md).
   set(sq_shader_dir "${PROJECT_SOURCE_DIR}/Shaders")
   set(sq_shader_out "${CMAKE_CURRENT_BINARY_DIR}/shaders")
   file(MAKE_DIRECTORY "${sq_shader_out}")
@@ -44,11 +50,16 @@ if(SQ_ENABLE_VULKAN)
       TraversePipeline.rchit TraversePipeline.rmiss FinishFrame.comp)
     string(REPLACE "." "_" symbol "${shader}")
     set(header "${sq_shader_out}/${shader}.h")
+    set(compiled "${sq_shader_out}/${shader}.spv")
+    set(optimized "${sq_shader_out}/${shader}.opt.spv")
     add_custom_command(OUTPUT "${header}"
       COMMAND "${SQ_GLSLANG_VALIDATOR}" -V --target-env vulkan1.2 -I${sq_shader_dir} ${sq_shader_defines}
-        --vn ${symbol} -o "${header}" "${sq_shader_dir}/${shader}"
-      DEPENDS "${sq_shader_dir}/${shader}" ${sq_shader_includes}
-      COMMENT "Compiling ${shader} to SPIR-V"
+        -o "${compiled}" "${sq_shader_dir}/${shader}"
+      COMMAND "${SQ_SPIRV_OPT}" -O --target-env=vulkan1.2 "${compiled}" -o "${optimized}"
+      COMMAND "${CMAKE_COMMAND}" -DINPUT=${optimized} -DOUTPUT=${header} -DSYMBOL=${symbol}
+        -P "${PROJECT_SOURCE_DIR}/CMake/EmbedSpirv.cmake"
+      DEPENDS "${sq_shader_dir}/${shader}" ${sq_shader_includes} "${PROJECT_SOURCE_DIR}/CMake/EmbedSpirv.cmake"
+      COMMENT "Compiling ${shader} to SPIR-V (optimized)"
       VERBATIM)
     list(APPEND sq_shader_headers "${header}")
   endforeach()

@@ -169,6 +169,12 @@ struct RenderStats
   int height = 0;
   double buildSeconds = 0.0; ///< faces + acceleration structure, last build
   double renderSeconds = 0.0;
+  /// GPU time of the frame's passes from the device's timestamps (0 on the CPU and where the
+  /// queue writes none): the traversal (queries, walk, sampling and compositing, one kernel),
+  /// the finishing pass (FinishFrame.comp), the copies the host reads.
+  double deviceTraversalSeconds = 0.0;
+  double deviceFinishSeconds = 0.0;
+  double deviceCopySeconds = 0.0;
   std::uint64_t rays = 0; ///< rays that reached the mesh's bounding box
   std::uint64_t queriesTotal = 0;
   double queriesPerRayMean = 0.0;

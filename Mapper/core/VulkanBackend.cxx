@@ -143,4 +143,9 @@ VulkanMeshLayout VulkanBackend::meshLayout() const
   return impl_->scene.layout();
 }
 
+std::string VulkanBackend::pipelineStatistics() const
+{
+  return impl_->frame.lastPipelineStatistics();
+}
+
 } // namespace sq

@@ -60,6 +60,9 @@ struct VulkanOptions
   /// small mesh takes the path of one past them (its arrays split into chunks, its triangles into
   /// several acceleration structures). 0: the device's limits.
   std::uint64_t bufferLimitForTesting = 0;
+  /// Make each pipeline with its compiler's statistics (registers, spills, instructions) where
+  /// the driver reports them (VK_KHR_pipeline_executable_properties); see pipelineStatistics().
+  bool pipelineStatistics = false;
 };
 
 /// How the mesh lies in device memory (Documentation/ARCHITECTURE.md, "Device limits").
@@ -107,6 +110,10 @@ public:
   int accelerationStructureBuilds() const;
   /// How the last setGeometry laid the mesh out (no chunks and no structures before one).
   VulkanMeshLayout meshLayout() const;
+  /// The compiler's statistics of the traversal pipeline of the last frame, one line per
+  /// executable (shader stage) as "NAME: statistic value, ..."; empty where they were not asked
+  /// for (VulkanOptions::pipelineStatistics) or the driver has none.
+  std::string pipelineStatistics() const;
 
 private:
   struct Impl;

@@ -123,8 +123,10 @@ TEST(VulkanDeviceLimits, AMeshPastTheLimitIsSplitAndRendersAsWhole)
     EXPECT_EQ(b.stats.walkedCells, a.stats.walkedCells) << what;
     EXPECT_EQ(b.stats.lostRays, 0u) << what;
     // The structures hold the same float triangles: each query's answer, and so every
-    // sample, is the same as from one structure.
-    EXPECT_EQ(sqtest::largestDifference(a, b), 0.0) << what;
+    // sample, is the same as from one structure. The colours equal to a few float ulps: the
+    // chunked accessors make another program, whose float math a GPU's compiler may contract
+    // otherwise (lavapipe: equal to the bit; an NVIDIA H200: 6e-8 for exact integration).
+    EXPECT_LE(sqtest::largestDifference(a, b), 1e-6) << what;
   }
   EXPECT_EQ(split->validationMessages(), 0u) << split->lastValidationMessage();
 }

@@ -168,6 +168,7 @@ void Instance::reset()
 
 Context::Context(const VulkanOptions& options)
   : bufferLimitForTesting_(options.bufferLimitForTesting)
+  , capturesStatistics_(options.pipelineStatistics)
 {
   const bool validation = options.validation || environment("SQ_VULKAN_VALIDATION") == "1";
   bool validationEnabled = false;
@@ -316,6 +317,7 @@ void Context::choosePhysicalDevice(const VulkanOptions& options)
   asProperties_.pNext = path_ == VulkanQueryPath::Pipeline ? &rtProperties_ : nullptr;
   properties.pNext = &asProperties_;
   vkGetPhysicalDeviceProperties2(physical_, &properties);
+  timestampPeriod_ = properties.properties.limits.timestampPeriod;
 }
 
 
@@ -337,6 +339,10 @@ void Context::createDevice()
   if (queueFamily_ == UINT32_MAX)
   {
     throw std::runtime_error("the Vulkan device '" + info_.name + "' has no compute queue");
+  }
+  if (families[queueFamily_].timestampValidBits == 0)
+  {
+    timestampPeriod_ = 0.0f; // the queue writes no timestamps
   }
   const float priority = 1.0f;
   VkDeviceQueueCreateInfo queueInfo{ VK_STRUCTURE_TYPE_DEVICE_QUEUE_CREATE_INFO };
@@ -369,6 +375,20 @@ void Context::createDevice()
     pipeline.rayTracingPipeline = VK_TRUE;
     pipeline.pNext = &structure;
   }
+  // The compilers' statistics of each pipeline (registers, spills, instructions), where asked
+  // for and the driver reports them.
+  VkPhysicalDevicePipelineExecutablePropertiesFeaturesKHR executables{
+    VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_PIPELINE_EXECUTABLE_PROPERTIES_FEATURES_KHR
+  };
+  capturesStatistics_ = capturesStatistics_ &&
+    hasExtension(deviceExtensions(physical_), VK_KHR_PIPELINE_EXECUTABLE_PROPERTIES_EXTENSION_NAME);
+  if (capturesStatistics_)
+  {
+    extensions.push_back(VK_KHR_PIPELINE_EXECUTABLE_PROPERTIES_EXTENSION_NAME);
+    executables.pipelineExecutableInfo = VK_TRUE;
+    executables.pNext = vulkan12.pNext;
+    vulkan12.pNext = &executables;
+  }
   VkDeviceCreateInfo deviceInfo{ VK_STRUCTURE_TYPE_DEVICE_CREATE_INFO };
   deviceInfo.pNext = path_ == VulkanQueryPath::RayQuery ? static_cast<void*>(&rayQuery) : &pipeline;
   deviceInfo.queueCreateInfoCount = 1;
@@ -397,6 +417,11 @@ void Context::createDevice()
     load(createRtPipelines, "vkCreateRayTracingPipelinesKHR");
     load(getGroupHandles, "vkGetRayTracingShaderGroupHandlesKHR");
     load(cmdTraceRays, "vkCmdTraceRaysKHR");
+  }
+  if (capturesStatistics_)
+  {
+    load(getExecutableProperties, "vkGetPipelineExecutablePropertiesKHR");
+    load(getExecutableStatistics, "vkGetPipelineExecutableStatisticsKHR");
   }
 
   VkCommandPoolCreateInfo poolInfo{ VK_STRUCTURE_TYPE_COMMAND_POOL_CREATE_INFO };

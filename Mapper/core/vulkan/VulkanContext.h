@@ -57,6 +57,11 @@ public:
 
   std::uint64_t validationMessages() const;
   std::string lastValidationMessage() const;
+  /// Nanoseconds per tick of the queue's timestamps; 0 where it writes none.
+  float timestampPeriod() const { return timestampPeriod_; }
+  /// Whether pipelines are made with the compiler's statistics (VulkanOptions::pipelineStatistics
+  /// where the driver has VK_KHR_pipeline_executable_properties).
+  bool capturesStatistics() const { return capturesStatistics_; }
 
   // Extension entry points.
   PFN_vkGetAccelerationStructureBuildSizesKHR getBuildSizes = nullptr;
@@ -67,6 +72,8 @@ public:
   PFN_vkCreateRayTracingPipelinesKHR createRtPipelines = nullptr;
   PFN_vkGetRayTracingShaderGroupHandlesKHR getGroupHandles = nullptr;
   PFN_vkCmdTraceRaysKHR cmdTraceRays = nullptr;
+  PFN_vkGetPipelineExecutablePropertiesKHR getExecutableProperties = nullptr;
+  PFN_vkGetPipelineExecutableStatisticsKHR getExecutableStatistics = nullptr;
 
 private:
   static VKAPI_ATTR VkBool32 VKAPI_CALL onMessage(VkDebugUtilsMessageSeverityFlagBitsEXT severity,
@@ -83,6 +90,8 @@ private:
   std::string lastMessage_;
 
   VkDeviceSize bufferLimitForTesting_ = 0;
+  bool capturesStatistics_ = false;
+  float timestampPeriod_ = 0.0f;
   Instance instance_;
   VkPhysicalDevice physical_ = VK_NULL_HANDLE;
   VulkanDeviceInfo info_;

@@ -16,6 +16,32 @@ Frame::Frame(const Context& context)
   : context_(context)
   , frame_(context.createBuffer(sizeof(gpu::FrameParams), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT, true, "the frame's parameters"))
 {
+  if (context.timestampPeriod() > 0.0f)
+  {
+    VkQueryPoolCreateInfo info{ VK_STRUCTURE_TYPE_QUERY_POOL_CREATE_INFO };
+    info.queryType = VK_QUERY_TYPE_TIMESTAMP;
+    info.queryCount = PassTimestamps;
+    VkQueryPool pool = VK_NULL_HANDLE;
+    check(vkCreateQueryPool(context.device(), &info, nullptr, &pool), "vkCreateQueryPool");
+    timestamps_ = DeviceObject<VkQueryPool>(context.device(), pool, vkDestroyQueryPool);
+  }
+}
+
+// The passes' GPU times from the timestamps dispatch() wrote (RenderStats::device*Seconds).
+void Frame::readPassTimes(RenderStats& stats) const
+{
+  if (!timestamps_)
+  {
+    return;
+  }
+  std::uint64_t ticks[PassTimestamps] = {};
+  check(vkGetQueryPoolResults(context_.device(), timestamps_.get(), 0, PassTimestamps, sizeof(ticks), ticks,
+          sizeof(std::uint64_t), VK_QUERY_RESULT_64_BIT | VK_QUERY_RESULT_WAIT_BIT),
+    "vkGetQueryPoolResults");
+  const double secondsPerTick = 1e-9 * context_.timestampPeriod();
+  stats.deviceTraversalSeconds = secondsPerTick * static_cast<double>(ticks[1] - ticks[0]);
+  stats.deviceFinishSeconds = secondsPerTick * static_cast<double>(ticks[2] - ticks[1]);
+  stats.deviceCopySeconds = secondsPerTick * static_cast<double>(ticks[3] - ticks[2]);
 }
 
 // A buffer of at least `bytes`: kept while large enough, else replaced.
@@ -90,11 +116,13 @@ RenderResult Frame::render(const RenderRequest& original, const Scene& scene, Pi
   key.chunkBits = static_cast<int>(scene.chunkBits());
   key.jitter = request.jitter && !exact ? 1 : 0;
   const Pipeline& pipeline = pipelines.pipelineFor(key);
+  lastStatistics_ = pipeline.statistics;
 
   const auto start = std::chrono::steady_clock::now();
   dispatch(request, pipeline, pipelines);
   const auto stop = std::chrono::steady_clock::now();
   RenderResult result = readBack(request);
+  readPassTimes(result.stats);
 #if SQ_LOST_RAY_REPORT
   reportLostRays(result, static_cast<const gpu::PixelCounts*>(countsReadback_.mapped), request.camera.width,
     key.method);
@@ -225,7 +253,16 @@ void Frame::dispatch(const RenderRequest& request, const Pipeline& p, const Pipe
   const int width = request.camera.width, height = request.camera.height;
   const std::size_t pixels = static_cast<std::size_t>(width) * height;
   const VkDescriptorSet set = pipelines.descriptorSet();
+  const VkQueryPool timestamps = timestamps_.get();
+  auto stamp = [timestamps](VkCommandBuffer commands, std::uint32_t i) {
+    if (timestamps != VK_NULL_HANDLE)
+      vkCmdWriteTimestamp(commands, i ? VK_PIPELINE_STAGE_BOTTOM_OF_PIPE_BIT : VK_PIPELINE_STAGE_TOP_OF_PIPE_BIT,
+        timestamps, i);
+  };
   context_.submitAndWait([&](VkCommandBuffer commands) {
+    if (timestamps != VK_NULL_HANDLE)
+      vkCmdResetQueryPool(commands, timestamps, 0, PassTimestamps);
+    stamp(commands, 0);
     const bool rayQuery = context_.path() == VulkanQueryPath::RayQuery;
     const VkPipelineBindPoint bindPoint = rayQuery ? VK_PIPELINE_BIND_POINT_COMPUTE : VK_PIPELINE_BIND_POINT_RAY_TRACING_KHR;
     vkCmdBindPipeline(commands, bindPoint, p.pipeline.get());
@@ -239,12 +276,14 @@ void Frame::dispatch(const RenderRequest& request, const Pipeline& p, const Pipe
     {
       context_.cmdTraceRays(commands, &p.raygen, &p.miss, &p.hit, &p.callable, width, height, 1);
     }
+    stamp(commands, 1);
     Context::barrier(commands,
       rayQuery ? VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT : VK_PIPELINE_STAGE_RAY_TRACING_SHADER_BIT_KHR,
       VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT);
     vkCmdBindPipeline(commands, VK_PIPELINE_BIND_POINT_COMPUTE, pipelines.finishPipeline());
     vkCmdBindDescriptorSets(commands, VK_PIPELINE_BIND_POINT_COMPUTE, pipelines.layout(), 0, 1, &set, 0, nullptr);
     vkCmdDispatch(commands, static_cast<std::uint32_t>(groupCount(pixels)), 1, 1);
+    stamp(commands, 2);
     Context::barrier(commands, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, VK_PIPELINE_STAGE_TRANSFER_BIT);
     const bool unorm8 = request.imageFormat == ImageFormat::Unorm8;
     const VkBufferCopy colorRegion{ 0, 0, pixels * colorBytes(request.imageFormat) };
@@ -256,6 +295,7 @@ void Frame::dispatch(const RenderRequest& request, const Pipeline& p, const Pipe
       const VkBufferCopy countRegion{ 0, 0, pixels * sizeof(gpu::PixelCounts) };
       vkCmdCopyBuffer(commands, counts_.get(), countsReadback_.get(), 1, &countRegion);
     }
+    stamp(commands, 3);
     Context::barrier(commands, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_PIPELINE_STAGE_HOST_BIT);
   });
 }

@@ -20,6 +20,8 @@ public:
 
   /// Renders `request` with what `scene` holds (prepared for it) through `pipelines`.
   RenderResult render(const RenderRequest& request, const Scene& scene, Pipelines& pipelines);
+  /// The compiler's statistics of the last frame's traversal pipeline (Pipeline::statistics).
+  const std::string& lastPipelineStatistics() const { return lastStatistics_; }
 
 private:
   void ensureBuffer(Buffer& b, VkDeviceSize bytes, VkBufferUsageFlags usage, bool hostVisible, const char* what);
@@ -28,17 +30,23 @@ private:
   void writeDescriptors(const Scene& scene, VkDescriptorSet set, bool adaptive, bool exact) const;
   void dispatch(const RenderRequest& request, const Pipeline& pipeline, const Pipelines& pipelines);
   RenderResult readBack(const RenderRequest& request) const;
+  void readPassTimes(RenderStats& stats) const;
 
   /// Workgroups of the finishing pass for `pixels`.
   static std::size_t groupCount(std::size_t pixels) { return (pixels + SQ_FINISH_GROUP_SIZE - 1) / SQ_FINISH_GROUP_SIZE; }
   /// Bytes per pixel of the colour the host reads back.
   static std::size_t colorBytes(ImageFormat format) { return format == ImageFormat::Unorm8 ? 4 : sizeof(glm::vec4); }
 
+  static constexpr std::uint32_t PassTimestamps = 4;
   const Context& context_;
   // The device's buffers (colour as float and as RGBA8, per-pixel counters, the groups' sums),
   // then what the host reads back.
   Buffer frame_, depth_, color_, counts_, color8_, groups_;
   Buffer colorReadback_, countsReadback_, groupsReadback_;
+  // Timestamps before the traversal, after it, after the finishing pass and after the copies
+  // (none where the queue writes no timestamps).
+  DeviceObject<VkQueryPool> timestamps_;
+  std::string lastStatistics_;
 };
 
 } // namespace sq::vulkan

@@ -132,6 +132,7 @@ const Pipeline& Pipelines::pipelineFor(const PipelineKey& k)
     info.stage.pName = "main";
     info.stage.pSpecializationInfo = &specialization;
     info.layout = pipelineLayout_.get();
+    info.flags = context_.capturesStatistics() ? VK_PIPELINE_CREATE_CAPTURE_STATISTICS_BIT_KHR : 0;
     VkPipeline pipeline = VK_NULL_HANDLE;
     check(vkCreateComputePipelines(context_.device(), VK_NULL_HANDLE, 1, &info, nullptr, &pipeline),
       "vkCreateComputePipelines");
@@ -141,7 +142,55 @@ const Pipeline& Pipelines::pipelineFor(const PipelineKey& k)
   {
     createRayTracingPipeline(p, specialization);
   }
+  if (context_.capturesStatistics())
+  {
+    p.statistics = describeExecutables(p.pipeline.get());
+  }
   return pipelines_.emplace(key, std::move(p)).first->second;
+}
+
+// "NAME: statistic value, ..." per executable of `pipeline` (VK_KHR_pipeline_executable_properties):
+// what the driver's compiler made of each stage, such as its registers and spilled bytes.
+std::string Pipelines::describeExecutables(VkPipeline pipeline) const
+{
+  const VkDevice device = context_.device();
+  VkPipelineInfoKHR pipelineInfo{ VK_STRUCTURE_TYPE_PIPELINE_INFO_KHR };
+  pipelineInfo.pipeline = pipeline;
+  std::uint32_t count = 0;
+  check(context_.getExecutableProperties(device, &pipelineInfo, &count, nullptr), "vkGetPipelineExecutablePropertiesKHR");
+  std::vector<VkPipelineExecutablePropertiesKHR> executables(count, { VK_STRUCTURE_TYPE_PIPELINE_EXECUTABLE_PROPERTIES_KHR });
+  check(context_.getExecutableProperties(device, &pipelineInfo, &count, executables.data()),
+    "vkGetPipelineExecutablePropertiesKHR");
+  std::string text;
+  for (std::uint32_t e = 0; e < count; ++e)
+  {
+    VkPipelineExecutableInfoKHR executable{ VK_STRUCTURE_TYPE_PIPELINE_EXECUTABLE_INFO_KHR };
+    executable.pipeline = pipeline;
+    executable.executableIndex = e;
+    std::uint32_t statisticCount = 0;
+    check(context_.getExecutableStatistics(device, &executable, &statisticCount, nullptr),
+      "vkGetPipelineExecutableStatisticsKHR");
+    std::vector<VkPipelineExecutableStatisticKHR> statistics(
+      statisticCount, { VK_STRUCTURE_TYPE_PIPELINE_EXECUTABLE_STATISTIC_KHR });
+    check(context_.getExecutableStatistics(device, &executable, &statisticCount, statistics.data()),
+      "vkGetPipelineExecutableStatisticsKHR");
+    text += std::string(executables[e].name) + " (subgroup " + std::to_string(executables[e].subgroupSize) + "):";
+    for (std::uint32_t i = 0; i < statisticCount; ++i)
+    {
+      const VkPipelineExecutableStatisticKHR& s = statistics[i];
+      std::string value;
+      switch (s.format)
+      {
+        case VK_PIPELINE_EXECUTABLE_STATISTIC_FORMAT_BOOL32_KHR: value = s.value.b32 ? "yes" : "no"; break;
+        case VK_PIPELINE_EXECUTABLE_STATISTIC_FORMAT_INT64_KHR: value = std::to_string(s.value.i64); break;
+        case VK_PIPELINE_EXECUTABLE_STATISTIC_FORMAT_UINT64_KHR: value = std::to_string(s.value.u64); break;
+        default: value = std::to_string(s.value.f64); break;
+      }
+      text += std::string(i ? ", " : " ") + s.name + " " + value;
+    }
+    text += "\n";
+  }
+  return text;
 }
 
 
@@ -178,6 +227,7 @@ void Pipelines::createRayTracingPipeline(Pipeline& p, const VkSpecializationInfo
   info.pGroups = groups;
   info.maxPipelineRayRecursionDepth = 1;
   info.layout = pipelineLayout_.get();
+  info.flags = context_.capturesStatistics() ? VK_PIPELINE_CREATE_CAPTURE_STATISTICS_BIT_KHR : 0;
   const VkDevice device = context_.device();
   VkPipeline pipeline = VK_NULL_HANDLE;
   check(context_.createRtPipelines(device, VK_NULL_HANDLE, VK_NULL_HANDLE, 1, &info, nullptr, &pipeline),

@@ -5,6 +5,7 @@
 
 #include <cstdint>
 #include <map>
+#include <string>
 
 #include "VulkanContext.h"
 
@@ -31,6 +32,8 @@ struct Pipeline
   Buffer shaderBindingTable; // ray-tracing pipelines only
   DeviceObject<VkPipeline> pipeline;
   VkStridedDeviceAddressRegionKHR raygen{}, miss{}, hit{}, callable{};
+  /// The compiler's statistics, one line per executable (Context::capturesStatistics()).
+  std::string statistics;
 };
 
 class Pipelines
@@ -50,6 +53,7 @@ public:
 private:
   DeviceObject<VkShaderModule> createModule(const std::uint32_t* code, std::size_t bytes) const;
   void createRayTracingPipeline(Pipeline& p, const VkSpecializationInfo& specialization) const;
+  std::string describeExecutables(VkPipeline pipeline) const;
 
   const Context& context_;
   DeviceObject<VkDescriptorSetLayout> setLayout_;
