@@ -520,6 +520,37 @@ std::string UnhonouredSettings(vtkVolumeProperty* property)
   return list.empty() ? list : "vtkVolumeProperty settings not honoured: " + list;
 }
 
+std::string DescribeScalarComponents(int components, int vectorMode, int vectorComponent)
+{
+  if (components <= 1)
+  {
+    return "one component";
+  }
+  const std::string of = " of " + std::to_string(components) + " components";
+  // ConvertScalars' choice: VectorMode COMPONENT takes VectorComponent, else the magnitude.
+  return vectorMode == COMPONENT && vectorComponent < components
+    ? "component " + std::to_string(vectorComponent) + of
+    : "the magnitude" + of;
+}
+
+std::string UnhonouredComponents(const std::string& arrayName, int components, int vectorMode,
+  int vectorComponent, vtkVolumeProperty* property)
+{
+  if (components <= 1 || !property)
+  {
+    return std::string();
+  }
+  const std::string drawn = "array '" + arrayName + "' has " + std::to_string(components) +
+    " components and is drawn as " + DescribeScalarComponents(components, vectorMode, vectorComponent) +
+    " through the color and scalar opacity functions of component 0 (SetVectorMode and "
+    "SetVectorComponent choose that value); ";
+  return drawn + (property->GetIndependentComponents()
+    ? "vtkVolumeProperty's independent components (a color and opacity function and a weight per "
+      "component) are not honoured"
+    : "vtkVolumeProperty's dependent components (IndependentComponentsOff: two components as value "
+      "and opacity, four as RGB and opacity) are not honoured");
+}
+
 bool SummarizeScalars(vtkDataArray* array, int vectorMode, int component, double range[2], double& mean)
 {
   const int components = array ? array->GetNumberOfComponents() : 0;

@@ -133,9 +133,23 @@ SQSEGMENTQUERYVOLUMEMAPPER_EXPORT double DefaultUnitDistance(
 /// The settings of `property` the mapper does not honour, named for one warning (empty when it
 /// honours all that are set): gradient opacity (a gradient opacity function other than 1
 /// everywhere, not disabled), nearest interpolation (cells are always interpolated linearly), a
-/// 2D transfer function, independent components beyond the first. Shade and its coefficients,
+/// 2D transfer function (multi-component modes: UnhonouredComponents). Shade and its coefficients,
 /// the color (RGB or gray) and scalar opacity functions and the unit distance are honoured.
 SQSEGMENTQUERYVOLUMEMAPPER_EXPORT std::string UnhonouredSettings(vtkVolumeProperty* property);
+
+/// What value of a scalar array of `components` components the mapper draws, for the
+/// statistics: "one component", "the magnitude of 3 components", "component 1 of 3"
+/// (vtkSegmentQueryVolumeMapper::VectorMode and VectorComponent).
+SQSEGMENTQUERYVOLUMEMAPPER_EXPORT std::string DescribeScalarComponents(
+  int components, int vectorMode, int vectorComponent);
+
+/// For an array of more than one component, what of vtkVolumeProperty's multi-component modes
+/// the mapper does not honour, naming the array, what it draws instead and the mode: independent
+/// components (IndependentComponentsOn, VTK's default: a color and scalar opacity function and
+/// a weight per component) or dependent ones (IndependentComponentsOff: two components as value
+/// and opacity, four as RGB and opacity). Empty for one component.
+SQSEGMENTQUERYVOLUMEMAPPER_EXPORT std::string UnhonouredComponents(const std::string& arrayName,
+  int components, int vectorMode, int vectorComponent, vtkVolumeProperty* property);
 
 /// vtkMatrix4x4 (row-major, column vectors) to GLM (column-major).
 SQSEGMENTQUERYVOLUMEMAPPER_EXPORT glm::dmat4 ToGlm(vtkMatrix4x4* matrix);

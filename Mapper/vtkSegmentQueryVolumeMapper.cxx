@@ -76,6 +76,10 @@ public:
   bool FieldCellData = false;
   vtkMTimeType FieldGeometryStamp = 0;
   std::string FieldWarning; // about the current scalars, empty when none
+  // The multi-component mode the property asks for and the mapper does not honour (empty for
+  // one component), said once until it changes; what value the frame drew, for the statistics.
+  std::string ComponentsWarning;
+  std::string ScalarComponents = "one component";
 
   // Transfer function and what it was sampled from.
   vtkVolumeProperty* Property = nullptr;
@@ -146,12 +150,14 @@ std::string vtkSegmentQueryVolumeMapper::GetLastRenderStatisticsJSON()
 {
   std::string json = this->Internals->Stats.toJson("ours");
   // The adapter's own figures beside the core's: the cells of the input grid (before any
-  // tessellation) and the face-structure builds of this mapper so far.
+  // tessellation), the face-structure builds of this mapper so far, and what value of the
+  // scalars was drawn (DescribeScalarComponents).
   const std::size_t end = json.rfind("\n}");
   if (end != std::string::npos)
   {
     json.insert(end, ",\n  \"input_cells\": " + std::to_string(this->Internals->InputCells) +
-        ",\n  \"geometry_builds\": " + std::to_string(this->GeometryBuildCount));
+        ",\n  \"geometry_builds\": " + std::to_string(this->GeometryBuildCount) +
+        ",\n  \"scalar_components\": \"" + this->Internals->ScalarComponents + "\"");
   }
   return json;
 }
@@ -227,7 +233,7 @@ const char* vtkSegmentQueryVolumeMapper::GetLastWarningMessage()
 {
   const vtkInternals& in = *this->Internals;
   std::string warning = in.FieldWarning;
-  for (const std::string* more : { &in.PropertyWarning, &in.ShadingWarning })
+  for (const std::string* more : { &in.ComponentsWarning, &in.PropertyWarning, &in.ShadingWarning })
     if (!more->empty())
       warning += (warning.empty() ? "" : "; ") + *more;
   this->Internals->LastWarning = warning;
@@ -529,6 +535,17 @@ bool vtkSegmentQueryVolumeMapper::vtkFrame::Field()
     return false;
   }
   const bool cellData = cellFlag == 1;
+  // Checked every frame: the property's IndependentComponents may change without the scalars.
+  const std::string arrayName = scalars->GetName() ? scalars->GetName() : "(unnamed)";
+  const int components = scalars->GetNumberOfComponents();
+  in.ScalarComponents = vtkSegmentQueryConversion::DescribeScalarComponents(components, m.VectorMode, m.VectorComponent);
+  const std::string componentsWarning = vtkSegmentQueryConversion::UnhonouredComponents(
+    arrayName, components, m.VectorMode, m.VectorComponent, this->Volume->GetProperty());
+  if (componentsWarning != in.ComponentsWarning && !componentsWarning.empty())
+  {
+    vtkWarningWithObjectMacro(&m, << componentsWarning);
+  }
+  in.ComponentsWarning = componentsWarning;
   if (in.Field && in.FieldArray == scalars && in.FieldTime == scalars->GetMTime() &&
     in.FieldCellData == cellData && in.FieldVectorMode == m.VectorMode &&
     in.FieldComponent == m.VectorComponent && in.FieldGeometryStamp == in.GeometryStamp)
@@ -546,7 +563,6 @@ bool vtkSegmentQueryVolumeMapper::vtkFrame::Field()
     this->Fail("cannot use the scalars: " + error);
     return false;
   }
-  const std::string arrayName = scalars->GetName() ? scalars->GetName() : "(unnamed)";
   if (!field->values.empty() && field->nonFiniteCount == field->values.size())
   {
     in.Field.reset();

@@ -1346,3 +1346,56 @@ TEST(Mapper, SceneLightsShadeTheVolumeAsTheClosedForm)
 }
 
 } // namespace
+
+namespace
+{
+
+// A multi-component array is drawn as one value (its magnitude, or the component VectorMode
+// COMPONENT names) through component 0's functions, and the mapper says so: the warning names
+// the array and the mode of the property it does not honour (independent components, VTK's
+// default, or dependent ones), the statistics what value was drawn. One component: neither.
+TEST(Mapper, NamesTheMultiComponentModeItDoesNotHonourAndWhatItDraws)
+{
+  vtkNew<vtkSegmentQueryVolumeMapper> mapper;
+  vtkSmartPointer<vtkUnstructuredGrid> grid = sqtest::toVtkGrid(
+    sqtest::boxOfHexahedra(4, glm::dvec3(0), glm::dvec3(1)), [](const glm::dvec3& p) { return p.x; });
+  vtkNew<vtkFloatArray> pair; // (x, 1 - x): the scene of VTK's ExerciseUnstructuredGridRayCastMapper
+  pair->SetName("pair");
+  pair->SetNumberOfComponents(2);
+  for (vtkIdType i = 0; i < grid->GetNumberOfPoints(); ++i)
+  {
+    const double x = grid->GetPoint(i)[0];
+    pair->InsertNextTuple2(x, 1.0 - x);
+  }
+  grid->GetPointData()->AddArray(pair);
+  mapper->SetInputData(grid);
+  sqtest::VolumeScene scene;
+  const double range[2] = { 0.0, 1.0 };
+  scene.setUp(mapper, range, 0.5, 32, 32, 20.0, 10.0);
+  scene.renderPixels();
+  EXPECT_STREQ(mapper->GetLastWarningMessage(), "");
+  EXPECT_NE(mapper->GetLastRenderStatisticsJSON().find("\"scalar_components\": \"one component\""), std::string::npos);
+
+  mapper->SetScalarModeToUsePointFieldData();
+  mapper->SelectScalarArray("pair");
+  scene.renderPixels();
+  std::string warning = mapper->GetLastWarningMessage();
+  EXPECT_NE(warning.find("array 'pair' has 2 components and is drawn as the magnitude of 2 components"),
+    std::string::npos) << warning;
+  EXPECT_NE(warning.find("independent components"), std::string::npos) << warning;
+  EXPECT_NE(mapper->GetLastRenderStatisticsJSON().find("\"scalar_components\": \"the magnitude of 2 components\""),
+    std::string::npos);
+
+  scene.property->IndependentComponentsOff();
+  mapper->SetVectorMode(vtkSegmentQueryVolumeMapper::COMPONENT);
+  mapper->SetVectorComponent(1);
+  scene.renderPixels();
+  warning = mapper->GetLastWarningMessage();
+  EXPECT_NE(warning.find("drawn as component 1 of 2 components"), std::string::npos) << warning;
+  EXPECT_NE(warning.find("dependent components (IndependentComponentsOff"), std::string::npos) << warning;
+  EXPECT_NE(mapper->GetLastRenderStatisticsJSON().find("\"scalar_components\": \"component 1 of 2 components\""),
+    std::string::npos);
+  EXPECT_STREQ(mapper->GetLastErrorMessage(), "");
+}
+
+} // namespace
