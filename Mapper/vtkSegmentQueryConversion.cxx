@@ -520,6 +520,26 @@ std::string UnhonouredSettings(vtkVolumeProperty* property)
   return list.empty() ? list : "vtkVolumeProperty settings not honoured: " + list;
 }
 
+namespace
+{
+// Whether a function is the one vtkVolumeProperty makes for a component nobody set (VTK 9.1,
+// vtkVolumeProperty::CreateDefault*: over the values 0 to 1024, gray 0 to 1, opacity 1 to 1,
+// colour black to white).
+bool IsDefaultRamp(vtkPiecewiseFunction* f, double first, double last)
+{
+  double a[4], b[4];
+  return f && f->GetSize() == 2 && f->GetNodeValue(0, a) == 1 && f->GetNodeValue(1, b) == 1 && a[0] == 0.0 &&
+    a[1] == first && b[0] == 1024.0 && b[1] == last;
+}
+
+bool IsDefaultRamp(vtkColorTransferFunction* f)
+{
+  double a[6], b[6];
+  return f && f->GetSize() == 2 && f->GetNodeValue(0, a) == 1 && f->GetNodeValue(1, b) == 1 && a[0] == 0.0 &&
+    a[1] == 0.0 && a[2] == 0.0 && a[3] == 0.0 && b[0] == 1024.0 && b[1] == 1.0 && b[2] == 1.0 && b[3] == 1.0;
+}
+} // namespace
+
 std::string DescribeScalarComponents(int components, int vectorMode, int vectorComponent)
 {
   if (components <= 1)
@@ -539,6 +559,26 @@ std::string UnhonouredComponents(const std::string& arrayName, int components, i
   if (components <= 1 || !property)
   {
     return std::string();
+  }
+  if (property->GetIndependentComponents())
+  {
+    // Independent components matter only where the property gives a component past the first a
+    // function or a weight of its own (VTK's ExerciseUnstructuredGridRayCastMapper does; a
+    // vector array volume-rendered by its magnitude, as ParaView does by default, does not).
+    // vtkVolume::GetMTime makes every component's functions, so "its own" is one other than
+    // the default vtkVolumeProperty makes.
+    bool perComponent = false;
+    for (int c = 1; c < std::min(components, VTK_MAX_VRCOMP); ++c)
+    {
+      perComponent = perComponent || property->GetComponentWeight(c) != 1.0 ||
+        !IsDefaultRamp(property->GetScalarOpacity(c), 1.0, 1.0) ||
+        (property->GetColorChannels(c) == 1 ? !IsDefaultRamp(property->GetGrayTransferFunction(c), 0.0, 1.0)
+                                            : !IsDefaultRamp(property->GetRGBTransferFunction(c)));
+    }
+    if (!perComponent)
+    {
+      return std::string();
+    }
   }
   const std::string drawn = "array '" + arrayName + "' has " + std::to_string(components) +
     " components and is drawn as " + DescribeScalarComponents(components, vectorMode, vectorComponent) +

@@ -145,9 +145,11 @@ SQSEGMENTQUERYVOLUMEMAPPER_EXPORT std::string DescribeScalarComponents(
 
 /// For an array of more than one component, what of vtkVolumeProperty's multi-component modes
 /// the mapper does not honour, naming the array, what it draws instead and the mode: independent
-/// components (IndependentComponentsOn, VTK's default: a color and scalar opacity function and
-/// a weight per component) or dependent ones (IndependentComponentsOff: two components as value
-/// and opacity, four as RGB and opacity). Empty for one component.
+/// components (IndependentComponentsOn, VTK's default) where the property gives a component past
+/// the first a color or scalar opacity function or a weight of its own, or dependent ones
+/// (IndependentComponentsOff: two components as value and opacity, four as RGB and opacity).
+/// Empty for one component, and for independent components without functions of their own (a
+/// vector array rendered by its magnitude, as ParaView does).
 SQSEGMENTQUERYVOLUMEMAPPER_EXPORT std::string UnhonouredComponents(const std::string& arrayName,
   int components, int vectorMode, int vectorComponent, vtkVolumeProperty* property);
 

@@ -1351,9 +1351,10 @@ namespace
 {
 
 // A multi-component array is drawn as one value (its magnitude, or the component VectorMode
-// COMPONENT names) through component 0's functions, and the mapper says so: the warning names
-// the array and the mode of the property it does not honour (independent components, VTK's
-// default, or dependent ones), the statistics what value was drawn. One component: neither.
+// COMPONENT names) through component 0's functions, and the mapper says so where the property
+// asks for more: the warning names the array and the mode it does not honour (independent
+// components with a function of their own, or dependent ones); the statistics say what value
+// was drawn.
 TEST(Mapper, NamesTheMultiComponentModeItDoesNotHonourAndWhatItDraws)
 {
   vtkNew<vtkSegmentQueryVolumeMapper> mapper;
@@ -1378,6 +1379,18 @@ TEST(Mapper, NamesTheMultiComponentModeItDoesNotHonourAndWhatItDraws)
 
   mapper->SetScalarModeToUsePointFieldData();
   mapper->SelectScalarArray("pair");
+  scene.renderPixels();
+  // By its magnitude through the one function, as ParaView renders a vector array: nothing the
+  // property asks for is left out.
+  EXPECT_STREQ(mapper->GetLastWarningMessage(), "");
+  EXPECT_NE(mapper->GetLastRenderStatisticsJSON().find("\"scalar_components\": \"the magnitude of 2 components\""),
+    std::string::npos);
+
+  // A function for component 1 (VTK's test does so): independent components asked for.
+  vtkNew<vtkPiecewiseFunction> secondOpacity;
+  secondOpacity->AddPoint(0.0, 0.0);
+  secondOpacity->AddPoint(1.0, 0.5);
+  scene.property->SetScalarOpacity(1, secondOpacity);
   scene.renderPixels();
   std::string warning = mapper->GetLastWarningMessage();
   EXPECT_NE(warning.find("array 'pair' has 2 components and is drawn as the magnitude of 2 components"),
