@@ -831,7 +831,7 @@ bool vtkSegmentQueryVolumeMapper::vtkFrame::Request()
   request.integration =
     m.Integration == EXACT_INTEGRATION ? sq::Integration::Exact : sq::Integration::Sampled;
   this->Shading(this->Volume->GetProperty());
-  request.jitter = m.UseJittering != 0 && request.integration == sq::Integration::Sampled;
+  request.jitter = m.UseJittering != 0; // the cores take it for sampled integration only
   request.earlyTerminationOpacity = static_cast<float>(m.EarlyRayTerminationOpacity);
   request.queryCounts = m.GenerateQueryCountImage != 0;
   request.imageFormat = m.GenerateFloatImage ? sq::ImageFormat::Float : sq::ImageFormat::Unorm8;

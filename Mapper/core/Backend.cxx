@@ -91,7 +91,7 @@ void finishRenderStats(RenderStats& stats, BackendKind kind, const RenderRequest
   stats.sampling = samplingName(request.sampling);
   stats.integration = integrationName(request.integration);
   stats.shaded = request.shading.enabled;
-  stats.jittered = request.jitter && request.integration == Integration::Sampled;
+  stats.jittered = request.jittersSamples();
   stats.width = request.camera.width;
   stats.height = request.camera.height;
   stats.renderSeconds = renderSeconds;

@@ -289,7 +289,7 @@ struct TileRow
 void setUpRow(const RenderRequest& request, int x0, int y, int count, TileRow& row)
 {
   const int width = request.camera.width;
-  const bool jitter = request.jitter && request.integration == Integration::Sampled;
+  const bool jitter = request.jittersSamples();
   for (int i = 0; i < count; ++i)
   {
     const int x = x0 + i;

@@ -145,6 +145,9 @@ struct RenderRequest
 
   /// Empty string when usable, else what is wrong.
   std::string validate() const;
+  /// Whether the samples are jittered: `jitter` asked for with sampled integration (exact
+  /// integration takes no samples).
+  bool jittersSamples() const { return jitter && integration == Integration::Sampled; }
 };
 
 /// The fixed direction of point-query rays. Any direction works (Wald et al. 2019); one that

@@ -114,7 +114,7 @@ RenderResult Frame::render(const RenderRequest& original, const Scene& scene, Pi
   key.shade = request.shading.enabled && !cellData ? 1 : 0;
   key.clipPlanes = static_cast<int>(request.clipPlanes.size());
   key.chunkBits = static_cast<int>(scene.chunkBits());
-  key.jitter = request.jitter && !exact ? 1 : 0;
+  key.jitter = request.jittersSamples() ? 1 : 0;
   const Pipeline& pipeline = pipelines.pipelineFor(key);
   lastStatistics_ = pipeline.statistics;
 
