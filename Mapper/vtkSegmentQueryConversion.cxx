@@ -422,6 +422,30 @@ bool ConvertScalars(vtkDataArray* array, bool cellData, const GridConversion& gr
     vectorMode, vectorComponent, field, error);
 }
 
+namespace
+{
+// The value drawn for one tuple: the one component, the component VectorMode COMPONENT names,
+// else the magnitude.
+double TupleValue(vtkDataArray* array, vtkIdType tuple, int components, int vectorMode, int vectorComponent)
+{
+  if (components == 1)
+  {
+    return array->GetComponent(tuple, 0);
+  }
+  if (vectorMode == COMPONENT)
+  {
+    return array->GetComponent(tuple, vectorComponent);
+  }
+  double sum = 0.0;
+  for (int k = 0; k < components; ++k)
+  {
+    const double x = array->GetComponent(tuple, k);
+    sum += x * x;
+  }
+  return std::sqrt(sum);
+}
+} // namespace
+
 bool ConvertScalars(vtkDataArray* array, bool cellData, const ScalarLayout& grid,
   int vectorMode, int vectorComponent, sq::ScalarField& field, std::string& error)
 {
@@ -448,21 +472,7 @@ bool ConvertScalars(vtkDataArray* array, bool cellData, const ScalarLayout& grid
     return false;
   }
   auto scalarOf = [&](vtkIdType tuple) -> float {
-    if (components == 1)
-    {
-      return static_cast<float>(array->GetComponent(tuple, 0));
-    }
-    if (vectorMode == COMPONENT)
-    {
-      return static_cast<float>(array->GetComponent(tuple, vectorComponent));
-    }
-    double sum = 0.0;
-    for (int k = 0; k < components; ++k)
-    {
-      const double x = array->GetComponent(tuple, k);
-      sum += x * x;
-    }
-    return static_cast<float>(std::sqrt(sum));
+    return static_cast<float>(TupleValue(array, tuple, components, vectorMode, vectorComponent));
   };
   std::vector<float> values;
   if (cellData)
@@ -594,7 +604,7 @@ std::string UnhonouredComponents(const std::string& arrayName, int components, i
 bool SummarizeScalars(vtkDataArray* array, int vectorMode, int component, double range[2], double& mean)
 {
   const int components = array ? array->GetNumberOfComponents() : 0;
-  if (components == 0 || (vectorMode == 1 && component >= components))
+  if (components == 0 || (vectorMode == COMPONENT && component >= components))
   {
     return false;
   }
@@ -604,20 +614,7 @@ bool SummarizeScalars(vtkDataArray* array, int vectorMode, int component, double
   range[1] = -std::numeric_limits<double>::max();
   for (vtkIdType i = 0; i < array->GetNumberOfTuples(); ++i)
   {
-    double v = 0.0;
-    if (components == 1 || vectorMode == 1)
-    {
-      v = array->GetComponent(i, components == 1 ? 0 : component);
-    }
-    else
-    {
-      for (int c = 0; c < components; ++c)
-      {
-        const double x = array->GetComponent(i, c);
-        v += x * x;
-      }
-      v = std::sqrt(v);
-    }
+    const double v = TupleValue(array, i, components, vectorMode, component);
     if (std::isfinite(v))
     {
       range[0] = std::min(range[0], v);
