@@ -212,8 +212,7 @@ bool accuracyOf(const Options& o, const std::string& path, std::vector<Row>& row
 
   vtkNew<vtkSegmentQueryVolumeMapper> ours;
   ours->SetInputData(grid);
-  ours->SetBackend(o.backends.front() == "vulkan" ? vtkSegmentQueryVolumeMapper::BACKEND_VULKAN
-                                                  : vtkSegmentQueryVolumeMapper::BACKEND_EMBREE);
+  ours->SetBackend(mapperBackend(o.backends.front()));
   ours->SetEarlyRayTerminationOpacity(o.earlyTermination);
   ours->SetScalarMode(association == "cell" ? VTK_SCALAR_MODE_USE_CELL_FIELD_DATA : VTK_SCALAR_MODE_USE_POINT_FIELD_DATA);
   ours->SelectScalarArray(array.c_str());
@@ -255,9 +254,7 @@ bool accuracyOf(const Options& o, const std::string& path, std::vector<Row>& row
   auto measureOurs = [&](const std::string& backend, const char* method, const char* mode, double factor, bool jitter) {
     std::cerr << "sq-bench: " << name << ": ours (" << backend << "), " << method << ", " << mode << ", step "
               << factor << (jitter ? "" : ", no jitter") << "\n";
-    ours->SetTraversalMethod(std::string(method) == "point" ? vtkSegmentQueryVolumeMapper::POINT_QUERY
-        : std::string(method) == "hybrid"                   ? vtkSegmentQueryVolumeMapper::HYBRID
-                                                            : vtkSegmentQueryVolumeMapper::SEGMENT_QUERY);
+    ours->SetTraversalMethod(mapperMethod(method));
     ours->SetSampling(std::string(mode) == "adaptive" ? vtkSegmentQueryVolumeMapper::ADAPTIVE_SAMPLING
                                                       : vtkSegmentQueryVolumeMapper::FIXED_SAMPLING);
     const bool exact = std::string(mode) == "exact";
@@ -276,8 +273,7 @@ bool accuracyOf(const Options& o, const std::string& path, std::vector<Row>& row
   // jittering does to the error at each step (the methods take the same samples).
   for (const std::string& backend : o.backends)
   {
-    ours->SetBackend(backend == "vulkan" ? vtkSegmentQueryVolumeMapper::BACKEND_VULKAN
-                                         : vtkSegmentQueryVolumeMapper::BACKEND_EMBREE);
+    ours->SetBackend(mapperBackend(backend));
     for (const char* mode : { "fixed", "adaptive" })
       for (const double factor : o.stepFactors)
       {

@@ -9,6 +9,7 @@
 
 #include "Backend.h"
 #include "SceneSetup.h"
+#include "vtkSegmentQueryVolumeMapper.h"
 
 #include "vtkAbstractVolumeMapper.h"
 #include "vtkUnsignedCharArray.h"
@@ -203,8 +204,25 @@ double medianFrameSeconds(vtkRenderWindow* window, int frames)
     window->Render();
     seconds.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
   }
-  std::sort(seconds.begin(), seconds.end());
-  return seconds[seconds.size() / 2];
+  return median(seconds);
+}
+
+double median(std::vector<double> values)
+{
+  std::sort(values.begin(), values.end());
+  return values[values.size() / 2];
+}
+
+int mapperBackend(const std::string& name)
+{
+  return name == "vulkan" ? vtkSegmentQueryVolumeMapper::BACKEND_VULKAN : vtkSegmentQueryVolumeMapper::BACKEND_EMBREE;
+}
+
+int mapperMethod(const std::string& name)
+{
+  return name == "point" ? vtkSegmentQueryVolumeMapper::POINT_QUERY
+    : name == "hybrid"   ? vtkSegmentQueryVolumeMapper::HYBRID
+                         : vtkSegmentQueryVolumeMapper::SEGMENT_QUERY;
 }
 
 std::vector<float> readRgb(vtkRenderWindow* window)

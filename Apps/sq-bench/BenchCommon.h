@@ -51,8 +51,16 @@ struct BenchScene
   BenchScene(vtkAbstractVolumeMapper* mapper, vtkVolumeProperty* property, const Options& o);
 };
 
+/// The median of `values` (the upper one of an even count).
+double median(std::vector<double> values);
+
 /// The median of `frames` frames, after one warm-up frame that builds what is built once.
 double medianFrameSeconds(vtkRenderWindow* window, int frames);
+
+/// vtkSegmentQueryVolumeMapper's BACKEND_* for a backend named on the command line ("vulkan",
+/// else Embree) and its traversal method for "segment", "point" or "hybrid".
+int mapperBackend(const std::string& name);
+int mapperMethod(const std::string& name);
 
 /// The window's RGB as floats in [0, 1], bottom row first.
 std::vector<float> readRgb(vtkRenderWindow* window);

@@ -146,12 +146,6 @@ void apply(const Setting& s, vtkSegmentQueryVolumeMapper* ours, BenchScene& scen
     scene.renderer->AddActor(props.box);
 }
 
-double median(std::vector<double> values)
-{
-  std::sort(values.begin(), values.end());
-  return values[values.size() / 2];
-}
-
 } // namespace
 
 int effects(const Options& o)
@@ -192,13 +186,10 @@ int effects(const Options& o)
   const std::string name = std::filesystem::path(path).stem().string();
   for (const std::string& backend : o.backends)
   {
-    ours->SetBackend(backend == "vulkan" ? vtkSegmentQueryVolumeMapper::BACKEND_VULKAN
-                                         : vtkSegmentQueryVolumeMapper::BACKEND_EMBREE);
+    ours->SetBackend(mapperBackend(backend));
     for (const char* method : { "segment", "point", "hybrid" })
     {
-      ours->SetTraversalMethod(std::string(method) == "point" ? vtkSegmentQueryVolumeMapper::POINT_QUERY
-          : std::string(method) == "hybrid"                   ? vtkSegmentQueryVolumeMapper::HYBRID
-                                                              : vtkSegmentQueryVolumeMapper::SEGMENT_QUERY);
+      ours->SetTraversalMethod(mapperMethod(method));
       for (const Setting& s : all)
       {
         if (s.integration == vtkSegmentQueryVolumeMapper::EXACT_INTEGRATION && std::string(method) == "point")
