@@ -69,6 +69,13 @@ std::vector<std::string> split(const std::string& text)
   return parts;
 }
 
+// The median of `values`.
+double medianOf(std::vector<double> values)
+{
+  std::sort(values.begin(), values.end());
+  return values.empty() ? 0.0 : values[values.size() / 2];
+}
+
 // The process's peak resident memory so far, in MiB (Linux reports kilobytes).
 double peakResidentMiB()
 {
@@ -90,7 +97,6 @@ void printScaleRow(const std::string& mesh, const std::string& backendName, sq::
     seconds.push_back(result.stats.renderSeconds);
     stats = result.stats;
   }
-  std::sort(seconds.begin(), seconds.end());
   const double cells = static_cast<double>(geometry.faces.statistics.inputCells);
   // Embree: its BVH beside the face set in host memory; Vulkan: everything on the device.
   const double faceSetBytes = static_cast<double>(stats.faceSetBytes);
@@ -101,7 +107,7 @@ void printScaleRow(const std::string& mesh, const std::string& backendName, sq::
             << stats.buildSeconds / (cells / 1e6) << " | " << faceSetBytes / cells << " | "
             << structureBytes / cells << " | " << (faceSetBytes + structureBytes) / cells << " | "
             << static_cast<double>(meshBytes) / cells << " | " << peakResidentMiB() << " | "
-            << seconds[seconds.size() / 2] << " |\n";
+            << medianOf(seconds) << " |\n";
   std::cout.flush();
 }
 
@@ -131,8 +137,7 @@ void printPacketRows(const std::string& mesh, sq::Backend& backend, sq::RenderRe
       double median[2];
       for (int k = 0; k < 2; ++k)
       {
-        std::sort(seconds[k].begin(), seconds[k].end());
-        median[k] = seconds[k][seconds[k].size() / 2];
+        median[k] = medianOf(seconds[k]);
       }
       const sq::RenderStats& stats = last[1].stats;
       std::cout << "| " << mesh << " | " << sq::traversalMethodName(method) << " | "
@@ -158,13 +163,6 @@ int usage(const std::string& why)
                "[--backends embree,vulkan] [--step-factors 0.5,0.125] [--vulkan-device D] [--image unorm8|float] [--passes]\n"
                "       sq-core-bench --paper-table MESH.sqmesh... [--min-steps 0.005,...] [--figure-step F] [--out DIR]\n";
   return 1;
-}
-
-// The median of `values`.
-double medianOf(std::vector<double> values)
-{
-  std::sort(values.begin(), values.end());
-  return values.empty() ? 0.0 : values[values.size() / 2];
 }
 
 // --passes: where a Vulkan frame's time goes, and what the compiler made of the traversal.
@@ -454,8 +452,7 @@ int main(int argc, char* argv[])
             copies.push_back(result.stats.deviceCopySeconds);
             stats = result.stats;
           }
-          std::sort(seconds.begin(), seconds.end());
-          const double median = seconds[seconds.size() / 2];
+          const double median = medianOf(seconds);
           const int m = method == sq::TraversalMethod::Point ? 0 : method == sq::TraversalMethod::Segment ? 1 : 2;
           fps[m] = median > 0.0 ? 1.0 / median : 0.0;
           std::cout << "| " << path.substr(path.find_last_of('/') + 1) << " | " << cells << " | " << name
