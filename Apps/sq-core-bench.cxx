@@ -105,7 +105,11 @@ void printScaleRow(const std::string& mesh, const std::string& backendName, sq::
   std::cout << "| " << mesh << " | " << geometry.faces.statistics.inputCells << " | " << backendName << " | "
             << geometry.faceSetSeconds << " | " << stats.buildSeconds - geometry.faceSetSeconds << " | "
             << stats.buildSeconds / (cells / 1e6) << " | " << faceSetBytes / cells << " | "
-            << structureBytes / cells << " | " << (faceSetBytes + structureBytes) / cells << " | "
+            << structureBytes / cells << " | "
+            << (stats.deviceLayout.empty() ? std::string("-")
+                                            : std::to_string(static_cast<double>(stats.deviceMeshBytes) / cells) + " (" +
+                  stats.deviceLayout + ")")
+            << " | " << (faceSetBytes + structureBytes) / cells << " | "
             << static_cast<double>(meshBytes) / cells << " | " << peakResidentMiB() << " | "
             << medianOf(seconds) << " |\n";
   std::cout.flush();
@@ -289,9 +293,10 @@ int main(int argc, char* argv[])
 
   if (scale)
     std::cout << "| mesh | cells | backend | face set s | acceleration structure s | build s per 1M cells "
-                 "| face set bytes/cell | acceleration structure bytes/cell (Embree: host, Vulkan: device) | bytes/cell | mesh bytes/cell "
+                 "| face set bytes/cell | acceleration structure bytes/cell (Embree: host, Vulkan: device) "
+                 "| of which the device's mesh arrays (layout) | bytes/cell | mesh bytes/cell "
                  "| peak resident MiB | frame s (hybrid, " << width << "x" << height << ") |\n"
-                 "|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+                 "|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   else if (packets)
     std::cout << "| mesh | method | integration | queries/ray | tie-rule queries/ray | s, single first queries "
                  "| s, packets | speed-up | same image |\n|---|---|---|---|---|---|---|---|---|\n";

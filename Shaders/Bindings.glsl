@@ -5,6 +5,7 @@
 
 #include "SqShared.h"
 #include "SqCellShapes.h"
+#include "SqTetrahedralLayout.h"
 
 layout(constant_id = SQ_SPEC_METHOD) const int Method = 0;
 layout(constant_id = SQ_SPEC_CELL_DATA) const int CellData = 0;
@@ -16,6 +17,7 @@ layout(constant_id = SQ_SPEC_SHADING) const int Shade = 0;
 layout(constant_id = SQ_SPEC_CLIP_PLANES) const int ClipPlanes = 0;
 layout(constant_id = SQ_SPEC_CHUNK_BITS) const int ChunkBits = 0;
 layout(constant_id = SQ_SPEC_JITTER) const int Jitter = 0;
+layout(constant_id = SQ_SPEC_TETRAHEDRAL_LAYOUT) const int TetrahedralLayout = 0;
 
 layout(set = 0, binding = SQ_BINDING_TLAS) uniform accelerationStructureEXT faceStructure;
 layout(std140, set = 0, binding = SQ_BINDING_FRAME) uniform Frame { FrameParams frame; };
@@ -34,6 +36,7 @@ layout(buffer_reference, std430, buffer_reference_align = 16) readonly buffer Ve
 layout(buffer_reference, std430, buffer_reference_align = 16) readonly buffer IVec4Chunk { ivec4 at[]; };
 layout(buffer_reference, std430, buffer_reference_align = 16) readonly buffer UVec4Chunk { uvec4 at[]; };
 layout(buffer_reference, std430, buffer_reference_align = 16) readonly buffer TriangleChunk { TriangleRecord at[]; };
+layout(buffer_reference, std430, buffer_reference_align = 8) readonly buffer UVec2Chunk { uvec2 at[]; };
 layout(buffer_reference, std430, buffer_reference_align = 4) readonly buffer IntChunk { int at[]; };
 layout(buffer_reference, std430, buffer_reference_align = 4) readonly buffer FloatChunk { float at[]; };
 
@@ -53,8 +56,10 @@ uvec2 chunkOf(uint array, uint elementBits, inout uint index)
   return (chunk & 1u) == 0u ? pair.xy : pair.zw;
 }
 
-// The raw records (SqShared.h): a triangle's unit normal and its face and vertex ids, a face's
-// cells and triangles, a cell's first vertex, shape and form, first cell-face entry and count.
+// The raw records of the general layout (SqShared.h): a triangle's unit normal and its face and
+// vertex ids, a face's cells and triangles, a cell's first vertex, shape and form, first
+// cell-face entry and count; of the tetrahedral layout (SqTetrahedralLayout.h): a face's cells, a
+// cell's vertices and flags (cellRecord), a cell's four cell-face entries.
 vec4 triangleNormalRecord(uint t)
 {
   return TriangleChunk(chunkOf(SQ_ARRAY_TRIANGLES, 5u, t)).at[t].normal;
@@ -73,6 +78,16 @@ ivec4 faceRecord(uint f)
 uvec4 cellRecord(uint cell)
 {
   return UVec4Chunk(chunkOf(SQ_ARRAY_CELLS, 4u, cell)).at[cell];
+}
+
+uvec2 tetFaceRecord(uint f)
+{
+  return UVec2Chunk(chunkOf(SQ_ARRAY_FACES, 3u, f)).at[f];
+}
+
+ivec4 tetCellFaceEntries(uint cell)
+{
+  return IVec4Chunk(chunkOf(SQ_ARRAY_CELL_FACES, 4u, cell)).at[cell];
 }
 
 int connectivityAt(uint k)
@@ -96,37 +111,59 @@ vec3 meshPoint(uint id)
 
 uvec3 triangleVertices(uint t)
 {
+  if (TetrahedralLayout == 1) // triangle t is face t, its inner cell's face
+  {
+    const uint inner = tetFaceRecord(t).x & SQ_TET_ID_BITS;
+    return tetFaceTriangle(cellRecord(inner), tetSideOfFace(tetCellFaceEntries(inner), t));
+  }
   return uvec3(triangleRecord(t).yzw);
 }
 
-vec3 triangleNormal(uint t) // a unit vector
+vec3 triangleNormal(uint t) // general layout: a unit vector; tetrahedral: from the points
 {
+  if (TetrahedralLayout == 1)
+  {
+    const uvec3 v = triangleVertices(t);
+    const vec3 a = meshPoint(v.x);
+    return cross(meshPoint(v.y) - a, meshPoint(v.z) - a);
+  }
   return triangleNormalRecord(t).xyz;
 }
 
 uint triangleFace(uint t)
 {
-  return uint(triangleRecord(t).x);
+  return TetrahedralLayout == 1 ? t : uint(triangleRecord(t).x);
 }
 
 ivec2 faceCells(uint f)
 {
+  if (TetrahedralLayout == 1)
+  {
+    const uvec2 record = tetFaceRecord(f);
+    return ivec2(int(record.x & SQ_TET_ID_BITS), int(record.y));
+  }
   return faceRecord(f).xy;
 }
 
 uvec2 faceTriangles(uint f)
 {
+  if (TetrahedralLayout == 1)
+    return uvec2(f, f + 1u);
   const ivec4 record = faceRecord(f);
   return uvec2(record.z, record.z + (record.w & ~SQ_FACE_FOLDED));
 }
 
 bool faceFolded(uint f)
 {
+  if (TetrahedralLayout == 1)
+    return (tetFaceRecord(f).x & SQ_TET_FACE_FOLDED) != 0u;
   return (faceRecord(f).w & SQ_FACE_FOLDED) != 0;
 }
 
 uvec2 cellFaceEntries(int cell)
 {
+  if (TetrahedralLayout == 1)
+    return uvec2(4 * cell, 4 * cell + 4);
   const uvec4 record = cellRecord(cell);
   return uvec2(record.z, record.z + record.w);
 }
@@ -144,6 +181,8 @@ float cellFaceOutward(uint k)
 
 int cellForm(int cell)
 {
+  if (TetrahedralLayout == 1)
+    return tetForm(cellRecord(cell));
   return int((cellRecord(cell).y >> 8) & 0x7u);
 }
 
@@ -154,6 +193,8 @@ int cellShape(int cell)
 
 int cellVertex(int cell, int i)
 {
+  if (TetrahedralLayout == 1)
+    return int(tetVertex(cellRecord(cell), i));
   return connectivityAt(cellRecord(cell).x + uint(i));
 }
 

@@ -6,7 +6,8 @@
 //   triangleVertices(t)           uvec3, in the triangle's winding
 //   triangleNormal(t)             its face's normal by the right-hand rule, out of the inner cell,
 //                                 of any length (the CPU's from the points in double, the GPU's
-//                                 a stored unit vector)
+//                                 a stored unit vector, or from the points in float in the
+//                                 tetrahedral layout)
 //   triangleFace(t)               its face
 //   faceCells(f)                  ivec2 (inner cell, outer cell; -1 outside the mesh)
 //   faceTriangles(f)              uvec2 (first triangle, one past the last)
@@ -21,6 +22,7 @@
 #define SQ_CELL_EXITS_H
 
 #include "SqCellShapes.h"
+#include "SqTetrahedralLayout.h"
 #include "SqTraversalTypes.h"
 
 SQ_TRAVERSAL_BEGIN
@@ -139,15 +141,6 @@ SQ_SCENE_FUNCTION CellExit exitCell(SQ_SCENE_PARAM int cell, SqVec3 origin, SqVe
   }
   exit.distance = max(exit.distance, entry);
   return exit;
-}
-
-// Vertex i of face `side` of VTK's tetrahedron (CellGeometry.cxx: (0, 1, 3), (1, 2, 3),
-// (2, 0, 3), (0, 2, 1)), each face's vertices turning out of a cell of positive volume.
-SQ_FUNCTION int tetrahedronCorner(int side, int i)
-{
-  if (side == 3)
-    return i == 0 ? 0 : (i == 1 ? 2 : 1);
-  return i == 2 ? 3 : (i == 0 ? side : (side + 1) % 3);
 }
 
 // exitCell for a convex tetrahedron (SQ_CELL_TETRAHEDRON or _INVERTED, whose cell-face entries

@@ -84,7 +84,11 @@
   using glm::mix;                                                                                  \
   using glm::transpose;                                                                            \
   using vec3 = glm::vec3;                                                                          \
-  using vec4 = glm::vec4;
+  using vec4 = glm::vec4;                                                                          \
+  using uint = std::uint32_t;                                                                      \
+  using uvec3 = glm::uvec3;                                                                        \
+  using uvec4 = glm::uvec4;                                                                        \
+  using ivec4 = glm::ivec4;
 #define SQ_SHARED_END }
 // The float path: a translation unit that defines SQ_TRAVERSAL_IN_FLOAT before it includes the
 // traversal's headers compiles them in float, as the GPU does, into namespace sq::traversal_float

@@ -38,7 +38,8 @@ using uint = std::uint32_t;
 
 // The mesh's arrays on the device (Documentation/ARCHITECTURE.md, "Device limits"), each in
 // chunks of 2^ChunkBits bytes (SQ_SPEC_CHUNK_BITS; one chunk where ChunkBits is 0) whose
-// addresses FrameParams::meshChunks holds; read through the accessors of Bindings.glsl.
+// addresses FrameParams::meshChunks holds; read through the accessors of Bindings.glsl. As
+// listed here in the general layout; the tetrahedral layout's records are SqTetrahedralLayout.h's.
 #define SQ_ARRAY_POINTS 0            // vec4 per point: local-frame position
 #define SQ_ARRAY_TRIANGLES 1         // TriangleRecord per triangle
 #define SQ_ARRAY_FACES 2             // FaceRecord per face
@@ -60,7 +61,8 @@ using uint = std::uint32_t;
 #define SQ_SPEC_CLIP_PLANES 7   // number of clipping planes, 0 to SQ_MAX_CLIP_PLANES
 #define SQ_SPEC_CHUNK_BITS 8    // log2 of the bytes of one chunk of the mesh's arrays; 0: each array one chunk
 #define SQ_SPEC_JITTER 9        // 1: each pixel's samples shifted by its fraction of the step (sampled integration)
-#define SQ_SPEC_COUNT 10
+#define SQ_SPEC_TETRAHEDRAL_LAYOUT 10 // 1: the mesh's arrays in the tetrahedral layout (SqTetrahedralLayout.h)
+#define SQ_SPEC_COUNT 11
 
 // The traversal methods (TraversalMethod of RenderTypes.h, SQ_SPEC_METHOD).
 #define SQ_METHOD_SEGMENT 0

@@ -46,6 +46,11 @@ if(SQ_ENABLE_VULKAN)
     set(sq_shader_defines -DSQ_LOST_RAY_REPORT=1)
     target_compile_definitions(sq_core PRIVATE SQ_LOST_RAY_REPORT=1)
   endif()
+  if(SQ_OPTIMIZE_SPIRV)
+    set(sq_spirv_optimize "${SQ_SPIRV_OPT}" -O --target-env=vulkan1.2)
+  else()
+    set(sq_spirv_optimize "${SQ_SPIRV_OPT}" --target-env=vulkan1.2) # no passes: a validated copy
+  endif()
   foreach(shader TraverseRayQuery.comp TraversePipeline.rgen TraversePipeline.rahit
       TraversePipeline.rchit TraversePipeline.rmiss FinishFrame.comp)
     string(REPLACE "." "_" symbol "${shader}")
@@ -55,7 +60,7 @@ if(SQ_ENABLE_VULKAN)
     add_custom_command(OUTPUT "${header}"
       COMMAND "${SQ_GLSLANG_VALIDATOR}" -V --target-env vulkan1.2 -I${sq_shader_dir} ${sq_shader_defines}
         -o "${compiled}" "${sq_shader_dir}/${shader}"
-      COMMAND "${SQ_SPIRV_OPT}" -O --target-env=vulkan1.2 "${compiled}" -o "${optimized}"
+      COMMAND ${sq_spirv_optimize} "${compiled}" -o "${optimized}"
       COMMAND "${CMAKE_COMMAND}" -DINPUT=${optimized} -DOUTPUT=${header} -DSYMBOL=${symbol}
         -P "${PROJECT_SOURCE_DIR}/CMake/EmbedSpirv.cmake"
       DEPENDS "${sq_shader_dir}/${shader}" ${sq_shader_includes} "${PROJECT_SOURCE_DIR}/CMake/EmbedSpirv.cmake"

@@ -200,6 +200,10 @@ struct RenderStats
   std::uint64_t accelerationStructureBytes = 0;
   std::uint64_t faceSetBytes = 0; ///< the face set's arrays (host memory, both backends)
   std::uint64_t deviceBytes = 0; ///< GPU memory of the geometry (0 on the CPU)
+  /// Of deviceBytes, the mesh's arrays (the rest: the acceleration structures), in deviceLayout
+  /// ("general" or "tetrahedral": DeviceMesh; empty on the CPU).
+  std::uint64_t deviceMeshBytes = 0;
+  std::string deviceLayout;
   std::uint64_t renderedCells = 0;
   std::uint64_t degenerateCellsDropped = 0;
   std::uint64_t invertedCellsReoriented = 0;

@@ -18,7 +18,7 @@
 namespace
 {
 
-// Bytes: the arrays below need 2 to 25 chunks of it; the largest fixed table, the
+// Bytes: the arrays below need 2 to 12 chunks of it; the largest fixed table, the
 // pre-integration table (256 x 256 floats), just fits.
 constexpr std::uint64_t Cap = 256 * 1024;
 
@@ -30,13 +30,17 @@ struct Scene
   sq::RenderRequest request;
 };
 
-// A box of 93,750 Kuhn tetrahedra: 17,576 points (281,216 bytes as vec4), about 190,000
-// triangle records of 32 bytes, 95,000 faces and cells of 16 bytes: every array but the scalars
-// is past the cap, the points too, so each acceleration structure gets its own vertices.
-Scene boxScene(sq::ScalarCentering centering)
+// A box of 93,750 Kuhn tetrahedra (the tetrahedral layout: 17,576 points, 281,216 bytes as
+// vec4; about 190,000 faces of 8 bytes, 93,750 cell records and as many four cell-face entries
+// of 16 bytes: 2 to 6 chunks), or of 15,625 hexahedra (the general layout: 97,500 triangle
+// records of 32 bytes, 48,750 faces and 15,625 cells of 16 bytes: 3 to 12 chunks): every array
+// but the scalars is past the cap, the points too, so each acceleration structure gets its own
+// vertices.
+Scene boxScene(sq::ScalarCentering centering, bool tetrahedra = true)
 {
   Scene scene;
-  sq::Mesh mesh = sqtest::boxOfTetrahedra(25, glm::dvec3(0.0), glm::dvec3(1.0));
+  sq::Mesh mesh = tetrahedra ? sqtest::boxOfTetrahedra(25, glm::dvec3(0.0), glm::dvec3(1.0))
+                             : sqtest::boxOfHexahedra(25, glm::dvec3(0.0), glm::dvec3(1.0));
   const auto f = [](const glm::dvec3& p) { return std::sin(4.0 * p.x) + p.y * p.z; };
   scene.field->setValues(centering,
     centering == sq::ScalarCentering::Point ? sqtest::pointField(mesh, f) : sqtest::cellField(mesh, f));
@@ -98,9 +102,10 @@ TEST(VulkanDeviceLimits, AMeshPastTheLimitIsSplitAndRendersAsWhole)
     { sq::ScalarCentering::Point, sq::TraversalMethod::Segment, sq::Integration::Exact },
     { sq::ScalarCentering::Cell, sq::TraversalMethod::Point, sq::Integration::Sampled },
   };
+  for (bool tetrahedra : { true, false })
   for (const Kernel& kernel : kernels)
   {
-    Scene scene = boxScene(kernel.centering);
+    Scene scene = boxScene(kernel.centering, tetrahedra);
     give(*whole, scene);
     give(*split, scene);
     const sq::VulkanMeshLayout wholeLayout = whole->meshLayout(), splitLayout = split->meshLayout();
@@ -109,13 +114,26 @@ TEST(VulkanDeviceLimits, AMeshPastTheLimitIsSplitAndRendersAsWhole)
     EXPECT_EQ(wholeLayout.accelerationStructures, 1u);
     EXPECT_EQ(splitLayout.bufferLimit, Cap);
     EXPECT_EQ(splitLayout.chunkBytes, Cap);
-    EXPECT_GT(splitLayout.mostChunks, 10u);
+    EXPECT_GT(splitLayout.mostChunks, tetrahedra ? 4u : 10u);
     EXPECT_GT(splitLayout.accelerationStructures, 10u);
     scene.request.method = kernel.method;
     scene.request.integration = kernel.integration;
     const sq::RenderResult a = whole->render(scene.request), b = split->render(scene.request);
     const std::string what = std::string(sq::traversalMethodName(kernel.method)) +
-      (kernel.integration == sq::Integration::Exact ? " exact" : " sampled");
+      (kernel.integration == sq::Integration::Exact ? " exact" : " sampled") +
+      (tetrahedra ? ", tetrahedral layout" : ", general layout");
+    EXPECT_EQ(a.stats.deviceLayout, tetrahedra ? "tetrahedral" : "general") << what;
+    // The arrays and nothing more (SqShared.h, SqTetrahedralLayout.h): the tetrahedral layout
+    // a point, a face record of 8 bytes, a cell record and four cell-face entries; the general
+    // one the triangle records, the face and cell records, the connectivity and the cell faces.
+    const sq::FaceSet& fs = scene.geometry->faces;
+    const std::uint64_t points = scene.geometry->mesh.pointCount(), cells = scene.geometry->mesh.cellCount();
+    // The tetrahedral layout's two empty arrays are each a buffer of 16 bytes (Context::createBuffer's least).
+    EXPECT_EQ(a.stats.deviceMeshBytes, tetrahedra
+        ? 16 * points + 8 * fs.faces.size() + 32 * cells + 2 * 16
+        : 16 * points + 32 * fs.triangles.size() + 16 * fs.faces.size() + 16 * cells +
+          4 * scene.geometry->mesh.connectivity.size() + 4 * fs.cellFaces.size()) << what;
+    EXPECT_EQ(b.stats.deviceMeshBytes, a.stats.deviceMeshBytes) << what;
     EXPECT_GT(a.stats.samplesTotal, 0u) << what;
     EXPECT_EQ(b.stats.samplesTotal, a.stats.samplesTotal) << what;
     EXPECT_EQ(b.stats.queriesTotal, a.stats.queriesTotal) << what;
@@ -135,7 +153,7 @@ TEST(VulkanDeviceLimits, AMeshPastTheLimitIsSplitAndRendersAsWhole)
 // goes to the device, naming the mesh, the array and the limit; the backend goes on.
 TEST(VulkanDeviceLimits, AMeshThatCannotBeSplitIsRefusedByName)
 {
-  const std::unique_ptr<sq::VulkanBackend> backend = vulkan(64 * 1024, false); // triangle records: ~93 chunks
+  const std::unique_ptr<sq::VulkanBackend> backend = vulkan(16 * 1024, false); // face records: ~93 chunks
   const Scene scene = boxScene(sq::ScalarCentering::Point);
   try
   {
@@ -146,8 +164,8 @@ TEST(VulkanDeviceLimits, AMeshThatCannotBeSplitIsRefusedByName)
   {
     const std::string message = e.what();
     EXPECT_NE(message.find("93750 cells"), std::string::npos) << message;
-    EXPECT_NE(message.find("triangle records"), std::string::npos) << message;
-    EXPECT_NE(message.find("65536"), std::string::npos) << message;
+    EXPECT_NE(message.find("face records"), std::string::npos) << message;
+    EXPECT_NE(message.find("16384"), std::string::npos) << message;
   }
   Scene small = boxScene(sq::ScalarCentering::Point);
   small.geometry = sq::MeshGeometry::build(sqtest::boxOfTetrahedra(2, glm::dvec3(0.0), glm::dvec3(1.0)));

@@ -7,6 +7,7 @@
 #include "FloatPath.h"
 
 #include "DeviceMesh.h"
+#include "SqTetrahedralLayout.h"
 
 namespace sq::traversal_float
 {
@@ -21,26 +22,75 @@ struct FloatScene
   static constexpr int Adaptive = 0;
   static constexpr int Shade = 0;
   const DeviceMesh& device;
-  const MeshGeometry& geometry; // its connectivity and cell-face list, which go to the GPU as they are
+  const MeshGeometry& geometry; // its connectivity and cell-face list, which go to the GPU as they are (general layout)
   const EmbreeBackend& embree;
   vec3 lower, upper;
 };
 
 // clang-format off
-// ---- the mesh, decoded as Shaders/Bindings.glsl decodes the records ----
+// ---- the mesh, decoded as Shaders/Bindings.glsl decodes the records of either layout ----
+template <class S> bool tetLayout(const S& s) { return s.device.tetrahedralLayout; }
+template <class S> const glm::uvec4& cellRecord(const S& s, int cell) { return s.device.cells[std::size_t(cell)]; }
+template <class S> int cellFaceEntry(const S& s, uint k) { return s.device.cellFaceList(s.geometry.faces)[k]; }
+template <class S> glm::ivec4 tetCellFaceEntries(const S& s, uint c) { return glm::ivec4(cellFaceEntry(s, 4 * c), cellFaceEntry(s, 4 * c + 1), cellFaceEntry(s, 4 * c + 2), cellFaceEntry(s, 4 * c + 3)); }
 template <class S> vec3 meshPoint(const S& s, uint id) { return vec3(s.device.points[id]); }
-template <class S> uvec3 triangleVertices(const S& s, uint t) { const glm::ivec4 r = s.device.triangles[t].face; return uvec3(r.y, r.z, r.w); }
-template <class S> vec3 triangleNormal(const S& s, uint t) { return vec3(s.device.triangles[t].normal); }
-template <class S> uint triangleFace(const S& s, uint t) { return uint(s.device.triangles[t].face.x); }
-template <class S> ivec2 faceCells(const S& s, uint f) { return ivec2(s.device.faces[f].cells); }
-template <class S> uvec2 faceTriangles(const S& s, uint f) { const glm::ivec4 r = s.device.faces[f].cells; return uvec2(r.z, r.z + (r.w & ~SQ_FACE_FOLDED)); }
-template <class S> bool faceFolded(const S& s, uint f) { return (s.device.faces[f].cells.w & SQ_FACE_FOLDED) != 0; }
-template <class S> uvec2 cellFaceEntries(const S& s, int cell) { const glm::uvec4 r = s.device.cells[std::size_t(cell)]; return uvec2(r.z, r.z + r.w); }
-template <class S> uint cellFaceAt(const S& s, uint k) { const int code = s.geometry.faces.cellFaces[k]; return uint(code >= 0 ? code : -code - 1); }
-template <class S> float cellFaceOutward(const S& s, uint k) { return s.geometry.faces.cellFaces[k] >= 0 ? 1.0f : -1.0f; }
-template <class S> int cellForm(const S& s, int cell) { return int((s.device.cells[std::size_t(cell)].y >> 8) & 0x7u); }
-template <class S> int cellShape(const S& s, int cell) { return s.device.shapeMask == 1u ? SQ_SHAPE_TETRAHEDRON : int(s.device.cells[std::size_t(cell)].y & 0xFFu); }
-template <class S> int cellVertex(const S& s, int cell, int i) { return s.geometry.mesh.connectivity[s.device.cells[std::size_t(cell)].x + uint(i)]; }
+template <class S> uvec3 triangleVertices(const S& s, uint t)
+{
+  if (tetLayout(s))
+  {
+    const uint inner = s.device.tetrahedralFaces[t].x & SQ_TET_ID_BITS;
+    return shared::tetFaceTriangle(cellRecord(s, int(inner)), shared::tetSideOfFace(tetCellFaceEntries(s, inner), t));
+  }
+  const glm::ivec4 r = s.device.triangles[t].face;
+  return uvec3(r.y, r.z, r.w);
+}
+template <class S> vec3 triangleNormal(const S& s, uint t)
+{
+  if (tetLayout(s))
+  {
+    const uvec3 v = triangleVertices(s, t);
+    const vec3 a = meshPoint(s, v.x);
+    return glm::cross(meshPoint(s, v.y) - a, meshPoint(s, v.z) - a);
+  }
+  return vec3(s.device.triangles[t].normal);
+}
+template <class S> uint triangleFace(const S& s, uint t) { return tetLayout(s) ? t : uint(s.device.triangles[t].face.x); }
+template <class S> ivec2 faceCells(const S& s, uint f)
+{
+  if (tetLayout(s))
+    return ivec2(int(s.device.tetrahedralFaces[f].x & SQ_TET_ID_BITS), int(s.device.tetrahedralFaces[f].y));
+  return ivec2(s.device.faces[f].cells);
+}
+template <class S> uvec2 faceTriangles(const S& s, uint f)
+{
+  if (tetLayout(s))
+    return uvec2(f, f + 1);
+  const glm::ivec4 r = s.device.faces[f].cells;
+  return uvec2(r.z, r.z + (r.w & ~SQ_FACE_FOLDED));
+}
+template <class S> bool faceFolded(const S& s, uint f)
+{
+  if (tetLayout(s))
+    return (s.device.tetrahedralFaces[f].x & SQ_TET_FACE_FOLDED) != 0;
+  return (s.device.faces[f].cells.w & SQ_FACE_FOLDED) != 0;
+}
+template <class S> uvec2 cellFaceEntries(const S& s, int cell)
+{
+  if (tetLayout(s))
+    return uvec2(4 * cell, 4 * cell + 4);
+  const glm::uvec4 r = cellRecord(s, cell);
+  return uvec2(r.z, r.z + r.w);
+}
+template <class S> uint cellFaceAt(const S& s, uint k) { const int code = cellFaceEntry(s, k); return uint(code >= 0 ? code : -code - 1); }
+template <class S> float cellFaceOutward(const S& s, uint k) { return cellFaceEntry(s, k) >= 0 ? 1.0f : -1.0f; }
+template <class S> int cellForm(const S& s, int cell) { return tetLayout(s) ? shared::tetForm(cellRecord(s, cell)) : int((cellRecord(s, cell).y >> 8) & 0x7u); }
+template <class S> int cellShape(const S& s, int cell) { return s.device.shapeMask == 1u ? SQ_SHAPE_TETRAHEDRON : int(cellRecord(s, cell).y & 0xFFu); }
+template <class S> int cellVertex(const S& s, int cell, int i)
+{
+  if (tetLayout(s))
+    return int(shared::tetVertex(cellRecord(s, cell), i));
+  return s.geometry.mesh.connectivity[cellRecord(s, cell).x + uint(i)];
+}
 template <class S> float scalarAt(const S&, uint) { return 0.0f; }
 template <class S> vec3 boundsLower(const S& s) { return s.lower; }
 template <class S> vec3 boundsUpper(const S& s) { return s.upper; }

@@ -412,6 +412,8 @@ void Context::createDevice()
   load(destroyAS, "vkDestroyAccelerationStructureKHR");
   load(cmdBuildAS, "vkCmdBuildAccelerationStructuresKHR");
   load(getASAddress, "vkGetAccelerationStructureDeviceAddressKHR");
+  load(cmdWriteASProperties, "vkCmdWriteAccelerationStructuresPropertiesKHR");
+  load(cmdCopyAS, "vkCmdCopyAccelerationStructureKHR");
   if (path_ == VulkanQueryPath::Pipeline)
   {
     load(createRtPipelines, "vkCreateRayTracingPipelinesKHR");

@@ -69,6 +69,8 @@ public:
   PFN_vkDestroyAccelerationStructureKHR destroyAS = nullptr;
   PFN_vkCmdBuildAccelerationStructuresKHR cmdBuildAS = nullptr;
   PFN_vkGetAccelerationStructureDeviceAddressKHR getASAddress = nullptr;
+  PFN_vkCmdWriteAccelerationStructuresPropertiesKHR cmdWriteASProperties = nullptr;
+  PFN_vkCmdCopyAccelerationStructureKHR cmdCopyAS = nullptr;
   PFN_vkCreateRayTracingPipelinesKHR createRtPipelines = nullptr;
   PFN_vkGetRayTracingShaderGroupHandlesKHR getGroupHandles = nullptr;
   PFN_vkCmdTraceRaysKHR cmdTraceRays = nullptr;

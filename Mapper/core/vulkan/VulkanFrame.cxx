@@ -115,6 +115,7 @@ RenderResult Frame::render(const RenderRequest& original, const Scene& scene, Pi
   key.clipPlanes = static_cast<int>(request.clipPlanes.size());
   key.chunkBits = static_cast<int>(scene.chunkBits());
   key.jitter = request.jittersSamples() ? 1 : 0;
+  key.tetrahedralLayout = scene.tetrahedralLayout() ? 1 : 0;
   const Pipeline& pipeline = pipelines.pipelineFor(key);
   lastStatistics_ = pipeline.statistics;
 
@@ -134,6 +135,8 @@ RenderResult Frame::render(const RenderRequest& original, const Scene& scene, Pi
   finishRenderStats(result.stats, BackendKind::Vulkan, request, *scene.geometry(),
     std::chrono::duration<double>(stop - start).count(), scene.buildSeconds(), scene.structureBytes());
   result.stats.device = context_.info().name;
+  result.stats.deviceMeshBytes = scene.meshBytes();
+  result.stats.deviceLayout = scene.tetrahedralLayout() ? "tetrahedral" : "general";
   return result;
 }
 

@@ -46,7 +46,8 @@ VkAccelerationStructureGeometryKHR triangleGeometry(VkDeviceAddress vertices, st
   return geometry;
 }
 
-// A build of one structure of `type` over `geometry`, made for tracing fast.
+// A build of one structure of `type` over `geometry`, made for tracing fast; a bottom-level one
+// may be compacted after its build (Scene::compact).
 VkAccelerationStructureBuildGeometryInfoKHR buildInfo(
   VkAccelerationStructureTypeKHR type, const VkAccelerationStructureGeometryKHR& geometry)
 {
@@ -54,7 +55,8 @@ VkAccelerationStructureBuildGeometryInfoKHR buildInfo(
     VK_STRUCTURE_TYPE_ACCELERATION_STRUCTURE_BUILD_GEOMETRY_INFO_KHR
   };
   build.type = type;
-  build.flags = VK_BUILD_ACCELERATION_STRUCTURE_PREFER_FAST_TRACE_BIT_KHR;
+  build.flags = VK_BUILD_ACCELERATION_STRUCTURE_PREFER_FAST_TRACE_BIT_KHR |
+    (type == VK_ACCELERATION_STRUCTURE_TYPE_BOTTOM_LEVEL_KHR ? VK_BUILD_ACCELERATION_STRUCTURE_ALLOW_COMPACTION_BIT_KHR : 0);
   build.mode = VK_BUILD_ACCELERATION_STRUCTURE_MODE_BUILD_KHR;
   build.geometryCount = 1;
   build.pGeometries = &geometry;
@@ -100,6 +102,7 @@ void Scene::releaseGeometry()
   }
   geometry_.reset();
   structureBytes_ = 0;
+  meshBytes_ = 0;
 }
 
 DeviceObject<VkAccelerationStructureKHR> Scene::buildStructure(VkAccelerationStructureTypeKHR type,
@@ -128,8 +131,57 @@ DeviceObject<VkAccelerationStructureKHR> Scene::buildStructure(VkAccelerationStr
   VkAccelerationStructureBuildRangeInfoKHR range{ primitiveCount, 0, 0, 0 };
   const VkAccelerationStructureBuildRangeInfoKHR* ranges = &range;
   context_.submitAndWait([&](VkCommandBuffer commands) { context_.cmdBuildAS(commands, 1, &build, &ranges); });
-  structureBytes_ += sizes.accelerationStructureSize;
+  if (bottom)
+  {
+    compact(structure, storage);
+  }
+  structureBytes_ += storage.size;
   return structure;
+}
+
+// The structure copied into storage of its compacted size (the build's size is a bound its
+// result need not fill: the driver reports what it used), the original freed. Compaction keeps
+// the same triangles and the same hits (vkCmdCopyAccelerationStructureKHR,
+// VK_COPY_ACCELERATION_STRUCTURE_MODE_COMPACT_KHR). Copied also where the compacted size is the
+// same (lavapipe 25 reports so), so that this path runs in every test on lavapipe too.
+void Scene::compact(DeviceObject<VkAccelerationStructureKHR>& structure, Buffer& storage)
+{
+  const VkDevice device = context_.device();
+  VkQueryPoolCreateInfo poolInfo{ VK_STRUCTURE_TYPE_QUERY_POOL_CREATE_INFO };
+  poolInfo.queryType = VK_QUERY_TYPE_ACCELERATION_STRUCTURE_COMPACTED_SIZE_KHR;
+  poolInfo.queryCount = 1;
+  VkQueryPool poolHandle = VK_NULL_HANDLE;
+  check(vkCreateQueryPool(device, &poolInfo, nullptr, &poolHandle), "vkCreateQueryPool");
+  const DeviceObject<VkQueryPool> pool(device, poolHandle, vkDestroyQueryPool);
+  const VkAccelerationStructureKHR built = structure.get();
+  context_.submitAndWait([&](VkCommandBuffer commands) {
+    vkCmdResetQueryPool(commands, poolHandle, 0, 1);
+    context_.cmdWriteASProperties(commands, 1, &built, VK_QUERY_TYPE_ACCELERATION_STRUCTURE_COMPACTED_SIZE_KHR, poolHandle, 0);
+  });
+  VkDeviceSize compactedSize = 0;
+  check(vkGetQueryPoolResults(device, poolHandle, 0, 1, sizeof(compactedSize), &compactedSize, sizeof(compactedSize),
+          VK_QUERY_RESULT_64_BIT | VK_QUERY_RESULT_WAIT_BIT),
+    "vkGetQueryPoolResults");
+  if (compactedSize == 0 || compactedSize > storage.size)
+  {
+    return;
+  }
+  Buffer compactStorage = context_.createBuffer(compactedSize, VK_BUFFER_USAGE_ACCELERATION_STRUCTURE_STORAGE_BIT_KHR,
+    false, "a compacted bottom-level acceleration structure");
+  VkAccelerationStructureCreateInfoKHR createInfo{ VK_STRUCTURE_TYPE_ACCELERATION_STRUCTURE_CREATE_INFO_KHR };
+  createInfo.buffer = compactStorage.get();
+  createInfo.size = compactedSize;
+  createInfo.type = VK_ACCELERATION_STRUCTURE_TYPE_BOTTOM_LEVEL_KHR;
+  VkAccelerationStructureKHR handle = VK_NULL_HANDLE;
+  check(context_.createAS(device, &createInfo, nullptr, &handle), "vkCreateAccelerationStructureKHR");
+  DeviceObject<VkAccelerationStructureKHR> compacted(device, handle, context_.destroyAS);
+  VkCopyAccelerationStructureInfoKHR copy{ VK_STRUCTURE_TYPE_COPY_ACCELERATION_STRUCTURE_INFO_KHR };
+  copy.src = built;
+  copy.dst = handle;
+  copy.mode = VK_COPY_ACCELERATION_STRUCTURE_MODE_COMPACT_KHR;
+  context_.submitAndWait([&](VkCommandBuffer commands) { context_.cmdCopyAS(commands, &copy); });
+  structure = std::move(compacted);
+  storage = std::move(compactStorage);
 }
 
 VkAccelerationStructureBuildSizesInfoKHR Scene::structureSizes(VkAccelerationStructureTypeKHR type,
@@ -191,16 +243,21 @@ void Scene::setGeometry(std::shared_ptr<const MeshGeometry> g, const BuildProgre
 
   const DeviceMesh d = deviceMesh(*g);
   shapeMask_ = d.shapeMask;
-  // Indexed by SQ_ARRAY_*. The cell-face list is the face set's own encoding: the face id, or
-  // -id - 1 where its normal points into the cell. The scalars come with setScalars, 4 bytes per
-  // point or per cell: planned here for the larger of the two counts.
+  tetrahedralLayout_ = d.tetrahedralLayout;
+  // Indexed by SQ_ARRAY_*, in the layout DeviceMesh chose (SqShared.h, SqTetrahedralLayout.h).
+  // The cell-face list is the face set's own encoding: the face id, or -id - 1 where its normal
+  // points into the cell. The scalars come with setScalars, 4 bytes per point or per cell:
+  // planned here for the larger of the two counts.
+  const BuildArray<std::int32_t>& cellFaces = d.cellFaceList(fs);
+  const bool general = !d.tetrahedralLayout;
   const std::array<HostArray, SQ_ARRAY_COUNT> arrays = { {
     { d.points.data(), sizeof(glm::vec4), d.points.size(), "points" },
     { d.triangles.data(), sizeof(gpu::TriangleRecord), d.triangles.size(), "triangle records" },
-    { d.faces.data(), sizeof(gpu::FaceRecord), d.faces.size(), "face records" },
+    general ? HostArray{ d.faces.data(), sizeof(gpu::FaceRecord), d.faces.size(), "face records" }
+            : HostArray{ d.tetrahedralFaces.data(), sizeof(glm::uvec2), d.tetrahedralFaces.size(), "face records" },
     { d.cells.data(), sizeof(glm::uvec4), d.cells.size(), "cell records" },
-    { mesh.connectivity.data(), sizeof(std::int32_t), mesh.connectivity.size(), "connectivity" },
-    { fs.cellFaces.data(), sizeof(std::int32_t), fs.cellFaces.size(), "cell faces" },
+    { mesh.connectivity.data(), sizeof(std::int32_t), general ? mesh.connectivity.size() : 0, "connectivity" },
+    { cellFaces.data(), sizeof(std::int32_t), cellFaces.size(), "cell faces" },
     { nullptr, sizeof(float), std::max(mesh.pointCount(), mesh.cellCount()), "scalars" },
   } };
   chooseChunks(*g, arrays); // a mesh past what the shaders address is refused before any upload
@@ -225,10 +282,12 @@ void Scene::setGeometry(std::shared_ptr<const MeshGeometry> g, const BuildProgre
     releaseGeometry();
     throw;
   }
+  meshBytes_ = 0;
   for (int a = 0; a < SQ_ARRAY_COUNT; ++a)
   {
-    structureBytes_ += a != SQ_ARRAY_SCALARS ? arrays_[a].bytes() : 0;
+    meshBytes_ += a != SQ_ARRAY_SCALARS ? arrays_[a].bytes() : 0;
   }
+  structureBytes_ += meshBytes_;
   geometry_ = std::move(g);
   ++asBuilds_;
   const auto stop = std::chrono::steady_clock::now();

@@ -54,11 +54,16 @@ public:
   const Buffer& buffer(std::uint32_t binding, bool adaptive, bool exact) const;
   const VkAccelerationStructureKHR* tlas() const { return tlas_.address(); }
   std::uint32_t shapeMask() const { return shapeMask_; }
+  /// SQ_SPEC_TETRAHEDRAL_LAYOUT: the mesh's arrays in the tetrahedral layout (DeviceMesh).
+  bool tetrahedralLayout() const { return tetrahedralLayout_; }
   /// SQ_SPEC_CHUNK_BITS: log2 of a chunk's bytes, 0 where every array is one buffer.
   std::uint32_t chunkBits() const { return chunkBits_; }
   VulkanMeshLayout layout() const;
   double buildSeconds() const { return buildSeconds_; }
+  /// Device memory of the geometry: the acceleration structures and the mesh's arrays.
   std::uint64_t structureBytes() const { return structureBytes_; }
+  /// Of that, the mesh's arrays (the scalars not counted).
+  std::uint64_t meshBytes() const { return meshBytes_; }
   int uploads() const { return uploads_; }
   int accelerationStructureBuilds() const { return asBuilds_; }
 
@@ -85,6 +90,7 @@ private:
   void uploadArray(int array, const HostArray& source, VkBufferUsageFlags extraUsage = 0);
   DeviceObject<VkAccelerationStructureKHR> buildStructure(VkAccelerationStructureTypeKHR type,
     const VkAccelerationStructureGeometryKHR& geometryInfo, std::uint32_t primitiveCount, Buffer& storage);
+  void compact(DeviceObject<VkAccelerationStructureKHR>& structure, Buffer& storage);
   VkAccelerationStructureBuildSizesInfoKHR structureSizes(VkAccelerationStructureTypeKHR type,
     const VkAccelerationStructureGeometryKHR& geometryInfo, std::uint32_t primitiveCount) const;
   std::uint32_t trianglesPerStructure(const MeshGeometry& geometry, bool sharedVertices) const;
@@ -103,9 +109,10 @@ private:
   Buffer tlasBuffer_;
   DeviceObject<VkAccelerationStructureKHR> tlas_;
   double buildSeconds_ = 0.0;
-  std::uint64_t structureBytes_ = 0;
+  std::uint64_t structureBytes_ = 0, meshBytes_ = 0;
   int asBuilds_ = 0;
   std::uint32_t shapeMask_ = 0;
+  bool tetrahedralLayout_ = false;
 
   // Scalars (arrays_[SQ_ARRAY_SCALARS]) and transfer function.
   std::shared_ptr<const ScalarField> field_;
