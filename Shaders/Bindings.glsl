@@ -18,6 +18,7 @@ layout(constant_id = SQ_SPEC_CLIP_PLANES) const int ClipPlanes = 0;
 layout(constant_id = SQ_SPEC_CHUNK_BITS) const int ChunkBits = 0;
 layout(constant_id = SQ_SPEC_JITTER) const int Jitter = 0;
 layout(constant_id = SQ_SPEC_TETRAHEDRAL_LAYOUT) const int TetrahedralLayout = 0;
+layout(constant_id = SQ_SPEC_TILED_LAUNCH) const int TiledLaunch = 0;
 
 layout(set = 0, binding = SQ_BINDING_TLAS) uniform accelerationStructureEXT faceStructure;
 layout(std140, set = 0, binding = SQ_BINDING_FRAME) uniform Frame { FrameParams frame; };

@@ -62,7 +62,8 @@ using uint = std::uint32_t;
 #define SQ_SPEC_CHUNK_BITS 8    // log2 of the bytes of one chunk of the mesh's arrays; 0: each array one chunk
 #define SQ_SPEC_JITTER 9        // 1: each pixel's samples shifted by its fraction of the step (sampled integration)
 #define SQ_SPEC_TETRAHEDRAL_LAYOUT 10 // 1: the mesh's arrays in the tetrahedral layout (SqTetrahedralLayout.h)
-#define SQ_SPEC_COUNT 11
+#define SQ_SPEC_TILED_LAUNCH 11 // 1: the ray-tracing launch is one row of SQ_LAUNCH_TILE^2 invocations per tile (VulkanOptions::tiledLaunch)
+#define SQ_SPEC_COUNT 12
 
 // The traversal methods (TraversalMethod of RenderTypes.h, SQ_SPEC_METHOD).
 #define SQ_METHOD_SEGMENT 0
@@ -84,6 +85,7 @@ using uint = std::uint32_t;
 #define SQ_PREINTEGRATION_SIZE 256 // PreIntegrationTable::Size
 
 #define SQ_WORKGROUP_SIZE 8     // 8 x 8 pixels per workgroup (compute path)
+#define SQ_LAUNCH_TILE 8        // 8 x 8 pixels per tile of a tiled ray-tracing launch
 #define SQ_FINISH_GROUP_SIZE 256 // pixels per workgroup of FinishFrame.comp, one GroupCounts each
 
 // MeshGeometry::InPlaneCosine: a ray whose direction makes at most this cosine with a face's

@@ -63,6 +63,10 @@ struct VulkanOptions
   /// Make each pipeline with its compiler's statistics (registers, spills, instructions) where
   /// the driver reports them (VK_KHR_pipeline_executable_properties); see pipelineStatistics().
   bool pipelineStatistics = false;
+  /// Ray-tracing pipeline path: launch the pixels as 8 x 8 tiles, 64 consecutive invocations to a
+  /// tile (SQ_SPEC_TILED_LAUNCH), instead of the image's rows and columns as the launch's; also
+  /// $SQ_VULKAN_TILED_LAUNCH=1. The compute path's workgroups are 8 x 8 tiles either way.
+  bool tiledLaunch = false;
 };
 
 /// How the mesh lies in device memory (Documentation/ARCHITECTURE.md, "Device limits").

@@ -9,6 +9,7 @@ add_executable(sq_core_tests
   TestFaceSet.cxx
   TestJittering.cxx
   TestShading.cxx
-  TestTraversal.cxx)
+  TestTraversal.cxx
+  TestVulkanLaunch.cxx)
 target_link_libraries(sq_core_tests PRIVATE sq_core sq_test_meshes GTest::gtest_main)
 gtest_discover_tests(sq_core_tests TEST_PREFIX "core." DISCOVERY_TIMEOUT 60)

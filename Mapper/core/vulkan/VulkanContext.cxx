@@ -169,6 +169,7 @@ void Instance::reset()
 Context::Context(const VulkanOptions& options)
   : bufferLimitForTesting_(options.bufferLimitForTesting)
   , capturesStatistics_(options.pipelineStatistics)
+  , tiledLaunch_(options.tiledLaunch || environment("SQ_VULKAN_TILED_LAUNCH") == "1")
 {
   const bool validation = options.validation || environment("SQ_VULKAN_VALIDATION") == "1";
   bool validationEnabled = false;

@@ -62,6 +62,9 @@ public:
   /// Whether pipelines are made with the compiler's statistics (VulkanOptions::pipelineStatistics
   /// where the driver has VK_KHR_pipeline_executable_properties).
   bool capturesStatistics() const { return capturesStatistics_; }
+  /// Whether the ray-tracing pipeline's launch is in tiles (VulkanOptions::tiledLaunch; never on
+  /// the ray-query path).
+  bool tiledLaunch() const { return tiledLaunch_ && path_ == VulkanQueryPath::Pipeline; }
 
   // Extension entry points.
   PFN_vkGetAccelerationStructureBuildSizesKHR getBuildSizes = nullptr;
@@ -93,6 +96,7 @@ private:
 
   VkDeviceSize bufferLimitForTesting_ = 0;
   bool capturesStatistics_ = false;
+  bool tiledLaunch_ = false;
   float timestampPeriod_ = 0.0f;
   Instance instance_;
   VkPhysicalDevice physical_ = VK_NULL_HANDLE;

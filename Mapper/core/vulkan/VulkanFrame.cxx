@@ -116,6 +116,7 @@ RenderResult Frame::render(const RenderRequest& original, const Scene& scene, Pi
   key.chunkBits = static_cast<int>(scene.chunkBits());
   key.jitter = request.jittersSamples() ? 1 : 0;
   key.tetrahedralLayout = scene.tetrahedralLayout() ? 1 : 0;
+  key.tiledLaunch = context_.tiledLaunch() ? 1 : 0;
   const Pipeline& pipeline = pipelines.pipelineFor(key);
   lastStatistics_ = pipeline.statistics;
 
@@ -277,7 +278,17 @@ void Frame::dispatch(const RenderRequest& request, const Pipeline& p, const Pipe
     }
     else
     {
-      context_.cmdTraceRays(commands, &p.raygen, &p.miss, &p.hit, &p.callable, width, height, 1);
+      if (context_.tiledLaunch())
+      {
+        const std::uint32_t tiles = ((width + SQ_LAUNCH_TILE - 1) / SQ_LAUNCH_TILE) *
+          ((height + SQ_LAUNCH_TILE - 1) / SQ_LAUNCH_TILE);
+        context_.cmdTraceRays(commands, &p.raygen, &p.miss, &p.hit, &p.callable,
+          tiles * SQ_LAUNCH_TILE * SQ_LAUNCH_TILE, 1, 1);
+      }
+      else
+      {
+        context_.cmdTraceRays(commands, &p.raygen, &p.miss, &p.hit, &p.callable, width, height, 1);
+      }
     }
     stamp(commands, 1);
     Context::barrier(commands,

@@ -26,6 +26,7 @@ struct PipelineKey
   int chunkBits = 0; ///< log2 of the bytes of a chunk of the mesh's arrays; 0: one chunk each
   int jitter = 0;    ///< 1: samples jittered per pixel (RenderRequest::jitter)
   int tetrahedralLayout = 0; ///< 1: the mesh's arrays in the tetrahedral layout (DeviceMesh::tetrahedralLayout)
+  int tiledLaunch = 0; ///< 1: the ray-tracing launch in tiles (VulkanOptions::tiledLaunch)
 };
 
 struct Pipeline
