@@ -11,6 +11,7 @@ option(SQ_BUILD_VTK_MODULE "Build the VTK module, sq-render and the VTK-level te
 # lost rays on stderr with their queries traced again (Traversal.glsl, recordLostRay); a lost
 # ray's pixel holds that record instead of its colour, so image comparisons fail where rays are lost.
 option(SQ_OPTIMIZE_SPIRV "Vulkan: run spirv-opt -O on the shaders (OFF: glslang's SPIR-V as compiled, to tell a driver's fault from the optimizer's)" ON)
+option(SQ_PHASE_CLOCKS "Vulkan: time each pixel's queries against its whole traversal with shader clocks (diagnostic build; needs VK_KHR_shader_clock)" OFF)
 option(SQ_LOST_RAY_REPORT "Vulkan: report each frame's first lost rays on stderr (diagnostic build)" OFF)
 option(SQ_BUILD_FUZZERS "Build the libFuzzer targets (needs clang)" OFF)
 option(SQ_BUILD_PYTHON "Wrap the VTK module for Python (Debian's python3-vtk9)" ON)

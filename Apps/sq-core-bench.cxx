@@ -171,12 +171,15 @@ int usage(const std::string& why)
 
 // --passes: where a Vulkan frame's time goes, and what the compiler made of the traversal.
 void printPasses(const sq::Backend& backend, const std::vector<double>& traversal,
-  const std::vector<double>& finish, const std::vector<double>& copies, double frameSeconds)
+  const std::vector<double>& finish, const std::vector<double>& copies, double frameSeconds, double queryTickShare)
 {
   const double t = medianOf(traversal), f = medianOf(finish), c = medianOf(copies);
   std::cout << "  passes (GPU timestamps, medians): traversal " << 1e3 * t << " ms, finishing " << 1e3 * f
             << " ms, copies " << 1e3 * c << " ms; frame " << 1e3 * frameSeconds << " ms, of which outside the passes "
             << 1e3 * (frameSeconds - t - f - c) << " ms\n";
+  if (queryTickShare >= 0.0) // the SQ_PHASE_CLOCKS build
+    std::cout << "  traversal's shader-clock ticks (the last frame, all pixels): queries " << 100.0 * queryTickShare
+              << "%, walking, sampling and compositing " << 100.0 * (1.0 - queryTickShare) << "%\n";
 #ifdef SQ_HAVE_VULKAN
   if (const auto* vulkan = dynamic_cast<const sq::VulkanBackend*>(&backend))
   {
@@ -467,7 +470,7 @@ int main(int argc, char* argv[])
                     << (stats.rays ? double(stats.samplesTotal) / stats.rays : 0.0) << " | "
                     << (m >= 1 && fps[0] > 0.0 ? std::to_string(fps[m] / fps[0]) : std::string("")) << " |\n";
           if (passes && kind == sq::BackendKind::Vulkan)
-            printPasses(*backend, traversal, finish, copies, median);
+            printPasses(*backend, traversal, finish, copies, median, stats.deviceQueryTickShare);
           std::cout.flush();
         }
       }

@@ -30,6 +30,10 @@ layout(std430, set = 0, binding = SQ_BINDING_MACROCELLS) readonly buffer Macroce
 layout(std430, set = 0, binding = SQ_BINDING_PREINTEGRATION) readonly buffer PreIntegration { float preIntegration[]; };
 layout(std430, set = 0, binding = SQ_BINDING_TRANSFER_KNOTS) readonly buffer TransferKnots { TransferKnot transferKnots[]; };
 layout(std430, set = 0, binding = SQ_BINDING_TRANSFER_INTERVALS) readonly buffer TransferIntervals { int transferIntervals[]; };
+#ifdef SQ_PHASE_CLOCKS
+#extension GL_ARB_shader_clock : require
+layout(std430, set = 0, binding = SQ_BINDING_PHASE_CLOCKS) writeonly buffer PhaseClocks { uvec2 pixelClocks[]; };
+#endif
 
 // ---- the mesh's arrays (SQ_ARRAY_* of SqShared.h), one chunk each or split into chunks ----
 

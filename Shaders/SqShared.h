@@ -34,7 +34,8 @@ using uint = std::uint32_t;
 #define SQ_BINDING_TRANSFER_INTERVALS 9 // int per step table entry: the knot interval holding it
 #define SQ_BINDING_COLOR8 10         // uint per pixel: RGBA8 (FinishFrame.comp), R in the low byte
 #define SQ_BINDING_GROUP_COUNTS 11   // GroupCounts per SQ_FINISH_GROUP_SIZE pixels (FinishFrame.comp)
-#define SQ_BINDING_END 12            // one past the last binding
+#define SQ_BINDING_PHASE_CLOCKS 12   // uvec2 per pixel: clock ticks in queries, in the whole pixel (CMake SQ_PHASE_CLOCKS)
+#define SQ_BINDING_END 13            // one past the last binding
 
 // The mesh's arrays on the device (Documentation/ARCHITECTURE.md, "Device limits"), each in
 // chunks of 2^ChunkBits bytes (SQ_SPEC_CHUNK_BITS; one chunk where ChunkBits is 0) whose

@@ -1,7 +1,7 @@
 // One primary ray per pixel on the GPU. The traversal itself is written once for both cores
 // (SqCellExits.h, SqCellSearch.h, SqSegments.h, SqRayLoops.h, through SqLanguage.h); this file
 // gives it, in the order the CPU's scene does (Mapper/core/traversal/CpuScene.h), what differs:
-// the mesh's accessors (Bindings.glsl, over the buffers), the query (closestFace, which the
+// the mesh's accessors (Bindings.glsl, over the buffers), the query (queryFace, which the
 // including shader defines with a ray query or a ray-tracing pipeline), the sampler in float,
 // the frame's tables, and the pixel's ray (tracePixel). What stays mirrored and why:
 // Documentation/ARCHITECTURE.md, "Where the CPU and the GPU mirror each other".
@@ -15,16 +15,36 @@
 
 // ---- the query ----
 
-// The closest face hit with the tie rule (TraverseRayQuery.comp, TraversePipeline.rgen).
-QueryHit closestFace(vec3 origin, vec3 direction);
+// The closest face hit with the tie rule, each variant's (TraverseRayQuery.comp,
+// TraversePipeline.rgen).
+QueryHit queryFace(vec3 origin, vec3 direction);
 
-// Queries of this ray asked again with the tie rule (closestFace counts them).
+// Queries of this ray asked again with the tie rule (queryFace counts them).
 uint tieRuleQueries = 0u;
+
+#ifdef SQ_PHASE_CLOCKS
+// The diagnostic build (CMake SQ_PHASE_CLOCKS): the subgroup's clock ticks this pixel spent in
+// its queries, against its whole traversal (tracePixel writes both; VulkanFrame.cxx sums them).
+uint queryTicks = 0u;
+#endif
+
+// The query the traversal asks (SqCellSearch.h, SqSegments.h).
+QueryHit closestFace(vec3 origin, vec3 direction)
+{
+#ifdef SQ_PHASE_CLOCKS
+  const uint start = clock2x32ARB().x;
+  const QueryHit hit = queryFace(origin, direction);
+  queryTicks += clock2x32ARB().x - start;
+  return hit;
+#else
+  return queryFace(origin, direction);
+#endif
+}
 
 #ifdef SQ_LOST_RAY_REPORT
 // The diagnostic build (CMake SQ_LOST_RAY_REPORT): a pixel whose ray is lost hands back, instead
 // of its colour and counters, what its first lost query saw (VulkanFrame.cxx prints it).
-// closestFace sets lostQueryBits: 1 the opaque query hit a face, 2 the tie-rule query was asked,
+// queryFace sets lostQueryBits: 1 the opaque query hit a face, 2 the tie-rule query was asked,
 // 4 it found an exit face; lostQueryDistance: the opaque query's distance.
 uint lostQueryBits = 0u;
 float lostQueryDistance = -1.0;
@@ -267,6 +287,9 @@ void tracePixel(uvec2 pixelXY)
   const uint width = frame.width, height = frame.height;
   if (pixelXY.x >= width || pixelXY.y >= height)
     return;
+#ifdef SQ_PHASE_CLOCKS
+  const uint pixelStart = clock2x32ARB().x;
+#endif
   const uint pixel = pixelXY.y * width + pixelXY.x;
   const vec2 ndc = 2.0 * (vec2(pixelXY) + 0.5) / vec2(width, height) - 1.0;
   const vec2 centre = vec2(pixelXY) + 0.5;
@@ -312,4 +335,7 @@ void tracePixel(uvec2 pixelXY)
   const uint flags = (outcome.reachedMesh ? 1u : 0u) | (outcome.lost ? 2u : 0u) | min(tieRuleQueries, 0x3FFFu) << 2 |
     min(outcome.walkedCells, 0xFFFFu) << 16;
   pixelCounts[pixel].counts = uvec4(counts, flags);
+#ifdef SQ_PHASE_CLOCKS
+  pixelClocks[pixel] = uvec2(queryTicks, clock2x32ARB().x - pixelStart);
+#endif
 }

@@ -37,7 +37,7 @@ QueryHit nearestFace(vec3 origin, vec3 direction, float tMin)
 // candidate comes here: exit faces are committed, entry faces passed over (the nearest of them
 // is the opaque query's answer), and the entry face wins only when closer than the nearest
 // exit face by more than the face tolerance.
-QueryHit closestFace(vec3 origin, vec3 direction)
+QueryHit queryFace(vec3 origin, vec3 direction)
 {
   const QueryHit closest = nearestFace(origin, direction, 0.0);
 #ifdef SQ_LOST_RAY_REPORT

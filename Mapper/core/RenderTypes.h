@@ -178,6 +178,10 @@ struct RenderStats
   double deviceTraversalSeconds = 0.0;
   double deviceFinishSeconds = 0.0;
   double deviceCopySeconds = 0.0;
+  /// The diagnostic build's (CMake SQ_PHASE_CLOCKS) share of the traversal's shader-clock ticks,
+  /// summed over the pixels, spent in queries (the rest: walking, sampling, compositing); -1
+  /// where not measured.
+  double deviceQueryTickShare = -1.0;
   std::uint64_t rays = 0; ///< rays that reached the mesh's bounding box
   std::uint64_t queriesTotal = 0;
   double queriesPerRayMean = 0.0;

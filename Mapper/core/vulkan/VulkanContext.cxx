@@ -390,6 +390,14 @@ void Context::createDevice()
     executables.pNext = vulkan12.pNext;
     vulkan12.pNext = &executables;
   }
+#if SQ_PHASE_CLOCKS
+  // The diagnostic build's shader clocks (CMake SQ_PHASE_CLOCKS).
+  VkPhysicalDeviceShaderClockFeaturesKHR clocks{ VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_SHADER_CLOCK_FEATURES_KHR };
+  extensions.push_back(VK_KHR_SHADER_CLOCK_EXTENSION_NAME);
+  clocks.shaderSubgroupClock = VK_TRUE;
+  clocks.pNext = vulkan12.pNext;
+  vulkan12.pNext = &clocks;
+#endif
   VkDeviceCreateInfo deviceInfo{ VK_STRUCTURE_TYPE_DEVICE_CREATE_INFO };
   deviceInfo.pNext = path_ == VulkanQueryPath::RayQuery ? static_cast<void*>(&rayQuery) : &pipeline;
   deviceInfo.queueCreateInfoCount = 1;

@@ -125,6 +125,18 @@ RenderResult Frame::render(const RenderRequest& original, const Scene& scene, Pi
   const auto stop = std::chrono::steady_clock::now();
   RenderResult result = readBack(request);
   readPassTimes(result.stats);
+#if SQ_PHASE_CLOCKS
+  {
+    const auto* clocks = static_cast<const glm::uvec2*>(clocksReadback_.mapped);
+    double queryTicks = 0.0, pixelTicks = 0.0;
+    for (std::size_t i = 0; i < static_cast<std::size_t>(request.camera.width) * request.camera.height; ++i)
+    {
+      queryTicks += clocks[i].x;
+      pixelTicks += clocks[i].y;
+    }
+    result.stats.deviceQueryTickShare = pixelTicks > 0.0 ? queryTicks / pixelTicks : 0.0;
+  }
+#endif
 #if SQ_LOST_RAY_REPORT
   reportLostRays(result, static_cast<const gpu::PixelCounts*>(countsReadback_.mapped), request.camera.width,
     key.method);
@@ -169,6 +181,13 @@ void Frame::allocate(const RenderRequest& request)
   ensureBuffer(countsReadback_, request.queryCounts ? pixels * sizeof(gpu::PixelCounts) : 16, destination, true,
     counts.c_str());
   ensureBuffer(groupsReadback_, groupCount(pixels) * sizeof(gpu::GroupCounts), destination, true, counts.c_str());
+#if SQ_PHASE_CLOCKS
+  const std::size_t clockBytes = pixels * sizeof(glm::uvec2);
+#else
+  const std::size_t clockBytes = 16;
+#endif
+  ensureBuffer(clocks_, clockBytes, source, false, counts.c_str());
+  ensureBuffer(clocksReadback_, clockBytes, destination, true, counts.c_str());
 }
 
 gpu::FrameParams Frame::params(const RenderRequest& request, const Scene& scene) const
@@ -227,6 +246,7 @@ void Frame::writeDescriptors(const Scene& scene, VkDescriptorSet set, bool adapt
       case SQ_BINDING_COUNTS: return counts_;
       case SQ_BINDING_COLOR8: return color8_;
       case SQ_BINDING_GROUP_COUNTS: return groups_;
+      case SQ_BINDING_PHASE_CLOCKS: return clocks_;
       default: return scene.buffer(binding, adaptive, exact);
     }
   };
@@ -309,6 +329,10 @@ void Frame::dispatch(const RenderRequest& request, const Pipeline& p, const Pipe
       const VkBufferCopy countRegion{ 0, 0, pixels * sizeof(gpu::PixelCounts) };
       vkCmdCopyBuffer(commands, counts_.get(), countsReadback_.get(), 1, &countRegion);
     }
+#if SQ_PHASE_CLOCKS
+    const VkBufferCopy clockRegion{ 0, 0, pixels * sizeof(glm::uvec2) };
+    vkCmdCopyBuffer(commands, clocks_.get(), clocksReadback_.get(), 1, &clockRegion);
+#endif
     stamp(commands, 3);
     Context::barrier(commands, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_PIPELINE_STAGE_HOST_BIT);
   });

@@ -46,6 +46,7 @@ private:
   // Timestamps before the traversal, after it, after the finishing pass and after the copies
   // (none where the queue writes no timestamps).
   DeviceObject<VkQueryPool> timestamps_;
+  Buffer clocks_, clocksReadback_; // SQ_BINDING_PHASE_CLOCKS: a placeholder but in the SQ_PHASE_CLOCKS build
   std::string lastStatistics_;
 };
 
