@@ -301,6 +301,10 @@ SQ_SCENE_FUNCTION CellExit exitWalkableCell(SQ_SCENE_PARAM int cell, SqVec3 orig
   Real tolerance, uint entryFace)
 {
   const int form = cellForm(SQ_SCENE cell);
+  // In the GPU's tetrahedral layout every walkable cell is a tetrahedron: the kernel keeps
+  // neither the star-shaped cell's arrays nor the planes' loop (registers, local memory).
+  if (SQ_K(TetrahedralLayout) != 0)
+    return exitTetrahedron(SQ_SCENE cell, origin, direction, from, tolerance, entryFace);
   if (!formConvex(form))
     return exitStarShapedCell(SQ_SCENE cell, origin, direction, from, tolerance);
   if (form >= SQ_CELL_TETRAHEDRON)
@@ -365,7 +369,7 @@ SQ_SCENE_FUNCTION bool claimHolds(SQ_SCENE_PARAM int cell, SqVec3 p, Real tolera
   const int form = cellForm(SQ_SCENE cell);
   if (formConvex(form))
     return cellContains(SQ_SCENE cell, p, tolerance);
-  if (form == SQ_CELL_STAR_SHAPED)
+  if (SQ_K(TetrahedralLayout) == 0 && form == SQ_CELL_STAR_SHAPED) // no such cell in the tetrahedral layout
   {
     const int holds = starShapedCellHolds(SQ_SCENE cell, p, tolerance);
     if (holds >= 0)

@@ -21,6 +21,7 @@ struct FloatScene
   static constexpr int CellData = TheCellData;
   static constexpr int Adaptive = 0;
   static constexpr int Shade = 0;
+  static constexpr int TetrahedralLayout = 0; // the general code for either layout's records
   const DeviceMesh& device;
   const MeshGeometry& geometry; // its connectivity and cell-face list, which go to the GPU as they are (general layout)
   const EmbreeBackend& embree;

@@ -62,12 +62,14 @@ namespace sq::traversal
 /// Embree query's filter, tests).
 struct MeshScene
 {
+  static constexpr int TetrahedralLayout = 0; // SQ_K: any cell (the GPU's layouts: SqTetrahedralLayout.h)
   const MeshGeometry& geometry;
 };
 
 /// The mesh and the frame's context: what the clipping of a ray reads.
 struct FrameScene
 {
+  static constexpr int TetrahedralLayout = 0;
   const MeshGeometry& geometry;
   const TraversalContext& context;
 };
@@ -81,6 +83,7 @@ struct CpuScene
   static constexpr int CellData = Centering == ScalarCentering::Cell ? 1 : 0;
   static constexpr int Adaptive = Mode == Sampling::Adaptive ? 1 : 0;
   static constexpr int Shade = Shaded ? 1 : 0;
+  static constexpr int TetrahedralLayout = 0; // any cell (the GPU's layouts: SqTetrahedralLayout.h)
   static_assert(static_cast<int>(TraversalMethod::Segment) == SQ_METHOD_SEGMENT &&
       static_cast<int>(TraversalMethod::Point) == SQ_METHOD_POINT &&
       static_cast<int>(TraversalMethod::Hybrid) == SQ_METHOD_HYBRID,
