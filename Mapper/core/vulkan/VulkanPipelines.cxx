@@ -1,6 +1,11 @@
 #include "VulkanPipelines.h"
 
+#include <cstdlib>
 #include <cstring>
+#include <fstream>
+#include <iterator>
+#include <stdexcept>
+#include <string>
 #include <vector>
 
 #include "SqShared.h"
@@ -16,8 +21,38 @@
 namespace sq::vulkan
 {
 
-DeviceObject<VkShaderModule> Pipelines::createModule(const std::uint32_t* code, std::size_t bytes) const
+namespace
 {
+
+// $SQ_VULKAN_SHADER_DIR/<name>.spv where that is set (a developer's setting: another SPIR-V build
+// of a shader, to tell a driver's result from the optimizer's without rebuilding), else empty.
+std::vector<std::uint32_t> shaderOverride(const char* name)
+{
+  const char* directory = std::getenv("SQ_VULKAN_SHADER_DIR");
+  if (!directory || !*directory)
+    return {};
+  const std::string path = std::string(directory) + "/" + name + ".spv";
+  std::ifstream file(path, std::ios::binary);
+  if (!file)
+    return {};
+  const std::vector<char> bytes((std::istreambuf_iterator<char>(file)), std::istreambuf_iterator<char>());
+  if (bytes.empty() || bytes.size() % 4 != 0)
+    throw std::runtime_error(path + " (SQ_VULKAN_SHADER_DIR) is not SPIR-V: " + std::to_string(bytes.size()) + " bytes");
+  std::vector<std::uint32_t> words(bytes.size() / 4);
+  std::memcpy(words.data(), bytes.data(), bytes.size());
+  return words;
+}
+
+} // namespace
+
+DeviceObject<VkShaderModule> Pipelines::createModule(const char* name, const std::uint32_t* code, std::size_t bytes) const
+{
+  const std::vector<std::uint32_t> replacement = shaderOverride(name);
+  if (!replacement.empty())
+  {
+    code = replacement.data();
+    bytes = replacement.size() * 4;
+  }
   VkShaderModuleCreateInfo info{ VK_STRUCTURE_TYPE_SHADER_MODULE_CREATE_INFO };
   info.codeSize = bytes;
   info.pCode = code;
@@ -71,16 +106,16 @@ Pipelines::Pipelines(const Context& context)
 
   if (context.path() == VulkanQueryPath::RayQuery)
   {
-    modules_[0] = createModule(TraverseRayQuery_comp, sizeof(TraverseRayQuery_comp));
+    modules_[0] = createModule("TraverseRayQuery.comp", TraverseRayQuery_comp, sizeof(TraverseRayQuery_comp));
   }
   else
   {
-    modules_[1] = createModule(TraversePipeline_rgen, sizeof(TraversePipeline_rgen));
-    modules_[2] = createModule(TraversePipeline_rahit, sizeof(TraversePipeline_rahit));
-    modules_[3] = createModule(TraversePipeline_rchit, sizeof(TraversePipeline_rchit));
-    modules_[4] = createModule(TraversePipeline_rmiss, sizeof(TraversePipeline_rmiss));
+    modules_[1] = createModule("TraversePipeline.rgen", TraversePipeline_rgen, sizeof(TraversePipeline_rgen));
+    modules_[2] = createModule("TraversePipeline.rahit", TraversePipeline_rahit, sizeof(TraversePipeline_rahit));
+    modules_[3] = createModule("TraversePipeline.rchit", TraversePipeline_rchit, sizeof(TraversePipeline_rchit));
+    modules_[4] = createModule("TraversePipeline.rmiss", TraversePipeline_rmiss, sizeof(TraversePipeline_rmiss));
   }
-  finishModule_ = createModule(FinishFrame_comp, sizeof(FinishFrame_comp));
+  finishModule_ = createModule("FinishFrame.comp", FinishFrame_comp, sizeof(FinishFrame_comp));
   VkComputePipelineCreateInfo info{ VK_STRUCTURE_TYPE_COMPUTE_PIPELINE_CREATE_INFO };
   info.stage = { VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO };
   info.stage.stage = VK_SHADER_STAGE_COMPUTE_BIT;

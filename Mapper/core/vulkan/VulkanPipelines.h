@@ -53,7 +53,9 @@ public:
   VkPipeline finishPipeline() const { return finish_.get(); }
 
 private:
-  DeviceObject<VkShaderModule> createModule(const std::uint32_t* code, std::size_t bytes) const;
+  /// The module of shader `name` (e.g. "TraversePipeline.rgen"): the embedded SPIR-V, or
+  /// $SQ_VULKAN_SHADER_DIR/name.spv where that file exists.
+  DeviceObject<VkShaderModule> createModule(const char* name, const std::uint32_t* code, std::size_t bytes) const;
   void createRayTracingPipeline(Pipeline& p, const VkSpecializationInfo& specialization) const;
   std::string describeExecutables(VkPipeline pipeline) const;
 
