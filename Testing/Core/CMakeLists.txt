@@ -6,6 +6,7 @@ add_executable(sq_core_tests
   TestBuildProgress.cxx
   TestCellInterpolation.cxx
   TestDeviceLimits.cxx
+  TestDeviceMesh.cxx
   TestFaceSet.cxx
   TestJittering.cxx
   TestShading.cxx
