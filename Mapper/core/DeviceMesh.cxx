@@ -153,14 +153,6 @@ const BuildArray<std::int32_t>& DeviceMesh::cellFaceList(const FaceSet& faces) c
   return tetrahedralLayout && !tetrahedralCellFaces.empty() ? tetrahedralCellFaces : faces.cellFaces;
 }
 
-std::uint64_t DeviceMesh::bytes(const MeshGeometry& geometry) const
-{
-  const std::uint64_t connectivity = tetrahedralLayout ? 0 : geometry.mesh.connectivity.size() * sizeof(std::int32_t);
-  return points.size() * sizeof(glm::vec4) + triangles.size() * sizeof(gpu::TriangleRecord) +
-    faces.size() * sizeof(gpu::FaceRecord) + tetrahedralFaces.size() * sizeof(glm::uvec2) +
-    cells.size() * sizeof(glm::uvec4) + cellFaceList(geometry.faces).size() * sizeof(std::int32_t) + connectivity;
-}
-
 DevicePixelRays devicePixelRays(const Camera& camera)
 {
   // Affine in the pixel centre: the unprojection's w does not depend on x, y for perspective

@@ -37,8 +37,6 @@ struct DeviceMesh
 
   /// SQ_ARRAY_CELL_FACES as uploaded.
   const BuildArray<std::int32_t>& cellFaceList(const FaceSet& faces) const;
-  /// The bytes of every array but the scalars.
-  std::uint64_t bytes(const MeshGeometry& geometry) const;
 };
 
 DeviceMesh deviceMesh(const MeshGeometry& geometry);

@@ -182,12 +182,9 @@ void Frame::allocate(const RenderRequest& request)
     counts.c_str());
   ensureBuffer(groupsReadback_, groupCount(pixels) * sizeof(gpu::GroupCounts), destination, true, counts.c_str());
 #if SQ_PHASE_CLOCKS
-  const std::size_t clockBytes = pixels * sizeof(glm::uvec2);
-#else
-  const std::size_t clockBytes = 16;
+  ensureBuffer(clocks_, pixels * sizeof(glm::uvec2), source, false, counts.c_str());
+  ensureBuffer(clocksReadback_, pixels * sizeof(glm::uvec2), destination, true, counts.c_str());
 #endif
-  ensureBuffer(clocks_, clockBytes, source, false, counts.c_str());
-  ensureBuffer(clocksReadback_, clockBytes, destination, true, counts.c_str());
 }
 
 gpu::FrameParams Frame::params(const RenderRequest& request, const Scene& scene) const
@@ -246,7 +243,9 @@ void Frame::writeDescriptors(const Scene& scene, VkDescriptorSet set, bool adapt
       case SQ_BINDING_COUNTS: return counts_;
       case SQ_BINDING_COLOR8: return color8_;
       case SQ_BINDING_GROUP_COUNTS: return groups_;
+#if SQ_PHASE_CLOCKS
       case SQ_BINDING_PHASE_CLOCKS: return clocks_;
+#endif
       default: return scene.buffer(binding, adaptive, exact);
     }
   };

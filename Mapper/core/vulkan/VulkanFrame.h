@@ -46,7 +46,9 @@ private:
   // Timestamps before the traversal, after it, after the finishing pass and after the copies
   // (none where the queue writes no timestamps).
   DeviceObject<VkQueryPool> timestamps_;
-  Buffer clocks_, clocksReadback_; // SQ_BINDING_PHASE_CLOCKS: a placeholder but in the SQ_PHASE_CLOCKS build
+  // SQ_BINDING_PHASE_CLOCKS, the SQ_PHASE_CLOCKS build only (elsewhere the binding, which no
+  // shader then declares, gets the scene's placeholder).
+  Buffer clocks_, clocksReadback_;
   std::string lastStatistics_;
 };
 
