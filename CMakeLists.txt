@@ -93,7 +93,7 @@ endif()
 if(SQ_BUILD_VTK_MODULE)
   find_package(VTK 9.1 REQUIRED COMPONENTS
     CommonCore CommonDataModel CommonExecutionModel CommonSystem FiltersCore FiltersGeneral FiltersExtraction
-    FiltersSources
+    FiltersSources ImagingSources
     IOLegacy IOXML IOExodus IOImage RenderingCore RenderingVolume RenderingVolumeOpenGL2
     RenderingOpenGL2 InteractionStyle TestingRendering ChartsCore ViewsContext2D RenderingContextOpenGL2)
 endif()

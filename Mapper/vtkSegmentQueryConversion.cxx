@@ -17,8 +17,10 @@
 #include "vtkVolumeProperty.h"
 
 #include "Parallel.h"
+#include "SqShared.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstring>
 #include <limits>
@@ -563,42 +565,127 @@ std::string DescribeScalarComponents(int components, int vectorMode, int vectorC
     : "the magnitude" + of;
 }
 
+namespace
+{
+// Whether the property gives a component past the first a function or a weight of its own
+// (VTK's ExerciseUnstructuredGridRayCastMapper does; a vector array volume-rendered by its
+// magnitude, as ParaView does by default, does not). vtkVolume::GetMTime makes every
+// component's functions, so "its own" is one other than the default vtkVolumeProperty makes.
+bool HasPerComponentFunctions(vtkVolumeProperty* property, int components)
+{
+  bool perComponent = false;
+  for (int c = 1; c < std::min(components, VTK_MAX_VRCOMP); ++c)
+  {
+    perComponent = perComponent || property->GetComponentWeight(c) != 1.0 ||
+      !IsDefaultRamp(property->GetScalarOpacity(c), 1.0, 1.0) ||
+      (property->GetColorChannels(c) == 1 ? !IsDefaultRamp(property->GetGrayTransferFunction(c), 0.0, 1.0)
+                                          : !IsDefaultRamp(property->GetRGBTransferFunction(c)));
+  }
+  return perComponent;
+}
+} // namespace
+
+sq::ComponentMix ChooseComponentMix(int components, int vectorMode, vtkVolumeProperty* property)
+{
+  if (components <= 1 || !property)
+  {
+    return sq::ComponentMix::One;
+  }
+  if (!property->GetIndependentComponents())
+  {
+    return components == 2 ? sq::ComponentMix::ValueOpacity
+                           : (components == 4 ? sq::ComponentMix::RgbOpacity : sq::ComponentMix::One);
+  }
+  return vectorMode != COMPONENT && HasPerComponentFunctions(property, components) ? sq::ComponentMix::Independent
+                                                                                   : sq::ComponentMix::One;
+}
+
+std::string DescribeComponentMix(sq::ComponentMix mix, int components, int vectorMode, int vectorComponent)
+{
+  switch (mix)
+  {
+    case sq::ComponentMix::Independent:
+      return std::to_string(std::min(components, VTK_MAX_VRCOMP)) + " independent components, a function each";
+    case sq::ComponentMix::ValueOpacity: return "2 dependent components: value and opacity";
+    case sq::ComponentMix::RgbOpacity: return "4 dependent components: RGB and opacity";
+    default: return DescribeScalarComponents(components, vectorMode, vectorComponent);
+  }
+}
+
 std::string UnhonouredComponents(const std::string& arrayName, int components, int vectorMode,
-  int vectorComponent, vtkVolumeProperty* property)
+  int vectorComponent, vtkVolumeProperty* property, bool exactIntegration)
 {
   if (components <= 1 || !property)
   {
     return std::string();
   }
-  if (property->GetIndependentComponents())
+  const sq::ComponentMix mix = ChooseComponentMix(components, vectorMode, property);
+  const std::string array = "array '" + arrayName + "' has " + std::to_string(components) + " components";
+  std::vector<std::string> notes;
+  if (mix == sq::ComponentMix::One)
   {
-    // Independent components matter only where the property gives a component past the first a
-    // function or a weight of its own (VTK's ExerciseUnstructuredGridRayCastMapper does; a
-    // vector array volume-rendered by its magnitude, as ParaView does by default, does not).
-    // vtkVolume::GetMTime makes every component's functions, so "its own" is one other than
-    // the default vtkVolumeProperty makes.
-    bool perComponent = false;
-    for (int c = 1; c < std::min(components, VTK_MAX_VRCOMP); ++c)
-    {
-      perComponent = perComponent || property->GetComponentWeight(c) != 1.0 ||
-        !IsDefaultRamp(property->GetScalarOpacity(c), 1.0, 1.0) ||
-        (property->GetColorChannels(c) == 1 ? !IsDefaultRamp(property->GetGrayTransferFunction(c), 0.0, 1.0)
-                                            : !IsDefaultRamp(property->GetRGBTransferFunction(c)));
-    }
-    if (!perComponent)
+    const bool independent = property->GetIndependentComponents();
+    if (independent && !HasPerComponentFunctions(property, components))
     {
       return std::string();
     }
+    const std::string drawn = array + " and is drawn as " +
+      DescribeScalarComponents(components, vectorMode, vectorComponent) +
+      " through the color and scalar opacity functions of component 0";
+    return drawn + (independent
+      ? " (VectorMode COMPONENT asks for one); the functions and weights of its other components are not used"
+      : "; vtkVolumeProperty's dependent components (IndependentComponentsOff) need two components (value "
+        "and opacity) or four (RGB and opacity)");
   }
-  const std::string drawn = "array '" + arrayName + "' has " + std::to_string(components) +
-    " components and is drawn as " + DescribeScalarComponents(components, vectorMode, vectorComponent) +
-    " through the color and scalar opacity functions of component 0 (SetVectorMode and "
-    "SetVectorComponent choose that value); ";
-  return drawn + (property->GetIndependentComponents()
-    ? "vtkVolumeProperty's independent components (a color and opacity function and a weight per "
-      "component) are not honoured"
-    : "vtkVolumeProperty's dependent components (IndependentComponentsOff: two components as value "
-      "and opacity, four as RGB and opacity) are not honoured");
+  if (mix == sq::ComponentMix::Independent && components > VTK_MAX_VRCOMP)
+  {
+    notes.push_back("components past the first " + std::to_string(VTK_MAX_VRCOMP) +
+      " are not drawn (vtkVolumeProperty has functions for " + std::to_string(VTK_MAX_VRCOMP) + ")");
+  }
+  if (exactIntegration)
+  {
+    notes.emplace_back("exact integration is not available for multi-component scalars: they are sampled at the step");
+  }
+  if (mix == sq::ComponentMix::Independent && property->GetShade())
+  {
+    notes.emplace_back("shading lights every component by component 0's gradient");
+  }
+  std::string list;
+  for (const std::string& note : notes)
+  {
+    list += (list.empty() ? "" : "; ") + note;
+  }
+  return list.empty() ? list : array + " (" + DescribeComponentMix(mix, components, vectorMode, vectorComponent) + "): " + list;
+}
+
+bool ConvertComponents(vtkDataArray* array, bool cellData, const ScalarLayout& grid, sq::ComponentMix mix,
+  sq::ScalarField& field, std::string& error)
+{
+  const int components = std::min(array->GetNumberOfComponents(), VTK_MAX_VRCOMP);
+  const std::string name = array->GetName() ? array->GetName() : "(unnamed)";
+  const vtkIdType expected = cellData ? grid.sourceCellCount : static_cast<vtkIdType>(grid.pointCount);
+  if (array->GetNumberOfTuples() != expected)
+  {
+    error = std::string(cellData ? "cell" : "point") + " array '" + name + "' has " +
+      std::to_string(array->GetNumberOfTuples()) + " tuples, the grid needs " + std::to_string(expected);
+    return false;
+  }
+  auto tupleOf = [&](vtkIdType tuple) {
+    glm::vec4 t(0.0f);
+    for (int k = 0; k < components; ++k)
+    {
+      t[k] = static_cast<float>(array->GetComponent(tuple, k));
+    }
+    return t;
+  };
+  std::vector<glm::vec4> tuples(cellData ? grid.sourceCells->size() : grid.pointCount);
+  for (std::size_t i = 0; i < tuples.size(); ++i)
+  {
+    tuples[i] = tupleOf(cellData ? (*grid.sourceCells)[i] : static_cast<vtkIdType>(i));
+  }
+  field.setComponents(cellData ? sq::ScalarCentering::Cell : sq::ScalarCentering::Point, std::move(tuples),
+    components, SQ_MIX_PRIMARY(static_cast<int>(mix)));
+  return true;
 }
 
 bool SummarizeScalars(vtkDataArray* array, int vectorMode, int component, double range[2], double& mean)
@@ -678,21 +765,22 @@ void ApplyDefaultTransferFunction(
 }
 
 sq::TransferFunction ConvertTransferFunction(
-  vtkVolumeProperty* property, const double range[2], int tableSize)
+  vtkVolumeProperty* property, const double range[2], int tableSize, int component)
 {
+  const int c = component;
   sq::TransferFunction tf;
   tf.rangeMin = range[0];
   tf.rangeMax = range[1];
-  tf.unitDistance = property->GetScalarOpacityUnitDistance(0);
+  tf.unitDistance = property->GetScalarOpacityUnitDistance(c);
   tf.table.resize(tableSize);
   // vtkColorTransferFunction::GetTable and vtkPiecewiseFunction::GetTable sample at
   // range[0] + i (range[1] - range[0]) / (size - 1), the same abscissae as StepTable's lookup.
   double hi = range[1] > range[0] ? range[1] : range[0] + 1.0;
   std::vector<float> rgb(3 * tableSize), opacity(tableSize);
-  if (property->GetColorChannels(0) == 1)
+  if (property->GetColorChannels(c) == 1)
   {
     std::vector<float> gray(tableSize);
-    property->GetGrayTransferFunction(0)->GetTable(range[0], hi, tableSize, gray.data());
+    property->GetGrayTransferFunction(c)->GetTable(range[0], hi, tableSize, gray.data());
     for (int i = 0; i < tableSize; ++i)
     {
       rgb[3 * i] = rgb[3 * i + 1] = rgb[3 * i + 2] = gray[i];
@@ -700,12 +788,76 @@ sq::TransferFunction ConvertTransferFunction(
   }
   else
   {
-    property->GetRGBTransferFunction(0)->GetTable(range[0], hi, tableSize, rgb.data());
+    property->GetRGBTransferFunction(c)->GetTable(range[0], hi, tableSize, rgb.data());
   }
-  property->GetScalarOpacity(0)->GetTable(range[0], hi, tableSize, opacity.data());
+  property->GetScalarOpacity(c)->GetTable(range[0], hi, tableSize, opacity.data());
   for (int i = 0; i < tableSize; ++i)
   {
     tf.table[i] = glm::vec4(rgb[3 * i], rgb[3 * i + 1], rgb[3 * i + 2], opacity[i]);
+  }
+  return tf;
+}
+
+sq::TransferFunction ConvertComponentTransferFunction(
+  vtkVolumeProperty* property, sq::ComponentMix mix, const sq::ScalarField& field, float colorScale, int tableSize)
+{
+  const int n = field.componentCount;
+  // Each component's function over that component's finite range (VTK's integrators take
+  // scalars->GetRange(component)).
+  std::vector<std::array<double, 2>> ranges(n, { std::numeric_limits<double>::max(), -std::numeric_limits<double>::max() });
+  for (const glm::vec4& t : field.components)
+  {
+    for (int k = 0; k < n; ++k)
+    {
+      if (std::isfinite(t[k]))
+      {
+        ranges[k][0] = std::min(ranges[k][0], static_cast<double>(t[k]));
+        ranges[k][1] = std::max(ranges[k][1], static_cast<double>(t[k]));
+      }
+    }
+  }
+  for (std::array<double, 2>& r : ranges)
+  {
+    if (r[0] > r[1])
+    {
+      r = { 0.0, 1.0 };
+    }
+  }
+  sq::TransferFunction tf = ConvertTransferFunction(property, ranges[0].data(), tableSize, 0);
+  tf.mix = mix;
+  tf.colorScale = colorScale;
+  for (int k = 0; k < n; ++k)
+  {
+    tf.weights[k] = static_cast<float>(property->GetComponentWeight(k));
+    if (mix == sq::ComponentMix::Independent)
+    {
+      tf.components.push_back(ConvertTransferFunction(property, ranges[k].data(), tableSize, k));
+    }
+    else if (mix == sq::ComponentMix::ValueOpacity)
+    {
+      // Component 0 through function 0's colours, component 1 through its opacities
+      // (vtkVolumeProperty, IndependentComponentsOff).
+      tf.components.push_back(ConvertTransferFunction(property, ranges[k].data(), tableSize, 0));
+    }
+    else if (k < 3)
+    {
+      // RGB and opacity: the colour is the components themselves, no function of theirs is read.
+      tf.components.push_back(sq::TransferFunction::ramp(0.0, 1.0, glm::vec3(0.0f), glm::vec3(0.0f), 0.0f, 0.0f, 2));
+      tf.components.back().unitDistance = tf.unitDistance;
+    }
+    else if (IsDefaultRamp(property->GetScalarOpacity(0), 1.0, 1.0))
+    {
+      // The opacity function is the one vtkVolumeProperty makes where none was set: component 3
+      // is the opacity itself (times the colour scale), as VTK's unstructured-grid ray cast
+      // mapper reads RGBA data (its linear and partial pre-integration integrators).
+      tf.components.push_back(sq::TransferFunction::ramp(
+        0.0, 1.0 / colorScale, glm::vec3(0.0f), glm::vec3(0.0f), 0.0f, 1.0f, tableSize));
+      tf.components.back().unitDistance = tf.unitDistance;
+    }
+    else
+    {
+      tf.components.push_back(ConvertTransferFunction(property, ranges[k].data(), tableSize, 0));
+    }
   }
   return tf;
 }

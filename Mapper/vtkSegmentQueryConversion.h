@@ -102,7 +102,36 @@ SQSEGMENTQUERYVOLUMEMAPPER_EXPORT bool ConvertForCore(vtkUnstructuredGrid* grid,
 /// Samples the property's color (RGB or gray) and scalar-opacity functions over
 /// [range[0], range[1]] into a table of `tableSize` entries, with its unit distance.
 SQSEGMENTQUERYVOLUMEMAPPER_EXPORT sq::TransferFunction ConvertTransferFunction(
-  vtkVolumeProperty* property, const double range[2], int tableSize = 1024);
+  vtkVolumeProperty* property, const double range[2], int tableSize = 1024, int component = 0);
+
+/// How an array of `components` components is drawn under `property`: one value (one component,
+/// VectorMode's magnitude or component: ComponentMix::One) where the property has one function
+/// for it; independent components where IndependentComponents is on and a component past the
+/// first has a function or a weight of its own (and VectorMode is not COMPONENT, which asks for
+/// one); dependent ones where it is off and the array has 2 (value, opacity) or 4 (RGB, opacity)
+/// components.
+SQSEGMENTQUERYVOLUMEMAPPER_EXPORT sq::ComponentMix ChooseComponentMix(
+  int components, int vectorMode, vtkVolumeProperty* property);
+
+/// The statistics' words for what is drawn: DescribeScalarComponents for ComponentMix::One,
+/// else "2 independent components, a function each", "2 dependent components: value and
+/// opacity", "4 dependent components: RGB and opacity".
+SQSEGMENTQUERYVOLUMEMAPPER_EXPORT std::string DescribeComponentMix(
+  sq::ComponentMix mix, int components, int vectorMode, int vectorComponent);
+
+/// The components of `array` (the first 4) as a multi-component field for `mix` (not One):
+/// ScalarField::components, and the component whose gradient shades as its values.
+SQSEGMENTQUERYVOLUMEMAPPER_EXPORT bool ConvertComponents(vtkDataArray* array, bool cellData,
+  const ScalarLayout& grid, sq::ComponentMix mix, sq::ScalarField& field, std::string& error);
+
+/// The property's functions for a multi-component field (TransferFunction::components), each
+/// over its component's range: independent components each through their own colour and scalar
+/// opacity functions, unit distance and weight; value and opacity through component 0's colours
+/// and opacities; RGB and opacity through component 0's opacity function, or, where it is
+/// vtkVolumeProperty's default (never set), with component 3 as the opacity itself. The colour
+/// components of RGB and opacity are scaled by `colorScale` (1/255 for 8-bit arrays).
+SQSEGMENTQUERYVOLUMEMAPPER_EXPORT sq::TransferFunction ConvertComponentTransferFunction(vtkVolumeProperty* property,
+  sq::ComponentMix mix, const sq::ScalarField& field, float colorScale, int tableSize = 1024);
 
 /// The range and mean of an array's finite values, read as the mapper reads them: one component
 /// or the magnitude (VectorModes of vtkSegmentQueryVolumeMapper: MAGNITUDE 0, COMPONENT 1).
@@ -144,14 +173,14 @@ SQSEGMENTQUERYVOLUMEMAPPER_EXPORT std::string DescribeScalarComponents(
   int components, int vectorMode, int vectorComponent);
 
 /// For an array of more than one component, what of vtkVolumeProperty's multi-component modes
-/// the mapper does not honour, naming the array, what it draws instead and the mode: independent
-/// components (IndependentComponentsOn, VTK's default) where the property gives a component past
-/// the first a color or scalar opacity function or a weight of its own, or dependent ones
-/// (IndependentComponentsOff: two components as value and opacity, four as RGB and opacity).
-/// Empty for one component, and for independent components without functions of their own (a
-/// vector array rendered by its magnitude, as ParaView does).
+/// the mapper does not honour (ChooseComponentMix), naming the array and what it draws instead:
+/// per-component functions where VectorMode COMPONENT draws one component; dependent components
+/// of an array with neither 2 nor 4 components; components past the fourth; exact integration
+/// (multi-component scalars are sampled); shading of independent components (by component 0's
+/// gradient). Empty for one component, and for independent components without functions of
+/// their own (a vector array rendered by its magnitude, as ParaView does).
 SQSEGMENTQUERYVOLUMEMAPPER_EXPORT std::string UnhonouredComponents(const std::string& arrayName,
-  int components, int vectorMode, int vectorComponent, vtkVolumeProperty* property);
+  int components, int vectorMode, int vectorComponent, vtkVolumeProperty* property, bool exactIntegration = false);
 
 /// vtkMatrix4x4 (row-major, column vectors) to GLM (column-major).
 SQSEGMENTQUERYVOLUMEMAPPER_EXPORT glm::dmat4 ToGlm(vtkMatrix4x4* matrix);

@@ -73,6 +73,8 @@ public:
   vtkMTimeType FieldTime = 0;
   int FieldVectorMode = -1;
   int FieldComponent = -1;
+  sq::ComponentMix FieldMix = sq::ComponentMix::One; // how the field's components mix (ChooseComponentMix)
+  float FieldColorScale = 1.0f; // RGB and opacity: 1/255 for an 8-bit array
   bool FieldCellData = false;
   vtkMTimeType FieldGeometryStamp = 0;
   std::string FieldWarning; // about the current scalars, empty when none
@@ -85,6 +87,7 @@ public:
   vtkVolumeProperty* Property = nullptr;
   vtkMTimeType PropertyTime = 0;
   double PropertyRange[2] = { 0.0, 0.0 };
+  const sq::ScalarField* PropertyField = nullptr; // multi-component: the field whose component ranges it spans
   std::string PropertyWarning; // about the current transfer function, empty when none
   std::string ShadingWarning;  // why Shade is not applied this frame, empty when it is or is off
   std::string LastShadingWarning; // said once until it changes
@@ -538,9 +541,12 @@ bool vtkSegmentQueryVolumeMapper::vtkFrame::Field()
   // Checked every frame: the property's IndependentComponents may change without the scalars.
   const std::string arrayName = scalars->GetName() ? scalars->GetName() : "(unnamed)";
   const int components = scalars->GetNumberOfComponents();
-  in.ScalarComponents = vtkSegmentQueryConversion::DescribeScalarComponents(components, m.VectorMode, m.VectorComponent);
+  vtkVolumeProperty* property = this->Volume->GetProperty();
+  const sq::ComponentMix mix = vtkSegmentQueryConversion::ChooseComponentMix(components, m.VectorMode, property);
+  in.ScalarComponents =
+    vtkSegmentQueryConversion::DescribeComponentMix(mix, components, m.VectorMode, m.VectorComponent);
   const std::string componentsWarning = vtkSegmentQueryConversion::UnhonouredComponents(
-    arrayName, components, m.VectorMode, m.VectorComponent, this->Volume->GetProperty());
+    arrayName, components, m.VectorMode, m.VectorComponent, property, m.Integration == EXACT_INTEGRATION);
   if (componentsWarning != in.ComponentsWarning && !componentsWarning.empty())
   {
     vtkWarningWithObjectMacro(&m, << componentsWarning);
@@ -548,7 +554,7 @@ bool vtkSegmentQueryVolumeMapper::vtkFrame::Field()
   in.ComponentsWarning = componentsWarning;
   if (in.Field && in.FieldArray == scalars && in.FieldTime == scalars->GetMTime() &&
     in.FieldCellData == cellData && in.FieldVectorMode == m.VectorMode &&
-    in.FieldComponent == m.VectorComponent && in.FieldGeometryStamp == in.GeometryStamp)
+    in.FieldComponent == m.VectorComponent && in.FieldGeometryStamp == in.GeometryStamp && in.FieldMix == mix)
   {
     return true;
   }
@@ -556,8 +562,10 @@ bool vtkSegmentQueryVolumeMapper::vtkFrame::Field()
     in.Geometry->mesh.pointCount() };
   auto field = std::make_shared<sq::ScalarField>();
   std::string error;
-  if (!vtkSegmentQueryConversion::ConvertScalars(
-        scalars, cellData, cells, m.VectorMode, m.VectorComponent, *field, error))
+  const bool converted = mix == sq::ComponentMix::One
+    ? vtkSegmentQueryConversion::ConvertScalars(scalars, cellData, cells, m.VectorMode, m.VectorComponent, *field, error)
+    : vtkSegmentQueryConversion::ConvertComponents(scalars, cellData, cells, mix, *field, error);
+  if (!converted)
   {
     in.Field.reset();
     this->Fail("cannot use the scalars: " + error);
@@ -584,6 +592,9 @@ bool vtkSegmentQueryVolumeMapper::vtkFrame::Field()
   in.FieldCellData = cellData;
   in.FieldVectorMode = m.VectorMode;
   in.FieldComponent = m.VectorComponent;
+  in.FieldMix = mix;
+  // 8-bit colours are 0 to 255, as VTK's colour mapping reads them without a lookup table.
+  in.FieldColorScale = scalars->GetDataType() == VTK_UNSIGNED_CHAR ? 1.0f / 255.0f : 1.0f;
   in.FieldGeometryStamp = in.GeometryStamp;
   in.Backend->setScalars(in.Field);
   return true;
@@ -596,12 +607,16 @@ bool vtkSegmentQueryVolumeMapper::vtkFrame::TransferFunction()
   vtkInternals& in = this->In;
   vtkVolumeProperty* property = this->Volume->GetProperty();
   const double range[2] = { in.Field->rangeMin, in.Field->rangeMax };
+  const bool multi = in.FieldMix != sq::ComponentMix::One;
   if (in.Property == property && in.PropertyTime == property->GetMTime() &&
-    in.PropertyRange[0] == range[0] && in.PropertyRange[1] == range[1])
+    in.PropertyRange[0] == range[0] && in.PropertyRange[1] == range[1] &&
+    in.PropertyField == (multi ? in.Field.get() : nullptr))
   {
     return true;
   }
-  const sq::TransferFunction tf = vtkSegmentQueryConversion::ConvertTransferFunction(property, range);
+  const sq::TransferFunction tf = multi
+    ? vtkSegmentQueryConversion::ConvertComponentTransferFunction(property, in.FieldMix, *in.Field, in.FieldColorScale)
+    : vtkSegmentQueryConversion::ConvertTransferFunction(property, range);
   const std::string problem = tf.validate();
   if (!problem.empty())
   {
@@ -610,7 +625,7 @@ bool vtkSegmentQueryVolumeMapper::vtkFrame::TransferFunction()
   }
   // Said once per change of the property (this step runs only then).
   in.PropertyWarning = vtkSegmentQueryConversion::UnhonouredSettings(property);
-  if (std::all_of(tf.table.begin(), tf.table.end(), [](const glm::vec4& e) { return !(e.a > 0.0f); }))
+  if (!multi && std::all_of(tf.table.begin(), tf.table.end(), [](const glm::vec4& e) { return !(e.a > 0.0f); }))
   {
     in.PropertyWarning += std::string(in.PropertyWarning.empty() ? "" : "; ") +
       "the scalar opacity is zero over the whole scalar range [" + std::to_string(range[0]) +
@@ -625,6 +640,7 @@ bool vtkSegmentQueryVolumeMapper::vtkFrame::TransferFunction()
   in.PropertyTime = property->GetMTime();
   in.PropertyRange[0] = range[0];
   in.PropertyRange[1] = range[1];
+  in.PropertyField = multi ? in.Field.get() : nullptr;
   return true;
 }
 
@@ -828,8 +844,10 @@ bool vtkSegmentQueryVolumeMapper::vtkFrame::Request()
     : m.AutomaticSampleDistanceFactor * this->In.Geometry->meanCellSize;
   request.step = m.LastSampleDistance;
   request.sampling = m.Sampling == ADAPTIVE_SAMPLING ? sq::Sampling::Adaptive : sq::Sampling::Fixed;
-  request.integration =
-    m.Integration == EXACT_INTEGRATION ? sq::Integration::Exact : sq::Integration::Sampled;
+  // Multi-component scalars are sampled (UnhonouredComponents says so where exact integration is asked for).
+  request.integration = m.Integration == EXACT_INTEGRATION && this->In.FieldMix == sq::ComponentMix::One
+    ? sq::Integration::Exact
+    : sq::Integration::Sampled;
   this->Shading(this->Volume->GetProperty());
   request.jitter = m.UseJittering != 0; // the cores take it for sampled integration only
   request.earlyTerminationOpacity = static_cast<float>(m.EarlyRayTerminationOpacity);

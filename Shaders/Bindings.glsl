@@ -19,6 +19,7 @@ layout(constant_id = SQ_SPEC_CHUNK_BITS) const int ChunkBits = 0;
 layout(constant_id = SQ_SPEC_JITTER) const int Jitter = 0;
 layout(constant_id = SQ_SPEC_TETRAHEDRAL_LAYOUT) const int TetrahedralLayout = 0;
 layout(constant_id = SQ_SPEC_TILED_LAUNCH) const int TiledLaunch = 0;
+layout(constant_id = SQ_SPEC_COMPONENT_MIX) const int ComponentMix = SQ_MIX_ONE;
 
 layout(set = 0, binding = SQ_BINDING_TLAS) uniform accelerationStructureEXT faceStructure;
 layout(std140, set = 0, binding = SQ_BINDING_FRAME) uniform Frame { FrameParams frame; };
@@ -203,8 +204,17 @@ int cellVertex(int cell, int i)
   return connectivityAt(cellRecord(cell).x + uint(i));
 }
 
+// Multi-component scalars (ComponentMix not SQ_MIX_ONE): point or cell i's components.
+vec4 componentsAt(uint i)
+{
+  return Vec4Chunk(chunkOf(SQ_ARRAY_SCALARS, 4u, i)).at[i];
+}
+
+// The scalar of point or cell i; of multi-component scalars the component whose gradient shades.
 float scalarAt(uint i)
 {
+  if (ComponentMix != SQ_MIX_ONE)
+    return componentsAt(i)[SQ_MIX_PRIMARY(ComponentMix)];
   return FloatChunk(chunkOf(SQ_ARRAY_SCALARS, 2u, i)).at[i];
 }
 

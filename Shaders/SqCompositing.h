@@ -17,12 +17,13 @@ SQ_REAL_FUNCTION Real tableCoordinate(Real value, Real scalarMin, Real entriesPe
 }
 
 /// The step table (StepTable of TransferFunction.h) at fractional entry x: rgb (not
-/// premultiplied) and the opacity (or optical depth) of one step, linear between entries.
-SQ_REAL_FUNCTION vec4 lookupStepTable(SQ_BUFFER(vec4, stepTable) Real x, int lastEntry)
+/// premultiplied) and the opacity (or optical depth) of one step, linear between entries; the
+/// table starts at entry `first` of the buffer (ComponentStepTables: one table per component).
+SQ_REAL_FUNCTION vec4 lookupStepTable(SQ_BUFFER(vec4, stepTable) Real x, int lastEntry, int first)
 {
   const int i = int(x);
   const int j = min(i + 1, lastEntry);
-  return mix(stepTable[i], stepTable[j], float(x - Real(i)));
+  return mix(stepTable[first + i], stepTable[first + j], float(x - Real(i)));
 }
 
 /// 1 - exp(-depth), the opacity of an optical depth, without the cancellation of small depths:

@@ -11,7 +11,9 @@
 //   clipRay        the caller's clipping: the ray's stretch in the box of the rendered cells,
 //                  before maxDistance (the far plane, opaque geometry) and the clipping planes
 // Besides SqSegments.h's, the scene gives: samplerValue(p), samplerGradient() (at the last
-// value's point), stepTableEntry(value) (rgb and opacity of one step, or optical depth of one
+// value's point), samplerComponents(p) (a multi-component sample's components; its gradient then
+// samplerGradient's), componentMix() (SQ_MIX_*), componentCount(), componentTableEntry(j, value),
+// componentWeight(j), componentColorScale(), stepTableEntry(value) (rgb and opacity of one step, or optical depth of one
 // minimum step with adaptive sampling), shadeColor(rgb, gradient, viewDirection) (the lights),
 // integrateSegment(v0, v1, length, color) (the transfer function's linear pieces), the box
 // boundsLower(), boundsUpper(), the clipping planes clipPlaneCount(), clipPlaneNormal(i),
@@ -147,20 +149,55 @@ SQ_SCENE_HOT int pointQueryCell(SQ_SCENE_PARAM SqVec3 p, vec3 queryDirection, in
   return sampleCell;
 }
 
+// Multi-component scalars (ComponentMix of TransferFunction.h): rgb and the optical depth of one
+// step of a sample whose components are v, each component's entry from its own table. Independent
+// components mix as clouds of particles of their colours and densities (VTK's unstructured-grid
+// ray integrators): the depths, times the component weights, add, the colour is their
+// depth-weighted mean. Dependent ones: colour from component 0's colours, depth from component 1's
+// opacities (two components), or colour from components 0-2 directly, depth from component 3's
+// opacities (four: RGBA). A non-finite component makes the sample transparent, as a NaN scalar.
+SQ_SCENE_FUNCTION vec4 componentsEntry(SQ_SCENE_PARAM vec4 v)
+{
+  if (!isFiniteValue(v.x) || !isFiniteValue(v.y) || !isFiniteValue(v.z) || !isFiniteValue(v.w))
+    return vec4(0.0f);
+  const int mix = componentMix(SQ_SCENE_ONLY);
+  if (mix == SQ_MIX_VALUE_OPACITY)
+    return vec4(vec3(componentTableEntry(SQ_SCENE 0, v.x)), componentTableEntry(SQ_SCENE 1, v.y).a);
+  if (mix == SQ_MIX_RGB_OPACITY)
+    return vec4(clamp(vec3(v) * componentColorScale(SQ_SCENE_ONLY), 0.0f, 1.0f), componentTableEntry(SQ_SCENE 3, v.w).a);
+  vec3 rgb = vec3(0.0f);
+  float depth = 0.0f;
+  for (int j = 0; j < componentCount(SQ_SCENE_ONLY); ++j)
+  {
+    const vec4 e = componentTableEntry(SQ_SCENE j, v[j]);
+    const float d = componentWeight(SQ_SCENE j) * e.a;
+    rgb += d * vec3(e);
+    depth += d;
+  }
+  return depth > 0.0f ? vec4(rgb / depth, depth) : vec4(0.0f);
+}
+
 // One sample at p in the sampler's cell, weighing `steps` steps (adaptive sampling), composited
 // behind the ray's colour. True once the ray's opacity reaches early termination.
 SQ_SCENE_HOT bool addSample(SQ_SCENE_PARAM SqVec3 p, vec3 viewDirection, SqIndex steps, float earlyTerminationOpacity,
   SQ_INOUT(RayOutcome) outcome)
 {
   ++outcome.samples;
-  const float value = samplerValue(SQ_SCENE p);
-  if (!isFiniteValue(value))
-    return false; // NaN scalars are transparent
-  const vec4 entry = stepTableEntry(SQ_SCENE value);
+  vec4 entry;
+  if (componentMix(SQ_SCENE_ONLY) == SQ_MIX_ONE)
+  {
+    const float value = samplerValue(SQ_SCENE p);
+    if (!isFiniteValue(value))
+      return false; // NaN scalars are transparent
+    entry = stepTableEntry(SQ_SCENE value);
+  }
+  else
+    entry = componentsEntry(SQ_SCENE samplerComponents(SQ_SCENE p));
   if (!(entry.a > 0.0f))
     return false;
   float alpha = entry.a;
-  if (SQ_K(Adaptive) != 0)
+  // Adaptive sampling's table and the components' tables hold the optical depth of one step.
+  if (SQ_K(Adaptive) != 0 || componentMix(SQ_SCENE_ONLY) != SQ_MIX_ONE)
     alpha = opacityOfDepth(entry.a * float(steps));
   vec3 rgb = vec3(entry);
   if (SQ_K(Shade) != 0)

@@ -47,7 +47,7 @@ using uint = std::uint32_t;
 #define SQ_ARRAY_CELLS 3             // uvec4 per cell: first vertex, shape | form << 8 (SQ_CELL_*), first cell-face entry, entries
 #define SQ_ARRAY_CONNECTIVITY 4      // int vertex ids of the cells
 #define SQ_ARRAY_CELL_FACES 5        // int per (cell, face): face id, negated-minus-one if inward
-#define SQ_ARRAY_SCALARS 6           // float per point or per cell
+#define SQ_ARRAY_SCALARS 6           // float per point or per cell; vec4 of components (SQ_SPEC_COMPONENT_MIX not SQ_MIX_ONE)
 #define SQ_ARRAY_COUNT 7
 #define SQ_MAX_CHUNKS 64             // chunks of one array at the most (even: two addresses per uvec4)
 
@@ -64,7 +64,17 @@ using uint = std::uint32_t;
 #define SQ_SPEC_JITTER 9        // 1: each pixel's samples shifted by its fraction of the step (sampled integration)
 #define SQ_SPEC_TETRAHEDRAL_LAYOUT 10 // 1: the mesh's arrays in the tetrahedral layout (SqTetrahedralLayout.h)
 #define SQ_SPEC_TILED_LAUNCH 11 // 1: the ray-tracing launch is one row of SQ_LAUNCH_TILE^2 invocations per tile (VulkanOptions::tiledLaunch)
-#define SQ_SPEC_COUNT 12
+#define SQ_SPEC_COMPONENT_MIX 12 // SQ_MIX_*: how a sample's components make its colour and opacity
+#define SQ_SPEC_COUNT 13
+
+// How the components of multi-component scalars mix (ComponentMix of TransferFunction.h). With
+// SQ_MIX_ONE the scalars array holds a float per point or cell, else a vec4 of its components.
+#define SQ_MIX_ONE 0
+#define SQ_MIX_INDEPENDENT 1
+#define SQ_MIX_VALUE_OPACITY 2
+#define SQ_MIX_RGB_OPACITY 3
+// The component whose gradient shades (vtkVolumeProperty: of dependent components the opacity's).
+#define SQ_MIX_PRIMARY(mix) ((mix) == SQ_MIX_VALUE_OPACITY ? 1 : ((mix) == SQ_MIX_RGB_OPACITY ? 3 : 0))
 
 // The traversal methods (TraversalMethod of RenderTypes.h, SQ_SPEC_METHOD).
 #define SQ_METHOD_SEGMENT 0
@@ -179,6 +189,12 @@ struct FrameParams
   vec4 lightDiffuse[SQ_MAX_LIGHTS];    // rgb: colour times intensity
   vec4 lightSpecular[SQ_MAX_LIGHTS];
   uvec4 lightCount;                    // x: the lights in use
+  // Multi-component scalars (SQ_SPEC_COMPONENT_MIX, ComponentStepTables of TransferFunction.h):
+  // component j's table in the step table: x its scalar at entry 0, y entries per scalar unit,
+  // z its last entry, w its first entry.
+  vec4 componentTables[4];
+  vec4 componentWeights;               // SQ_MIX_INDEPENDENT: each component's attenuation times this
+  vec4 componentMix;                   // x: components, y: SQ_MIX_RGB_OPACITY's colour scale; zw: 0
   // The mesh's arrays: chunk c of array a (SQ_ARRAY_*) starts at the device address in
   // meshChunks[(a * SQ_MAX_CHUNKS + c) / 2], .xy for an even c and .zw for an odd one (the low
   // and the high 32 bits).
@@ -194,13 +210,13 @@ static_assert(sizeof(FaceRecord) == 16, "std430 layout of FaceRecord");
 static_assert(sizeof(PixelCounts) == 16, "std430 layout of PixelCounts");
 static_assert(sizeof(GroupCounts) == 48, "std430 layout of GroupCounts");
 static_assert(sizeof(TransferKnot) == 32, "std430 layout of TransferKnot");
-static_assert(sizeof(FrameParams) == 64 + 48 * 16 + SQ_ARRAY_COUNT * SQ_MAX_CHUNKS * 8, "std140 layout of FrameParams");
+static_assert(sizeof(FrameParams) == 64 + 54 * 16 + SQ_ARRAY_COUNT * SQ_MAX_CHUNKS * 8, "std140 layout of FrameParams");
 // std140 packs the eight scalars after pointQueryDirection into two 16-byte slots.
 static_assert(offsetof(FrameParams, tableScalarMin) == 112 && offsetof(FrameParams, height) == 140 &&
     offsetof(FrameParams, nearCorner) == 144 && offsetof(FrameParams, transferScalarMin) == 288 &&
     offsetof(FrameParams, shading) == 304 && offsetof(FrameParams, clipPlanes) == 320 &&
     offsetof(FrameParams, lightDirections) == 416 && offsetof(FrameParams, lightCount) == 800 &&
-    offsetof(FrameParams, meshChunks) == 816,
+    offsetof(FrameParams, componentTables) == 816 && offsetof(FrameParams, meshChunks) == 912,
   "std140 offsets of FrameParams");
 } // namespace sq::gpu
 #endif

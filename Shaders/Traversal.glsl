@@ -98,6 +98,54 @@ struct CellSamplerState
 
 CellSamplerState cellSampler;
 
+// Multi-component scalars (ComponentMix not SQ_MIX_ONE): each vertex's components, their range,
+// and in a tetrahedron their gradients (row a: every component's derivative along axis a); cell
+// data's one tuple. A variable of its own, which one component's kernels never touch.
+struct ComponentSamplerState
+{
+  vec4 values[8];
+  vec4 low, high;
+  vec4 gradientRows[3];
+  bool allFinite;
+};
+
+ComponentSamplerState componentSampler;
+
+// samplerSetUp's part for the components (CellSampler::setUpComponents).
+void samplerSetUpComponents(int cell, int n)
+{
+  if (CellData != 0)
+  {
+    componentSampler.values[0] = componentsAt(cell);
+    return;
+  }
+  componentSampler.low = vec4(1e38);
+  componentSampler.high = vec4(-1e38);
+  componentSampler.allFinite = true;
+  for (int i = 0; i < n; ++i)
+  {
+    const vec4 v = componentsAt(cellVertex(cell, i));
+    componentSampler.values[i] = v;
+    componentSampler.low = min(componentSampler.low, v);
+    componentSampler.high = max(componentSampler.high, v);
+    componentSampler.allFinite = componentSampler.allFinite && isFiniteValue(v.x) && isFiniteValue(v.y) &&
+      isFiniteValue(v.z) && isFiniteValue(v.w);
+  }
+  if (cellSampler.shape == SQ_SHAPE_TETRAHEDRON)
+  {
+    for (int k = 0; k < 4; ++k)
+    {
+      float f[8];
+      for (int i = 0; i < 4; ++i)
+        f[i] = componentSampler.values[i][k];
+      const vec3 g = tetrahedronGradient(cellSampler.vertices, f);
+      componentSampler.gradientRows[0][k] = g.x;
+      componentSampler.gradientRows[1][k] = g.y;
+      componentSampler.gradientRows[2][k] = g.z;
+    }
+  }
+}
+
 void samplerPrepare(int cell)
 {
   cellSampler.pendingCell = cell;
@@ -109,6 +157,8 @@ void samplerSetUp(int cell)
   if (CellData != 0)
   {
     cellSampler.cellValue = scalarAt(cell);
+    if (ComponentMix != SQ_MIX_ONE)
+      samplerSetUpComponents(cell, 0);
     return;
   }
   cellSampler.shape = cellShape(cell);
@@ -134,6 +184,8 @@ void samplerSetUp(int cell)
     // lie up to the mesh's size from its origin; 1e-5 of the cell, Newton's own float tolerance.
     cellSampler.affine = affineCellInverse(cellSampler.shape, cellSampler.vertices, 1e-5, cellSampler.inverseRows);
   }
+  if (ComponentMix != SQ_MIX_ONE)
+    samplerSetUpComponents(cell, n);
 }
 
 // The setup samplerPrepare deferred, on the first value or gradient asked in the cell.
@@ -146,6 +198,23 @@ void samplerSetUpPending()
   }
 }
 
+// The parametric point of p in a cell other than a tetrahedron (the affine inverse, or Newton's
+// iteration, SqInterpolation.h, warm-started from the previous sample; float precision: updates
+// under 1e-5 parametric units, the float counterpart of the CPU's 1e-10 in double, singular below
+// 1e-7 of the columns' lengths, at most 12 iterations).
+void samplerLocate(vec3 p)
+{
+  if (cellSampler.affine)
+    cellSampler.pcoords = affineParametricPoint(cellSampler.shape, cellSampler.inverseRows, cellSampler.vertices[0], p);
+  else
+  {
+    int iterations;
+    bool converged;
+    cellSampler.pcoords = invertCellMap(cellSampler.shape, cellSampler.vertices, p, cellSampler.pcoords, 1e-5, 1e-7, 12,
+      iterations, converged);
+  }
+}
+
 float samplerValue(vec3 p)
 {
   samplerSetUpPending();
@@ -155,19 +224,39 @@ float samplerValue(vec3 p)
     return SQ_NAN; // a non-finite vertex value, skipped
   if (cellSampler.shape == SQ_SHAPE_TETRAHEDRON)
     return clamp(cellSampler.values[0] + dot(cellSampler.gradient, p - cellSampler.vertices[0]), cellSampler.low, cellSampler.high);
-  if (cellSampler.affine)
-    cellSampler.pcoords = affineParametricPoint(cellSampler.shape, cellSampler.inverseRows, cellSampler.vertices[0], p);
+  samplerLocate(p);
+  return clamp(interpolate(cellSampler.shape, cellSampler.values, cellSampler.pcoords), cellSampler.low, cellSampler.high);
+}
+
+// CellSampler::components: a multi-component sample's components at p, each interpolated as
+// samplerValue interpolates and clamped to its vertices' range; NaN where a vertex's component
+// is not finite (the sample is then transparent).
+vec4 samplerComponents(vec3 p)
+{
+  samplerSetUpPending();
+  if (CellData != 0)
+    return componentSampler.values[0];
+  if (!componentSampler.allFinite)
+    return vec4(SQ_NAN);
+  vec4 v;
+  if (cellSampler.shape == SQ_SHAPE_TETRAHEDRON)
+  {
+    const vec3 d = p - cellSampler.vertices[0];
+    v = componentSampler.values[0] + d.x * componentSampler.gradientRows[0] + d.y * componentSampler.gradientRows[1] +
+      d.z * componentSampler.gradientRows[2];
+  }
   else
   {
-    // Newton's iteration (SqInterpolation.h), warm-started from the previous sample. Float
-    // precision: updates under 1e-5 parametric units (the float counterpart of the CPU's 1e-10
-    // in double), singular below 1e-7 of the columns' lengths, at most 12 iterations.
-    int iterations;
-    bool converged;
-    cellSampler.pcoords = invertCellMap(cellSampler.shape, cellSampler.vertices, p, cellSampler.pcoords, 1e-5, 1e-7, 12, iterations,
-      converged);
+    samplerLocate(p);
+    for (int k = 0; k < 4; ++k)
+    {
+      float f[8];
+      for (int i = 0; i < 8; ++i)
+        f[i] = componentSampler.values[i][k];
+      v[k] = interpolate(cellSampler.shape, f, cellSampler.pcoords);
+    }
   }
-  return clamp(interpolate(cellSampler.shape, cellSampler.values, cellSampler.pcoords), cellSampler.low, cellSampler.high);
+  return clamp(v, componentSampler.low, componentSampler.high);
 }
 
 // The interpolant's gradient at the last samplerValue point (CellSampler::gradient): constant in
@@ -193,7 +282,34 @@ vec3 pointQueryDirection()
 vec4 stepTableEntry(float value)
 {
   return lookupStepTable(tableCoordinate(value, frame.tableScalarMin, frame.tableEntriesPerUnit, frame.tableLastEntry),
-    int(frame.tableLastEntry));
+    int(frame.tableLastEntry), 0);
+}
+
+// Multi-component scalars (ComponentStepTables of TransferFunction.h, FrameParams).
+int componentMix()
+{
+  return ComponentMix;
+}
+
+int componentCount()
+{
+  return int(frame.componentMix.x);
+}
+
+vec4 componentTableEntry(int j, float value)
+{
+  const vec4 table = frame.componentTables[j];
+  return lookupStepTable(tableCoordinate(value, table.x, table.y, table.z), int(table.z), int(table.w));
+}
+
+float componentWeight(int j)
+{
+  return frame.componentWeights[j];
+}
+
+float componentColorScale()
+{
+  return frame.componentMix.y;
 }
 
 // Shading::apply of RenderTypes.h, in float: the loop over the frame's lights.

@@ -34,17 +34,26 @@ class CellSampler<ScalarCentering::Cell>
 public:
   CellSampler(const Mesh& mesh, const ScalarField& field)
     : values_(field.values.data())
+    , components_(field.componentCount > 1 ? field.components.data() : nullptr)
   {
     (void)mesh;
   }
-  void prepare(std::int32_t cell) { value_ = values_[cell]; }
+  void prepare(std::int32_t cell)
+  {
+    value_ = values_[cell];
+    cell_ = cell;
+  }
   float value(const glm::dvec3&) { return value_; }
+  /// A multi-component field's components (ScalarField::components) in the cell.
+  glm::vec4 components(const glm::dvec3&) const { return components_[cell_]; }
   /// Constant inside the cell: no gradient (shading needs point data).
   glm::dvec3 gradient() const { return glm::dvec3(0.0); }
 
 private:
   const float* values_;
+  const glm::vec4* components_;
   float value_ = 0.0f;
+  std::int32_t cell_ = 0;
 };
 
 /// Vertex-centred data: barycentric in tetrahedra, inverse trilinear map (Newton) elsewhere.
@@ -58,6 +67,8 @@ public:
   CellSampler(const Mesh& mesh, const ScalarField& field)
     : mesh_(mesh)
     , values_(field.values.data())
+    , components_(field.componentCount > 1 ? field.components.data() : nullptr)
+    , componentCount_(field.componentCount)
   {
   }
 
@@ -87,17 +98,40 @@ public:
     }
     else
     {
-      if (affine_)
-      {
-        pcoords_ = shared::affineParametricPoint(static_cast<int>(shape_), inverseRows_, vertices_[0], p);
-      }
-      else
-      {
-        pcoords_ = parametricCoordinatesFromMap(shape_, map_, p, newtonStart(p)).pcoords;
-      }
+      locate(p);
       v = shared::interpolate(static_cast<int>(shape_), vertexValues_, pcoords_);
     }
     return static_cast<float>(v < low_ ? low_ : (v > high_ ? high_ : v));
+  }
+
+  /// A multi-component field's components at p (ScalarField::components), each interpolated as
+  /// value() interpolates and clamped to its vertices' range; NaN in a component with a
+  /// non-finite vertex value. gradient() is then the primary component's (ScalarField::values).
+  glm::vec4 components(const glm::dvec3& p)
+  {
+    if (!prepared_)
+    {
+      setUp();
+    }
+    if (shape_ != CellShape::Tetrahedron)
+    {
+      locate(p);
+    }
+    glm::vec4 out(0.0f);
+    for (int k = 0; k < componentCount_; ++k)
+    {
+      const ComponentValues& c = componentValues_[k];
+      if (!(c.low <= c.high))
+      {
+        out[k] = std::numeric_limits<float>::quiet_NaN(); // a non-finite vertex value
+        continue;
+      }
+      const double v = shape_ == CellShape::Tetrahedron
+        ? c.values[0] + glm::dot(c.gradient, p - vertices_[0])
+        : shared::interpolate(static_cast<int>(shape_), c.values, pcoords_);
+      out[k] = static_cast<float>(v < c.low ? c.low : (v > c.high ? c.high : v));
+    }
+    return out;
   }
 
   /// The interpolant's gradient at the point of the last value() call: constant in a
@@ -119,6 +153,43 @@ public:
   }
 
 private:
+  /// The parametric point of p in a cell other than a tetrahedron.
+  void locate(const glm::dvec3& p)
+  {
+    if (affine_)
+    {
+      pcoords_ = shared::affineParametricPoint(static_cast<int>(shape_), inverseRows_, vertices_[0], p);
+    }
+    else
+    {
+      pcoords_ = parametricCoordinatesFromMap(shape_, map_, p, newtonStart(p)).pcoords;
+    }
+  }
+
+  /// A multi-component field's vertex values of one component, their range and, in a
+  /// tetrahedron, their gradient.
+  void setUpComponents(const std::int32_t* ids, int n)
+  {
+    for (int k = 0; k < componentCount_; ++k)
+    {
+      ComponentValues& c = componentValues_[k];
+      for (int i = 0; i < n; ++i)
+      {
+        c.values[i] = components_[ids[i]][k];
+      }
+      c.low = *std::min_element(c.values, c.values + n);
+      c.high = *std::max_element(c.values, c.values + n);
+      if (!std::all_of(c.values, c.values + n, [](double x) { return std::isfinite(x); }))
+      {
+        c.low = c.high = std::numeric_limits<double>::quiet_NaN();
+      }
+      if (shape_ == CellShape::Tetrahedron)
+      {
+        c.gradient = shared::tetrahedronGradient(vertices_, c.values);
+      }
+    }
+  }
+
   void setUp()
   {
     prepared_ = true;
@@ -149,6 +220,10 @@ private:
     }
     pcoords_ = parametricCenter(shape_);
     samplesInCell_ = 0;
+    if (components_)
+    {
+      setUpComponents(ids, n);
+    }
   }
 
   /// Where Newton's iteration for p starts: the previous sample's parametric point, or from the
@@ -178,6 +253,15 @@ private:
 
   const Mesh& mesh_;
   const float* values_;
+  const glm::vec4* components_;
+  int componentCount_ = 1;
+  struct ComponentValues
+  {
+    double values[8];
+    double low = 0.0, high = 0.0;
+    glm::dvec3 gradient{ 0.0 };
+  };
+  ComponentValues componentValues_[4];
   std::int32_t cell_ = 0;
   bool prepared_ = false;
   CellShape shape_ = CellShape::Tetrahedron;

@@ -591,9 +591,20 @@ RenderResult EmbreeBackend::render(const RenderRequest& request)
   }
 
   const auto start = std::chrono::steady_clock::now();
+  // Multi-component scalars take kernels of their own (sampled integration only:
+  // checkRenderInputs), so that one component's kernels do no work for them.
+  const bool multi = transferFunction_.mix != ComponentMix::One;
   dispatchKernel(request, field_->centering,
     [&](auto centering, auto method, auto sampling, auto integration, auto shade) {
-      renderTiles<centering(), method(), sampling(), integration(), shade()>(request, result);
+      if constexpr (integration() == Integration::Sampled)
+      {
+        if (multi)
+        {
+          renderTiles<centering(), method(), sampling(), integration(), shade(), true>(request, result);
+          return;
+        }
+      }
+      renderTiles<centering(), method(), sampling(), integration(), shade(), false>(request, result);
     });
   const auto stop = std::chrono::steady_clock::now();
 
@@ -603,7 +614,8 @@ RenderResult EmbreeBackend::render(const RenderRequest& request)
   return result;
 }
 
-template <ScalarCentering Centering, TraversalMethod Method, Sampling Mode, Integration Integrate, bool Shade>
+template <ScalarCentering Centering, TraversalMethod Method, Sampling Mode, Integration Integrate, bool Shade,
+  bool Multi>
 void EmbreeBackend::renderTiles(const RenderRequest& request, RenderResult& result)
 {
   constexpr int TileSize = TileRow::Size;
@@ -621,6 +633,16 @@ void EmbreeBackend::renderTiles(const RenderRequest& request, RenderResult& resu
   if constexpr (Mode == Sampling::Adaptive)
   {
     context.macrocells = &macrocells_.update(*geometry_, *field_, transferFunction_);
+  }
+  std::optional<ComponentStepTables> componentTables;
+  if constexpr (Multi)
+  {
+    componentTables.emplace(transferFunction_, request.step);
+    context.componentTables = &*componentTables;
+    context.componentMix = static_cast<int>(transferFunction_.mix);
+    context.componentCount = static_cast<int>(transferFunction_.components.size());
+    context.componentWeights = transferFunction_.weights;
+    context.componentColorScale = transferFunction_.colorScale;
   }
   std::optional<PiecewiseLinearTransfer> transfer;
   if constexpr (Integrate == Integration::Exact)
@@ -675,7 +697,8 @@ void EmbreeBackend::renderTiles(const RenderRequest& request, RenderResult& resu
           }
           else
           {
-            outcome = traceRay<Centering, Method, Mode, Shade>(context, rayQuery, row.rays[i], row.maxDistances[i], sampler);
+            outcome =
+              traceRay<Centering, Method, Mode, Shade, Multi>(context, rayQuery, row.rays[i], row.maxDistances[i], sampler);
           }
           c.store(outcome, static_cast<std::size_t>(y) * width + x0 + i, result);
         }

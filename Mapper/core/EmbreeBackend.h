@@ -44,7 +44,8 @@ public:
   std::size_t bvhBytes() const { return bvhBytes_; }
 
 private:
-  template <ScalarCentering Centering, TraversalMethod Method, Sampling Mode, Integration Integrate, bool Shade>
+  template <ScalarCentering Centering, TraversalMethod Method, Sampling Mode, Integration Integrate, bool Shade,
+    bool Multi>
   void renderTiles(const RenderRequest& request, RenderResult& result);
 
   RTCDevice device_ = nullptr;

@@ -80,6 +80,13 @@ glm::ivec3 MacrocellGrid::cellOf(const glm::dvec3& p) const
 
 void MacrocellGrid::assignStrides(const TransferFunction& tf)
 {
+  if (tf.mix != ComponentMix::One)
+  {
+    // Multi-component scalars: the ranges are of one component, which cannot say where the
+    // others are transparent. Every macrocell is sampled at the minimum step, none skipped.
+    strides.assign(ranges.size(), 1);
+    return;
+  }
   const int last = static_cast<int>(tf.table.size()) - 1;
   const double span = tf.rangeMax - tf.rangeMin;
   const double scale = span > 0.0 ? last / span : 0.0;

@@ -125,6 +125,8 @@ void ScalarField::setValues(ScalarCentering c, std::vector<float> v)
 {
   centering = c;
   values = std::move(v);
+  components.clear();
+  componentCount = 1;
   double lo = std::numeric_limits<double>::max();
   double hi = -std::numeric_limits<double>::max();
   nonFiniteCount = 0;
@@ -149,8 +151,27 @@ void ScalarField::setValues(ScalarCentering c, std::vector<float> v)
   rangeMax = hi;
 }
 
+void ScalarField::setComponents(ScalarCentering c, std::vector<glm::vec4> tuples, int count, int primary)
+{
+  std::vector<float> primaryValues(tuples.size());
+  for (std::size_t i = 0; i < tuples.size(); ++i)
+  {
+    primaryValues[i] = tuples[i][primary];
+  }
+  setValues(c, std::move(primaryValues));
+  components = std::move(tuples);
+  componentCount = count;
+}
+
 std::string ScalarField::validate(const Mesh& mesh) const
 {
+  if (componentCount > 1 && (componentCount > 4 || components.size() != values.size()))
+  {
+    std::ostringstream why;
+    why << "a field of " << componentCount << " components has " << components.size() << " tuples for "
+        << values.size() << " values (2 to 4 components, one tuple per value)";
+    return why.str();
+  }
   const std::size_t expected =
     centering == ScalarCentering::Point ? mesh.pointCount() : mesh.cellCount();
   if (values.size() != expected)

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include <glm/vec3.hpp>
+#include <glm/vec4.hpp>
 
 #include "BuildArray.h"
 
@@ -103,6 +104,14 @@ struct ScalarField
   double rangeMax = 1.0;
   /// Values that are NaN or infinite (rendered transparent).
   std::size_t nonFiniteCount = 0;
+  /// Multi-component data (TransferFunction::mix other than One): each tuple's components, 2 to
+  /// 4, unused lanes 0; `values` then holds the component whose gradient shades (the first of
+  /// independent components, the opacity component of dependent ones: vtkVolumeProperty's rule).
+  std::vector<glm::vec4> components;
+  int componentCount = 1;
+
+  /// Sets the tuples of a multi-component field, `primary` the component copied into `values`.
+  void setComponents(ScalarCentering c, std::vector<glm::vec4> tuples, int count, int primary);
 
   /// Sets values and computes the range and nonFiniteCount from them.
   void setValues(ScalarCentering c, std::vector<float> v);

@@ -30,7 +30,7 @@
 namespace sq
 {
 
-template <ScalarCentering Centering, TraversalMethod Method, Sampling Mode, bool Shade, class Query>
+template <ScalarCentering Centering, TraversalMethod Method, Sampling Mode, bool Shade, bool Multi, class Query>
 RayOutcome traceRay(const TraversalContext& context, const Query& query, const Ray& ray, double maxDistance,
   CellSampler<Centering>& sampler);
 template <ScalarCentering Centering, TraversalMethod Method, class Query>
@@ -91,8 +91,9 @@ inline bool firstQueryDistance(const TraversalContext& context, const Ray& ray, 
 /// Sampling::Fixed takes a sample every step; Sampling::Adaptive asks the macrocells. Shade: each
 /// sample's colour lit by its gradient (Shading). The traversal loop is inlined into the
 /// backend's pixel loop and the rare recovery paths are kept out of it (SqCellSearch.h): with
-/// them inlined GCC stopped inlining the loop, 20% slower on bluntfin_tet.
-template <ScalarCentering Centering, TraversalMethod Method, Sampling Mode, bool Shade, class Query>
+/// them inlined GCC stopped inlining the loop, 20% slower on bluntfin_tet. Multi: multi-component
+/// scalars (TraversalContext::componentMix).
+template <ScalarCentering Centering, TraversalMethod Method, Sampling Mode, bool Shade, bool Multi, class Query>
 inline RayOutcome traceRay(const TraversalContext& context, const Query& query, const Ray& ray, double maxDistance,
   CellSampler<Centering>& sampler)
 {
@@ -101,7 +102,8 @@ inline RayOutcome traceRay(const TraversalContext& context, const Query& query, 
   {
     return RayOutcome{};
   }
-  const traversal::CpuScene<Centering, Method, Mode, Shade, Query> scene{ *context.geometry, context, query, sampler };
+  const traversal::CpuScene<Centering, Method, Mode, Shade, Query, Multi> scene{ *context.geometry, context, query,
+    sampler };
   return traversal::traceSamples(scene, ray.origin, ray.direction, tEnter, tExit, rayConstants(context));
 }
 

@@ -22,8 +22,23 @@ std::string TransferFunction::validate() const
   {
     why << "the scalar opacity unit distance is " << unitDistance << ", it must be positive";
   }
+  else if (mix != ComponentMix::One &&
+    (components.size() < 2 || components.size() > 4 || (mix == ComponentMix::ValueOpacity && components.size() != 2) ||
+      (mix == ComponentMix::RgbOpacity && components.size() != 4)))
+  {
+    why << "a multi-component transfer function has " << components.size()
+        << " component functions (independent: 2 to 4, value and opacity: 2, RGB and opacity: 4)";
+  }
   else
   {
+    for (std::size_t j = 0; j < components.size() && why.tellp() == 0; ++j)
+    {
+      const std::string problem = components[j].validate();
+      if (!problem.empty())
+      {
+        why << "component " << j << ": " << problem;
+      }
+    }
     for (const glm::vec4& e : table)
     {
       if (!std::isfinite(e.r) || !std::isfinite(e.g) || !std::isfinite(e.b) || !std::isfinite(e.a))
@@ -49,6 +64,20 @@ TransferFunction TransferFunction::ramp(double rangeMin, double rangeMax, const 
     tf.table[i] = glm::vec4(low + f * (high - low), opacityLow + f * (opacityHigh - opacityLow));
   }
   return tf;
+}
+
+ComponentStepTables::ComponentStepTables(const TransferFunction& tf, double step)
+{
+  for (std::size_t j = 0; j < tf.components.size() && j < 4; ++j)
+  {
+    const StepTable table(tf.components[j], step, StepTable::Stores::OpticalDepth);
+    Range& r = ranges_[j];
+    r.rangeMin = table.rangeMin();
+    r.scale = table.scale();
+    r.last = static_cast<double>(table.entries().size() - 1);
+    r.first = entries_.size();
+    entries_.insert(entries_.end(), table.entries().begin(), table.entries().end());
+  }
 }
 
 StepTable::StepTable(const TransferFunction& tf, double step, Stores stores)

@@ -9,6 +9,7 @@ add_executable(sq_core_tests
   TestDeviceMesh.cxx
   TestFaceSet.cxx
   TestJittering.cxx
+  TestMultiComponent.cxx
   TestShading.cxx
   TestTraversal.cxx
   TestVulkanLaunch.cxx)

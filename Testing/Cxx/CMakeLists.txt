@@ -2,11 +2,11 @@
 add_library(sq_vtk_test_scenes STATIC VtkTestScenes.cxx RegressionScene.cxx)
 target_include_directories(sq_vtk_test_scenes PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(sq_vtk_test_scenes PUBLIC sq_app_support sq_test_meshes GTest::gtest
-  VTK::TestingRendering VTK::FiltersSources)
+  VTK::TestingRendering VTK::FiltersSources VTK::ImagingSources)
 target_compile_definitions(sq_vtk_test_scenes PUBLIC SQ_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/Data")
 
 # GoogleTest: behaviour of the mapper (methods agree, VTK agreement, rebuilds, errors).
-add_executable(sq_mapper_tests TestMapperBehaviour.cxx)
+add_executable(sq_mapper_tests TestMapperBehaviour.cxx TestMultiComponentAgainstVtk.cxx)
 target_link_libraries(sq_mapper_tests PRIVATE sq_vtk_test_scenes GTest::gtest_main)
 vtk_module_autoinit(TARGETS sq_mapper_tests sq_vtk_test_scenes MODULES
   VTK::RenderingOpenGL2 VTK::RenderingVolumeOpenGL2 VTK::InteractionStyle)

@@ -102,6 +102,12 @@ template <class S> void samplerPrepare(const S&, int) {}
 template <class S> float samplerValue(const S&, vec3) { return 0.0f; }
 template <class S> vec3 samplerGradient(const S&) { return vec3(0.0f); }
 template <class S> vec4 stepTableEntry(const S&, float) { return vec4(0.0f); }
+template <class S> vec4 samplerComponents(const S&, vec3) { return vec4(0.0f); }
+template <class S> int componentMix(const S&) { return SQ_MIX_ONE; }
+template <class S> int componentCount(const S&) { return 1; }
+template <class S> vec4 componentTableEntry(const S&, int, float) { return vec4(0.0f); }
+template <class S> float componentWeight(const S&, int) { return 1.0f; }
+template <class S> float componentColorScale(const S&) { return 1.0f; }
 template <class S> vec3 shadeColor(const S&, vec3 rgb, vec3, vec3) { return rgb; }
 template <class S> void integrateSegment(const S&, float, float, float, vec4&) {}
 template <class S> int clipPlaneCount(const S&) { return 0; }

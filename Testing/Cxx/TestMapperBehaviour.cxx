@@ -1355,7 +1355,10 @@ namespace
 // asks for more: the warning names the array and the mode it does not honour (independent
 // components with a function of their own, or dependent ones); the statistics say what value
 // was drawn.
-TEST(Mapper, NamesTheMultiComponentModeItDoesNotHonourAndWhatItDraws)
+// Which multi-component mode is drawn (ChooseComponentMix), named in the statistics, and the
+// warning for what is not honoured: nothing for the modes VTK defines, a warning naming the
+// array where the mapper draws otherwise than the property asks.
+TEST(Mapper, DrawsTheMultiComponentModeThePropertyAsksForAndNamesWhatItDoesNotHonour)
 {
   vtkNew<vtkSegmentQueryVolumeMapper> mapper;
   vtkSmartPointer<vtkUnstructuredGrid> grid = sqtest::toVtkGrid(
@@ -1363,51 +1366,77 @@ TEST(Mapper, NamesTheMultiComponentModeItDoesNotHonourAndWhatItDraws)
   vtkNew<vtkFloatArray> pair; // (x, 1 - x): the scene of VTK's ExerciseUnstructuredGridRayCastMapper
   pair->SetName("pair");
   pair->SetNumberOfComponents(2);
+  vtkNew<vtkFloatArray> triple; // three components: no dependent mode has three
+  triple->SetName("triple");
+  triple->SetNumberOfComponents(3);
   for (vtkIdType i = 0; i < grid->GetNumberOfPoints(); ++i)
   {
     const double x = grid->GetPoint(i)[0];
     pair->InsertNextTuple2(x, 1.0 - x);
+    triple->InsertNextTuple3(x, 1.0 - x, 0.5);
   }
   grid->GetPointData()->AddArray(pair);
+  grid->GetPointData()->AddArray(triple);
   mapper->SetInputData(grid);
   sqtest::VolumeScene scene;
   const double range[2] = { 0.0, 1.0 };
   scene.setUp(mapper, range, 0.5, 32, 32, 20.0, 10.0);
+  auto drawn = [&](const char* words) {
+    return mapper->GetLastRenderStatisticsJSON().find(std::string("\"scalar_components\": \"") + words + "\"") !=
+      std::string::npos;
+  };
   scene.renderPixels();
   EXPECT_STREQ(mapper->GetLastWarningMessage(), "");
-  EXPECT_NE(mapper->GetLastRenderStatisticsJSON().find("\"scalar_components\": \"one component\""), std::string::npos);
+  EXPECT_TRUE(drawn("one component"));
 
   mapper->SetScalarModeToUsePointFieldData();
   mapper->SelectScalarArray("pair");
-  scene.renderPixels();
+  const std::vector<unsigned char> magnitude = scene.renderPixels();
   // By its magnitude through the one function, as ParaView renders a vector array: nothing the
   // property asks for is left out.
   EXPECT_STREQ(mapper->GetLastWarningMessage(), "");
-  EXPECT_NE(mapper->GetLastRenderStatisticsJSON().find("\"scalar_components\": \"the magnitude of 2 components\""),
-    std::string::npos);
+  EXPECT_TRUE(drawn("the magnitude of 2 components"));
 
-  // A function for component 1 (VTK's test does so): independent components asked for.
+  // A function for component 1 (VTK's test does so): independent components, drawn.
   vtkNew<vtkPiecewiseFunction> secondOpacity;
   secondOpacity->AddPoint(0.0, 0.0);
   secondOpacity->AddPoint(1.0, 0.5);
   scene.property->SetScalarOpacity(1, secondOpacity);
-  scene.renderPixels();
-  std::string warning = mapper->GetLastWarningMessage();
-  EXPECT_NE(warning.find("array 'pair' has 2 components and is drawn as the magnitude of 2 components"),
-    std::string::npos) << warning;
-  EXPECT_NE(warning.find("independent components"), std::string::npos) << warning;
-  EXPECT_NE(mapper->GetLastRenderStatisticsJSON().find("\"scalar_components\": \"the magnitude of 2 components\""),
-    std::string::npos);
+  const std::vector<unsigned char> independent = scene.renderPixels();
+  EXPECT_STREQ(mapper->GetLastWarningMessage(), "");
+  EXPECT_TRUE(drawn("2 independent components, a function each"));
+  EXPECT_GT(sqtest::compareImages(magnitude, independent, 0).mean, 0.5);
 
-  scene.property->IndependentComponentsOff();
+  // VectorMode COMPONENT asks for one component: drawn, and the unused functions named.
   mapper->SetVectorMode(vtkSegmentQueryVolumeMapper::COMPONENT);
   mapper->SetVectorComponent(1);
   scene.renderPixels();
+  std::string warning = mapper->GetLastWarningMessage();
+  EXPECT_NE(warning.find("array 'pair' has 2 components and is drawn as component 1 of 2 components"),
+    std::string::npos) << warning;
+  EXPECT_NE(warning.find("the functions and weights of its other components are not used"), std::string::npos) << warning;
+  EXPECT_TRUE(drawn("component 1 of 2 components"));
+
+  // Exact integration of independent components: sampled, and said.
+  mapper->SetVectorMode(vtkSegmentQueryVolumeMapper::MAGNITUDE);
+  mapper->SetIntegrationToExact();
+  scene.renderPixels();
   warning = mapper->GetLastWarningMessage();
-  EXPECT_NE(warning.find("drawn as component 1 of 2 components"), std::string::npos) << warning;
-  EXPECT_NE(warning.find("dependent components (IndependentComponentsOff"), std::string::npos) << warning;
-  EXPECT_NE(mapper->GetLastRenderStatisticsJSON().find("\"scalar_components\": \"component 1 of 2 components\""),
-    std::string::npos);
+  EXPECT_NE(warning.find("exact integration is not available for multi-component scalars"), std::string::npos) << warning;
+  EXPECT_TRUE(drawn("2 independent components, a function each"));
+  mapper->SetIntegrationToSampled();
+
+  // Dependent components: two are value and opacity, drawn; three are no mode of VTK's.
+  scene.property->IndependentComponentsOff();
+  scene.renderPixels();
+  EXPECT_TRUE(drawn("2 dependent components: value and opacity"));
+  mapper->SelectScalarArray("triple");
+  scene.renderPixels();
+  warning = mapper->GetLastWarningMessage();
+  EXPECT_NE(warning.find("array 'triple' has 3 components and is drawn as the magnitude of 3 components"),
+    std::string::npos) << warning;
+  EXPECT_NE(warning.find("dependent components (IndependentComponentsOff) need two components"), std::string::npos)
+    << warning;
   EXPECT_STREQ(mapper->GetLastErrorMessage(), "");
 }
 

@@ -41,6 +41,13 @@ struct TraversalContext
   const MacrocellGrid* macrocells = nullptr;
   /// Integration::Exact only: the transfer function as linear pieces.
   const PiecewiseLinearTransfer* transfer = nullptr;
+  /// Multi-component kernels only: how the components mix (SQ_MIX_*), their tables (optical
+  /// depth of one step), count, weights and RGB colour scale (TransferFunction's).
+  int componentMix = SQ_MIX_ONE;
+  const ComponentStepTables* componentTables = nullptr;
+  int componentCount = 1;
+  glm::vec4 componentWeights{ 1.0f };
+  float componentColorScale = 1.0f;
   /// Used where the kernel is compiled with Shade.
   Shading shading;
   /// RenderRequest::clipPlanes, or null where there are none (no work per ray then).
@@ -75,10 +82,14 @@ struct FrameScene
 };
 
 /// One kernel's scene: its constants (SQ_K of SqLanguage.h) from its template arguments, the
-/// mesh, the frame's context, the query (closestFace) and the worker's sampler.
-template <ScalarCentering Centering, TraversalMethod TheMethod, Sampling Mode, bool Shaded, class Query>
+/// mesh, the frame's context, the query (closestFace) and the worker's sampler. Multi: the
+/// kernel for multi-component scalars (componentMix() from the context; SQ_MIX_ONE, a constant,
+/// in every other kernel).
+template <ScalarCentering Centering, TraversalMethod TheMethod, Sampling Mode, bool Shaded, class Query,
+  bool Multi = false>
 struct CpuScene
 {
+  static constexpr bool MultiComponent = Multi;
   static constexpr int Method = static_cast<int>(TheMethod);
   static constexpr int CellData = Centering == ScalarCentering::Cell ? 1 : 0;
   static constexpr int Adaptive = Mode == Sampling::Adaptive ? 1 : 0;
@@ -124,9 +135,15 @@ template <class S> QueryHit closestFace(const S& s, const glm::dvec3& origin, co
 template <class S> void samplerPrepare(const S& s, int cell) { s.sampler.prepare(cell); }
 template <class S> float samplerValue(const S& s, const glm::dvec3& p) { return s.sampler.value(p); }
 template <class S> glm::dvec3 samplerGradient(const S& s) { return s.sampler.gradient(); }
+template <class S> glm::vec4 samplerComponents(const S& s, const glm::dvec3& p) { return s.sampler.components(p); }
 
 // ---- the frame's tables (TraversalContext) ----
 template <class S> glm::vec4 stepTableEntry(const S& s, float value) { return s.context.table->lookup(value); }
+template <class S> int componentMix(const S& s) { return S::MultiComponent ? s.context.componentMix : SQ_MIX_ONE; }
+template <class S> int componentCount(const S& s) { return s.context.componentCount; }
+template <class S> glm::vec4 componentTableEntry(const S& s, int j, float value) { return s.context.componentTables->lookup(j, value); }
+template <class S> float componentWeight(const S& s, int j) { return s.context.componentWeights[j]; }
+template <class S> float componentColorScale(const S& s) { return s.context.componentColorScale; }
 template <class S> glm::vec3 shadeColor(const S& s, const glm::vec3& rgb, const glm::dvec3& gradient, const glm::vec3& view) { return s.context.shading.apply(rgb, gradient, view); }
 template <class S> void integrateSegment(const S& s, float v0, float v1, float length, glm::vec4& color) { s.context.transfer->integrate(v0, v1, length, color); }
 template <class S> int clipPlaneCount(const S& s) { return s.context.clipPlanes ? static_cast<int>(s.context.clipPlanes->size()) : 0; }

@@ -117,6 +117,7 @@ RenderResult Frame::render(const RenderRequest& original, const Scene& scene, Pi
   key.jitter = request.jittersSamples() ? 1 : 0;
   key.tetrahedralLayout = scene.tetrahedralLayout() ? 1 : 0;
   key.tiledLaunch = context_.tiledLaunch() ? 1 : 0;
+  key.componentMix = static_cast<int>(scene.transferFunction()->mix);
   const Pipeline& pipeline = pipelines.pipelineFor(key);
   lastStatistics_ = pipeline.statistics;
 

@@ -135,20 +135,21 @@ const Pipeline& Pipelines::pipelineFor(const PipelineKey& k)
 {
   const int method = k.method, cellData = k.cellData, hasDepth = k.hasDepth, shapes = k.shapes,
     adaptive = k.adaptive, exact = k.exact, shade = k.shade, clipPlanes = k.clipPlanes, chunkBits = k.chunkBits,
-    jitter = k.jitter, tetrahedralLayout = k.tetrahedralLayout, tiledLaunch = k.tiledLaunch;
+    jitter = k.jitter, tetrahedralLayout = k.tetrahedralLayout, tiledLaunch = k.tiledLaunch,
+    componentMix = k.componentMix;
   // Bits: method 0-1 (0, 1, 2), cell data 2, depth 3, shapes 4-7, adaptive 8, exact 9, shade 10,
   // clipping planes 11-13 (at most SQ_MAX_CLIP_PLANES = 6), chunk bits 14-19 (at most 63),
-  // jitter 20, tetrahedral layout 21, tiled launch 22.
+  // jitter 20, tetrahedral layout 21, tiled launch 22, component mix 23-24.
   const std::uint32_t key = method | (cellData << 2) | (hasDepth << 3) | (shapes << 4) | (adaptive << 8) |
     (exact << 9) | (shade << 10) | (clipPlanes << 11) | (chunkBits << 14) | (jitter << 20) |
-    (tetrahedralLayout << 21) | (tiledLaunch << 22);
+    (tetrahedralLayout << 21) | (tiledLaunch << 22) | (componentMix << 23);
   auto found = pipelines_.find(key);
   if (found != pipelines_.end())
   {
     return found->second;
   }
   const std::int32_t values[SQ_SPEC_COUNT] = { method, cellData, hasDepth, shapes, adaptive, exact, shade,
-    clipPlanes, chunkBits, jitter, tetrahedralLayout, tiledLaunch };
+    clipPlanes, chunkBits, jitter, tetrahedralLayout, tiledLaunch, componentMix };
   VkSpecializationMapEntry entries[SQ_SPEC_COUNT];
   for (std::uint32_t i = 0; i < SQ_SPEC_COUNT; ++i)
   {
@@ -157,7 +158,7 @@ const Pipeline& Pipelines::pipelineFor(const PipelineKey& k)
   static_assert(SQ_SPEC_METHOD == 0 && SQ_SPEC_CELL_DATA == 1 && SQ_SPEC_DEPTH == 2 &&
       SQ_SPEC_SHAPES == 3 && SQ_SPEC_SAMPLING == 4 && SQ_SPEC_INTEGRATION == 5 && SQ_SPEC_SHADING == 6 &&
       SQ_SPEC_CLIP_PLANES == 7 && SQ_SPEC_CHUNK_BITS == 8 && SQ_SPEC_JITTER == 9 &&
-      SQ_SPEC_TETRAHEDRAL_LAYOUT == 10 && SQ_SPEC_TILED_LAUNCH == 11,
+      SQ_SPEC_TETRAHEDRAL_LAYOUT == 10 && SQ_SPEC_TILED_LAUNCH == 11 && SQ_SPEC_COMPONENT_MIX == 12,
     "specialization constant ids are the indices of `values`");
   VkSpecializationInfo specialization{ SQ_SPEC_COUNT, entries, sizeof(values), values };
   Pipeline p;

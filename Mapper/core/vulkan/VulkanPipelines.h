@@ -27,6 +27,7 @@ struct PipelineKey
   int jitter = 0;    ///< 1: samples jittered per pixel (RenderRequest::jitter)
   int tetrahedralLayout = 0; ///< 1: the mesh's arrays in the tetrahedral layout (DeviceMesh::tetrahedralLayout)
   int tiledLaunch = 0; ///< 1: the ray-tracing launch in tiles (VulkanOptions::tiledLaunch)
+  int componentMix = 0; ///< SQ_MIX_*: how multi-component scalars mix (0: one component)
 };
 
 struct Pipeline

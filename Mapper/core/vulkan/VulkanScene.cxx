@@ -219,6 +219,21 @@ void Scene::chooseChunks(const MeshGeometry& geometry, const std::array<HostArra
   }
 }
 
+void Scene::checkChunks(const MeshGeometry& geometry, const HostArray& array) const
+{
+  const std::uint64_t chunkBytes = chunkBits_ > 0 ? std::uint64_t(1) << chunkBits_ : context_.bufferLimit();
+  const std::uint64_t chunks = chunkBits_ > 0 ? (array.bytes() + chunkBytes - 1) / chunkBytes : 1;
+  if (chunks > SQ_MAX_CHUNKS || (chunkBits_ == 0 && array.bytes() > chunkBytes))
+  {
+    std::ostringstream message;
+    message << describeMesh(geometry) << " needs " << array.bytes() << " bytes of " << array.what << ", more than "
+            << (chunkBits_ > 0 ? std::to_string(SQ_MAX_CHUNKS) + " chunks of " + std::to_string(chunkBytes) + " bytes"
+                               : "one buffer")
+            << " (the mesh's other arrays chose that), and " << context_.describeBufferLimit();
+    throw std::runtime_error(message.str());
+  }
+}
+
 void Scene::uploadArray(int array, const HostArray& source, VkBufferUsageFlags extraUsage)
 {
   ChunkedArray& target = arrays_[array];
@@ -469,27 +484,50 @@ void Scene::setTransferFunction(const TransferFunction& transferFunction)
 void Scene::prepare(const RenderRequest& request)
 {
   // Scalars and the step table go up only when they changed.
-  if (scalarsDirty_)
+  // Multi-component scalars go up as a vec4 of components per point or cell (SQ_ARRAY_SCALARS).
+  const bool multi = transferFunction_.mix != ComponentMix::One;
+  if (scalarsDirty_ || scalarsAsComponents_ != multi)
   {
     context_.waitIdle(); // the last frame's chunks are freed before their successors are allocated
-    uploadArray(SQ_ARRAY_SCALARS, { field_->values.data(), sizeof(float), field_->values.size(), "scalars" });
+    const HostArray scalars = multi
+      ? HostArray{ field_->components.data(), sizeof(glm::vec4), field_->components.size(), "scalar components" }
+      : HostArray{ field_->values.data(), sizeof(float), field_->values.size(), "scalars" };
+    checkChunks(*geometry_, scalars);
+    uploadArray(SQ_ARRAY_SCALARS, scalars);
     scalarsDirty_ = false;
+    scalarsAsComponents_ = multi;
     ++uploads_;
   }
   const bool adaptive = request.sampling == Sampling::Adaptive;
   const bool exact = request.integration == Integration::Exact;
-  const StepTable::Stores stores = adaptive ? StepTable::Stores::OpticalDepth : StepTable::Stores::Opacity;
+  // The component tables hold optical depths, as adaptive sampling's table.
+  const StepTable::Stores stores =
+    adaptive || multi ? StepTable::Stores::OpticalDepth : StepTable::Stores::Opacity;
   if (tableDirty_ || tableStep_ != request.step || tableStores_ != stores)
   {
-    const StepTable table(transferFunction_, request.step, stores);
+    std::vector<glm::vec4> entries;
+    if (multi)
+    {
+      const ComponentStepTables tables(transferFunction_, request.step);
+      entries = tables.entries();
+      for (int j = 0; j < 4; ++j)
+      {
+        componentTables_[j] = tables.range(j);
+      }
+    }
+    else
+    {
+      const StepTable table(transferFunction_, request.step, stores);
+      entries = table.entries();
+      tableRangeMin_ = static_cast<float>(table.rangeMin());
+      tableScale_ = static_cast<float>(table.scale());
+      tableLast_ = static_cast<float>(table.entries().size() - 1);
+    }
     tableStores_ = stores;
     context_.waitIdle();
     stepTable_ = Buffer{}; // freed before its successor is allocated
-    stepTable_ = context_.upload(table.entries().data(), table.entries().size() * sizeof(glm::vec4),
-      VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, "the step table");
-    tableRangeMin_ = static_cast<float>(table.rangeMin());
-    tableScale_ = static_cast<float>(table.scale());
-    tableLast_ = static_cast<float>(table.entries().size() - 1);
+    stepTable_ = context_.upload(entries.data(), entries.size() * sizeof(glm::vec4), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT,
+      "the step table");
     tableStep_ = request.step;
     tableDirty_ = false;
     ++uploads_;
@@ -555,6 +593,13 @@ void Scene::fillFrameParams(gpu::FrameParams& params) const
   params.transferEntriesPerUnit = transferParams_.y;
   params.transferLastEntry = transferParams_.z;
   params.curvedSegmentTolerance = transferParams_.w;
+  for (int j = 0; j < 4; ++j)
+  {
+    params.componentTables[j] = componentTables_[j];
+  }
+  params.componentWeights = transferFunction_.weights;
+  params.componentMix = gpu::vec4(static_cast<float>(transferFunction_.components.size()),
+    transferFunction_.colorScale, 0.0f, 0.0f);
 }
 
 const Buffer& Scene::buffer(std::uint32_t binding, bool adaptive, bool exact) const

@@ -86,6 +86,10 @@ private:
   /// Chooses chunkBits_ for arrays of these sizes; throws naming the mesh, the array and the
   /// limit where one would need more than SQ_MAX_CHUNKS chunks.
   void chooseChunks(const MeshGeometry& geometry, const std::array<HostArray, SQ_ARRAY_COUNT>& arrays);
+  /// Throws, naming the mesh and the array, where `array` needs more chunks than the shaders
+  /// address in the chunks the mesh's arrays chose (a vec4 of components per point is 4x the
+  /// scalars setGeometry planned for).
+  void checkChunks(const MeshGeometry& geometry, const HostArray& array) const;
   /// arrays_[array] filled from `source`, in chunks of 2^chunkBits_ bytes (one where chunkBits_ is 0).
   void uploadArray(int array, const HostArray& source, VkBufferUsageFlags extraUsage = 0);
   DeviceObject<VkAccelerationStructureKHR> buildStructure(VkAccelerationStructureTypeKHR type,
@@ -124,6 +128,10 @@ private:
   Buffer stepTable_;
   float tableRangeMin_ = 0.0f, tableScale_ = 0.0f, tableLast_ = 0.0f;
   StepTable::Stores tableStores_ = StepTable::Stores::Opacity;
+  // Multi-component scalars: the layout of the uploaded scalars (a vec4 of components per point
+  // or cell), and the component tables' FrameParams (ComponentStepTables).
+  bool scalarsAsComponents_ = false;
+  gpu::vec4 componentTables_[4] = {};
   // Adaptive sampling: the macrocells' strides (ranges rebuilt with the scalars, strides with
   // the transfer function: MacrocellCache), uploaded when either changed.
   MacrocellCache macrocellCache_;

@@ -1,0 +1,244 @@
+// Multi-component scalars (ComponentMix of TransferFunction.h) on both cores, against closed
+// forms: constant components through constant-opacity functions make a Beer-Lambert slab whose
+// opacity and colour follow from the mixing rule alone, and varying components give the CPU's
+// image on the GPU.
+//
+// Opacity model: a component's attenuation is tau_j = opacity_j / unitDistance_j. Independent
+// components (VTK's unstructured-grid integrators, "clouds of particles"): tau = sum w_j tau_j,
+// colour = sum w_j tau_j c_j / tau; a chord of length L has alpha = 1 - exp(-tau L) and
+// premultiplied colour = colour * alpha. Dependent: value and opacity take the colour of
+// component 0's function at component 0 and the opacity of its function at component 1; RGB and
+// opacity the colour of components 0-2 and the opacity of component 3.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <iostream>
+#include <memory>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "Backend.h"
+#include "MeshGeometry.h"
+#include "TestMeshes.h"
+
+namespace
+{
+
+std::vector<std::unique_ptr<sq::Backend>> backends()
+{
+  std::vector<std::unique_ptr<sq::Backend>> all;
+  all.push_back(sq::createBackend(sq::BackendKind::Embree));
+  try
+  {
+    all.push_back(sq::createBackend(sq::BackendKind::Vulkan));
+  }
+  catch (const std::runtime_error& e)
+  {
+    std::cout << "Vulkan not checked: " << e.what() << "\n";
+  }
+  return all;
+}
+
+sq::TransferFunction constantFunction(const glm::vec3& colour, float opacity, double unitDistance)
+{
+  sq::TransferFunction tf = sq::TransferFunction::ramp(0.0, 1.0, colour, colour, opacity, opacity, 64);
+  tf.unitDistance = unitDistance;
+  return tf;
+}
+
+// The unit box seen obliquely (path lengths vary from pixel to pixel), 48 x 48.
+sq::RenderRequest obliqueView(const sq::MeshGeometry& geometry, sq::TraversalMethod method)
+{
+  sq::RenderRequest request;
+  const glm::dvec3 centre = glm::dvec3(0.5) - geometry.mesh.origin;
+  request.camera = sq::Camera::lookAt(centre + glm::dvec3(2.0, 1.3, 2.6), centre, glm::dvec3(0, 0, 1), 0.0, 2.2, 0.1,
+    10.0, 48, 48);
+  request.method = method;
+  request.step = 1.0 / 128.0;
+  request.earlyTerminationOpacity = 1.0f; // the full attenuation, no early stop
+  return request;
+}
+
+struct Slab
+{
+  glm::vec4 tuple;       // every point's (or cell's) components
+  int components;
+  sq::TransferFunction tf;
+  glm::vec3 colour;      // expected, not premultiplied
+  double tau;            // expected attenuation per unit length
+};
+
+// Renders the slab on every backend, method, centring and cell shape and checks every pixel
+// against the closed form. Samples at multiples of the step see a chord of length L as floor or
+// ceil(L / D) samples, so alpha is within tau * D of 1 - exp(-tau L) (TestAnalyticImages); the
+// colour's rounding in float adds < 1e-5.
+void checkSlab(const Slab& slab, const char* what, const std::vector<sq::TraversalMethod>& methods)
+{
+  for (const auto& backend : backends())
+    for (bool tetrahedra : { true, false })
+      for (sq::ScalarCentering centering : { sq::ScalarCentering::Point, sq::ScalarCentering::Cell })
+      {
+        sq::Mesh mesh = tetrahedra ? sqtest::boxOfTetrahedra(3, glm::dvec3(0), glm::dvec3(1))
+                                   : sqtest::boxOfHexahedra(3, glm::dvec3(0), glm::dvec3(1));
+        const std::size_t n = centering == sq::ScalarCentering::Point ? mesh.pointCount() : mesh.cellCount();
+        auto field = std::make_shared<sq::ScalarField>();
+        field->setComponents(centering, std::vector<glm::vec4>(n, slab.tuple), slab.components,
+          SQ_MIX_PRIMARY(static_cast<int>(slab.tf.mix)));
+        const glm::dvec3 origin = mesh.origin;
+        auto geometry = sq::MeshGeometry::build(std::move(mesh));
+        backend->setGeometry(geometry);
+        backend->setScalars(field);
+        backend->setTransferFunction(slab.tf);
+        for (sq::TraversalMethod method : methods)
+        {
+          const sq::RenderRequest request = obliqueView(*geometry, method);
+          const sq::RenderResult result = backend->render(request);
+          SCOPED_TRACE(std::string(what) + ", " + sq::backendKindName(backend->kind()) + ", " +
+            (tetrahedra ? "tetrahedra" : "hexahedra") + ", " +
+            (centering == sq::ScalarCentering::Point ? "point data" : "cell data") + ", method " +
+            std::to_string(static_cast<int>(method)));
+          const double tolerance = slab.tau * request.step + 1e-5;
+          const glm::dvec3 lower = -origin, upper = glm::dvec3(1.0) - origin;
+          int covered = 0;
+          for (int y = 0; y < 48; ++y)
+            for (int x = 0; x < 48; ++x)
+            {
+              const double expected = 1.0 - std::exp(-slab.tau * sqtest::chord(request.camera.pixelRay(x, y), lower, upper));
+              const glm::vec4 pixel = result.rgba[y * 48 + x];
+              ASSERT_NEAR(pixel.a, expected, tolerance) << "pixel " << x << "," << y;
+              for (int c = 0; c < 3; ++c)
+                ASSERT_NEAR(pixel[c], slab.colour[c] * pixel.a, 1e-5) << "pixel " << x << "," << y << " channel " << c;
+              covered += expected > 0.01 ? 1 : 0;
+            }
+          EXPECT_GT(covered, 48 * 48 / 4);
+          EXPECT_EQ(result.stats.nanPixels, 0u);
+        }
+      }
+}
+
+TEST(MultiComponent, IndependentComponentsAddTheirAttenuationsAndMixTheirColours)
+{
+  // Three components: red of opacity 0.6 over unit distance 0.5, blue of opacity 0.9 over 0.75
+  // at weight 0.5, and a third at weight 0 (it must not count).
+  Slab slab;
+  slab.tuple = glm::vec4(0.3f, 0.8f, 0.5f, 0.0f);
+  slab.components = 3;
+  slab.tf = constantFunction(glm::vec3(1, 0, 0), 0.6f, 0.5);
+  slab.tf.mix = sq::ComponentMix::Independent;
+  slab.tf.components = { constantFunction(glm::vec3(1, 0, 0), 0.6f, 0.5), constantFunction(glm::vec3(0, 0, 1), 0.9f, 0.75),
+    constantFunction(glm::vec3(0, 1, 0), 1.0f, 0.1) };
+  slab.tf.weights = glm::vec4(1.0f, 0.5f, 0.0f, 1.0f);
+  const double tau0 = 0.6 / 0.5, tau1 = 0.5 * 0.9 / 0.75;
+  slab.tau = tau0 + tau1;
+  slab.colour = glm::vec3(tau0 / slab.tau, 0.0, tau1 / slab.tau);
+  checkSlab(slab, "independent", { sq::TraversalMethod::Segment, sq::TraversalMethod::Point, sq::TraversalMethod::Hybrid });
+}
+
+TEST(MultiComponent, DependentValueAndOpacityTakeColourFromOneAndOpacityFromTheOther)
+{
+  // Component 0 = 0.25 through a red-to-green ramp, component 1 = 0.6 through an opacity ramp
+  // 0 -> 1: colour (0.75, 0.25, 0), opacity 0.6, over unit distance 0.5.
+  Slab slab;
+  slab.tuple = glm::vec4(0.25f, 0.6f, 0.0f, 0.0f);
+  slab.components = 2;
+  sq::TransferFunction colours = sq::TransferFunction::ramp(0.0, 1.0, glm::vec3(1, 0, 0), glm::vec3(0, 1, 0), 0.0f, 1.0f, 1025);
+  colours.unitDistance = 0.5;
+  slab.tf = colours;
+  slab.tf.mix = sq::ComponentMix::ValueOpacity;
+  slab.tf.components = { colours, colours };
+  slab.colour = glm::vec3(0.75f, 0.25f, 0.0f);
+  slab.tau = 0.6 / 0.5;
+  checkSlab(slab, "value and opacity", { sq::TraversalMethod::Hybrid }); // the mix is the methods' common part
+}
+
+TEST(MultiComponent, DependentRgbaTakesItsColourAsIsAndItsOpacityThroughTheFunction)
+{
+  // 8-bit RGBA (200, 100, 50, 153): colour scale 1/255, opacity 153 through the identity over
+  // [0, 255] (the mapper's reading of vtkVolumeProperty's default function), unit distance 0.4.
+  Slab slab;
+  slab.tuple = glm::vec4(200.0f, 100.0f, 50.0f, 153.0f);
+  slab.components = 4;
+  sq::TransferFunction opacity = sq::TransferFunction::ramp(0.0, 255.0, glm::vec3(0), glm::vec3(0), 0.0f, 1.0f, 256);
+  opacity.unitDistance = 0.4;
+  const sq::TransferFunction unused = constantFunction(glm::vec3(0), 0.0f, 0.4);
+  slab.tf = opacity;
+  slab.tf.mix = sq::ComponentMix::RgbOpacity;
+  slab.tf.components = { unused, unused, unused, opacity };
+  slab.tf.colorScale = 1.0f / 255.0f;
+  slab.colour = glm::vec3(200.0f, 100.0f, 50.0f) / 255.0f;
+  slab.tau = 0.6 / 0.4;
+  checkSlab(slab, "RGBA", { sq::TraversalMethod::Hybrid });
+}
+
+// Components that vary inside cells, on a mixed-shape mesh: the GPU's float sampler against the
+// CPU's double one, the same mixing rule. The images agree to float rounding of the sampler and
+// the table lookups: 2e-3 at a pixel where a sample sits on a sharp step of a function (the
+// opacity functions here are ramps, so far less in the mean).
+TEST(MultiComponent, TheGpuGivesTheCpuImage)
+{
+  std::vector<std::unique_ptr<sq::Backend>> all = backends();
+  if (all.size() < 2)
+    GTEST_SKIP() << "no Vulkan device";
+  for (sq::ScalarCentering centering : { sq::ScalarCentering::Point, sq::ScalarCentering::Cell })
+    for (sq::ComponentMix mix : { sq::ComponentMix::Independent, sq::ComponentMix::RgbOpacity })
+      for (sq::Sampling sampling : { sq::Sampling::Fixed, sq::Sampling::Adaptive })
+      {
+        sq::Mesh mesh = sqtest::mixedCells(3);
+        std::vector<glm::vec4> tuples;
+        const bool point = centering == sq::ScalarCentering::Point;
+        const std::size_t n = point ? mesh.pointCount() : mesh.cellCount();
+        for (std::size_t i = 0; i < n; ++i)
+        {
+          const glm::dvec3 p = point ? mesh.points[i] + mesh.origin : glm::dvec3(0.1 * double(i % 7), 0.3, 0.05 * double(i % 5));
+          tuples.emplace_back(float(p.x), float(p.y * p.y), float(p.z), float(0.5 + 0.5 * std::sin(3.0 * p.x)));
+        }
+        auto field = std::make_shared<sq::ScalarField>();
+        const int components = mix == sq::ComponentMix::Independent ? 3 : 4;
+        field->setComponents(centering, tuples, components, SQ_MIX_PRIMARY(static_cast<int>(mix)));
+        sq::TransferFunction tf = sq::TransferFunction::ramp(0.0, 2.0, glm::vec3(0.9f, 0.2f, 0.1f), glm::vec3(0.1f, 0.8f, 0.3f),
+          0.0f, 0.8f);
+        tf.mix = mix;
+        for (int j = 0; j < components; ++j)
+        {
+          tf.components.push_back(sq::TransferFunction::ramp(0.0, 1.0 + j, glm::vec3(0.2f * j, 0.5f, 1.0f - 0.3f * j),
+            glm::vec3(1.0f, 0.1f * j, 0.2f), 0.1f * j, 0.9f - 0.2f * j));
+        }
+        tf.weights = glm::vec4(1.0f, 0.7f, 0.4f, 1.0f);
+        auto geometry = sq::MeshGeometry::build(std::move(mesh));
+        std::vector<sq::RenderResult> images;
+        for (const auto& backend : all)
+        {
+          backend->setGeometry(geometry);
+          backend->setScalars(field);
+          backend->setTransferFunction(tf);
+          sq::RenderRequest request;
+          const glm::dvec3 centre = 0.5 * (geometry->boundsLower + geometry->boundsUpper);
+          request.camera = sq::Camera::lookAt(centre + glm::dvec3(3.1, -2.4, 1.7), centre, glm::dvec3(0, 0, 1), 30.0, 0.0,
+            0.1, 20.0, 40, 36);
+          request.step = 0.2 * geometry->meanCellSize;
+          request.sampling = sampling;
+          images.push_back(backend->render(request));
+        }
+        SCOPED_TRACE(std::string(point ? "point" : "cell") + " data, mix " + std::to_string(static_cast<int>(mix)) +
+          (sampling == sq::Sampling::Adaptive ? ", adaptive" : ", fixed"));
+        double sum = 0.0, largest = 0.0, alpha = 0.0;
+        for (std::size_t i = 0; i < images[0].rgba.size(); ++i)
+          for (int c = 0; c < 4; ++c)
+          {
+            const double d = std::abs(double(images[0].rgba[i][c]) - double(images[1].rgba[i][c]));
+            sum += d;
+            largest = std::max(largest, d);
+            alpha += c == 3 ? images[0].rgba[i][c] : 0.0;
+          }
+        EXPECT_LT(sum / (4.0 * double(images[0].rgba.size())), 1e-4);
+        EXPECT_LT(largest, 2e-3);
+        EXPECT_GT(alpha / double(images[0].rgba.size()), 0.05); // not two empty images
+        // The same traversal: the same queries but where float and double decide a tie
+        // otherwise (a fraction of a percent on these meshes).
+        EXPECT_NEAR(double(images[1].stats.queriesTotal), double(images[0].stats.queriesTotal),
+          0.01 * double(images[0].stats.queriesTotal));
+      }
+}
+
+} // namespace
