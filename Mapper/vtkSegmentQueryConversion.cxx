@@ -613,7 +613,7 @@ std::string DescribeComponentMix(sq::ComponentMix mix, int components, int vecto
 }
 
 std::string UnhonouredComponents(const std::string& arrayName, int components, int vectorMode,
-  int vectorComponent, vtkVolumeProperty* property, bool exactIntegration)
+  int vectorComponent, vtkVolumeProperty* property)
 {
   if (components <= 1 || !property)
   {
@@ -641,10 +641,6 @@ std::string UnhonouredComponents(const std::string& arrayName, int components, i
   {
     notes.push_back("components past the first " + std::to_string(VTK_MAX_VRCOMP) +
       " are not drawn (vtkVolumeProperty has functions for " + std::to_string(VTK_MAX_VRCOMP) + ")");
-  }
-  if (exactIntegration)
-  {
-    notes.emplace_back("exact integration is not available for multi-component scalars: they are sampled at the step");
   }
   if (mix == sq::ComponentMix::Independent && property->GetShade())
   {

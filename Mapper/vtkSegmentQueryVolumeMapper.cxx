@@ -546,7 +546,7 @@ bool vtkSegmentQueryVolumeMapper::vtkFrame::Field()
   in.ScalarComponents =
     vtkSegmentQueryConversion::DescribeComponentMix(mix, components, m.VectorMode, m.VectorComponent);
   const std::string componentsWarning = vtkSegmentQueryConversion::UnhonouredComponents(
-    arrayName, components, m.VectorMode, m.VectorComponent, property, m.Integration == EXACT_INTEGRATION);
+    arrayName, components, m.VectorMode, m.VectorComponent, property);
   if (componentsWarning != in.ComponentsWarning && !componentsWarning.empty())
   {
     vtkWarningWithObjectMacro(&m, << componentsWarning);
@@ -844,10 +844,8 @@ bool vtkSegmentQueryVolumeMapper::vtkFrame::Request()
     : m.AutomaticSampleDistanceFactor * this->In.Geometry->meanCellSize;
   request.step = m.LastSampleDistance;
   request.sampling = m.Sampling == ADAPTIVE_SAMPLING ? sq::Sampling::Adaptive : sq::Sampling::Fixed;
-  // Multi-component scalars are sampled (UnhonouredComponents says so where exact integration is asked for).
-  request.integration = m.Integration == EXACT_INTEGRATION && this->In.FieldMix == sq::ComponentMix::One
-    ? sq::Integration::Exact
-    : sq::Integration::Sampled;
+  request.integration =
+    m.Integration == EXACT_INTEGRATION ? sq::Integration::Exact : sq::Integration::Sampled;
   this->Shading(this->Volume->GetProperty());
   request.jitter = m.UseJittering != 0; // the cores take it for sampled integration only
   request.earlyTerminationOpacity = static_cast<float>(m.EarlyRayTerminationOpacity);

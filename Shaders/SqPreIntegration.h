@@ -123,6 +123,114 @@ SQ_FUNCTION vec4 integrateLinearSegment(SQ_BUFFER(float, preIntegration) SQ_BUFF
   return compositeLinearPiece(SQ_PASS(preIntegration) va, v1, (x1 - xa) * lengthPerUnit, gathered);
 }
 
+/// Multi-component scalars (ComponentMix of TransferFunction.h): the mix of the components'
+/// values v[j] (rgb, and tau or the optical depth of a step, of component j's function), as
+/// VTK's unstructured-grid ray integrators mix independent components, clouds of particles of
+/// their colours and densities: the densities times the component weights add, the colour is
+/// their density-weighted mean. Dependent components: value and opacity take component 0's
+/// colour and component 1's density; RGB and opacity the colour `direct` (components 0-2) and
+/// component 3's density. Shared by sampling (SqRayLoops.h componentsEntry) and exact
+/// integration (integrateComponentSegment).
+SQ_FUNCTION vec4 mixComponentValues(int rule, int count, vec4 weights, SQ_IN_ARRAY(vec4, v, 4), vec3 direct)
+{
+  if (rule == SQ_MIX_VALUE_OPACITY)
+    return vec4(vec3(v[0]), v[1].w);
+  if (rule == SQ_MIX_RGB_OPACITY)
+    return vec4(direct, v[3].w);
+  vec3 rgb = vec3(0.0f);
+  float density = 0.0f;
+  for (int j = 0; j < count; ++j)
+  {
+    const float d = weights[j] * v[j].w;
+    rgb += d * vec3(v[j]);
+    density += d;
+  }
+  return density > 0.0f ? vec4(rgb / density, density) : vec4(0.0f);
+}
+
+/// Whether the mix reads component j's function (RGB and opacity reads only component 3's).
+SQ_FUNCTION bool mixReadsComponent(int rule, int j)
+{
+  return rule != SQ_MIX_RGB_OPACITY || j == 3;
+}
+
+/// Component j's next knot crossed from interval `interval` towards interval `last`, as the
+/// fraction u of the segment where its table coordinate x0 + u (x1 - x0) meets it; 2 where none.
+SQ_FUNCTION float nextComponentKnot(SQ_BUFFER(TransferKnot, transferKnots) int interval, int last, float x0, float x1)
+{
+  if (interval == last)
+    return 2.0f;
+  const int knot = last > interval ? interval + 1 : interval;
+  return (transferKnots[knot].position.x - x0) / (x1 - x0);
+}
+
+/// Exact integration of multi-component scalars: composites behind `gathered` the segment of
+/// length `len` along which every component goes linearly, component j's table coordinate from
+/// x0[j] to x1[j] (tableCoordinate of its table) and the direct colour from rgb0 to rgb1 (RGB
+/// and opacity). The knots of all components' functions cut the segment into pieces on which
+/// each component's value is linear (a k-way merge along the segment, VTK's linear and partial
+/// pre-integration integrators' cut); each piece is composited in closed form
+/// (compositeLinearPiece) between the mixes at its ends. Exact in opacity; the colour of
+/// independent components, a ratio of linear functions inside a piece, is taken linear between
+/// its ends' mixes as VTK's integrators take it. Component j's knots start at knotFirst[j] of
+/// transferKnots, its table's intervals at entryFirst[j] of transferIntervals.
+SQ_FUNCTION vec4 integrateComponentSegment(SQ_BUFFER(float, preIntegration) SQ_BUFFER(TransferKnot, transferKnots)
+  SQ_BUFFER(int, transferIntervals) int rule, int count, vec4 weights, vec4 x0, vec4 x1, ivec4 knotFirst,
+  ivec4 entryFirst, vec3 rgb0, vec3 rgb1, float len, vec4 gathered)
+{
+  int interval[4];
+  int last[4];
+  float next[4];
+  vec4 v[4];
+  int crossings = 0;
+  for (int j = 0; j < 4; ++j)
+  {
+    interval[j] = 0;
+    last[j] = 0;
+    next[j] = 2.0f;
+    v[j] = vec4(0.0f);
+    if (j < count && mixReadsComponent(rule, j))
+    {
+      interval[j] = knotFirst[j] + transferIntervals[entryFirst[j] + int(x0[j])];
+      last[j] = knotFirst[j] + transferIntervals[entryFirst[j] + int(x1[j])];
+      next[j] = nextComponentKnot(SQ_PASS(transferKnots) interval[j], last[j], x0[j], x1[j]);
+      v[j] = transferValueAt(SQ_PASS(transferKnots) x0[j], interval[j]);
+      crossings += abs(last[j] - interval[j]);
+    }
+  }
+  vec4 va = mixComponentValues(rule, count, weights, v, rgb0);
+  float u = 0.0f;
+  for (int i = 0; i <= crossings && gathered.a < 1.0f; ++i)
+  {
+    // The nearest knot ahead of any component, or the segment's end.
+    int crossing = -1;
+    float ub = 1.0f;
+    for (int j = 0; j < 4; ++j)
+    {
+      if (next[j] < ub)
+      {
+        ub = next[j];
+        crossing = j;
+      }
+    }
+    if (crossing >= 0)
+      interval[crossing] += last[crossing] > interval[crossing] ? 1 : -1;
+    for (int j = 0; j < 4; ++j)
+    {
+      if (j < count && mixReadsComponent(rule, j))
+        v[j] = transferValueAt(SQ_PASS(transferKnots) x0[j] + ub * (x1[j] - x0[j]), interval[j]);
+    }
+    const vec4 vb = mixComponentValues(rule, count, weights, v, mix(rgb0, rgb1, ub));
+    gathered = compositeLinearPiece(SQ_PASS(preIntegration) va, vb, (ub - u) * len, gathered);
+    if (crossing < 0)
+      break;
+    next[crossing] = nextComponentKnot(SQ_PASS(transferKnots) interval[crossing], last[crossing], x0[crossing], x1[crossing]);
+    u = ub;
+    va = vb;
+  }
+  return gathered;
+}
+
 SQ_SHARED_END
 
 #endif // SQ_PRE_INTEGRATION_H

@@ -13,7 +13,8 @@
 // Besides SqSegments.h's, the scene gives: samplerValue(p), samplerGradient() (at the last
 // value's point), samplerComponents(p) (a multi-component sample's components; its gradient then
 // samplerGradient's), componentMix() (SQ_MIX_*), componentCount(), componentTableEntry(j, value),
-// componentWeight(j), componentColorScale(), stepTableEntry(value) (rgb and opacity of one step, or optical depth of one
+// componentWeights(), componentColorScale(), integrateComponents(v0, v1, length, color) (exact
+// integration of multi-component scalars), stepTableEntry(value) (rgb and opacity of one step, or optical depth of one
 // minimum step with adaptive sampling), shadeColor(rgb, gradient, viewDirection) (the lights),
 // integrateSegment(v0, v1, length, color) (the transfer function's linear pieces), the box
 // boundsLower(), boundsUpper(), the clipping planes clipPlaneCount(), clipPlaneNormal(i),
@@ -23,6 +24,7 @@
 #define SQ_RAY_LOOPS_H
 
 #include "SqCompositing.h"
+#include "SqPreIntegration.h"
 #include "SqRayBox.h"
 #include "SqSegments.h"
 
@@ -150,31 +152,23 @@ SQ_SCENE_HOT int pointQueryCell(SQ_SCENE_PARAM SqVec3 p, vec3 queryDirection, in
 }
 
 // Multi-component scalars (ComponentMix of TransferFunction.h): rgb and the optical depth of one
-// step of a sample whose components are v, each component's entry from its own table. Independent
-// components mix as clouds of particles of their colours and densities (VTK's unstructured-grid
-// ray integrators): the depths, times the component weights, add, the colour is their
-// depth-weighted mean. Dependent ones: colour from component 0's colours, depth from component 1's
-// opacities (two components), or colour from components 0-2 directly, depth from component 3's
-// opacities (four: RGBA). A non-finite component makes the sample transparent, as a NaN scalar.
+// step of a sample whose components are v, each component's entry from its own table, mixed by
+// mixComponentValues (SqPreIntegration.h). A non-finite component makes the sample transparent,
+// as a NaN scalar.
 SQ_SCENE_FUNCTION vec4 componentsEntry(SQ_SCENE_PARAM vec4 v)
 {
   if (!isFiniteValue(v.x) || !isFiniteValue(v.y) || !isFiniteValue(v.z) || !isFiniteValue(v.w))
     return vec4(0.0f);
-  const int mix = componentMix(SQ_SCENE_ONLY);
-  if (mix == SQ_MIX_VALUE_OPACITY)
-    return vec4(vec3(componentTableEntry(SQ_SCENE 0, v.x)), componentTableEntry(SQ_SCENE 1, v.y).a);
-  if (mix == SQ_MIX_RGB_OPACITY)
-    return vec4(clamp(vec3(v) * componentColorScale(SQ_SCENE_ONLY), 0.0f, 1.0f), componentTableEntry(SQ_SCENE 3, v.w).a);
-  vec3 rgb = vec3(0.0f);
-  float depth = 0.0f;
-  for (int j = 0; j < componentCount(SQ_SCENE_ONLY); ++j)
+  const int rule = componentMix(SQ_SCENE_ONLY);
+  vec4 entries[4];
+  for (int j = 0; j < 4; ++j)
   {
-    const vec4 e = componentTableEntry(SQ_SCENE j, v[j]);
-    const float d = componentWeight(SQ_SCENE j) * e.a;
-    rgb += d * vec3(e);
-    depth += d;
+    entries[j] = vec4(0.0f);
+    if (j < componentCount(SQ_SCENE_ONLY) && mixReadsComponent(rule, j))
+      entries[j] = componentTableEntry(SQ_SCENE j, v[j]);
   }
-  return depth > 0.0f ? vec4(rgb / depth, depth) : vec4(0.0f);
+  return mixComponentValues(rule, componentCount(SQ_SCENE_ONLY), componentWeights(SQ_SCENE_ONLY), entries,
+    clamp(vec3(v) * componentColorScale(SQ_SCENE_ONLY), 0.0f, 1.0f));
 }
 
 // One sample at p in the sampler's cell, weighing `steps` steps (adaptive sampling), composited
@@ -271,6 +265,37 @@ SQ_SCENE_HOT RayOutcome traceSamples(SQ_SCENE_PARAM SqVec3 origin, SqVec3 direct
   return outcome;
 }
 
+// Exact integration of multi-component scalars over the current cell's stretch from..to: the
+// components at both ends (a curved cell's stretch cut into pieces along which each component is
+// nearly linear, as one component's), each piece integrated through every component's function
+// (integrateComponents). A non-finite component makes the stretch transparent.
+SQ_SCENE_FUNCTION void integrateComponentStretch(SQ_SCENE_PARAM SqVec3 origin, SqVec3 direction, Real from, Real to,
+  int cell, float curvedSegmentTolerance, SQ_INOUT(vec4) color)
+{
+  const vec4 first = samplerComponents(SQ_SCENE origin + from * direction);
+  const vec4 end = samplerComponents(SQ_SCENE origin + to * direction);
+  int pieces = 1;
+  if (SQ_K(CellData) == 0 && cellShape(SQ_SCENE cell) != SQ_SHAPE_TETRAHEDRON)
+  {
+    const vec4 middle = samplerComponents(SQ_SCENE origin + Real(0.5) * (from + to) * direction);
+    for (int k = 0; k < componentCount(SQ_SCENE_ONLY); ++k)
+      pieces = max(pieces, curvedSegmentPieces(first[k], middle[k], end[k], curvedSegmentTolerance));
+  }
+  const vec4 both = first + end;
+  if (!isFiniteValue(both.x) || !isFiniteValue(both.y) || !isFiniteValue(both.z) || !isFiniteValue(both.w))
+    return;
+  const float pieceLength = float(to - from) / float(pieces);
+  vec4 va = first;
+  for (int i = 1; i <= pieces; ++i)
+  {
+    vec4 vb = end;
+    if (i < pieces)
+      vb = samplerComponents(SQ_SCENE origin + (from + (to - from) * Real(i) / Real(pieces)) * direction);
+    integrateComponents(SQ_SCENE va, vb, pieceLength, color);
+    va = vb;
+  }
+}
+
 SQ_SCENE_HOT RayOutcome traceSegments(SQ_SCENE_PARAM SqVec3 origin, SqVec3 direction, Real tEnter, Real tExit,
   RayConstants constants)
 {
@@ -315,7 +340,13 @@ SQ_SCENE_HOT RayOutcome traceSegments(SQ_SCENE_PARAM SqVec3 origin, SqVec3 direc
     const Real to = min(segment.end, tExit);
     if (!walked)
       carried = SQ_NAN;
-    if (to > from)
+    if (to > from && componentMix(SQ_SCENE_ONLY) != SQ_MIX_ONE)
+    {
+      ++outcome.samples;
+      integrateComponentStretch(SQ_SCENE origin, direction, from, to, segment.cell, constants.curvedSegmentTolerance,
+        outcome.color);
+    }
+    else if (to > from)
     {
       ++outcome.samples;
       float v0 = carried;

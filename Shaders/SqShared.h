@@ -195,6 +195,7 @@ struct FrameParams
   vec4 componentTables[4];
   vec4 componentWeights;               // SQ_MIX_INDEPENDENT: each component's attenuation times this
   vec4 componentMix;                   // x: components, y: SQ_MIX_RGB_OPACITY's colour scale; zw: 0
+  vec4 componentKnots;                 // exact integration: component j's first knot in the knots buffer
   // The mesh's arrays: chunk c of array a (SQ_ARRAY_*) starts at the device address in
   // meshChunks[(a * SQ_MAX_CHUNKS + c) / 2], .xy for an even c and .zw for an odd one (the low
   // and the high 32 bits).
@@ -210,13 +211,13 @@ static_assert(sizeof(FaceRecord) == 16, "std430 layout of FaceRecord");
 static_assert(sizeof(PixelCounts) == 16, "std430 layout of PixelCounts");
 static_assert(sizeof(GroupCounts) == 48, "std430 layout of GroupCounts");
 static_assert(sizeof(TransferKnot) == 32, "std430 layout of TransferKnot");
-static_assert(sizeof(FrameParams) == 64 + 54 * 16 + SQ_ARRAY_COUNT * SQ_MAX_CHUNKS * 8, "std140 layout of FrameParams");
+static_assert(sizeof(FrameParams) == 64 + 55 * 16 + SQ_ARRAY_COUNT * SQ_MAX_CHUNKS * 8, "std140 layout of FrameParams");
 // std140 packs the eight scalars after pointQueryDirection into two 16-byte slots.
 static_assert(offsetof(FrameParams, tableScalarMin) == 112 && offsetof(FrameParams, height) == 140 &&
     offsetof(FrameParams, nearCorner) == 144 && offsetof(FrameParams, transferScalarMin) == 288 &&
     offsetof(FrameParams, shading) == 304 && offsetof(FrameParams, clipPlanes) == 320 &&
     offsetof(FrameParams, lightDirections) == 416 && offsetof(FrameParams, lightCount) == 800 &&
-    offsetof(FrameParams, componentTables) == 816 && offsetof(FrameParams, meshChunks) == 912,
+    offsetof(FrameParams, componentTables) == 816 && offsetof(FrameParams, meshChunks) == 928,
   "std140 offsets of FrameParams");
 } // namespace sq::gpu
 #endif

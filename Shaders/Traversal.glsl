@@ -302,14 +302,32 @@ vec4 componentTableEntry(int j, float value)
   return lookupStepTable(tableCoordinate(value, table.x, table.y, table.z), int(table.z), int(table.w));
 }
 
-float componentWeight(int j)
+vec4 componentWeights()
 {
-  return frame.componentWeights[j];
+  return frame.componentWeights;
 }
 
 float componentColorScale()
 {
   return frame.componentMix.y;
+}
+
+// ComponentTransfers::integrate: the segment of length `len` along which every component goes
+// linearly from s0 to s1.
+void integrateComponents(vec4 s0, vec4 s1, float len, inout vec4 color)
+{
+  vec4 x0 = vec4(0.0), x1 = vec4(0.0);
+  ivec4 entryFirst = ivec4(0);
+  for (int j = 0; j < componentCount(); ++j)
+  {
+    const vec4 table = frame.componentTables[j];
+    x0[j] = tableCoordinate(s0[j], table.x, table.y, table.z);
+    x1[j] = tableCoordinate(s1[j], table.x, table.y, table.z);
+    entryFirst[j] = int(table.w);
+  }
+  const float scale = componentColorScale();
+  color = integrateComponentSegment(ComponentMix, componentCount(), frame.componentWeights, x0, x1,
+    ivec4(frame.componentKnots), entryFirst, clamp(s0.rgb * scale, 0.0, 1.0), clamp(s1.rgb * scale, 0.0, 1.0), len, color);
 }
 
 // Shading::apply of RenderTypes.h, in float: the loop over the frame's lights.

@@ -69,10 +69,6 @@ void checkRenderInputs(const RenderRequest& request, const MeshGeometry* geometr
     problem = "the transfer function mixes " + std::to_string(transferFunction->components.size()) +
       " components, the scalars have " + std::to_string(field->componentCount);
   }
-  if (problem.empty() && transferFunction->mix != ComponentMix::One && request.integration == Integration::Exact)
-  {
-    problem = "exact integration of multi-component scalars is not available (sampled integration is)";
-  }
   if (problem.empty() && request.shading.enabled && field->centering == ScalarCentering::Cell)
   {
     problem = "shading needs point data (a cell's value has no gradient inside the cell)";

@@ -591,20 +591,15 @@ RenderResult EmbreeBackend::render(const RenderRequest& request)
   }
 
   const auto start = std::chrono::steady_clock::now();
-  // Multi-component scalars take kernels of their own (sampled integration only:
-  // checkRenderInputs), so that one component's kernels do no work for them.
+  // Multi-component scalars take kernels of their own, so that one component's kernels do no
+  // work for them.
   const bool multi = transferFunction_.mix != ComponentMix::One;
   dispatchKernel(request, field_->centering,
     [&](auto centering, auto method, auto sampling, auto integration, auto shade) {
-      if constexpr (integration() == Integration::Sampled)
-      {
-        if (multi)
-        {
-          renderTiles<centering(), method(), sampling(), integration(), shade(), true>(request, result);
-          return;
-        }
-      }
-      renderTiles<centering(), method(), sampling(), integration(), shade(), false>(request, result);
+      if (multi)
+        renderTiles<centering(), method(), sampling(), integration(), shade(), true>(request, result);
+      else
+        renderTiles<centering(), method(), sampling(), integration(), shade(), false>(request, result);
     });
   const auto stop = std::chrono::steady_clock::now();
 
@@ -645,10 +640,16 @@ void EmbreeBackend::renderTiles(const RenderRequest& request, RenderResult& resu
     context.componentColorScale = transferFunction_.colorScale;
   }
   std::optional<PiecewiseLinearTransfer> transfer;
+  std::optional<ComponentTransfers> componentTransfers;
   if constexpr (Integrate == Integration::Exact)
   {
     transfer.emplace(transferFunction_);
     context.transfer = &*transfer;
+    if constexpr (Multi)
+    {
+      componentTransfers.emplace(transferFunction_);
+      context.componentTransfers = &*componentTransfers;
+    }
   }
   context.step = request.step;
   context.earlyTerminationOpacity = request.earlyTerminationOpacity;
@@ -693,7 +694,7 @@ void EmbreeBackend::renderTiles(const RenderRequest& request, RenderResult& resu
           RayOutcome outcome;
           if constexpr (Integrate == Integration::Exact)
           {
-            outcome = traceRayExact<Centering, Method>(context, rayQuery, row.rays[i], row.maxDistances[i], sampler);
+            outcome = traceRayExact<Centering, Method, Multi>(context, rayQuery, row.rays[i], row.maxDistances[i], sampler);
           }
           else
           {

@@ -149,4 +149,37 @@ void PiecewiseLinearTransfer::integrate(float s0, float s1, float length, glm::v
     intervalOfEntry_.data(), x0, x1, length, color);
 }
 
+ComponentTransfers::ComponentTransfers(const TransferFunction& tf)
+  : mix_(static_cast<int>(tf.mix))
+  , count_(static_cast<int>(tf.components.size()))
+  , weights_(tf.weights)
+  , colorScale_(tf.colorScale)
+{
+  for (int j = 0; j < count_ && j < 4; ++j)
+  {
+    const PiecewiseLinearTransfer transfer(tf.components[j]);
+    knotFirst_[j] = static_cast<int>(knots_.size());
+    entryFirst_[j] = static_cast<int>(intervals_.size());
+    knots_.insert(knots_.end(), transfer.knots().begin(), transfer.knots().end());
+    intervals_.insert(intervals_.end(), transfer.intervalOfEntry().begin(), transfer.intervalOfEntry().end());
+    rangeMin_[j] = transfer.rangeMin();
+    scale_[j] = transfer.scale();
+    last_[j] = transfer.last();
+  }
+}
+
+void ComponentTransfers::integrate(const glm::vec4& s0, const glm::vec4& s1, float length, glm::vec4& color) const
+{
+  glm::vec4 x0(0.0f), x1(0.0f);
+  for (int j = 0; j < count_; ++j)
+  {
+    x0[j] = static_cast<float>(shared::tableCoordinate<double>(s0[j], rangeMin_[j], scale_[j], last_[j]));
+    x1[j] = static_cast<float>(shared::tableCoordinate<double>(s1[j], rangeMin_[j], scale_[j], last_[j]));
+  }
+  const glm::vec3 rgb0 = glm::clamp(glm::vec3(s0) * colorScale_, 0.0f, 1.0f);
+  const glm::vec3 rgb1 = glm::clamp(glm::vec3(s1) * colorScale_, 0.0f, 1.0f);
+  color = shared::integrateComponentSegment(PreIntegrationTable::instance().values().data(), knots_.data(),
+    intervals_.data(), mix_, count_, weights_, x0, x1, knotFirst_, entryFirst_, rgb0, rgb1, length, color);
+}
+
 } // namespace sq

@@ -86,4 +86,33 @@ private:
   float last_ = 0.0f;
 };
 
+/// A multi-component transfer function (TransferFunction::mix other than One) as linear pieces:
+/// each component's PiecewiseLinearTransfer, their knots and intervals one after the other (the
+/// GPU's buffers), for exact integration (Shaders/SqPreIntegration.h integrateComponentSegment).
+class ComponentTransfers
+{
+public:
+  explicit ComponentTransfers(const TransferFunction& tf);
+
+  /// Composites, front to back into premultiplied `color`, the segment of length `length` along
+  /// which every component goes linearly from s0 to s1.
+  void integrate(const glm::vec4& s0, const glm::vec4& s1, float length, glm::vec4& color) const;
+
+  const std::vector<gpu::TransferKnot>& knots() const { return knots_; }
+  const std::vector<int>& intervals() const { return intervals_; }
+  /// Component j's first knot in knots() (its intervals start where its step table does:
+  /// ComponentStepTables::range(j).w, the tables being the same size).
+  glm::ivec4 knotFirst() const { return knotFirst_; }
+
+private:
+  std::vector<gpu::TransferKnot> knots_;
+  std::vector<int> intervals_;
+  glm::ivec4 knotFirst_{ 0 }, entryFirst_{ 0 };
+  double rangeMin_[4] = {}, scale_[4] = {};
+  float last_[4] = {};
+  int mix_ = 0, count_ = 0;
+  glm::vec4 weights_{ 1.0f };
+  float colorScale_ = 1.0f;
+};
+
 } // namespace sq

@@ -33,7 +33,7 @@ namespace sq
 template <ScalarCentering Centering, TraversalMethod Method, Sampling Mode, bool Shade, bool Multi, class Query>
 RayOutcome traceRay(const TraversalContext& context, const Query& query, const Ray& ray, double maxDistance,
   CellSampler<Centering>& sampler);
-template <ScalarCentering Centering, TraversalMethod Method, class Query>
+template <ScalarCentering Centering, TraversalMethod Method, bool Multi, class Query>
 RayOutcome traceRayExact(const TraversalContext& context, const Query& query, const Ray& ray, double maxDistance,
   CellSampler<Centering>& sampler);
 
@@ -109,7 +109,7 @@ inline RayOutcome traceRay(const TraversalContext& context, const Query& query, 
 
 /// Integration::Exact along one ray (segment query or hybrid): one query per cell crossed (the
 /// hybrid method walks where it can), each cell's segment integrated in closed form.
-template <ScalarCentering Centering, TraversalMethod Method, class Query>
+template <ScalarCentering Centering, TraversalMethod Method, bool Multi, class Query>
 inline RayOutcome traceRayExact(const TraversalContext& context, const Query& query, const Ray& ray,
   double maxDistance, CellSampler<Centering>& sampler)
 {
@@ -118,8 +118,8 @@ inline RayOutcome traceRayExact(const TraversalContext& context, const Query& qu
   {
     return RayOutcome{};
   }
-  const traversal::CpuScene<Centering, Method, Sampling::Fixed, false, Query> scene{ *context.geometry, context, query,
-    sampler };
+  const traversal::CpuScene<Centering, Method, Sampling::Fixed, false, Query, Multi> scene{ *context.geometry, context,
+    query, sampler };
   return traversal::traceSegments(scene, ray.origin, ray.direction, tEnter, tExit, rayConstants(context));
 }
 

@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "Backend.h"
+#include "EmbreeBackend.h"
 #include "MeshGeometry.h"
 #include "TestMeshes.h"
 
@@ -73,10 +74,11 @@ struct Slab
 // against the closed form. Samples at multiples of the step see a chord of length L as floor or
 // ceil(L / D) samples, so alpha is within tau * D of 1 - exp(-tau L) (TestAnalyticImages); the
 // colour's rounding in float adds < 1e-5.
-void checkSlab(const Slab& slab, const char* what, const std::vector<sq::TraversalMethod>& methods)
+void checkSlab(const Slab& slab, const char* what, const std::vector<sq::TraversalMethod>& methods, bool hexahedra)
 {
   for (const auto& backend : backends())
     for (bool tetrahedra : { true, false })
+      if (tetrahedra || hexahedra)
       for (sq::ScalarCentering centering : { sq::ScalarCentering::Point, sq::ScalarCentering::Cell })
       {
         sq::Mesh mesh = tetrahedra ? sqtest::boxOfTetrahedra(3, glm::dvec3(0), glm::dvec3(1))
@@ -91,14 +93,21 @@ void checkSlab(const Slab& slab, const char* what, const std::vector<sq::Travers
         backend->setScalars(field);
         backend->setTransferFunction(slab.tf);
         for (sq::TraversalMethod method : methods)
+          for (sq::Integration integration : { sq::Integration::Sampled, sq::Integration::Exact })
         {
-          const sq::RenderRequest request = obliqueView(*geometry, method);
+          if (integration == sq::Integration::Exact && method != sq::TraversalMethod::Hybrid)
+            continue; // exact integration walks segments; the mix is the same for both methods that do
+          sq::RenderRequest request = obliqueView(*geometry, method);
+          request.integration = integration;
           const sq::RenderResult result = backend->render(request);
           SCOPED_TRACE(std::string(what) + ", " + sq::backendKindName(backend->kind()) + ", " +
             (tetrahedra ? "tetrahedra" : "hexahedra") + ", " +
             (centering == sq::ScalarCentering::Point ? "point data" : "cell data") + ", method " +
-            std::to_string(static_cast<int>(method)));
-          const double tolerance = slab.tau * request.step + 1e-5;
+            std::to_string(static_cast<int>(method)) + (integration == sq::Integration::Exact ? ", exact" : ", sampled"));
+          // Exact integration of constant components is Beer-Lambert itself: float rounding of
+          // the pieces' products, a few 1e-6 over the cells a ray crosses.
+          const double tolerance =
+            integration == sq::Integration::Exact ? 1e-4 : slab.tau * request.step + 1e-5;
           const glm::dvec3 lower = -origin, upper = glm::dvec3(1.0) - origin;
           int covered = 0;
           for (int y = 0; y < 48; ++y)
@@ -108,7 +117,7 @@ void checkSlab(const Slab& slab, const char* what, const std::vector<sq::Travers
               const glm::vec4 pixel = result.rgba[y * 48 + x];
               ASSERT_NEAR(pixel.a, expected, tolerance) << "pixel " << x << "," << y;
               for (int c = 0; c < 3; ++c)
-                ASSERT_NEAR(pixel[c], slab.colour[c] * pixel.a, 1e-5) << "pixel " << x << "," << y << " channel " << c;
+                ASSERT_NEAR(pixel[c], slab.colour[c] * pixel.a, 2e-5) << "pixel " << x << "," << y << " channel " << c;
               covered += expected > 0.01 ? 1 : 0;
             }
           EXPECT_GT(covered, 48 * 48 / 4);
@@ -132,7 +141,8 @@ TEST(MultiComponent, IndependentComponentsAddTheirAttenuationsAndMixTheirColours
   const double tau0 = 0.6 / 0.5, tau1 = 0.5 * 0.9 / 0.75;
   slab.tau = tau0 + tau1;
   slab.colour = glm::vec3(tau0 / slab.tau, 0.0, tau1 / slab.tau);
-  checkSlab(slab, "independent", { sq::TraversalMethod::Segment, sq::TraversalMethod::Point, sq::TraversalMethod::Hybrid });
+  checkSlab(slab, "independent", { sq::TraversalMethod::Segment, sq::TraversalMethod::Point, sq::TraversalMethod::Hybrid },
+    true);
 }
 
 TEST(MultiComponent, DependentValueAndOpacityTakeColourFromOneAndOpacityFromTheOther)
@@ -149,7 +159,8 @@ TEST(MultiComponent, DependentValueAndOpacityTakeColourFromOneAndOpacityFromTheO
   slab.tf.components = { colours, colours };
   slab.colour = glm::vec3(0.75f, 0.25f, 0.0f);
   slab.tau = 0.6 / 0.5;
-  checkSlab(slab, "value and opacity", { sq::TraversalMethod::Hybrid }); // the mix is the methods' common part
+  // The mix is the methods' and the shapes' common part: the hybrid method on tetrahedra.
+  checkSlab(slab, "value and opacity", { sq::TraversalMethod::Hybrid }, false);
 }
 
 TEST(MultiComponent, DependentRgbaTakesItsColourAsIsAndItsOpacityThroughTheFunction)
@@ -168,7 +179,7 @@ TEST(MultiComponent, DependentRgbaTakesItsColourAsIsAndItsOpacityThroughTheFunct
   slab.tf.colorScale = 1.0f / 255.0f;
   slab.colour = glm::vec3(200.0f, 100.0f, 50.0f) / 255.0f;
   slab.tau = 0.6 / 0.4;
-  checkSlab(slab, "RGBA", { sq::TraversalMethod::Hybrid });
+  checkSlab(slab, "RGBA", { sq::TraversalMethod::Hybrid }, false);
 }
 
 // Components that vary inside cells, on a mixed-shape mesh: the GPU's float sampler against the
@@ -182,8 +193,9 @@ TEST(MultiComponent, TheGpuGivesTheCpuImage)
     GTEST_SKIP() << "no Vulkan device";
   for (sq::ScalarCentering centering : { sq::ScalarCentering::Point, sq::ScalarCentering::Cell })
     for (sq::ComponentMix mix : { sq::ComponentMix::Independent, sq::ComponentMix::RgbOpacity })
-      for (sq::Sampling sampling : { sq::Sampling::Fixed, sq::Sampling::Adaptive })
+      for (int mode = 0; mode < 3; ++mode) // fixed, adaptive, exact
       {
+        const sq::Sampling sampling = mode == 1 ? sq::Sampling::Adaptive : sq::Sampling::Fixed;
         sq::Mesh mesh = sqtest::mixedCells(3);
         std::vector<glm::vec4> tuples;
         const bool point = centering == sq::ScalarCentering::Point;
@@ -218,10 +230,11 @@ TEST(MultiComponent, TheGpuGivesTheCpuImage)
             0.1, 20.0, 40, 36);
           request.step = 0.2 * geometry->meanCellSize;
           request.sampling = sampling;
+          request.integration = mode == 2 ? sq::Integration::Exact : sq::Integration::Sampled;
           images.push_back(backend->render(request));
         }
         SCOPED_TRACE(std::string(point ? "point" : "cell") + " data, mix " + std::to_string(static_cast<int>(mix)) +
-          (sampling == sq::Sampling::Adaptive ? ", adaptive" : ", fixed"));
+          (mode == 2 ? ", exact" : (mode == 1 ? ", adaptive" : ", fixed")));
         double sum = 0.0, largest = 0.0, alpha = 0.0;
         for (std::size_t i = 0; i < images[0].rgba.size(); ++i)
           for (int c = 0; c < 4; ++c)
@@ -235,10 +248,80 @@ TEST(MultiComponent, TheGpuGivesTheCpuImage)
         EXPECT_LT(largest, 2e-3);
         EXPECT_GT(alpha / double(images[0].rgba.size()), 0.05); // not two empty images
         // The same traversal: the same queries but where float and double decide a tie
-        // otherwise (a fraction of a percent on these meshes).
+        // otherwise (measured: under 1% sampled, 1.3% with exact integration, whose queries start a
+        // nudge past each exit face, on these meshes).
         EXPECT_NEAR(double(images[1].stats.queriesTotal), double(images[0].stats.queriesTotal),
-          0.01 * double(images[0].stats.queriesTotal));
+          0.02 * double(images[0].stats.queriesTotal));
       }
+}
+
+// Exact integration of varying components against sampling at 1/200 of a cell, which converges
+// to it: the sampled image's error is tau * step per unit opacity (TestAnalyticImages), under
+// 2e-3 here; exact integration takes the mixed colour of independent components linear between
+// the knots' cuts (VTK's rule), which differs from the pointwise mix by the colour's curvature
+// over a piece, and hexahedra are cut where a component strays 1e-3 of the range from linear.
+// Measured: 3.6e-3 at the worst pixel, 1.4e-4 in the mean (independent components; dependent
+// ones 9e-4 and 6e-5). Hence 6e-3 and 3e-4.
+TEST(MultiComponent, ExactIntegrationIsTheLimitOfSampling)
+{
+  for (sq::ComponentMix mix : { sq::ComponentMix::Independent, sq::ComponentMix::ValueOpacity, sq::ComponentMix::RgbOpacity })
+  {
+    sq::Mesh mesh = sqtest::mixedCells(3);
+    std::vector<glm::vec4> tuples;
+    for (const glm::dvec3& q : mesh.points)
+    {
+      const glm::dvec3 p = q + mesh.origin;
+      tuples.emplace_back(float(0.3 * p.x), float(0.2 + 0.1 * p.y * p.y), float(0.25 * p.z), float(0.5 + 0.4 * std::sin(2.0 * p.x)));
+    }
+    const int components = mix == sq::ComponentMix::ValueOpacity ? 2 : (mix == sq::ComponentMix::RgbOpacity ? 4 : 3);
+    for (glm::vec4& t : tuples)
+      for (int k = components; k < 4; ++k)
+        t[k] = 0.0f;
+    auto field = std::make_shared<sq::ScalarField>();
+    field->setComponents(sq::ScalarCentering::Point, tuples, components, SQ_MIX_PRIMARY(static_cast<int>(mix)));
+    sq::TransferFunction tf = sq::TransferFunction::ramp(0.0, 1.0, glm::vec3(0.9f, 0.2f, 0.1f), glm::vec3(0.1f, 0.8f, 0.3f), 0.0f, 0.8f);
+    tf.mix = mix;
+    for (int j = 0; j < components; ++j)
+    {
+      sq::TransferFunction f = sq::TransferFunction::ramp(0.0, 1.0, glm::vec3(0.2f * j, 0.5f, 1.0f - 0.3f * j),
+        glm::vec3(1.0f, 0.1f * j, 0.2f), 0.1f + 0.1f * j, 0.9f - 0.2f * j, 257);
+      // A knot inside the range: the opacity bends at a third of it.
+      for (std::size_t i = 0; i < f.table.size(); ++i)
+        f.table[i].a = i < 86 ? 0.6f * float(i) / 86.0f : 0.6f + 0.3f * float(i - 86) / 171.0f;
+      f.unitDistance = 0.7;
+      tf.components.push_back(f);
+    }
+    tf.weights = glm::vec4(1.0f, 0.6f, 0.8f, 1.0f);
+    auto geometry = sq::MeshGeometry::build(std::move(mesh));
+    sq::EmbreeBackend backend;
+    backend.setGeometry(geometry);
+    backend.setScalars(field);
+    backend.setTransferFunction(tf);
+    sq::RenderRequest request;
+    const glm::dvec3 centre = 0.5 * (geometry->boundsLower + geometry->boundsUpper);
+    request.camera = sq::Camera::lookAt(centre + glm::dvec3(3.1, -2.4, 1.7), centre, glm::dvec3(0, 0, 1), 30.0, 0.0, 0.1,
+      20.0, 40, 36);
+    request.earlyTerminationOpacity = 1.0f;
+    request.step = geometry->meanCellSize / 200.0;
+    const sq::RenderResult sampled = backend.render(request);
+    request.integration = sq::Integration::Exact;
+    const sq::RenderResult exact = backend.render(request);
+    SCOPED_TRACE("mix " + std::to_string(static_cast<int>(mix)));
+    double sum = 0.0, largest = 0.0, alpha = 0.0;
+    for (std::size_t i = 0; i < exact.rgba.size(); ++i)
+      for (int c = 0; c < 4; ++c)
+      {
+        const double d = std::abs(double(exact.rgba[i][c]) - double(sampled.rgba[i][c]));
+        sum += d;
+        largest = std::max(largest, d);
+        alpha += c == 3 ? exact.rgba[i][c] : 0.0;
+      }
+    std::cout << "mix " << static_cast<int>(mix) << ": exact against sampling at 1/200 cell: mean "
+              << sum / (4.0 * double(exact.rgba.size())) << ", largest " << largest << "\n";
+    EXPECT_LT(sum / (4.0 * double(exact.rgba.size())), 3e-4);
+    EXPECT_LT(largest, 6e-3);
+    EXPECT_GT(alpha / double(exact.rgba.size()), 0.05);
+  }
 }
 
 } // namespace

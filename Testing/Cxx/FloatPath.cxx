@@ -106,7 +106,8 @@ template <class S> vec4 samplerComponents(const S&, vec3) { return vec4(0.0f); }
 template <class S> int componentMix(const S&) { return SQ_MIX_ONE; }
 template <class S> int componentCount(const S&) { return 1; }
 template <class S> vec4 componentTableEntry(const S&, int, float) { return vec4(0.0f); }
-template <class S> float componentWeight(const S&, int) { return 1.0f; }
+template <class S> vec4 componentWeights(const S&) { return vec4(1.0f); }
+template <class S> void integrateComponents(const S&, vec4, vec4, float, vec4&) {}
 template <class S> float componentColorScale(const S&) { return 1.0f; }
 template <class S> vec3 shadeColor(const S&, vec3 rgb, vec3, vec3) { return rgb; }
 template <class S> void integrateSegment(const S&, float, float, float, vec4&) {}

@@ -1417,13 +1417,16 @@ TEST(Mapper, DrawsTheMultiComponentModeThePropertyAsksForAndNamesWhatItDoesNotHo
   EXPECT_NE(warning.find("the functions and weights of its other components are not used"), std::string::npos) << warning;
   EXPECT_TRUE(drawn("component 1 of 2 components"));
 
-  // Exact integration of independent components: sampled, and said.
+  // Exact integration of independent components: integrated, nothing to say, and the image
+  // that of sampling (the scene's step is a quarter of a cell: within 4/255 in the mean).
   mapper->SetVectorMode(vtkSegmentQueryVolumeMapper::MAGNITUDE);
   mapper->SetIntegrationToExact();
-  scene.renderPixels();
-  warning = mapper->GetLastWarningMessage();
-  EXPECT_NE(warning.find("exact integration is not available for multi-component scalars"), std::string::npos) << warning;
+  const std::vector<unsigned char> exact = scene.renderPixels();
+  EXPECT_STREQ(mapper->GetLastWarningMessage(), "");
   EXPECT_TRUE(drawn("2 independent components, a function each"));
+  EXPECT_NE(mapper->GetLastRenderStatisticsJSON().find("\"integration\": \"exact\""), std::string::npos)
+    << mapper->GetLastRenderStatisticsJSON();
+  EXPECT_LT(sqtest::compareImages(exact, independent, 0).mean, 4.0);
   mapper->SetIntegrationToSampled();
 
   // Dependent components: two are value and opacity, drawn; three are no mode of VTK's.

@@ -45,6 +45,8 @@ struct TraversalContext
   /// depth of one step), count, weights and RGB colour scale (TransferFunction's).
   int componentMix = SQ_MIX_ONE;
   const ComponentStepTables* componentTables = nullptr;
+  /// Integration::Exact: the components' functions as linear pieces.
+  const ComponentTransfers* componentTransfers = nullptr;
   int componentCount = 1;
   glm::vec4 componentWeights{ 1.0f };
   float componentColorScale = 1.0f;
@@ -142,7 +144,8 @@ template <class S> glm::vec4 stepTableEntry(const S& s, float value) { return s.
 template <class S> int componentMix(const S& s) { return S::MultiComponent ? s.context.componentMix : SQ_MIX_ONE; }
 template <class S> int componentCount(const S& s) { return s.context.componentCount; }
 template <class S> glm::vec4 componentTableEntry(const S& s, int j, float value) { return s.context.componentTables->lookup(j, value); }
-template <class S> float componentWeight(const S& s, int j) { return s.context.componentWeights[j]; }
+template <class S> const glm::vec4& componentWeights(const S& s) { return s.context.componentWeights; }
+template <class S> void integrateComponents(const S& s, const glm::vec4& v0, const glm::vec4& v1, float length, glm::vec4& color) { s.context.componentTransfers->integrate(v0, v1, length, color); }
 template <class S> float componentColorScale(const S& s) { return s.context.componentColorScale; }
 template <class S> glm::vec3 shadeColor(const S& s, const glm::vec3& rgb, const glm::dvec3& gradient, const glm::vec3& view) { return s.context.shading.apply(rgb, gradient, view); }
 template <class S> void integrateSegment(const S& s, float v0, float v1, float length, glm::vec4& color) { s.context.transfer->integrate(v0, v1, length, color); }

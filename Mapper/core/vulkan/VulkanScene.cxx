@@ -1,6 +1,7 @@
 #include "VulkanScene.h"
 
 #include <algorithm>
+#include <optional>
 #include <chrono>
 #include <cstring>
 #include <sstream>
@@ -554,15 +555,22 @@ void Scene::prepare(const RenderRequest& request)
   if (exact && knotsDirty_)
   {
     const PiecewiseLinearTransfer transfer(transferFunction_);
-    const std::vector<gpu::TransferKnot>& knots = transfer.knots();
+    // Multi-component scalars: every component's knots and intervals, one after the other.
+    std::optional<ComponentTransfers> components;
+    if (multi)
+    {
+      components.emplace(transferFunction_);
+      componentKnots_ = gpu::vec4(components->knotFirst());
+    }
+    const std::vector<gpu::TransferKnot>& knots = multi ? components->knots() : transfer.knots();
+    const std::vector<int>& intervals = multi ? components->intervals() : transfer.intervalOfEntry();
     context_.waitIdle();
     transferKnots_ = Buffer{}; // freed before their successors are allocated
     transferIntervals_ = Buffer{};
     transferKnots_ = context_.upload(knots.data(), knots.size() * sizeof(gpu::TransferKnot),
       VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, "the transfer function's knots");
-    transferIntervals_ = context_.upload(transfer.intervalOfEntry().data(),
-      transfer.intervalOfEntry().size() * sizeof(int), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT,
-      "the transfer function's intervals");
+    transferIntervals_ = context_.upload(intervals.data(), intervals.size() * sizeof(int),
+      VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, "the transfer function's intervals");
     transferParams_ = gpu::vec4(static_cast<float>(transfer.rangeMin()), static_cast<float>(transfer.scale()),
       transfer.last(), static_cast<float>(transfer.scalarTolerance()));
     knotsDirty_ = false;
@@ -598,6 +606,7 @@ void Scene::fillFrameParams(gpu::FrameParams& params) const
     params.componentTables[j] = componentTables_[j];
   }
   params.componentWeights = transferFunction_.weights;
+  params.componentKnots = componentKnots_;
   params.componentMix = gpu::vec4(static_cast<float>(transferFunction_.components.size()),
     transferFunction_.colorScale, 0.0f, 0.0f);
 }

@@ -132,6 +132,7 @@ private:
   // or cell), and the component tables' FrameParams (ComponentStepTables).
   bool scalarsAsComponents_ = false;
   gpu::vec4 componentTables_[4] = {};
+  gpu::vec4 componentKnots_{ 0.0f }; // exact integration: each component's first knot
   // Adaptive sampling: the macrocells' strides (ranges rebuilt with the scalars, strides with
   // the transfer function: MacrocellCache), uploaded when either changed.
   MacrocellCache macrocellCache_;
