@@ -24,6 +24,8 @@ MacrocellGrid MacrocellGrid::build(const MeshGeometry& geometry, const ScalarFie
   const std::size_t count = static_cast<std::size_t>(grid.dims.x) * grid.dims.y * grid.dims.z;
   const float inf = std::numeric_limits<float>::infinity();
   grid.ranges.assign(count, glm::vec2(inf, -inf));
+  const int components = field.componentCount > 1 ? field.componentCount : 0;
+  grid.componentRanges.assign(count * (components > 0 ? 4 : 0), glm::vec2(inf, -inf));
 
   const Mesh& mesh = geometry.mesh;
   const double tolerance = geometry.faceTolerance();
@@ -38,18 +40,29 @@ MacrocellGrid MacrocellGrid::build(const MeshGeometry& geometry, const ScalarFie
     const int n = static_cast<int>(mesh.cellOffsets[cell + 1] - mesh.cellOffsets[cell]);
     glm::dvec3 lo(std::numeric_limits<double>::max()), hi(-std::numeric_limits<double>::max());
     float vmin = inf, vmax = -inf;
+    glm::vec4 cmin(inf), cmax(-inf);
     for (int i = 0; i < n; ++i)
     {
       lo = glm::min(lo, mesh.points[ids[i]]);
       hi = glm::max(hi, mesh.points[ids[i]]);
-      const float v = pointData ? field.values[ids[i]] : field.values[cell];
+      const std::size_t tuple = pointData ? static_cast<std::size_t>(ids[i]) : cell;
+      const float v = field.values[tuple];
       if (std::isfinite(v)) // NaN scalars are transparent
       {
         vmin = std::min(vmin, v);
         vmax = std::max(vmax, v);
       }
+      for (int k = 0; k < components; ++k)
+      {
+        const float c = field.components[tuple][k];
+        if (std::isfinite(c))
+        {
+          cmin[k] = std::min(cmin[k], c);
+          cmax[k] = std::max(cmax[k], c);
+        }
+      }
     }
-    if (!(vmin <= vmax))
+    if (!(vmin <= vmax) && components == 0)
     {
       continue;
     }
@@ -64,9 +77,16 @@ MacrocellGrid MacrocellGrid::build(const MeshGeometry& geometry, const ScalarFie
       for (int y = a.y; y <= b.y; ++y)
         for (int x = a.x; x <= b.x; ++x)
         {
-          glm::vec2& r = grid.ranges[grid.index({ x, y, z })];
+          const std::size_t m = grid.index({ x, y, z });
+          glm::vec2& r = grid.ranges[m];
           r.x = std::min(r.x, vmin);
           r.y = std::max(r.y, vmax);
+          for (int k = 0; k < components; ++k)
+          {
+            glm::vec2& c = grid.componentRanges[m * 4 + k];
+            c.x = std::min(c.x, cmin[k]);
+            c.y = std::max(c.y, cmax[k]);
+          }
         }
   }
   return grid;
@@ -78,47 +98,68 @@ glm::ivec3 MacrocellGrid::cellOf(const glm::dvec3& p) const
   return glm::ivec3(shared::macrocellOf(p, lower, size, glm::dvec3(dims)));
 }
 
-void MacrocellGrid::assignStrides(const TransferFunction& tf)
+namespace
 {
-  if (tf.mix != ComponentMix::One)
-  {
-    // Multi-component scalars: the ranges are of one component, which cannot say where the
-    // others are transparent. Every macrocell is sampled at the minimum step, none skipped.
-    strides.assign(ranges.size(), 1);
-    return;
-  }
+// The least and the largest opacity value `tf` takes over the scalars [lo, hi]: over the table
+// entries that range can interpolate between (StepTable::lookup clamps to the table and blends
+// entries floor(x) and floor(x) + 1).
+glm::vec2 opacityBounds(const TransferFunction& tf, float lo, float hi)
+{
   const int last = static_cast<int>(tf.table.size()) - 1;
   const double span = tf.rangeMax - tf.rangeMin;
   const double scale = span > 0.0 ? last / span : 0.0;
-  // The table entries a scalar range can interpolate between: StepTable::lookup clamps to the
-  // table and blends entries floor(x) and floor(x) + 1.
-  auto entryRange = [&](float lo, float hi, int& i0, int& i1) {
-    const double x0 = std::clamp((lo - tf.rangeMin) * scale, 0.0, static_cast<double>(last));
-    const double x1 = std::clamp((hi - tf.rangeMin) * scale, 0.0, static_cast<double>(last));
-    i0 = static_cast<int>(std::floor(x0));
-    i1 = std::min(last, static_cast<int>(std::ceil(x1)));
-  };
+  const double x0 = std::clamp((lo - tf.rangeMin) * scale, 0.0, static_cast<double>(last));
+  const double x1 = std::clamp((hi - tf.rangeMin) * scale, 0.0, static_cast<double>(last));
+  const int i0 = static_cast<int>(std::floor(x0));
+  const int i1 = std::min(last, static_cast<int>(std::ceil(x1)));
+  glm::vec2 bounds(tf.table[i0].a);
+  for (int i = i0 + 1; i <= i1; ++i)
+  {
+    bounds.x = std::min(bounds.x, tf.table[i].a);
+    bounds.y = std::max(bounds.y, tf.table[i].a);
+  }
+  return bounds;
+}
+} // namespace
+
+void MacrocellGrid::assignStrides(const TransferFunction& tf)
+{
+  const bool multi = tf.mix != ComponentMix::One;
+  if (multi && componentRanges.size() != 4 * ranges.size())
+  {
+    // Ranges of one component, which cannot say where the others are transparent: every
+    // macrocell at the minimum step.
+    strides.assign(ranges.size(), 1);
+    return;
+  }
   std::vector<float> spread(ranges.size(), -1.0f); // -1: empty
   float largest = 0.0f;
   for (std::size_t m = 0; m < ranges.size(); ++m)
   {
-    const glm::vec2 r = ranges[m];
-    if (!(r.x <= r.y))
+    // One component: the spread of its opacity over the range. Multi-component scalars: the
+    // spread of the attenuation the mix adds up (mixComponentValues), bounded by the sum of the
+    // components' spreads of attenuation, weighted, over their ranges; empty where none of the
+    // components the mix reads opacity from has any.
+    float amax = 0.0f, total = 0.0f;
+    for (int k = 0; k < (multi ? 4 : 1); ++k)
     {
-      continue;
-    }
-    int i0, i1;
-    entryRange(r.x, r.y, i0, i1);
-    float amin = tf.table[i0].a, amax = amin;
-    for (int i = i0 + 1; i <= i1; ++i)
-    {
-      amin = std::min(amin, tf.table[i].a);
-      amax = std::max(amax, tf.table[i].a);
+      const bool reads = !multi || (k < static_cast<int>(tf.components.size()) &&
+        (tf.mix == ComponentMix::Independent ? tf.weights[k] > 0.0f : k == (tf.mix == ComponentMix::ValueOpacity ? 1 : 3)));
+      const glm::vec2 r = multi ? componentRanges[m * 4 + k] : ranges[m];
+      if (!reads || !(r.x <= r.y))
+      {
+        continue;
+      }
+      const TransferFunction& f = multi ? tf.components[k] : tf;
+      const float scale = multi ? (tf.mix == ComponentMix::Independent ? tf.weights[k] : 1.0f) / float(f.unitDistance) : 1.0f;
+      const glm::vec2 bounds = opacityBounds(f, r.x, r.y) * scale;
+      amax = std::max(amax, bounds.y);
+      total += bounds.y - bounds.x;
     }
     if (amax > 0.0f)
     {
-      spread[m] = amax - amin;
-      largest = std::max(largest, spread[m]);
+      spread[m] = total;
+      largest = std::max(largest, total);
     }
   }
   strides.assign(ranges.size(), Empty);

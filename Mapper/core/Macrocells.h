@@ -43,6 +43,9 @@ struct MacrocellGrid
   /// Scalar (min, max) of the cells overlapping each macrocell, x fastest; min > max where no
   /// cell with a finite value overlaps it.
   std::vector<glm::vec2> ranges;
+  /// Multi-component scalars (ScalarField::componentCount > 1): component k's (min, max) of
+  /// macrocell m at componentRanges[m * 4 + k], as `ranges`; empty otherwise.
+  std::vector<glm::vec2> componentRanges;
   /// Stride in minimum steps per macrocell, or Empty; filled by assignStrides.
   std::vector<std::uint8_t> strides;
 

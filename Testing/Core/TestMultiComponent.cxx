@@ -20,6 +20,7 @@
 
 #include "Backend.h"
 #include "EmbreeBackend.h"
+#include "Macrocells.h"
 #include "MeshGeometry.h"
 #include "TestMeshes.h"
 
@@ -322,6 +323,51 @@ TEST(MultiComponent, ExactIntegrationIsTheLimitOfSampling)
     EXPECT_LT(largest, 6e-3);
     EXPECT_GT(alpha / double(exact.rgba.size()), 0.05);
   }
+}
+
+// Adaptive sampling's empty-space skipping with several components: a macrocell is skipped
+// only where every component the mix reads opacity from is transparent over the macrocell's
+// range of that component. Component 0 = x is opaque above 0.75, component 1 = y above 0.75:
+// the corner x, y < 0.75 is empty, the rest is not.
+TEST(MultiComponent, AdaptiveSamplingSkipsOnlyWhereEveryComponentIsTransparent)
+{
+  sq::Mesh mesh = sqtest::boxOfTetrahedra(16, glm::dvec3(0), glm::dvec3(1));
+  std::vector<glm::vec4> tuples;
+  for (const glm::dvec3& q : mesh.points)
+  {
+    const glm::dvec3 p = q + mesh.origin;
+    tuples.emplace_back(float(p.x), float(p.y), 0.0f, 0.0f);
+  }
+  auto field = std::make_shared<sq::ScalarField>();
+  field->setComponents(sq::ScalarCentering::Point, tuples, 2, 0);
+  sq::TransferFunction step = sq::TransferFunction::ramp(0.0, 1.0, glm::vec3(1.0f), glm::vec3(1.0f), 0.0f, 0.0f, 101);
+  for (int i = 76; i <= 100; ++i)
+    step.table[i].a = 0.8f; // opaque above 0.75
+  sq::TransferFunction tf = step;
+  tf.mix = sq::ComponentMix::Independent;
+  tf.components = { step, step };
+  const auto geometry = sq::MeshGeometry::build(std::move(mesh));
+  sq::MacrocellGrid grid = sq::MacrocellGrid::build(*geometry, *field);
+  grid.assignStrides(tf);
+  std::size_t empty = 0;
+  for (int z = 0; z < grid.dims.z; ++z)
+    for (int y = 0; y < grid.dims.y; ++y)
+      for (int x = 0; x < grid.dims.x; ++x)
+      {
+        const glm::vec2 cx = grid.componentRanges[grid.index({ x, y, z }) * 4 + 0];
+        const glm::vec2 cy = grid.componentRanges[grid.index({ x, y, z }) * 4 + 1];
+        const bool visible = cx.y > 0.75f || cy.y > 0.75f;
+        const std::uint8_t stride = grid.strides[grid.index({ x, y, z })];
+        EXPECT_EQ(stride == sq::MacrocellGrid::Empty, !visible) << "macrocell " << x << "," << y << "," << z;
+        empty += stride == sq::MacrocellGrid::Empty ? 1 : 0;
+      }
+  EXPECT_GT(empty, grid.strides.size() / 4); // the corner is about half of the box
+
+  // One component's weight 0: only component 1 can make a macrocell visible.
+  tf.weights = glm::vec4(0.0f, 1.0f, 1.0f, 1.0f);
+  grid.assignStrides(tf);
+  for (std::size_t m = 0; m < grid.strides.size(); ++m)
+    EXPECT_EQ(grid.strides[m] == sq::MacrocellGrid::Empty, !(grid.componentRanges[m * 4 + 1].y > 0.75f)) << m;
 }
 
 } // namespace
