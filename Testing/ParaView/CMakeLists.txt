@@ -74,7 +74,12 @@ add_test(NAME paraview.build_progress.client_server
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/RunClientServer.sh ${SQ_PVSERVER} ${SQ_PVPYTHON}
     ${sq_progress_script} ${sq_plugin_file})
 
-set(sq_pv_tests paraview.build_progress.pvbatch paraview.build_progress.client_server paraview.pvbatch paraview.pvpython paraview.mpi_2_ranks paraview.client_server
+# ParaView's modes for multi-component arrays reach the mapper (MultiComponentWithPlugin.py).
+add_test(NAME paraview.multi_component.pvbatch
+  COMMAND ${SQ_PVBATCH} ${CMAKE_CURRENT_SOURCE_DIR}/MultiComponentWithPlugin.py ${sq_plugin_file} ${sq_pv_mesh}
+    ${sq_pv_out}/multi_component)
+
+set(sq_pv_tests paraview.multi_component.pvbatch paraview.build_progress.pvbatch paraview.build_progress.client_server paraview.pvbatch paraview.pvpython paraview.mpi_2_ranks paraview.client_server
   paraview.series_hex.pvbatch paraview.series_mixed.pvbatch paraview.series_hex.pvpython
   paraview.series_mixed.mpi_2_ranks paraview.series_hex.client_server)
 set_tests_properties(${sq_pv_tests} PROPERTIES TIMEOUT 300 ENVIRONMENT "${sq_pv_environment}")
