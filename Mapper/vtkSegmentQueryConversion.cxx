@@ -642,10 +642,6 @@ std::string UnhonouredComponents(const std::string& arrayName, int components, i
     notes.push_back("components past the first " + std::to_string(VTK_MAX_VRCOMP) +
       " are not drawn (vtkVolumeProperty has functions for " + std::to_string(VTK_MAX_VRCOMP) + ")");
   }
-  if (mix == sq::ComponentMix::Independent && property->GetShade())
-  {
-    notes.emplace_back("shading lights every component by component 0's gradient");
-  }
   std::string list;
   for (const std::string& note : notes)
   {

@@ -175,8 +175,7 @@ SQSEGMENTQUERYVOLUMEMAPPER_EXPORT std::string DescribeScalarComponents(
 /// For an array of more than one component, what of vtkVolumeProperty's multi-component modes
 /// the mapper does not honour (ChooseComponentMix), naming the array and what it draws instead:
 /// per-component functions where VectorMode COMPONENT draws one component; dependent components
-/// of an array with neither 2 nor 4 components; components past the fourth; shading of
-/// independent components (by component 0's gradient). Empty for one component, and for independent components without functions of
+/// of an array with neither 2 nor 4 components; components past the fourth. Empty for one component, and for independent components without functions of
 /// their own (a vector array rendered by its magnitude, as ParaView does).
 SQSEGMENTQUERYVOLUMEMAPPER_EXPORT std::string UnhonouredComponents(const std::string& arrayName,
   int components, int vectorMode, int vectorComponent, vtkVolumeProperty* property);

@@ -11,8 +11,8 @@
 //   clipRay        the caller's clipping: the ray's stretch in the box of the rendered cells,
 //                  before maxDistance (the far plane, opaque geometry) and the clipping planes
 // Besides SqSegments.h's, the scene gives: samplerValue(p), samplerGradient() (at the last
-// value's point), samplerComponents(p) (a multi-component sample's components; its gradient then
-// samplerGradient's), componentMix() (SQ_MIX_*), componentCount(), componentTableEntry(j, value),
+// value's point), samplerComponents(p) (a multi-component sample's components; samplerGradient() then
+// the primary component's, samplerComponentGradient(j) component j's), componentMix() (SQ_MIX_*), componentCount(), componentTableEntry(j, value),
 // componentWeights(), componentColorScale(), integrateComponents(v0, v1, length, color) (exact
 // integration of multi-component scalars), stepTableEntry(value) (rgb and opacity of one step, or optical depth of one
 // minimum step with adaptive sampling), shadeColor(rgb, gradient, viewDirection) (the lights),
@@ -171,6 +171,24 @@ SQ_SCENE_FUNCTION vec4 componentsEntry(SQ_SCENE_PARAM vec4 v)
     clamp(vec3(v) * componentColorScale(SQ_SCENE_ONLY), 0.0f, 1.0f));
 }
 
+// Shading of independent components (as VTK's GPU ray cast mapper shades them): each
+// component's colour lit by its own gradient (samplerComponentGradient, at the last
+// samplerComponents point), then mixed as componentsEntry mixes them; `depth` is their mix's
+// (positive). Dependent components are lit by the gradient of their opacity component, the
+// sampler's own (vtkVolumeProperty).
+SQ_SCENE_FUNCTION vec3 shadedComponentsColor(SQ_SCENE_PARAM vec4 v, float depth, vec3 viewDirection)
+{
+  vec3 lit = vec3(0.0f);
+  for (int j = 0; j < componentCount(SQ_SCENE_ONLY); ++j)
+  {
+    const vec4 e = componentTableEntry(SQ_SCENE j, v[j]);
+    const float d = componentWeights(SQ_SCENE_ONLY)[j] * e.a;
+    if (d > 0.0f)
+      lit += d * shadeColor(SQ_SCENE vec3(e), samplerComponentGradient(SQ_SCENE j), viewDirection);
+  }
+  return lit / depth;
+}
+
 // One sample at p in the sampler's cell, weighing `steps` steps (adaptive sampling), composited
 // behind the ray's colour. True once the ray's opacity reaches early termination.
 SQ_SCENE_HOT bool addSample(SQ_SCENE_PARAM SqVec3 p, vec3 viewDirection, SqIndex steps, float earlyTerminationOpacity,
@@ -178,6 +196,7 @@ SQ_SCENE_HOT bool addSample(SQ_SCENE_PARAM SqVec3 p, vec3 viewDirection, SqIndex
 {
   ++outcome.samples;
   vec4 entry;
+  vec4 components = vec4(0.0f);
   if (componentMix(SQ_SCENE_ONLY) == SQ_MIX_ONE)
   {
     const float value = samplerValue(SQ_SCENE p);
@@ -186,7 +205,10 @@ SQ_SCENE_HOT bool addSample(SQ_SCENE_PARAM SqVec3 p, vec3 viewDirection, SqIndex
     entry = stepTableEntry(SQ_SCENE value);
   }
   else
-    entry = componentsEntry(SQ_SCENE samplerComponents(SQ_SCENE p));
+  {
+    components = samplerComponents(SQ_SCENE p);
+    entry = componentsEntry(SQ_SCENE components);
+  }
   if (!(entry.a > 0.0f))
     return false;
   float alpha = entry.a;
@@ -194,7 +216,9 @@ SQ_SCENE_HOT bool addSample(SQ_SCENE_PARAM SqVec3 p, vec3 viewDirection, SqIndex
   if (SQ_K(Adaptive) != 0 || componentMix(SQ_SCENE_ONLY) != SQ_MIX_ONE)
     alpha = opacityOfDepth(entry.a * float(steps));
   vec3 rgb = vec3(entry);
-  if (SQ_K(Shade) != 0)
+  if (SQ_K(Shade) != 0 && componentMix(SQ_SCENE_ONLY) == SQ_MIX_INDEPENDENT)
+    rgb = shadedComponentsColor(SQ_SCENE components, entry.a, viewDirection);
+  else if (SQ_K(Shade) != 0)
     rgb = shadeColor(SQ_SCENE rgb, samplerGradient(SQ_SCENE_ONLY), viewDirection);
   outcome.color = compositeBehind(outcome.color, rgb, alpha);
   return outcome.color.a >= earlyTerminationOpacity;

@@ -259,6 +259,20 @@ vec4 samplerComponents(vec3 p)
   return clamp(v, componentSampler.low, componentSampler.high);
 }
 
+// Component k's gradient at the last samplerComponents point (samplerGradient's rule).
+vec3 samplerComponentGradient(int k)
+{
+  if (CellData != 0)
+    return vec3(0.0);
+  samplerSetUpPending();
+  if (cellSampler.shape == SQ_SHAPE_TETRAHEDRON)
+    return vec3(componentSampler.gradientRows[0][k], componentSampler.gradientRows[1][k], componentSampler.gradientRows[2][k]);
+  float f[8];
+  for (int i = 0; i < 8; ++i)
+    f[i] = componentSampler.values[i][k];
+  return interpolantGradient(cellSampler.shape, cellSampler.vertices, f, cellSampler.pcoords);
+}
+
 // The interpolant's gradient at the last samplerValue point (CellSampler::gradient): constant in
 // a tetrahedron, J^-T times the parametric gradient elsewhere; asked before any value in the
 // cell, it sets the cell up, never answers with the previous cell's.

@@ -46,6 +46,7 @@ public:
   float value(const glm::dvec3&) { return value_; }
   /// A multi-component field's components (ScalarField::components) in the cell.
   glm::vec4 components(const glm::dvec3&) const { return components_[cell_]; }
+  glm::dvec3 componentGradient(int) const { return glm::dvec3(0.0); }
   /// Constant inside the cell: no gradient (shading needs point data).
   glm::dvec3 gradient() const { return glm::dvec3(0.0); }
 
@@ -150,6 +151,21 @@ public:
       return gradient_;
     }
     return shared::interpolantGradient(static_cast<int>(shape_), vertices_, vertexValues_, pcoords_);
+  }
+
+  /// Component k's gradient at the point of the last components() call (gradient()'s rule).
+  glm::dvec3 componentGradient(int k)
+  {
+    if (!prepared_)
+    {
+      setUp();
+    }
+    const ComponentValues& c = componentValues_[k];
+    if (shape_ == CellShape::Tetrahedron)
+    {
+      return c.gradient;
+    }
+    return shared::interpolantGradient(static_cast<int>(shape_), vertices_, c.values, pcoords_);
   }
 
 private:

@@ -325,6 +325,76 @@ TEST(MultiComponent, ExactIntegrationIsTheLimitOfSampling)
   }
 }
 
+// Shading of independent components: each component's colour lit by its own gradient, then
+// mixed. Two components with different gradients (x + y^2 / 2 and z - x / 3): with the second's
+// weight 0 the image is the first's alone, shaded as one component is; and the two swapped (the
+// fields and their functions) give the same image, which lighting both by one component's
+// gradient does not (checked: with samplerGradient for both, this test fails). The one-component kernel stores each step's opacity, the mix its optical depth (float
+// 1 - exp on the GPU): 1e-4.
+TEST(MultiComponent, ShadedIndependentComponentsAreEachLitByTheirOwnGradient)
+{
+  for (const auto& backend : backends())
+  {
+    SCOPED_TRACE(sq::backendKindName(backend->kind()));
+    sq::Mesh mesh = sqtest::boxOfTetrahedra(6, glm::dvec3(0), glm::dvec3(1));
+    std::vector<glm::vec4> tuples, swapped;
+    std::vector<float> first;
+    for (const glm::dvec3& q : mesh.points)
+    {
+      const glm::dvec3 p = q + mesh.origin;
+      const float f = float(p.x + 0.5 * p.y * p.y), g = float(p.z - p.x / 3.0 + 0.4);
+      tuples.emplace_back(f, g, 0.0f, 0.0f);
+      swapped.emplace_back(g, f, 0.0f, 0.0f);
+      first.push_back(f);
+    }
+    const sq::TransferFunction fFunction =
+      sq::TransferFunction::ramp(0.0, 1.5, glm::vec3(0.9f, 0.3f, 0.1f), glm::vec3(0.2f, 0.9f, 0.4f), 0.1f, 0.7f);
+    const sq::TransferFunction gFunction =
+      sq::TransferFunction::ramp(0.0, 1.4, glm::vec3(0.1f, 0.4f, 0.9f), glm::vec3(0.8f, 0.8f, 0.2f), 0.6f, 0.2f);
+    const auto geometry = sq::MeshGeometry::build(std::move(mesh));
+    sq::RenderRequest request = obliqueView(*geometry, sq::TraversalMethod::Hybrid);
+    request.shading.enabled = true;
+    request.step = 1.0 / 64.0;
+    auto render = [&](std::vector<glm::vec4> components, const sq::TransferFunction& a, const sq::TransferFunction& b,
+                    glm::vec4 weights) {
+      auto field = std::make_shared<sq::ScalarField>();
+      field->setComponents(sq::ScalarCentering::Point, std::move(components), 2, 0);
+      sq::TransferFunction tf = a;
+      tf.mix = sq::ComponentMix::Independent;
+      tf.components = { a, b };
+      tf.components[0].rangeMin = tf.components[1].rangeMin = 0.0; // the same tables over any range
+      tf.weights = weights;
+      backend->setGeometry(geometry);
+      backend->setScalars(field);
+      backend->setTransferFunction(tf);
+      return backend->render(request);
+    };
+    auto difference = [](const sq::RenderResult& x, const sq::RenderResult& y) {
+      double sum = 0.0, largest = 0.0;
+      for (std::size_t i = 0; i < x.rgba.size(); ++i)
+        for (int c = 0; c < 4; ++c)
+        {
+          const double d = std::abs(double(x.rgba[i][c]) - double(y.rgba[i][c]));
+          sum += d;
+          largest = std::max(largest, d);
+        }
+      return glm::dvec2(sum / (4.0 * double(x.rgba.size())), largest);
+    };
+    auto one = std::make_shared<sq::ScalarField>();
+    one->setValues(sq::ScalarCentering::Point, first);
+    backend->setGeometry(geometry);
+    backend->setScalars(one);
+    backend->setTransferFunction(fFunction);
+    const sq::RenderResult alone = backend->render(request);
+    const sq::RenderResult firstOnly = render(tuples, fFunction, gFunction, glm::vec4(1.0f, 0.0f, 1.0f, 1.0f));
+    EXPECT_LT(difference(alone, firstOnly).y, 1e-4);
+    const sq::RenderResult both = render(tuples, fFunction, gFunction, glm::vec4(1.0f));
+    const sq::RenderResult bothSwapped = render(swapped, gFunction, fFunction, glm::vec4(1.0f));
+    EXPECT_LT(difference(both, bothSwapped).y, 1e-4);
+    EXPECT_GT(difference(both, alone).x, 0.01); // the second component shows
+  }
+}
+
 // Adaptive sampling's empty-space skipping with several components: a macrocell is skipped
 // only where every component the mix reads opacity from is transparent over the macrocell's
 // range of that component. Component 0 = x is opaque above 0.75, component 1 = y above 0.75:

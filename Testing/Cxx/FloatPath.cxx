@@ -103,6 +103,7 @@ template <class S> float samplerValue(const S&, vec3) { return 0.0f; }
 template <class S> vec3 samplerGradient(const S&) { return vec3(0.0f); }
 template <class S> vec4 stepTableEntry(const S&, float) { return vec4(0.0f); }
 template <class S> vec4 samplerComponents(const S&, vec3) { return vec4(0.0f); }
+template <class S> vec3 samplerComponentGradient(const S&, int) { return vec3(0.0f); }
 template <class S> int componentMix(const S&) { return SQ_MIX_ONE; }
 template <class S> int componentCount(const S&) { return 1; }
 template <class S> vec4 componentTableEntry(const S&, int, float) { return vec4(0.0f); }

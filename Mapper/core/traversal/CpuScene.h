@@ -138,6 +138,7 @@ template <class S> void samplerPrepare(const S& s, int cell) { s.sampler.prepare
 template <class S> float samplerValue(const S& s, const glm::dvec3& p) { return s.sampler.value(p); }
 template <class S> glm::dvec3 samplerGradient(const S& s) { return s.sampler.gradient(); }
 template <class S> glm::vec4 samplerComponents(const S& s, const glm::dvec3& p) { return s.sampler.components(p); }
+template <class S> glm::dvec3 samplerComponentGradient(const S& s, int k) { return s.sampler.componentGradient(k); }
 
 // ---- the frame's tables (TraversalContext) ----
 template <class S> glm::vec4 stepTableEntry(const S& s, float value) { return s.context.table->lookup(value); }
