@@ -4,6 +4,8 @@
 #include <sstream>
 #include <string>
 
+#include <glm/vector_relational.hpp>
+
 namespace sq
 {
 
@@ -28,6 +30,13 @@ std::string TransferFunction::validate() const
   {
     why << "a multi-component transfer function has " << components.size()
         << " component functions (independent: 2 to 4, value and opacity: 2, RGB and opacity: 4)";
+  }
+  else if (mix != ComponentMix::One &&
+    (!(glm::all(glm::greaterThanEqual(weights, glm::vec4(0.0f))) && glm::all(glm::lessThanEqual(weights, glm::vec4(1e30f)))) ||
+      !(colorScale > 0.0f) || !std::isfinite(colorScale)))
+  {
+    why << "the component weights (" << weights.x << ", " << weights.y << ", " << weights.z << ", " << weights.w
+        << ") must be finite and not negative, the colour scale (" << colorScale << ") positive";
   }
   else
   {

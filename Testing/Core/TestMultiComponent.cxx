@@ -325,6 +325,50 @@ TEST(MultiComponent, ExactIntegrationIsTheLimitOfSampling)
   }
 }
 
+// What does not fit is refused before a frame, naming the problem.
+TEST(MultiComponent, ComponentsThatDoNotFitAreRefusedByName)
+{
+  sq::Mesh mesh = sqtest::boxOfTetrahedra(2, glm::dvec3(0), glm::dvec3(1));
+  const std::size_t points = mesh.pointCount();
+  const auto geometry = sq::MeshGeometry::build(std::move(mesh));
+  sq::EmbreeBackend backend;
+  backend.setGeometry(geometry);
+  auto field = std::make_shared<sq::ScalarField>();
+  field->setComponents(sq::ScalarCentering::Point, std::vector<glm::vec4>(points, glm::vec4(0.5f)), 3, 0);
+  backend.setScalars(field);
+  const sq::TransferFunction f = constantFunction(glm::vec3(1), 0.5f, 1.0);
+  sq::TransferFunction tf = f;
+  tf.mix = sq::ComponentMix::Independent;
+  tf.components = { f, f };
+  backend.setTransferFunction(tf);
+  sq::RenderRequest request = obliqueView(*geometry, sq::TraversalMethod::Hybrid);
+  auto problem = [&]() -> std::string {
+    try
+    {
+      backend.render(request);
+    }
+    catch (const std::invalid_argument& e)
+    {
+      return e.what();
+    }
+    return "";
+  };
+  EXPECT_NE(problem().find("the transfer function mixes 2 components, the scalars have 3"), std::string::npos) << problem();
+  tf.components = { f, f, f };
+  tf.weights = glm::vec4(1.0f, -1.0f, 1.0f, 1.0f);
+  backend.setTransferFunction(tf);
+  EXPECT_NE(problem().find("the component weights (1, -1, 1, 1) must be finite and not negative"), std::string::npos)
+    << problem();
+  tf.weights = glm::vec4(1.0f);
+  tf.mix = sq::ComponentMix::RgbOpacity;
+  backend.setTransferFunction(tf);
+  EXPECT_NE(problem().find("has 3 component functions (independent: 2 to 4, value and opacity: 2, RGB and opacity: 4)"),
+    std::string::npos) << problem();
+  tf.mix = sq::ComponentMix::Independent;
+  backend.setTransferFunction(tf);
+  EXPECT_EQ(problem(), "");
+}
+
 // Shading of independent components: each component's colour lit by its own gradient, then
 // mixed. Two components with different gradients (x + y^2 / 2 and z - x / 3): with the second's
 // weight 0 the image is the first's alone, shaded as one component is; and the two swapped (the
