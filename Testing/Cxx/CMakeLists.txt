@@ -7,7 +7,7 @@ target_compile_definitions(sq_vtk_test_scenes PUBLIC SQ_TEST_DATA_DIR="${PROJECT
 
 # GoogleTest: behaviour of the mapper (methods agree, VTK agreement, rebuilds, errors).
 add_executable(sq_mapper_tests TestMapperBehaviour.cxx TestMultiComponentAgainstVtk.cxx)
-target_link_libraries(sq_mapper_tests PRIVATE sq_vtk_test_scenes GTest::gtest_main)
+target_link_libraries(sq_mapper_tests PRIVATE sq_vtk_test_scenes sq_oracle GTest::gtest_main)
 vtk_module_autoinit(TARGETS sq_mapper_tests sq_vtk_test_scenes MODULES
   VTK::RenderingOpenGL2 VTK::RenderingVolumeOpenGL2 VTK::InteractionStyle)
 # A frame that hangs is a failure, not a stalled run (the longest of these tests takes under a

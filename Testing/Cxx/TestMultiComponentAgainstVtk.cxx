@@ -9,11 +9,17 @@
 //     functions set.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <iostream>
+#include <memory>
 #include <string>
 #include <vector>
 
+#include "EmbreeBackend.h"
+#include "MeshGeometry.h"
+#include "ReferenceRenderer.h"
 #include "VtkTestScenes.h"
+#include "vtkSegmentQueryConversion.h"
 #include "vtkSegmentQueryVolumeMapper.h"
 
 #include "vtkAlgorithmOutput.h"
@@ -107,8 +113,8 @@ vtkSmartPointer<vtkVolumeProperty> rgbProperty(double unitDistance)
 // and ours disagree on point data with one component as with several (the red step alone: mean
 // intensity 20 against our 43, ours the same sampled at 1/50 of a cell and integrated exactly,
 // every VTK integrator alike; ramps over 2 to 6 and 3 to 8: 81 against 91), which is VTK's
-// integration error through steep functions (Bench/RESULTS.md measures it against the exact
-// reference), not the mixing of components this test is about.
+// integration error through steep functions (SteepFunction.IsIntegratedAsTheExactReference...:
+// ours is the exact reference's there), not the mixing of components this test is about.
 vtkSmartPointer<vtkVolumeProperty> multiFunctionProperty()
 {
   auto property = vtkSmartPointer<vtkVolumeProperty>::New();
@@ -247,6 +253,59 @@ void compareWithVtk(Scene scene, bool cellData)
     EXPECT_LT(d.fractionOver, 0.03);
     EXPECT_GT(meanIntensity(reference), 20.0);
   }
+}
+
+// Through the test's steep red step (opacity 0 to 1 over 2.9 to 3.0 of Iterations' 0 to 10, one
+// component, point data) VTK's mapper and ours differ by a factor of two in mean intensity
+// (multiFunctionProperty says so). The exact reference (Testing/Oracle: each cell's segment by
+// clipping, integrated in double through the table's every interval, no face set, no traversal)
+// sides with ours: our exact integration matches it to 1e-4 at every pixel (float and the
+// pre-integration table's lookup; measured 4.5e-6), so the factor of two is VTK's error.
+TEST(SteepFunction, IsIntegratedAsTheExactReferenceIntegratesIt)
+{
+  vtkSmartPointer<vtkUnstructuredGrid> grid = mandelbrotGrid(false, false);
+  sq::Mesh mesh;
+  sq::ScalarField field;
+  std::string error;
+  ASSERT_TRUE(vtkSegmentQueryConversion::ConvertForCore(grid, "Iterations", false, mesh, field, error)) << error;
+  vtkNew<vtkVolumeProperty> property;
+  vtkNew<vtkColorTransferFunction> red;
+  red->AddRGBPoint(0.0, 1.0, 0.0, 0.0);
+  vtkNew<vtkPiecewiseFunction> step;
+  step->AddPoint(2.9, 0.0);
+  step->AddPoint(3.0, 1.0);
+  property->SetColor(red);
+  property->SetScalarOpacity(step);
+  property->SetScalarOpacityUnitDistance(0.75);
+  const double range[2] = { field.rangeMin, field.rangeMax };
+  const sq::TransferFunction tf = vtkSegmentQueryConversion::ConvertTransferFunction(property, range);
+  auto shared = std::make_shared<sq::ScalarField>(field);
+  const auto geometry = sq::MeshGeometry::build(std::move(mesh));
+  sq::EmbreeBackend backend;
+  backend.setGeometry(geometry);
+  backend.setScalars(shared);
+  backend.setTransferFunction(tf);
+  sq::RenderRequest request;
+  const glm::dvec3 centre = 0.5 * (geometry->boundsLower + geometry->boundsUpper);
+  request.camera = sq::Camera::lookAt(centre + glm::dvec3(4.0, -3.0, 2.5), centre, glm::dvec3(0, 0, 1), 30.0, 0.0, 0.1,
+    30.0, 64, 64);
+  request.method = sq::TraversalMethod::Hybrid;
+  request.integration = sq::Integration::Exact;
+  request.earlyTerminationOpacity = 1.0f; // the reference integrates the whole ray
+  request.step = geometry->meanCellSize / 50.0; // exact integration takes none; the request needs one
+  const sq::RenderResult exact = backend.render(request);
+  const sq::ReferenceImage reference = sq::renderExactReference(geometry->mesh, *shared, tf, request);
+  double largest = 0.0, alpha = 0.0;
+  for (std::size_t i = 0; i < exact.rgba.size(); ++i)
+  {
+    for (int c = 0; c < 4; ++c)
+      largest = std::max(largest, std::abs(double(exact.rgba[i][c]) - reference.rgba[i][c]));
+    alpha += reference.rgba[i].a;
+  }
+  std::cout << "steep step: exact integration against the exact reference: largest difference " << largest
+            << ", mean opacity " << alpha / double(exact.rgba.size()) << "\n";
+  EXPECT_LT(largest, 1e-4);
+  EXPECT_GT(alpha / double(exact.rgba.size()), 0.05);
 }
 
 TEST(AgainstVtk, IndependentComponentsEachThroughTheirOwnFunctionsPointData) { compareWithVtk(Scene::Independent, false); }
