@@ -35,6 +35,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <new>
 #include <stdexcept>
 
@@ -75,6 +76,7 @@ public:
   int FieldComponent = -1;
   sq::ComponentMix FieldMix = sq::ComponentMix::One; // how the field's components mix (ChooseComponentMix)
   float FieldColorScale = 1.0f; // RGB and opacity: 1/255 for an 8-bit array
+  std::uint64_t FieldVersion = 0; // counts the fields converted (a new one may reuse an old one's address)
   bool FieldCellData = false;
   vtkMTimeType FieldGeometryStamp = 0;
   std::string FieldWarning; // about the current scalars, empty when none
@@ -87,7 +89,7 @@ public:
   vtkVolumeProperty* Property = nullptr;
   vtkMTimeType PropertyTime = 0;
   double PropertyRange[2] = { 0.0, 0.0 };
-  const sq::ScalarField* PropertyField = nullptr; // multi-component: the field whose component ranges it spans
+  std::uint64_t PropertyFieldVersion = 0; // multi-component: the field whose component ranges it spans (0: none)
   std::string PropertyWarning; // about the current transfer function, empty when none
   std::string ShadingWarning;  // why Shade is not applied this frame, empty when it is or is off
   std::string LastShadingWarning; // said once until it changes
@@ -593,6 +595,7 @@ bool vtkSegmentQueryVolumeMapper::vtkFrame::Field()
   in.FieldVectorMode = m.VectorMode;
   in.FieldComponent = m.VectorComponent;
   in.FieldMix = mix;
+  ++in.FieldVersion;
   // 8-bit colours are 0 to 255, as VTK's colour mapping reads them without a lookup table.
   in.FieldColorScale = scalars->GetDataType() == VTK_UNSIGNED_CHAR ? 1.0f / 255.0f : 1.0f;
   in.FieldGeometryStamp = in.GeometryStamp;
@@ -610,7 +613,7 @@ bool vtkSegmentQueryVolumeMapper::vtkFrame::TransferFunction()
   const bool multi = in.FieldMix != sq::ComponentMix::One;
   if (in.Property == property && in.PropertyTime == property->GetMTime() &&
     in.PropertyRange[0] == range[0] && in.PropertyRange[1] == range[1] &&
-    in.PropertyField == (multi ? in.Field.get() : nullptr))
+    in.PropertyFieldVersion == (multi ? in.FieldVersion : 0))
   {
     return true;
   }
@@ -640,7 +643,7 @@ bool vtkSegmentQueryVolumeMapper::vtkFrame::TransferFunction()
   in.PropertyTime = property->GetMTime();
   in.PropertyRange[0] = range[0];
   in.PropertyRange[1] = range[1];
-  in.PropertyField = multi ? in.Field.get() : nullptr;
+  in.PropertyFieldVersion = multi ? in.FieldVersion : 0;
   return true;
 }
 

@@ -1,9 +1,9 @@
 #include "VulkanScene.h"
 
 #include <algorithm>
-#include <optional>
 #include <chrono>
 #include <cstring>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
 #include <vector>
