@@ -83,6 +83,7 @@
   using glm::length;                                                                               \
   using glm::mix;                                                                                  \
   using glm::transpose;                                                                            \
+  using vec2 = glm::vec2;                                                                          \
   using vec3 = glm::vec3;                                                                          \
   using vec4 = glm::vec4;                                                                          \
   using uint = std::uint32_t;                                                                      \

@@ -65,6 +65,16 @@ SQ_SCENE_FUNCTION bool needsTieRule(SQ_SCENE_PARAM QueryHit plain, vec3 origin, 
     !outsideBox(origin, vec3(boundsLower(SQ_SCENE_ONLY)), vec3(boundsUpper(SQ_SCENE_ONLY)));
 }
 
+// Where the tie rule's second query looks for the nearest exit face: from the tolerance before
+// the plain hit to the tolerance beyond it. Beyond, an exit face loses to the entry face anyway;
+// before, there is none (the plain hit is the closest face of any side: the query starts there,
+// not at its origin, and its traversal skips the boxes along the way, which the first query
+// already proved empty).
+SQ_FUNCTION vec2 tieRuleRange(QueryHit plain, float tolerance)
+{
+  return vec2(max(plain.distance - tolerance, 0.0f), plain.distance + tolerance);
+}
+
 // The tie rule's answer (ARCHITECTURE.md, "Ties"): a query's plain closest hit was an entry face,
 // and a second query that passes entry faces over found `exit`, the nearest exit face; the entry
 // face wins only where it is closer by more than the tolerance.

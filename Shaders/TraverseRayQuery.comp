@@ -46,12 +46,12 @@ QueryHit queryFace(vec3 origin, vec3 direction)
 #endif
   if (!needsTieRule(closest, origin, direction)) // SqSegments.h
     return closest;
-  // The tie-rule query reaches only the tolerance beyond the entry face: a farther exit face
-  // loses to it anyway.
+  // The tie-rule query looks only within the tolerance of the entry face (tieRuleRange): a
+  // farther exit face loses to it anyway, and none lies before it.
   ++tieRuleQueries;
   rayQueryEXT query;
-  rayQueryInitializeEXT(query, faceStructure, gl_RayFlagsNoOpaqueEXT, 0xFF, origin, 0.0, direction,
-    closest.distance + frame.faceTolerance);
+  const vec2 range = tieRuleRange(closest, frame.faceTolerance); // SqSegments.h
+  rayQueryInitializeEXT(query, faceStructure, gl_RayFlagsNoOpaqueEXT, 0xFF, origin, range.x, direction, range.y);
   while (rayQueryProceedEXT(query))
   {
     if (crossing(intersectionTriangle(query, false), direction).x >= 0)

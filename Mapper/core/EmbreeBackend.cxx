@@ -97,12 +97,13 @@ struct EmbreeClosestHit
     // only where the ray is outside the mesh or at a crack. That query reaches only the tie
     // tolerance beyond the entry face: the entry face is the closest face, so an exit face
     // farther than that loses to it anyway.
-    const QueryHit plain = trace(origin, direction, false, std::numeric_limits<float>::infinity());
+    const QueryHit plain = trace(origin, direction, false, 0.0f, std::numeric_limits<float>::infinity());
     if (!needsTieRule(plain, glm::vec3(origin), direction))
     {
       return plain;
     }
-    const QueryHit exit = trace(origin, direction, true, plain.distance + tieTolerance);
+    const glm::vec2 range = traversal::tieRuleRange(plain, tieTolerance); // Shaders/SqSegments.h
+    const QueryHit exit = trace(origin, direction, true, range.x, range.y);
     return traversal::tieRuleAnswer(plain, exit, tieTolerance); // Shaders/SqSegments.h
   }
 
@@ -120,8 +121,8 @@ struct EmbreeClosestHit
     return true;
   }
 
-  /// The closest hit before `reach`; with `exitFacesOnly`, the closest exit face.
-  QueryHit trace(const glm::dvec3& origin, const glm::vec3& direction, bool exitFacesOnly, float reach) const
+  /// The closest hit between `from` and `reach`; with `exitFacesOnly`, the closest exit face.
+  QueryHit trace(const glm::dvec3& origin, const glm::vec3& direction, bool exitFacesOnly, float from, float reach) const
   {
     ClosestHitContext context(geometry, exitFacesOnly, false);
     RTCRayHit rayHit;
@@ -131,7 +132,7 @@ struct EmbreeClosestHit
     rayHit.ray.dir_x = direction.x;
     rayHit.ray.dir_y = direction.y;
     rayHit.ray.dir_z = direction.z;
-    rayHit.ray.tnear = 0.0f;
+    rayHit.ray.tnear = from;
     rayHit.ray.tfar = reach;
     rayHit.ray.time = 0.0f;
     rayHit.ray.mask = 0xFFFFFFFFu;
@@ -183,12 +184,12 @@ struct PacketOf<16>
   }
 };
 
-/// One packet of the rays wanted[i] of queries[0 .. count), each reaching reach[i]; with
+/// One packet of the rays wanted[i] of queries[0 .. count), each from from[i] to reach[i]; with
 /// `exitFacesOnly`, entry faces are passed over (the tie rule's second query). The hits go into
 /// hits[i].
 template <int Width>
 void tracePacket(RTCScene scene, const MeshGeometry& geometry, const FirstQuery* queries, const bool* wanted,
-  const float* reach, bool exitFacesOnly, QueryHit* hits, int count)
+  const float* from, const float* reach, bool exitFacesOnly, QueryHit* hits, int count)
 {
   alignas(64) typename PacketOf<Width>::RayHit packet;
   alignas(64) int valid[Width];
@@ -204,7 +205,7 @@ void tracePacket(RTCScene scene, const MeshGeometry& geometry, const FirstQuery*
     packet.ray.dir_x[i] = d.x;
     packet.ray.dir_y[i] = d.y;
     packet.ray.dir_z[i] = d.z;
-    packet.ray.tnear[i] = 0.0f;
+    packet.ray.tnear[i] = on ? from[i] : 0.0f;
     packet.ray.tfar[i] = on ? reach[i] : 0.0f;
     packet.ray.time[i] = 0.0f;
     packet.ray.mask[i] = 0xFFFFFFFFu;
@@ -231,6 +232,7 @@ template <int Width>
 void tracePackets(const EmbreeClosestHit& query, FirstQuery* queries, int count)
 {
   bool wanted[Width] = {};
+  float from[Width] = {};
   float reach[Width] = {};
   QueryHit plain[Width], exit[Width];
   bool anyTie = false;
@@ -239,16 +241,18 @@ void tracePackets(const EmbreeClosestHit& query, FirstQuery* queries, int count)
     wanted[i] = queries[i].traced;
     reach[i] = std::numeric_limits<float>::infinity();
   }
-  tracePacket<Width>(query.scene, *query.geometry, queries, wanted, reach, false, plain, count);
+  tracePacket<Width>(query.scene, *query.geometry, queries, wanted, from, reach, false, plain, count);
   for (int i = 0; i < count; ++i)
   {
     wanted[i] = wanted[i] && query.needsTieRule(plain[i], queries[i].origin, queries[i].direction);
-    reach[i] = plain[i].distance + query.tieTolerance;
+    const glm::vec2 range = traversal::tieRuleRange(plain[i], query.tieTolerance);
+    from[i] = range.x;
+    reach[i] = range.y;
     anyTie = anyTie || wanted[i];
   }
   if (anyTie)
   {
-    tracePacket<Width>(query.scene, *query.geometry, queries, wanted, reach, true, exit, count);
+    tracePacket<Width>(query.scene, *query.geometry, queries, wanted, from, reach, true, exit, count);
   }
   for (int i = 0; i < count; ++i)
   {
