@@ -621,7 +621,6 @@ std::string UnhonouredComponents(const std::string& arrayName, int components, i
   }
   const sq::ComponentMix mix = ChooseComponentMix(components, vectorMode, property);
   const std::string array = "array '" + arrayName + "' has " + std::to_string(components) + " components";
-  std::vector<std::string> notes;
   if (mix == sq::ComponentMix::One)
   {
     const bool independent = property->GetIndependentComponents();
@@ -639,15 +638,11 @@ std::string UnhonouredComponents(const std::string& arrayName, int components, i
   }
   if (mix == sq::ComponentMix::Independent && components > VTK_MAX_VRCOMP)
   {
-    notes.push_back("components past the first " + std::to_string(VTK_MAX_VRCOMP) +
-      " are not drawn (vtkVolumeProperty has functions for " + std::to_string(VTK_MAX_VRCOMP) + ")");
+    return array + " (" + DescribeComponentMix(mix, components, vectorMode, vectorComponent) +
+      "): components past the first " + std::to_string(VTK_MAX_VRCOMP) +
+      " are not drawn (vtkVolumeProperty has functions for " + std::to_string(VTK_MAX_VRCOMP) + ")";
   }
-  std::string list;
-  for (const std::string& note : notes)
-  {
-    list += (list.empty() ? "" : "; ") + note;
-  }
-  return list.empty() ? list : array + " (" + DescribeComponentMix(mix, components, vectorMode, vectorComponent) + "): " + list;
+  return std::string();
 }
 
 bool ConvertComponents(vtkDataArray* array, bool cellData, const ScalarLayout& grid, sq::ComponentMix mix,

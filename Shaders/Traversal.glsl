@@ -111,6 +111,15 @@ struct ComponentSamplerState
 
 ComponentSamplerState componentSampler;
 
+// Component k of the cell's vertex values, as the shared interpolation functions take them (0
+// past the cell's vertices: no value is read that the setup did not write).
+void componentValuesOf(int k, out float f[8])
+{
+  const int n = vertexCount(cellSampler.shape);
+  for (int i = 0; i < 8; ++i)
+    f[i] = i < n ? componentSampler.values[i][k] : 0.0;
+}
+
 // samplerSetUp's part for the components (CellSampler::setUpComponents).
 void samplerSetUpComponents(int cell, int n)
 {
@@ -136,8 +145,7 @@ void samplerSetUpComponents(int cell, int n)
     for (int k = 0; k < 4; ++k)
     {
       float f[8];
-      for (int i = 0; i < 4; ++i)
-        f[i] = componentSampler.values[i][k];
+      componentValuesOf(k, f);
       const vec3 g = tetrahedronGradient(cellSampler.vertices, f);
       componentSampler.gradientRows[0][k] = g.x;
       componentSampler.gradientRows[1][k] = g.y;
@@ -251,8 +259,7 @@ vec4 samplerComponents(vec3 p)
     for (int k = 0; k < 4; ++k)
     {
       float f[8];
-      for (int i = 0; i < 8; ++i)
-        f[i] = componentSampler.values[i][k];
+      componentValuesOf(k, f);
       v[k] = interpolate(cellSampler.shape, f, cellSampler.pcoords);
     }
   }
@@ -268,8 +275,7 @@ vec3 samplerComponentGradient(int k)
   if (cellSampler.shape == SQ_SHAPE_TETRAHEDRON)
     return vec3(componentSampler.gradientRows[0][k], componentSampler.gradientRows[1][k], componentSampler.gradientRows[2][k]);
   float f[8];
-  for (int i = 0; i < 8; ++i)
-    f[i] = componentSampler.values[i][k];
+  componentValuesOf(k, f);
   return interpolantGradient(cellSampler.shape, cellSampler.vertices, f, cellSampler.pcoords);
 }
 

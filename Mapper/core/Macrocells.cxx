@@ -1,6 +1,7 @@
 #include "Macrocells.h"
 
 #include "SqCompositing.h"
+#include "SqShared.h"
 
 #include <algorithm>
 #include <cmath>
@@ -143,8 +144,9 @@ void MacrocellGrid::assignStrides(const TransferFunction& tf)
     float amax = 0.0f, total = 0.0f;
     for (int k = 0; k < (multi ? 4 : 1); ++k)
     {
+      // Dependent components read their opacity from the primary one (SQ_MIX_PRIMARY).
       const bool reads = !multi || (k < static_cast<int>(tf.components.size()) &&
-        (tf.mix == ComponentMix::Independent ? tf.weights[k] > 0.0f : k == (tf.mix == ComponentMix::ValueOpacity ? 1 : 3)));
+        (tf.mix == ComponentMix::Independent ? tf.weights[k] > 0.0f : k == SQ_MIX_PRIMARY(static_cast<int>(tf.mix))));
       const glm::vec2 r = multi ? componentRanges[m * 4 + k] : ranges[m];
       if (!reads || !(r.x <= r.y))
       {

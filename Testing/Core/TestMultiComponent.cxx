@@ -49,6 +49,31 @@ sq::TransferFunction constantFunction(const glm::vec3& colour, float opacity, do
   return tf;
 }
 
+// How two images of one size differ over RGBA: the mean and the largest difference, and the
+// first image's mean opacity (two empty images agree too).
+struct ImageDifference
+{
+  double mean = 0.0, largest = 0.0, firstOpacity = 0.0;
+};
+
+ImageDifference compare(const sq::RenderResult& a, const sq::RenderResult& b)
+{
+  ImageDifference d;
+  for (std::size_t i = 0; i < a.rgba.size(); ++i)
+  {
+    for (int c = 0; c < 4; ++c)
+    {
+      const double e = std::abs(double(a.rgba[i][c]) - double(b.rgba[i][c]));
+      d.mean += e;
+      d.largest = std::max(d.largest, e);
+    }
+    d.firstOpacity += a.rgba[i].a;
+  }
+  d.mean /= 4.0 * double(a.rgba.size());
+  d.firstOpacity /= double(a.rgba.size());
+  return d;
+}
+
 // The unit box seen obliquely (path lengths vary from pixel to pixel), 48 x 48.
 sq::RenderRequest obliqueView(const sq::MeshGeometry& geometry, sq::TraversalMethod method)
 {
@@ -236,18 +261,10 @@ TEST(MultiComponent, TheGpuGivesTheCpuImage)
         }
         SCOPED_TRACE(std::string(point ? "point" : "cell") + " data, mix " + std::to_string(static_cast<int>(mix)) +
           (mode == 2 ? ", exact" : (mode == 1 ? ", adaptive" : ", fixed")));
-        double sum = 0.0, largest = 0.0, alpha = 0.0;
-        for (std::size_t i = 0; i < images[0].rgba.size(); ++i)
-          for (int c = 0; c < 4; ++c)
-          {
-            const double d = std::abs(double(images[0].rgba[i][c]) - double(images[1].rgba[i][c]));
-            sum += d;
-            largest = std::max(largest, d);
-            alpha += c == 3 ? images[0].rgba[i][c] : 0.0;
-          }
-        EXPECT_LT(sum / (4.0 * double(images[0].rgba.size())), 1e-4);
-        EXPECT_LT(largest, 2e-3);
-        EXPECT_GT(alpha / double(images[0].rgba.size()), 0.05); // not two empty images
+        const ImageDifference d = compare(images[0], images[1]);
+        EXPECT_LT(d.mean, 1e-4);
+        EXPECT_LT(d.largest, 2e-3);
+        EXPECT_GT(d.firstOpacity, 0.05); // not two empty images
         // The same traversal: the same queries but where float and double decide a tie
         // otherwise (measured: under 1% sampled, 1.3% with exact integration, whose queries start a
         // nudge past each exit face, on these meshes).
@@ -308,20 +325,12 @@ TEST(MultiComponent, ExactIntegrationIsTheLimitOfSampling)
     request.integration = sq::Integration::Exact;
     const sq::RenderResult exact = backend.render(request);
     SCOPED_TRACE("mix " + std::to_string(static_cast<int>(mix)));
-    double sum = 0.0, largest = 0.0, alpha = 0.0;
-    for (std::size_t i = 0; i < exact.rgba.size(); ++i)
-      for (int c = 0; c < 4; ++c)
-      {
-        const double d = std::abs(double(exact.rgba[i][c]) - double(sampled.rgba[i][c]));
-        sum += d;
-        largest = std::max(largest, d);
-        alpha += c == 3 ? exact.rgba[i][c] : 0.0;
-      }
-    std::cout << "mix " << static_cast<int>(mix) << ": exact against sampling at 1/200 cell: mean "
-              << sum / (4.0 * double(exact.rgba.size())) << ", largest " << largest << "\n";
-    EXPECT_LT(sum / (4.0 * double(exact.rgba.size())), 3e-4);
-    EXPECT_LT(largest, 6e-3);
-    EXPECT_GT(alpha / double(exact.rgba.size()), 0.05);
+    const ImageDifference d = compare(exact, sampled);
+    std::cout << "mix " << static_cast<int>(mix) << ": exact against sampling at 1/200 cell: mean " << d.mean
+              << ", largest " << d.largest << "\n";
+    EXPECT_LT(d.mean, 3e-4);
+    EXPECT_LT(d.largest, 6e-3);
+    EXPECT_GT(d.firstOpacity, 0.05);
   }
 }
 
@@ -413,17 +422,6 @@ TEST(MultiComponent, ShadedIndependentComponentsAreEachLitByTheirOwnGradient)
       backend->setTransferFunction(tf);
       return backend->render(request);
     };
-    auto difference = [](const sq::RenderResult& x, const sq::RenderResult& y) {
-      double sum = 0.0, largest = 0.0;
-      for (std::size_t i = 0; i < x.rgba.size(); ++i)
-        for (int c = 0; c < 4; ++c)
-        {
-          const double d = std::abs(double(x.rgba[i][c]) - double(y.rgba[i][c]));
-          sum += d;
-          largest = std::max(largest, d);
-        }
-      return glm::dvec2(sum / (4.0 * double(x.rgba.size())), largest);
-    };
     auto one = std::make_shared<sq::ScalarField>();
     one->setValues(sq::ScalarCentering::Point, first);
     backend->setGeometry(geometry);
@@ -431,11 +429,11 @@ TEST(MultiComponent, ShadedIndependentComponentsAreEachLitByTheirOwnGradient)
     backend->setTransferFunction(fFunction);
     const sq::RenderResult alone = backend->render(request);
     const sq::RenderResult firstOnly = render(tuples, fFunction, gFunction, glm::vec4(1.0f, 0.0f, 1.0f, 1.0f));
-    EXPECT_LT(difference(alone, firstOnly).y, 1e-4);
+    EXPECT_LT(compare(alone, firstOnly).largest, 1e-4);
     const sq::RenderResult both = render(tuples, fFunction, gFunction, glm::vec4(1.0f));
     const sq::RenderResult bothSwapped = render(swapped, gFunction, fFunction, glm::vec4(1.0f));
-    EXPECT_LT(difference(both, bothSwapped).y, 1e-4);
-    EXPECT_GT(difference(both, alone).x, 0.01); // the second component shows
+    EXPECT_LT(compare(both, bothSwapped).largest, 1e-4);
+    EXPECT_GT(compare(both, alone).mean, 0.01); // the second component shows
   }
 }
 
