@@ -293,6 +293,62 @@ TEST(Traversal, ATetrahedronsExitFromItsVerticesIsItsFacesExit)
   EXPECT_GT(clear, compared * 9 / 10); // rays from inside a cell: nearly all exits are clear
 }
 
+// A scene that counts the cells whose exits the traversal computes (each exitCell asks for its
+// cell's faces once): found by argument-dependent lookup, preferred to the template accessor.
+struct CountingScene : sq::traversal::MeshScene
+{
+  mutable std::size_t cellsAsked = 0;
+};
+sq::traversal::uvec2 cellFaceEntries(const CountingScene& s, int cell)
+{
+  ++s.cellsAsked;
+  const sq::IndexRange r = s.geometry.faces.cellFaceRange(static_cast<std::size_t>(cell));
+  return sq::traversal::uvec2(r.begin, r.end);
+}
+
+// The check walk of a query that said "outside" (walkToDistance) ends where it goes round in a
+// circle: through cells that are not convex exitCell's planes can lead from cell to cell with the
+// ray going no further (a warped face's two triangles each facing along the ray from one side,
+// four cells around an edge), and such a walk ran its 4096 steps (on can.vtu two thirds of a
+// frame). Over rays from the centroids of badly warped hexahedra no walk now takes more steps
+// than there are cells; the walk's answer in a circle was -1 before and is -1 now.
+TEST(Traversal, TheCheckWalkStopsWhereItGoesRoundInACircle)
+{
+  // Jitter of 0.45 of the spacing: most cells are not convex (star-shaped or not walkable).
+  auto geometry = sq::MeshGeometry::build(
+    sqtest::jitterPoints(sqtest::boxOfHexahedra(6, glm::dvec3(0), glm::dvec3(1)), 1.0 / 6, 0.45, 7));
+  const sq::Mesh& mesh = geometry->mesh;
+  std::size_t notConvex = 0;
+  for (std::size_t c = 0; c < mesh.cellCount(); ++c)
+    notConvex += geometry->faces.convex(c) ? 0 : 1;
+  EXPECT_GT(notConvex, mesh.cellCount() / 2);
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> angle(-1.0, 1.0);
+  std::size_t longest = 0, walks = 0;
+  for (std::size_t c = 0; c < mesh.cellCount(); ++c)
+  {
+    const std::int32_t* ids = mesh.cellVertices(c);
+    glm::dvec3 centroid(0.0);
+    for (int i = 0; i < 8; ++i)
+      centroid += mesh.points[ids[i]] / 8.0;
+    for (int r = 0; r < 64; ++r)
+    {
+      // Rays along a grid plane's diagonals graze the folds most often.
+      glm::dvec3 direction(angle(rng), angle(rng), 0.05 * angle(rng));
+      const int axis = r % 3;
+      std::swap(direction.z, direction[axis]);
+      direction = glm::normalize(direction);
+      const CountingScene scene{ { *geometry } };
+      sq::traversal::CellExit exit;
+      sq::traversal::walkToDistance(scene, static_cast<int>(c), 0.0, centroid, direction, 10.0, geometry->faceTolerance(), exit);
+      longest = std::max(longest, scene.cellsAsked);
+      ++walks;
+    }
+  }
+  EXPECT_EQ(walks, 64 * mesh.cellCount());
+  EXPECT_LT(longest, mesh.cellCount());
+}
+
 // A frame's rays are independent: one thread, two, and the threads this process may use (its
 // CPU affinity honoured) give the same image bit for bit and the same counts. The frames run on
 // TBB's pool; changing the thread count between frames changes the team, not the result.
