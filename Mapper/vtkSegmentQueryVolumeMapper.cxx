@@ -16,6 +16,7 @@
 #include "vtkPoints.h"
 #include "vtkRenderWindow.h"
 #include "vtkRenderer.h"
+#include "vtkSMPTools.h"
 #include "vtkSmartPointer.h"
 #include "vtkTimerLog.h"
 #include "vtkUnsignedCharArray.h"
@@ -25,6 +26,7 @@
 
 #include "Backend.h"
 #include "MeshGeometry.h"
+#include "Parallel.h"
 #include "RenderTypes.h"
 #include "SqShared.h"
 #include "vtkSegmentQueryConversion.h"
@@ -36,6 +38,8 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <cstdlib>
+#include <cstring>
 #include <new>
 #include <stdexcept>
 
@@ -195,6 +199,25 @@ vtkIdType vtkSegmentQueryVolumeMapper::GetLastLostRays() const
 vtkIdType vtkSegmentQueryVolumeMapper::GetLastNaNPixels() const
 {
   return static_cast<vtkIdType>(this->Internals->Stats.nanPixels);
+}
+
+int vtkSegmentQueryVolumeMapper::GetEffectiveNumberOfThreads() const
+{
+  if (this->NumberOfThreads > 0)
+  {
+    return this->NumberOfThreads;
+  }
+  const int available = sq::availableThreads();
+  int vtkThreads = 0;
+  if (std::strcmp(vtkSMPTools::GetBackend(), "Sequential") != 0)
+  {
+    vtkThreads = vtkSMPTools::GetEstimatedNumberOfThreads();
+  }
+  else if (const char* variable = std::getenv("VTK_SMP_MAX_THREADS"))
+  {
+    vtkThreads = std::atoi(variable); // VTK's own parsing of it: not a positive number, not set
+  }
+  return vtkThreads > 0 ? std::min(vtkThreads, available) : available;
 }
 
 bool vtkSegmentQueryVolumeMapper::ApplyDefaultTransferFunction(vtkVolumeProperty* property)
@@ -854,7 +877,7 @@ bool vtkSegmentQueryVolumeMapper::vtkFrame::Request()
   request.earlyTerminationOpacity = static_cast<float>(m.EarlyRayTerminationOpacity);
   request.queryCounts = m.GenerateQueryCountImage != 0;
   request.imageFormat = m.GenerateFloatImage ? sq::ImageFormat::Float : sq::ImageFormat::Unorm8;
-  request.threads = m.NumberOfThreads;
+  request.threads = m.GetEffectiveNumberOfThreads();
   this->OpaqueDepth();
   return true;
 }

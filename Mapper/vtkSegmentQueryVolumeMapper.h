@@ -214,10 +214,20 @@ public:
   bool ApplyDefaultTransferFunction(vtkVolumeProperty* property);
 
   ///@{
-  /// Worker threads of the CPU core; 0 uses every hardware thread.
+  /// Worker threads of the CPU core; 0 (the default) follows VTK's setting
+  /// (GetEffectiveNumberOfThreads).
   vtkSetClampMacro(NumberOfThreads, int, 0, 1024);
   vtkGetMacro(NumberOfThreads, int);
   ///@}
+
+  /// The CPU core's thread count for the next frame: NumberOfThreads where set; else VTK's own
+  /// (vtkSMPTools::GetEstimatedNumberOfThreads, which vtkSMPTools::Initialize and the
+  /// VTK_SMP_MAX_THREADS environment variable set) where VTK's SMP backend runs threads; under
+  /// its Sequential backend, which gives every VTK loop one thread and no count to follow,
+  /// VTK_SMP_MAX_THREADS where set, else every thread the process may run on. VTK's count is
+  /// capped at the threads the process may run on (its CPU affinity: taskset, a batch system's
+  /// cpuset), so that a frame's tiles never oversubscribe the cores.
+  int GetEffectiveNumberOfThreads() const;
 
   ///@{
   /// Also produce an image of the number of queries made by each pixel's ray, colored blue (0)

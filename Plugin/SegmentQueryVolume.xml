@@ -87,7 +87,8 @@
         command="SetNumberOfThreads" number_of_elements="1" default_values="0"
         panel_visibility="advanced">
         <IntRangeDomain name="range" min="0" max="1024"/>
-        <Documentation>Embree worker threads; 0: every hardware thread.</Documentation>
+        <Documentation>Embree worker threads; 0: VTK's setting (VTK_SMP_MAX_THREADS, or
+          every thread ParaView may run on).</Documentation>
       </IntVectorProperty>
       <StringVectorProperty name="SegmentQueryStatistics" command="GetSegmentQueryStatistics"
         information_only="1" number_of_elements="1" panel_visibility="never">

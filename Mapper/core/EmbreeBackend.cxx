@@ -716,6 +716,7 @@ void EmbreeBackend::renderTiles(const RenderRequest& request, RenderResult& resu
     c.addTo(result.stats);
   }
   result.stats.tieRuleQueries = tieRuleQueries.load();
+  result.stats.threads = threadCount;
 }
 
 } // namespace sq

@@ -176,6 +176,7 @@ std::string RenderStats::toJson(const std::string& mapperName) const
        << "  \"mapper\": \"" << mapperName << "\",\n"
        << "  \"width\": " << width << ",\n"
        << "  \"height\": " << height << ",\n"
+       << "  \"threads\": " << threads << ",\n"
        << "  \"build_seconds\": " << buildSeconds << ",\n"
        << "  \"render_seconds\": " << renderSeconds << ",\n"
        << "  \"device_traversal_seconds\": " << deviceTraversalSeconds << ",\n"

@@ -136,7 +136,7 @@ struct RenderRequest
   /// side the normal points to, as VTK's AddClippingPlane); at most SQ_MAX_CLIP_PLANES (6).
   /// Only the ray's interval changes: the samples stay where they are without planes.
   std::vector<glm::dvec4> clipPlanes;
-  /// Worker threads; 0 uses every hardware thread.
+  /// Worker threads of the CPU core; 0: every thread the process may run on (availableThreads).
   int threads = 0;
   /// Embree: the first queries of neighbouring rays traced together as one packet, where the
   /// kernel's first query is known before its traversal; false traces each alone (the
@@ -170,6 +170,7 @@ struct RenderStats
   std::string device; ///< the Vulkan device's name (empty for Embree)
   int width = 0;
   int height = 0;
+  int threads = 0; ///< the CPU core's worker threads for the frame (0 on the GPU)
   double buildSeconds = 0.0; ///< faces + acceleration structure, last build
   double renderSeconds = 0.0;
   /// GPU time of the frame's passes from the device's timestamps (0 on the CPU and where the

@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cstdlib>
+#include <string>
 #include <glm/gtc/type_ptr.hpp>
 
 #include "SceneSetup.h"
@@ -15,6 +17,7 @@
 #include "VulkanBackend.h"
 #endif
 #include "MeshGeometry.h"
+#include "Parallel.h"
 #include "RenderTypes.h"
 #include "TestMeshes.h"
 
@@ -37,6 +40,7 @@
 #include "vtkProperty.h"
 #include "vtkRenderWindow.h"
 #include "vtkRenderer.h"
+#include "vtkSMPTools.h"
 #include "vtkUnstructuredGrid.h"
 #include "vtkUnstructuredGridVolumeRayCastMapper.h"
 #include "vtkVolume.h"
@@ -732,6 +736,46 @@ TEST(Mapper, ImageSampleDistanceRendersFewerRays)
   EXPECT_EQ(mapper->GetQueryCountImage()->GetDimensions()[0], 40);
   EXPECT_EQ(mapper->GetQueryCountImage()->GetDimensions()[1], 30);
   EXPECT_EQ(mapper->GetLastRenderStatistics().width, 40);
+}
+
+// The CPU core's threads follow VTK's setting (vtkSMPTools, as VTK's and ParaView's own filters
+// do) unless the mapper sets its own: vtkSMPTools::Initialize(1) gives a frame of one thread,
+// a larger VTK count is capped at the threads the process may run on, the mapper's
+// NumberOfThreads wins over both; under VTK's Sequential backend (one thread for every VTK loop,
+// ParaView's Debian build) VTK_SMP_MAX_THREADS is followed where set, else every thread.
+TEST(Mapper, TheThreadCountFollowsVtksSetting)
+{
+  const int available = sq::availableThreads();
+  vtkNew<vtkSegmentQueryVolumeMapper> mapper;
+  mapper->SetInputData(smallGrid());
+  sqtest::VolumeScene scene;
+  const double range[2] = { 0.0, 5.0 };
+  scene.setUp(mapper, range, 1.0, 40, 30, 0.0, 0.0);
+  const std::string backend = vtkSMPTools::GetBackend();
+  ASSERT_NE(backend, "Sequential"); // the VTK this project builds against threads its loops
+
+  vtkSMPTools::Initialize(available + 7);
+  EXPECT_EQ(mapper->GetEffectiveNumberOfThreads(), available);
+  mapper->SetNumberOfThreads(3);
+  EXPECT_EQ(mapper->GetEffectiveNumberOfThreads(), 3);
+  scene.renderPixels();
+  EXPECT_EQ(mapper->GetLastRenderStatistics().threads, 3);
+  mapper->SetNumberOfThreads(0);
+
+  vtkSMPTools::Initialize(1);
+  EXPECT_EQ(mapper->GetEffectiveNumberOfThreads(), 1);
+  scene.renderPixels();
+  EXPECT_EQ(mapper->GetLastRenderStatistics().threads, 1);
+
+  ASSERT_TRUE(vtkSMPTools::SetBackend("Sequential"));
+  ::setenv("VTK_SMP_MAX_THREADS", "1", 1);
+  EXPECT_EQ(mapper->GetEffectiveNumberOfThreads(), 1);
+  ::setenv("VTK_SMP_MAX_THREADS", "not a number", 1);
+  EXPECT_EQ(mapper->GetEffectiveNumberOfThreads(), available);
+  ::unsetenv("VTK_SMP_MAX_THREADS");
+  EXPECT_EQ(mapper->GetEffectiveNumberOfThreads(), available);
+  vtkSMPTools::SetBackend(backend.c_str());
+  vtkSMPTools::Initialize(available);
 }
 
 // An opaque box in front of part of the volume: where it is in front, the pixel is exactly

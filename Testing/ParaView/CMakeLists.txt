@@ -79,7 +79,11 @@ add_test(NAME paraview.multi_component.pvbatch
   COMMAND ${SQ_PVBATCH} ${CMAKE_CURRENT_SOURCE_DIR}/MultiComponentWithPlugin.py ${sq_plugin_file} ${sq_pv_mesh}
     ${sq_pv_out}/multi_component)
 
-set(sq_pv_tests paraview.multi_component.pvbatch paraview.build_progress.pvbatch paraview.build_progress.client_server paraview.pvbatch paraview.pvpython paraview.mpi_2_ranks paraview.client_server
+# The CPU core's thread count follows VTK's setting under ParaView (ThreadsWithPlugin.py).
+add_test(NAME paraview.threads.pvbatch
+  COMMAND ${SQ_PVBATCH} ${CMAKE_CURRENT_SOURCE_DIR}/ThreadsWithPlugin.py ${sq_plugin_file})
+
+set(sq_pv_tests paraview.threads.pvbatch paraview.multi_component.pvbatch paraview.build_progress.pvbatch paraview.build_progress.client_server paraview.pvbatch paraview.pvpython paraview.mpi_2_ranks paraview.client_server
   paraview.series_hex.pvbatch paraview.series_mixed.pvbatch paraview.series_hex.pvpython
   paraview.series_mixed.mpi_2_ranks paraview.series_hex.client_server)
 set_tests_properties(${sq_pv_tests} PROPERTIES TIMEOUT 300 ENVIRONMENT "${sq_pv_environment}")
