@@ -19,7 +19,7 @@ SQ_REAL_FUNCTION Real tableCoordinate(Real value, Real scalarMin, Real entriesPe
 /// The step table (StepTable of TransferFunction.h) at fractional entry x: rgb (not
 /// premultiplied) and the opacity (or optical depth) of one step, linear between entries; the
 /// table starts at entry `first` of the buffer (ComponentStepTables: one table per component).
-SQ_REAL_FUNCTION vec4 lookupStepTable(SQ_BUFFER(vec4, stepTable) Real x, int lastEntry, int first)
+SQ_REAL_FUNCTION_PER_SAMPLE vec4 lookupStepTable(SQ_BUFFER(vec4, stepTable) Real x, int lastEntry, int first)
 {
   const int i = int(x);
   const int j = min(i + 1, lastEntry);

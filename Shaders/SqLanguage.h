@@ -55,6 +55,9 @@
 #include <glm/vector_relational.hpp>
 
 #define SQ_REAL_FUNCTION template <class Real> inline
+// A function of a few operations called once per sample: GCC left the step table's lookup out of
+// the sample loop (a call per sample; Bench/RESULTS.md, "The step table's lookup inlined").
+#define SQ_REAL_FUNCTION_PER_SAMPLE template <class Real> inline __attribute__((always_inline))
 #define SQ_FUNCTION inline
 #define SqVec3 glm::vec<3, Real>
 #define SqMat3 glm::mat<3, 3, Real>
@@ -135,6 +138,7 @@
 #define SqIndex std::int64_t
 #else
 #define SQ_REAL_FUNCTION
+#define SQ_REAL_FUNCTION_PER_SAMPLE
 #define SQ_FUNCTION
 #define Real float
 #define SqVec3 vec3
