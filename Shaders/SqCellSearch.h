@@ -19,16 +19,15 @@ SQ_TRAVERSAL_BEGIN
 // going no further: the two triangles of a warped face each facing along the ray from one side,
 // four cells around an edge. A step depends on its cell and entry alone, so once a pair comes
 // back it comes back for ever, and the walk would end at -1 after its 4096 steps: it ends there
-// at once, found by Brent's cycle detection (a pair saved at each power of two steps, compared
-// with every pair after it; R. P. Brent, BIT 20, 1980). On can.vtu these circles were two
-// thirds of a hybrid frame.
+// at once, found by Brent's cycle detection (the pair after step i saved where i + 1 is a power
+// of two, compared with every pair after it; R. P. Brent, BIT 20, 1980): two values of state,
+// the loop's index the only counter. On can.vtu these circles were two thirds of a hybrid frame.
 SQ_SCENE_COLD int walkToDistance(SQ_SCENE_PARAM int cell, Real entry, SqVec3 origin, SqVec3 direction, Real target,
   Real tolerance, SQ_OUT(CellExit) exit)
 {
   exit = noExit();
   int savedCell = cell;
   Real savedEntry = entry;
-  int sinceSaved = 0, nextSave = 1;
   for (int i = 0; i < 4096 && cell >= 0; ++i)
   {
     exit = exitCell(SQ_SCENE cell, origin, direction, entry, 0.0);
@@ -42,12 +41,10 @@ SQ_SCENE_COLD int walkToDistance(SQ_SCENE_PARAM int cell, Real entry, SqVec3 ori
     cell = exit.cellAfter;
     if (cell == savedCell && entry == savedEntry)
       return -1;
-    if (++sinceSaved == nextSave)
+    if ((i & (i + 1)) == 0)
     {
       savedCell = cell;
       savedEntry = entry;
-      sinceSaved = 0;
-      nextSave *= 2;
     }
   }
   return -1;
