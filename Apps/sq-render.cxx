@@ -363,7 +363,7 @@ int main(int argc, char* argv[])
   vtkNew<vtkRenderWindow> window;
   window->SetOffScreenRendering(1);
   // No multisampling, as sq-bench and the tests render: VTK's OpenGL window asks for 8 samples
-  // by default, which made VTK's own mappers' frames here up to 3x slower than sq-bench's.
+  // by default, which made VTK's own mappers' frames here up to 3.6x slower than sq-bench's.
   window->SetMultiSamples(0);
   window->SetSize(o.width, o.height);
   window->AddRenderer(renderer);
