@@ -81,11 +81,12 @@ SQ_FUNCTION vec4 compositeLinearPiece(SQ_BUFFER(float, preIntegration) vec4 v0, 
   return gathered + (1.0f - gathered.a) * vec4(emission, opacity);
 }
 
-/// The transfer function's value (rgb, tau) at table coordinate x in knot interval `interval`.
+/// The transfer function's value (rgb, tau) at table coordinate x in knot interval `interval`
+/// (its inverse width in the knot's position.y: a product instead of a division).
 SQ_FUNCTION vec4 transferValueAt(SQ_BUFFER(TransferKnot, transferKnots) float x, int interval)
 {
-  const float x0 = transferKnots[interval].position.x, x1 = transferKnots[interval + 1].position.x;
-  const float f = x1 > x0 ? clamp((x - x0) / (x1 - x0), 0.0f, 1.0f) : 0.0f;
+  const vec4 knot = transferKnots[interval].position;
+  const float f = clamp((x - knot.x) * knot.y, 0.0f, 1.0f);
   return mix(transferKnots[interval].value, transferKnots[interval + 1].value, f);
 }
 

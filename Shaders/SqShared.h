@@ -123,7 +123,7 @@ struct FaceRecord
 struct TransferKnot
 {
   vec4 value;       // rgb, extinction tau per unit length
-  vec4 position;    // x: table coordinate; yzw: 0
+  vec4 position;    // x: table coordinate; y: 1 / (the next knot's x - x), 0 at the last knot; zw: 0
 };
 
 struct PixelCounts

@@ -83,6 +83,7 @@ float PreIntegrationTable::lookup(float a, float b) const
 }
 
 PiecewiseLinearTransfer::PiecewiseLinearTransfer(const TransferFunction& tf)
+  : preIntegration_(PreIntegrationTable::instance().values().data())
 {
   const int size = static_cast<int>(tf.table.size());
   last_ = static_cast<float>(size - 1);
@@ -124,6 +125,13 @@ PiecewiseLinearTransfer::PiecewiseLinearTransfer(const TransferFunction& tf)
     addKnot(end);
     start = end;
   }
+  // Each interval's inverse width, so that a value inside it takes a product, not a division
+  // (transferValueAt); 0 at the last knot, which starts none.
+  for (std::size_t k = 0; k + 1 < knots_.size(); ++k)
+  {
+    const float width = knots_[k + 1].position.x - knots_[k].position.x;
+    knots_[k].position.y = width > 0.0f ? 1.0f / width : 0.0f;
+  }
   intervalOfEntry_.resize(size);
   int interval = 0;
   for (int i = 0; i < size; ++i)
@@ -145,8 +153,7 @@ void PiecewiseLinearTransfer::integrate(float s0, float s1, float length, glm::v
     return static_cast<float>(shared::tableCoordinate<double>(s, rangeMin_, scale_, last_));
   };
   const float x0 = coordinate(s0), x1 = coordinate(s1);
-  color = shared::integrateLinearSegment(PreIntegrationTable::instance().values().data(), knots_.data(),
-    intervalOfEntry_.data(), x0, x1, length, color);
+  color = shared::integrateLinearSegment(preIntegration_, knots_.data(), intervalOfEntry_.data(), x0, x1, length, color);
 }
 
 ComponentTransfers::ComponentTransfers(const TransferFunction& tf)

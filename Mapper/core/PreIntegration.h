@@ -79,6 +79,7 @@ public:
   double scalarTolerance() const { return scale_ > 0.0 ? 1e-3 * last_ / scale_ : 0.0; }
 
 private:
+  const float* preIntegration_; ///< PreIntegrationTable::instance()'s values
   std::vector<gpu::TransferKnot> knots_;
   std::vector<int> intervalOfEntry_;
   double rangeMin_ = 0.0;
