@@ -27,6 +27,43 @@ namespace sq
 template <ScalarCentering Centering>
 class CellSampler;
 
+/// A tetrahedron's linear interpolant of point data, value = cornerValue + gradient . (p -
+/// corner) clamped to low .. high: what a sampler sets up at each tetrahedron a ray enters.
+/// Meshes of up to a million cells keep every tetrahedron's between frames (EmbreeBackend's
+/// tetrahedraSetUpAhead): rays that sample a cell a step or two each spent a sixth of their time
+/// setting it up (post.vtk's frame, perf), the same work for every ray through the cell.
+struct LinearTetrahedron
+{
+  glm::dvec3 corner{ 0.0 };   ///< vertex 0
+  glm::dvec3 gradient{ 0.0 };
+  float cornerValue = 0.0f;   ///< vertex 0's value
+  float low = 0.0f;           ///< the vertex values' least; NaN where one is not finite
+  float high = 0.0f;          ///< the vertex values' greatest
+};
+
+/// Tetrahedron `cell`'s interpolant of the point values `values`.
+inline LinearTetrahedron linearTetrahedron(const Mesh& mesh, const float* values, std::size_t cell)
+{
+  const std::int32_t* ids = mesh.cellVertices(cell);
+  glm::dvec3 vertices[4];
+  double vertexValues[4];
+  LinearTetrahedron t;
+  bool finite = true;
+  for (int i = 0; i < 4; ++i)
+  {
+    vertices[i] = mesh.points[ids[i]];
+    vertexValues[i] = values[ids[i]];
+    finite = finite && std::isfinite(values[ids[i]]);
+  }
+  t.corner = vertices[0];
+  t.cornerValue = values[ids[0]];
+  t.gradient = shared::tetrahedronGradient(vertices, vertexValues);
+  t.low = finite ? static_cast<float>(*std::min_element(vertexValues, vertexValues + 4))
+                 : std::numeric_limits<float>::quiet_NaN();
+  t.high = static_cast<float>(*std::max_element(vertexValues, vertexValues + 4));
+  return t;
+}
+
 /// Cell-centred data: constant over the cell.
 template <>
 class CellSampler<ScalarCentering::Cell>
@@ -81,6 +118,10 @@ public:
     cell_ = cell;
     prepared_ = false;
   }
+
+  /// Every tetrahedron's interpolant set up ahead (indexed by cell; null: each set up where a
+  /// ray enters it). One-component fields only.
+  void useTetrahedra(const LinearTetrahedron* tetrahedra) { tetrahedra_ = components_ ? nullptr : tetrahedra; }
 
   float value(const glm::dvec3& p)
   {
@@ -211,6 +252,17 @@ private:
     prepared_ = true;
     const std::int32_t cell = cell_;
     shape_ = mesh_.cellShapes[cell];
+    if (shape_ == CellShape::Tetrahedron && !components_)
+    {
+      const LinearTetrahedron t = tetrahedra_ ? tetrahedra_[cell] : linearTetrahedron(mesh_, values_, std::size_t(cell));
+      vertices_[0] = t.corner;
+      vertexValues_[0] = t.cornerValue;
+      gradient_ = t.gradient;
+      finite_ = !std::isnan(t.low);
+      low_ = t.low;
+      high_ = t.high;
+      return;
+    }
     const std::int32_t* ids = mesh_.cellVertices(cell);
     const int n = vertexCount(shape_);
     for (int i = 0; i < n; ++i)
@@ -270,6 +322,7 @@ private:
   const Mesh& mesh_;
   const float* values_;
   const glm::vec4* components_;
+  const LinearTetrahedron* tetrahedra_ = nullptr;
   int componentCount_ = 1;
   struct ComponentValues
   {

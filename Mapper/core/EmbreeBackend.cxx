@@ -455,6 +455,8 @@ void EmbreeBackend::release()
   }
   geometry_.reset();
   bvhBytes_ = 0;
+  tetrahedra_ = {};
+  tetrahedraValid_ = false;
 }
 
 void EmbreeBackend::setGeometry(
@@ -561,6 +563,41 @@ void EmbreeBackend::setScalars(std::shared_ptr<const ScalarField> field)
 {
   field_ = std::move(field);
   macrocells_.geometryOrScalarsChanged();
+  tetrahedraValid_ = false;
+}
+
+// Meshes up to this many cells keep every tetrahedron's interpolant between frames: 64 bytes a
+// cell beside the host build's 117, 64 MiB at the limit, which is memory's, not speed's (the
+// generated 1M tetrahedra render 11% faster with it, post.vtk's 8750 13%). Built at the first
+// frame after new geometry or scalars, on all threads: about 25 ns a cell.
+constexpr std::size_t TetrahedraSetUpAheadMaxCells = 1u << 20;
+
+const LinearTetrahedron* EmbreeBackend::tetrahedraSetUpAhead()
+{
+  const Mesh& mesh = geometry_->mesh;
+  if (!tetrahedraValid_)
+  {
+    tetrahedraValid_ = true;
+    tetrahedra_.clear();
+    const std::size_t cells = mesh.cellCount();
+    const bool any = std::find(mesh.cellShapes.begin(), mesh.cellShapes.end(), CellShape::Tetrahedron) !=
+      mesh.cellShapes.end();
+    if (field_->centering == ScalarCentering::Point && field_->componentCount == 1 && any &&
+      cells <= TetrahedraSetUpAheadMaxCells)
+    {
+      tetrahedra_.resize(cells);
+      forEachChunk(cells, 4096, BuildProgress(), [&](std::size_t, std::size_t begin, std::size_t end) {
+        for (std::size_t c = begin; c < end; ++c)
+        {
+          if (mesh.cellShapes[c] == CellShape::Tetrahedron)
+          {
+            tetrahedra_[c] = linearTetrahedron(mesh, field_->values.data(), c);
+          }
+        }
+      });
+    }
+  }
+  return tetrahedra_.empty() ? nullptr : tetrahedra_.data();
 }
 
 void EmbreeBackend::setTransferFunction(const TransferFunction& transferFunction)
@@ -610,6 +647,7 @@ RenderResult EmbreeBackend::render(const RenderRequest& request)
   finishRenderStats(result.stats, kind(), request, *geometry_,
     std::chrono::duration<double>(stop - start).count(), buildSeconds_,
     bvhBytes_ + geometry_->faces.statistics.bytes);
+  result.stats.tetrahedraSetUpBytes = tetrahedra_.size() * sizeof(LinearTetrahedron);
   return result;
 }
 
@@ -660,6 +698,11 @@ void EmbreeBackend::renderTiles(const RenderRequest& request, RenderResult& resu
   context.shading = request.shading;
   context.clipPlanes = request.clipPlanes.empty() ? nullptr : &request.clipPlanes;
   context.faceTolerance = geometry_->faceTolerance();
+  const LinearTetrahedron* tetrahedra = nullptr;
+  if constexpr (Centering == ScalarCentering::Point)
+  {
+    tetrahedra = tetrahedraSetUpAhead();
+  }
   std::atomic<std::uint64_t> tieRuleQueries{ 0 };
   const EmbreeClosestHit query{ scene_, geometry_.get(), static_cast<float>(context.faceTolerance), &tieRuleQueries };
 
@@ -679,6 +722,10 @@ void EmbreeBackend::renderTiles(const RenderRequest& request, RenderResult& resu
   auto work = [&](int worker) {
     TileCounters& c = counters[worker];
     CellSampler<Centering> sampler(geometry_->mesh, *field_);
+    if constexpr (Centering == ScalarCentering::Point)
+    {
+      sampler.useTetrahedra(tetrahedra);
+    }
     TileRow row;
     for (int tile = nextTile++; tile < tileCount; tile = nextTile++)
     {

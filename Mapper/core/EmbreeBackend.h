@@ -4,11 +4,13 @@
 
 #include <atomic>
 #include <memory>
+#include <vector>
 
 #include <embree3/rtcore.h>
 #include <tbb/task_arena.h>
 
 #include "Backend.h"
+#include "CellSampler.h"
 #include "Macrocells.h"
 
 namespace sq
@@ -47,6 +49,8 @@ private:
   template <ScalarCentering Centering, TraversalMethod Method, Sampling Mode, Integration Integrate, bool Shade,
     bool Multi>
   void renderTiles(const RenderRequest& request, RenderResult& result);
+  /// tetrahedra_ for the current geometry and scalars; null where they are not kept.
+  const LinearTetrahedron* tetrahedraSetUpAhead();
 
   RTCDevice device_ = nullptr;
   RTCScene scene_ = nullptr;
@@ -55,6 +59,11 @@ private:
   TransferFunction transferFunction_;
   bool hasTransferFunction_ = false;
   MacrocellCache macrocells_;
+  /// Point data on a mesh of at most TetrahedraSetUpAheadMaxCells cells: every tetrahedron's
+  /// interpolant for the samplers (CellSampler::useTetrahedra), built at the first frame after
+  /// the geometry or the scalars change; empty otherwise.
+  std::vector<LinearTetrahedron> tetrahedra_;
+  bool tetrahedraValid_ = false;
   double buildSeconds_ = 0.0;
   std::size_t bvhBytes_ = 0;
   /// Rays per query packet: 16 or 8 where Embree traces that many natively on this CPU, else 0

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <random>
 
 #include "CellGeometry.h"
@@ -315,6 +316,64 @@ TEST(Interpolation, AGradientAskedBeforeAnyValueIsTheNewCells)
     sampler.value(mesh.points[mesh.cellVertices(before)[0]]);
     sampler.prepare(cell);
     EXPECT_EQ(sampler.gradient(), gradientOf(cell)) << "cell " << cell;
+  }
+}
+
+// Small meshes keep every tetrahedron's interpolant for the frame (CellSampler::useTetrahedra,
+// EmbreeBackend): a sampler reading them must answer as one that sets each cell up where a ray
+// enters it, to the last bit (the same arithmetic, done earlier): values, clamping and gradients,
+// in a mesh of tetrahedra among other cells, with a zero-volume tetrahedron (infinite gradient)
+// and a NaN vertex value (its cells' samples NaN).
+TEST(Interpolation, TetrahedraSetUpAheadAnswerAsSetUpPerCell)
+{
+  const sq::Mesh mesh = sqtest::withZeroVolumeCells(sqtest::mixedCells(3), 7);
+  sq::ScalarField field;
+  std::vector<float> values = sqtest::pointField(mesh, [](const glm::dvec3& p) {
+    return std::sin(3.0 * p.x + 1.7 * p.y) + std::cos(2.3 * p.z - p.x);
+  });
+  values[5] = std::numeric_limits<float>::quiet_NaN();
+  field.setValues(sq::ScalarCentering::Point, values);
+  std::vector<sq::LinearTetrahedron> ahead(mesh.cellCount());
+  int tetrahedra = 0;
+  for (std::size_t c = 0; c < mesh.cellCount(); ++c)
+  {
+    if (mesh.cellShapes[c] == sq::CellShape::Tetrahedron)
+    {
+      ahead[c] = sq::linearTetrahedron(mesh, field.values.data(), c);
+      ++tetrahedra;
+    }
+  }
+  ASSERT_GT(tetrahedra, 10); // else the test tells little
+  sq::CellSampler<sq::ScalarCentering::Point> perCell(mesh, field), setUpAhead(mesh, field);
+  setUpAhead.useTetrahedra(ahead.data());
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> weight(0.0, 1.0);
+  const auto same = [](float a, float b) { return a == b || (std::isnan(a) && std::isnan(b)); };
+  for (std::int32_t cell = 0; cell < static_cast<std::int32_t>(mesh.cellCount()); ++cell)
+  {
+    perCell.prepare(cell);
+    setUpAhead.prepare(cell);
+    // Points of the cell's box and a little beyond (the clamping).
+    const std::int32_t* ids = mesh.cellVertices(std::size_t(cell));
+    for (int s = 0; s < 8; ++s)
+    {
+      glm::dvec3 p(0.0);
+      double total = 0.0;
+      for (int i = 0; i < sq::vertexCount(mesh.cellShapes[std::size_t(cell)]); ++i)
+      {
+        const double w = weight(rng) - 0.1;
+        p += w * mesh.points[ids[i]];
+        total += w;
+      }
+      p /= total;
+      const float a = perCell.value(p), b = setUpAhead.value(p);
+      EXPECT_TRUE(same(a, b)) << "cell " << cell << ": " << a << " and " << b;
+      const glm::dvec3 ga = perCell.gradient(), gb = setUpAhead.gradient();
+      for (int k = 0; k < 3; ++k)
+      {
+        EXPECT_TRUE(ga[k] == gb[k] || (std::isnan(ga[k]) && std::isnan(gb[k]))) << "cell " << cell;
+      }
+    }
   }
 }
 

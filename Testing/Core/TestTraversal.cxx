@@ -372,6 +372,56 @@ TEST(Traversal, TheThreadCountChangesNothingButTheTime)
   }
 }
 
+// Small meshes keep every tetrahedron's interpolant between frames (EmbreeBackend's
+// tetrahedraSetUpAhead): new scalars (the next time step) and new geometry must be rendered from
+// their own, not from the last frame's: the image and counts of a backend that saw the earlier
+// field and mesh first equal to the bit those of one given only the new ones (new mesh and
+// scalars, new scalars, new points under the same scalars).
+TEST(Traversal, KeptTetrahedraFollowNewScalarsAndGeometry)
+{
+  Scene kept, fresh;
+  setUp(kept, sqtest::mixedCells(3), 0.25);
+  kept.backend.render(kept.request);
+  const sq::Mesh mesh = sqtest::boxOfTetrahedra(3, glm::dvec3(0), glm::dvec3(1));
+  const auto fieldOf = [&](double (*f)(const glm::dvec3&)) {
+    auto field = std::make_shared<sq::ScalarField>();
+    field->setValues(sq::ScalarCentering::Point, sqtest::pointField(mesh, f));
+    field->rangeMin = -1.0;
+    field->rangeMax = 2.0;
+    return field;
+  };
+  const auto field = fieldOf([](const glm::dvec3& p) { return std::cos(2.0 * p.z) + p.x * p.y; });
+  const auto otherField = fieldOf([](const glm::dvec3& p) { return p.x - std::sin(3.0 * p.y * p.z); });
+  setUp(fresh, sq::Mesh(mesh), 0.25);
+  const sq::TransferFunction tf =
+    sq::TransferFunction::ramp(-1.0, 2.0, glm::vec3(0.1, 0.2, 0.9), glm::vec3(0.9, 0.3, 0.1), 0.05f, 0.9f);
+  kept.backend.setGeometry(fresh.geometry);
+  kept.request = fresh.request;
+  for (Scene* scene : { &kept, &fresh })
+  {
+    scene->backend.setScalars(field);
+    scene->backend.setTransferFunction(tf);
+  }
+  const auto sameFrame = [&](const char* what) {
+    const sq::RenderResult a = kept.backend.render(kept.request), b = fresh.backend.render(fresh.request);
+    EXPECT_GT(b.stats.samplesTotal, 1000u) << what; // the box seen, not missed
+    EXPECT_EQ(sqtest::largestDifference(a, b), 0.0) << what;
+    EXPECT_EQ(a.stats.samplesTotal, b.stats.samplesTotal) << what;
+    EXPECT_EQ(a.stats.tetrahedraSetUpBytes, mesh.cellCount() * sizeof(sq::LinearTetrahedron)) << what;
+  };
+  sameFrame("new mesh and scalars");
+  kept.backend.setScalars(otherField);
+  fresh.backend.setGeometry(fresh.geometry); // nothing kept from the first field
+  fresh.backend.setScalars(otherField);
+  sameFrame("new scalars");
+  // The points move, the scalars stay (a deforming mesh).
+  const auto moved = sq::MeshGeometry::build(sqtest::jitterPoints(mesh, 1.0 / 3.0, 0.2, 11));
+  kept.backend.setGeometry(moved);
+  fresh.backend.setGeometry(moved);
+  fresh.backend.setScalars(otherField);
+  sameFrame("new points");
+}
+
 // The first queries of a tile row traced as one Embree packet (RenderRequest::queryPackets)
 // answer what each ray's own first query would: the same image and the same counts, for both
 // methods that take them, sampled and exact, on a mesh whose rays start outside it and re-enter
