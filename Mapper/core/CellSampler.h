@@ -5,7 +5,9 @@
 // first value asked in it) and then evaluated per sample: a tetrahedron's linear field becomes
 // value = f0 + g . (p - x0); a parallelepiped's or a straight prism's parametric point is linear
 // in p; another hexahedron or wedge, or a pyramid, keeps its map in monomials and warm-starts
-// Newton's iteration from the previous samples' parametric coordinates.
+// Newton's iteration from the previous samples' parametric coordinates. On small meshes the
+// tetrahedra's and the affine cells' setups are kept between frames (LinearTetrahedron,
+// AffineCell) and a sampler copies them instead.
 #pragma once
 
 #include <algorithm>
@@ -29,9 +31,9 @@ class CellSampler;
 
 /// A tetrahedron's linear interpolant of point data, value = cornerValue + gradient . (p -
 /// corner) clamped to low .. high: what a sampler sets up at each tetrahedron a ray enters.
-/// Meshes of up to a million cells keep every tetrahedron's between frames (EmbreeBackend's
-/// tetrahedraSetUpAhead): rays that sample a cell a step or two each spent a sixth of their time
-/// setting it up (post.vtk's frame, perf), the same work for every ray through the cell.
+/// Small meshes keep every tetrahedron's between frames (EmbreeBackend::setUpCellsAhead): rays
+/// that sample a cell a step or two each spent a sixth of their time setting it up (post.vtk's
+/// frame, perf), the same work for every ray through the cell.
 struct LinearTetrahedron
 {
   glm::dvec3 corner{ 0.0 };   ///< vertex 0
@@ -62,6 +64,45 @@ inline LinearTetrahedron linearTetrahedron(const Mesh& mesh, const float* values
                  : std::numeric_limits<float>::quiet_NaN();
   t.high = static_cast<float>(*std::max_element(vertexValues, vertexValues + 4));
   return t;
+}
+
+/// A parallelepiped's or a straight prism's setup for point data (shared::affineMapInverse): its
+/// parametric point is linear in p, from its vertex 0 and J^-1's rows, and the value interpolates
+/// its vertex values there. Kept for small meshes as LinearTetrahedron is (hexa.vtk's sampled
+/// frame spent a fifth of its time setting its cells up). `affine` false: another hexahedron or
+/// wedge, which a sampler sets up itself (the map in monomials, for Newton).
+struct AffineCell
+{
+  glm::dvec3 corner{ 0.0 }; ///< vertex 0
+  glm::dvec3 inverseRows[3]{};
+  float values[8]{};        ///< the vertex values
+  float low = 0.0f;         ///< the vertex values' least; NaN where one is not finite
+  float high = 0.0f;        ///< the vertex values' greatest
+  bool affine = false;
+};
+
+/// Hexahedron or wedge `cell`'s AffineCell for the point values `values`.
+inline AffineCell affineCell(const Mesh& mesh, const float* values, std::size_t cell)
+{
+  const CellShape shape = mesh.cellShapes[cell];
+  const std::int32_t* ids = mesh.cellVertices(cell);
+  const int n = vertexCount(shape);
+  glm::dvec3 vertices[8];
+  glm::dvec3 map[8];
+  AffineCell a;
+  bool finite = true;
+  for (int i = 0; i < n; ++i)
+  {
+    vertices[i] = mesh.points[ids[i]];
+    a.values[i] = values[ids[i]];
+    finite = finite && std::isfinite(a.values[i]);
+  }
+  a.corner = vertices[0];
+  a.low = finite ? *std::min_element(a.values, a.values + n) : std::numeric_limits<float>::quiet_NaN();
+  a.high = *std::max_element(a.values, a.values + n);
+  shared::cellMapCoefficients(static_cast<int>(shape), vertices, map);
+  a.affine = shared::affineMapInverse(static_cast<int>(shape), map, 1e-9, a.inverseRows);
+  return a;
 }
 
 /// Cell-centred data: constant over the cell.
@@ -119,9 +160,13 @@ public:
     prepared_ = false;
   }
 
-  /// Every tetrahedron's interpolant set up ahead (indexed by cell; null: each set up where a
-  /// ray enters it). One-component fields only.
-  void useTetrahedra(const LinearTetrahedron* tetrahedra) { tetrahedra_ = components_ ? nullptr : tetrahedra; }
+  /// Cells set up ahead, indexed by cell: every tetrahedron's interpolant, every hexahedron's and
+  /// wedge's affine map (null: each set up where a ray enters it). One-component fields only.
+  void useCellsSetUpAhead(const LinearTetrahedron* tetrahedra, const AffineCell* affineCells)
+  {
+    tetrahedra_ = components_ ? nullptr : tetrahedra;
+    affineCells_ = components_ ? nullptr : affineCells;
+  }
 
   float value(const glm::dvec3& p)
   {
@@ -190,6 +235,10 @@ public:
     if (shape_ == CellShape::Tetrahedron)
     {
       return gradient_;
+    }
+    if (!verticesLoaded_)
+    {
+      loadVertices(mesh_.cellVertices(cell_), vertexCount(shape_)); // an AffineCell holds vertex 0
     }
     return shared::interpolantGradient(static_cast<int>(shape_), vertices_, vertexValues_, pcoords_);
   }
@@ -263,11 +312,16 @@ private:
       high_ = t.high;
       return;
     }
+    if (affineCells_ && affineCells_[cell].affine)
+    {
+      setUpAffine(affineCells_[cell]);
+      return;
+    }
     const std::int32_t* ids = mesh_.cellVertices(cell);
     const int n = vertexCount(shape_);
+    loadVertices(ids, n);
     for (int i = 0; i < n; ++i)
     {
-      vertices_[i] = mesh_.points[ids[i]];
       vertexValues_[i] = values_[ids[i]];
     }
     low_ = *std::min_element(vertexValues_, vertexValues_ + n);
@@ -292,6 +346,36 @@ private:
     {
       setUpComponents(ids, n);
     }
+  }
+
+  /// An affine cell from its AffineCell: its vertices wait for a gradient (loadVertices).
+  void setUpAffine(const AffineCell& a)
+  {
+    vertices_[0] = a.corner;
+    verticesLoaded_ = false;
+    for (int i = 0; i < vertexCount(shape_); ++i)
+    {
+      vertexValues_[i] = a.values[i];
+    }
+    finite_ = !std::isnan(a.low);
+    low_ = a.low;
+    high_ = a.high;
+    affine_ = true;
+    for (int k = 0; k < 3; ++k)
+    {
+      inverseRows_[k] = a.inverseRows[k];
+    }
+    pcoords_ = parametricCenter(shape_);
+    samplesInCell_ = 0;
+  }
+
+  void loadVertices(const std::int32_t* ids, int n)
+  {
+    for (int i = 0; i < n; ++i)
+    {
+      vertices_[i] = mesh_.points[ids[i]];
+    }
+    verticesLoaded_ = true;
   }
 
   /// Where Newton's iteration for p starts: the previous sample's parametric point, or from the
@@ -323,6 +407,7 @@ private:
   const float* values_;
   const glm::vec4* components_;
   const LinearTetrahedron* tetrahedra_ = nullptr;
+  const AffineCell* affineCells_ = nullptr;
   int componentCount_ = 1;
   struct ComponentValues
   {
@@ -335,6 +420,7 @@ private:
   bool prepared_ = false;
   CellShape shape_ = CellShape::Tetrahedron;
   glm::dvec3 vertices_[8];
+  bool verticesLoaded_ = false; ///< all of vertices_ (an AffineCell's setup has vertex 0 alone)
   double vertexValues_[8];
   double low_ = 0.0, high_ = 0.0;
   bool finite_ = true;

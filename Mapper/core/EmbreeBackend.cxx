@@ -456,7 +456,8 @@ void EmbreeBackend::release()
   geometry_.reset();
   bvhBytes_ = 0;
   tetrahedra_ = {};
-  tetrahedraValid_ = false;
+  affineCells_ = {};
+  cellsSetUpValid_ = false;
 }
 
 void EmbreeBackend::setGeometry(
@@ -563,41 +564,61 @@ void EmbreeBackend::setScalars(std::shared_ptr<const ScalarField> field)
 {
   field_ = std::move(field);
   macrocells_.geometryOrScalarsChanged();
-  tetrahedraValid_ = false;
+  cellsSetUpValid_ = false;
 }
 
-// Meshes up to this many cells keep every tetrahedron's interpolant between frames: 64 bytes a
-// cell beside the host build's 117, 64 MiB at the limit, which is memory's, not speed's (the
-// generated 1M tetrahedra render 11% faster with it, post.vtk's 8750 13%). Built at the first
-// frame after new geometry or scalars, on all threads: about 25 ns a cell.
-constexpr std::size_t TetrahedraSetUpAheadMaxCells = 1u << 20;
+// A small mesh keeps its cells set up between frames (CellSampler::useCellsSetUpAhead):
+// tetrahedra (LinearTetrahedron, 64 bytes a cell) and hexahedra and wedges (AffineCell, 144),
+// each table indexed by cell and kept where it takes at most this much (tetrahedra up to 2^20
+// cells, the others up to 466,033). The limit is memory's, not speed's: the generated 1M
+// tetrahedra render 11% faster with theirs, post.vtk's 8750 13%. Built at the first frame after
+// new geometry or scalars, on all threads: about 25 ns a tetrahedron.
+constexpr std::size_t CellsSetUpAheadMaxBytes = std::size_t(64) << 20;
 
-const LinearTetrahedron* EmbreeBackend::tetrahedraSetUpAhead()
+void EmbreeBackend::setUpCellsAhead()
 {
   const Mesh& mesh = geometry_->mesh;
-  if (!tetrahedraValid_)
+  if (cellsSetUpValid_)
   {
-    tetrahedraValid_ = true;
-    tetrahedra_.clear();
-    const std::size_t cells = mesh.cellCount();
-    const bool any = std::find(mesh.cellShapes.begin(), mesh.cellShapes.end(), CellShape::Tetrahedron) !=
-      mesh.cellShapes.end();
-    if (field_->centering == ScalarCentering::Point && field_->componentCount == 1 && any &&
-      cells <= TetrahedraSetUpAheadMaxCells)
-    {
-      tetrahedra_.resize(cells);
-      forEachChunk(cells, 4096, BuildProgress(), [&](std::size_t, std::size_t begin, std::size_t end) {
-        for (std::size_t c = begin; c < end; ++c)
-        {
-          if (mesh.cellShapes[c] == CellShape::Tetrahedron)
-          {
-            tetrahedra_[c] = linearTetrahedron(mesh, field_->values.data(), c);
-          }
-        }
-      });
-    }
+    return;
   }
-  return tetrahedra_.empty() ? nullptr : tetrahedra_.data();
+  cellsSetUpValid_ = true;
+  tetrahedra_.clear();
+  affineCells_.clear();
+  if (field_->centering != ScalarCentering::Point || field_->componentCount != 1)
+  {
+    return;
+  }
+  const std::size_t cells = mesh.cellCount();
+  const auto has = [&](CellShape shape) {
+    return std::find(mesh.cellShapes.begin(), mesh.cellShapes.end(), shape) != mesh.cellShapes.end();
+  };
+  if (has(CellShape::Tetrahedron) && cells * sizeof(LinearTetrahedron) <= CellsSetUpAheadMaxBytes)
+  {
+    tetrahedra_.resize(cells);
+  }
+  if ((has(CellShape::Hexahedron) || has(CellShape::Wedge)) && cells * sizeof(AffineCell) <= CellsSetUpAheadMaxBytes)
+  {
+    affineCells_.resize(cells);
+  }
+  if (tetrahedra_.empty() && affineCells_.empty())
+  {
+    return;
+  }
+  forEachChunk(cells, 4096, BuildProgress(), [&](std::size_t, std::size_t begin, std::size_t end) {
+    for (std::size_t c = begin; c < end; ++c)
+    {
+      const CellShape shape = mesh.cellShapes[c];
+      if (shape == CellShape::Tetrahedron && !tetrahedra_.empty())
+      {
+        tetrahedra_[c] = linearTetrahedron(mesh, field_->values.data(), c);
+      }
+      else if ((shape == CellShape::Hexahedron || shape == CellShape::Wedge) && !affineCells_.empty())
+      {
+        affineCells_[c] = affineCell(mesh, field_->values.data(), c);
+      }
+    }
+  });
 }
 
 void EmbreeBackend::setTransferFunction(const TransferFunction& transferFunction)
@@ -647,7 +668,8 @@ RenderResult EmbreeBackend::render(const RenderRequest& request)
   finishRenderStats(result.stats, kind(), request, *geometry_,
     std::chrono::duration<double>(stop - start).count(), buildSeconds_,
     bvhBytes_ + geometry_->faces.statistics.bytes);
-  result.stats.tetrahedraSetUpBytes = tetrahedra_.size() * sizeof(LinearTetrahedron);
+  result.stats.cellsSetUpBytes =
+    tetrahedra_.size() * sizeof(LinearTetrahedron) + affineCells_.size() * sizeof(AffineCell);
   return result;
 }
 
@@ -698,10 +720,9 @@ void EmbreeBackend::renderTiles(const RenderRequest& request, RenderResult& resu
   context.shading = request.shading;
   context.clipPlanes = request.clipPlanes.empty() ? nullptr : &request.clipPlanes;
   context.faceTolerance = geometry_->faceTolerance();
-  const LinearTetrahedron* tetrahedra = nullptr;
   if constexpr (Centering == ScalarCentering::Point)
   {
-    tetrahedra = tetrahedraSetUpAhead();
+    setUpCellsAhead();
   }
   std::atomic<std::uint64_t> tieRuleQueries{ 0 };
   const EmbreeClosestHit query{ scene_, geometry_.get(), static_cast<float>(context.faceTolerance), &tieRuleQueries };
@@ -724,7 +745,8 @@ void EmbreeBackend::renderTiles(const RenderRequest& request, RenderResult& resu
     CellSampler<Centering> sampler(geometry_->mesh, *field_);
     if constexpr (Centering == ScalarCentering::Point)
     {
-      sampler.useTetrahedra(tetrahedra);
+      sampler.useCellsSetUpAhead(tetrahedra_.empty() ? nullptr : tetrahedra_.data(),
+        affineCells_.empty() ? nullptr : affineCells_.data());
     }
     TileRow row;
     for (int tile = nextTile++; tile < tileCount; tile = nextTile++)

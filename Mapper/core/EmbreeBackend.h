@@ -49,8 +49,8 @@ private:
   template <ScalarCentering Centering, TraversalMethod Method, Sampling Mode, Integration Integrate, bool Shade,
     bool Multi>
   void renderTiles(const RenderRequest& request, RenderResult& result);
-  /// tetrahedra_ for the current geometry and scalars; null where they are not kept.
-  const LinearTetrahedron* tetrahedraSetUpAhead();
+  /// tetrahedra_ and affineCells_ for the current geometry and scalars.
+  void setUpCellsAhead();
 
   RTCDevice device_ = nullptr;
   RTCScene scene_ = nullptr;
@@ -59,11 +59,13 @@ private:
   TransferFunction transferFunction_;
   bool hasTransferFunction_ = false;
   MacrocellCache macrocells_;
-  /// Point data on a mesh of at most TetrahedraSetUpAheadMaxCells cells: every tetrahedron's
-  /// interpolant for the samplers (CellSampler::useTetrahedra), built at the first frame after
-  /// the geometry or the scalars change; empty otherwise.
+  /// One-component point data on a small mesh (CellsSetUpAheadMaxBytes): every tetrahedron's
+  /// interpolant and every hexahedron's and wedge's affine map, indexed by cell, for the
+  /// samplers (CellSampler::useCellsSetUpAhead), built at the first frame after the geometry or
+  /// the scalars change; empty otherwise.
   std::vector<LinearTetrahedron> tetrahedra_;
-  bool tetrahedraValid_ = false;
+  std::vector<AffineCell> affineCells_;
+  bool cellsSetUpValid_ = false;
   double buildSeconds_ = 0.0;
   std::size_t bvhBytes_ = 0;
   /// Rays per query packet: 16 or 8 where Embree traces that many natively on this CPU, else 0

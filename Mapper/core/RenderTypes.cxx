@@ -197,7 +197,7 @@ std::string RenderStats::toJson(const std::string& mapperName) const
        << (renderedCells ? static_cast<double>(accelerationStructureBytes) / renderedCells : 0.0)
        << ",\n"
        << "  \"face_set_bytes\": " << faceSetBytes << ",\n"
-       << "  \"tetrahedra_set_up_bytes\": " << tetrahedraSetUpBytes << ",\n"
+       << "  \"cells_set_up_bytes\": " << cellsSetUpBytes << ",\n"
        << "  \"device_bytes\": " << deviceBytes << ",\n"
        << "  \"device_mesh_bytes\": " << deviceMeshBytes << ",\n"
        << "  \"device_bytes_per_cell\": "

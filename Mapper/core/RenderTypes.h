@@ -204,9 +204,9 @@ struct RenderStats
   /// the CPU; the device buffers and acceleration structure (device memory) on the GPU.
   std::uint64_t accelerationStructureBytes = 0;
   std::uint64_t faceSetBytes = 0; ///< the face set's arrays (host memory, both backends)
-  /// The CPU's tetrahedra set up ahead for the scalars (host memory; 0 where not kept: large
+  /// The CPU's cells set up ahead for the scalars (host memory; 0 where none are kept: large
   /// meshes, cell data, multi-component data, the GPU).
-  std::uint64_t tetrahedraSetUpBytes = 0;
+  std::uint64_t cellsSetUpBytes = 0;
   std::uint64_t deviceBytes = 0; ///< GPU memory of the geometry (0 on the CPU)
   /// Of deviceBytes, the mesh's arrays (the rest: the acceleration structures), in deviceLayout
   /// ("general" or "tetrahedral": DeviceMesh; empty on the CPU).

@@ -319,62 +319,79 @@ TEST(Interpolation, AGradientAskedBeforeAnyValueIsTheNewCells)
   }
 }
 
-// Small meshes keep every tetrahedron's interpolant for the frame (CellSampler::useTetrahedra,
-// EmbreeBackend): a sampler reading them must answer as one that sets each cell up where a ray
-// enters it, to the last bit (the same arithmetic, done earlier): values, clamping and gradients,
-// in a mesh of tetrahedra among other cells, with a zero-volume tetrahedron (infinite gradient)
-// and a NaN vertex value (its cells' samples NaN).
-TEST(Interpolation, TetrahedraSetUpAheadAnswerAsSetUpPerCell)
+// Small meshes keep their cells set up between frames (CellSampler::useCellsSetUpAhead,
+// EmbreeBackend): a sampler reading the tetrahedra's interpolants and the hexahedra's and wedges'
+// affine maps must answer as one that sets each cell up where a ray enters it, to the last bit
+// (the same arithmetic, done earlier): values, clamping and gradients, on a mesh of every shape
+// with zero-volume cells (infinite gradients, no affine inverse) and a NaN vertex value (its
+// cells' samples NaN), and on the same mesh with its inner points moved (hexahedra that are not
+// affine, set up by the sampler itself).
+TEST(Interpolation, CellsSetUpAheadAnswerAsSetUpPerCell)
 {
-  const sq::Mesh mesh = sqtest::withZeroVolumeCells(sqtest::mixedCells(3), 7);
-  sq::ScalarField field;
-  std::vector<float> values = sqtest::pointField(mesh, [](const glm::dvec3& p) {
-    return std::sin(3.0 * p.x + 1.7 * p.y) + std::cos(2.3 * p.z - p.x);
-  });
-  values[5] = std::numeric_limits<float>::quiet_NaN();
-  field.setValues(sq::ScalarCentering::Point, values);
-  std::vector<sq::LinearTetrahedron> ahead(mesh.cellCount());
-  int tetrahedra = 0;
-  for (std::size_t c = 0; c < mesh.cellCount(); ++c)
+  const sq::Mesh mixed = sqtest::withZeroVolumeCells(sqtest::mixedCells(3), 7);
+  int kept[2] = { 0, 0 }, notAffine = 0;
+  for (const sq::Mesh& mesh : { mixed, sqtest::jitterPoints(mixed, 1.0 / 3.0, 0.2, 3) })
   {
-    if (mesh.cellShapes[c] == sq::CellShape::Tetrahedron)
+    sq::ScalarField field;
+    std::vector<float> values = sqtest::pointField(mesh, [](const glm::dvec3& p) {
+      return std::sin(3.0 * p.x + 1.7 * p.y) + std::cos(2.3 * p.z - p.x);
+    });
+    values[5] = std::numeric_limits<float>::quiet_NaN();
+    field.setValues(sq::ScalarCentering::Point, values);
+    std::vector<sq::LinearTetrahedron> tetrahedra(mesh.cellCount());
+    std::vector<sq::AffineCell> affineCells(mesh.cellCount());
+    for (std::size_t c = 0; c < mesh.cellCount(); ++c)
     {
-      ahead[c] = sq::linearTetrahedron(mesh, field.values.data(), c);
-      ++tetrahedra;
-    }
-  }
-  ASSERT_GT(tetrahedra, 10); // else the test tells little
-  sq::CellSampler<sq::ScalarCentering::Point> perCell(mesh, field), setUpAhead(mesh, field);
-  setUpAhead.useTetrahedra(ahead.data());
-  std::mt19937 rng(5);
-  std::uniform_real_distribution<double> weight(0.0, 1.0);
-  const auto same = [](float a, float b) { return a == b || (std::isnan(a) && std::isnan(b)); };
-  for (std::int32_t cell = 0; cell < static_cast<std::int32_t>(mesh.cellCount()); ++cell)
-  {
-    perCell.prepare(cell);
-    setUpAhead.prepare(cell);
-    // Points of the cell's box and a little beyond (the clamping).
-    const std::int32_t* ids = mesh.cellVertices(std::size_t(cell));
-    for (int s = 0; s < 8; ++s)
-    {
-      glm::dvec3 p(0.0);
-      double total = 0.0;
-      for (int i = 0; i < sq::vertexCount(mesh.cellShapes[std::size_t(cell)]); ++i)
+      const sq::CellShape shape = mesh.cellShapes[c];
+      if (shape == sq::CellShape::Tetrahedron)
       {
-        const double w = weight(rng) - 0.1;
-        p += w * mesh.points[ids[i]];
-        total += w;
+        tetrahedra[c] = sq::linearTetrahedron(mesh, field.values.data(), c);
+        ++kept[0];
       }
-      p /= total;
-      const float a = perCell.value(p), b = setUpAhead.value(p);
-      EXPECT_TRUE(same(a, b)) << "cell " << cell << ": " << a << " and " << b;
-      const glm::dvec3 ga = perCell.gradient(), gb = setUpAhead.gradient();
-      for (int k = 0; k < 3; ++k)
+      else if (shape == sq::CellShape::Hexahedron || shape == sq::CellShape::Wedge)
       {
-        EXPECT_TRUE(ga[k] == gb[k] || (std::isnan(ga[k]) && std::isnan(gb[k]))) << "cell " << cell;
+        affineCells[c] = sq::affineCell(mesh, field.values.data(), c);
+        kept[1] += affineCells[c].affine ? 1 : 0;
+        notAffine += affineCells[c].affine ? 0 : 1;
       }
     }
+    sq::CellSampler<sq::ScalarCentering::Point> perCell(mesh, field), setUpAhead(mesh, field);
+    setUpAhead.useCellsSetUpAhead(tetrahedra.data(), affineCells.data());
+    std::mt19937 rng(5);
+    std::uniform_real_distribution<double> weight(0.0, 1.0);
+    const auto same = [](double a, double b) { return a == b || (std::isnan(a) && std::isnan(b)); };
+    for (std::int32_t cell = 0; cell < static_cast<std::int32_t>(mesh.cellCount()); ++cell)
+    {
+      perCell.prepare(cell);
+      setUpAhead.prepare(cell);
+      // Weighted means of the vertices, some weights negative: points in the cell and a little
+      // beyond (the clamping).
+      const std::int32_t* ids = mesh.cellVertices(std::size_t(cell));
+      for (int s = 0; s < 8; ++s)
+      {
+        glm::dvec3 p(0.0);
+        double total = 0.0;
+        for (int i = 0; i < sq::vertexCount(mesh.cellShapes[std::size_t(cell)]); ++i)
+        {
+          const double w = weight(rng) - 0.1;
+          p += w * mesh.points[ids[i]];
+          total += w;
+        }
+        p /= total;
+        const float a = perCell.value(p), b = setUpAhead.value(p);
+        EXPECT_TRUE(same(a, b)) << "cell " << cell << ": " << a << " and " << b;
+        const glm::dvec3 ga = perCell.gradient(), gb = setUpAhead.gradient();
+        for (int k = 0; k < 3; ++k)
+        {
+          EXPECT_TRUE(same(ga[k], gb[k])) << "cell " << cell << ": " << ga[k] << " and " << gb[k];
+        }
+      }
+    }
   }
+  // Else the test tells little: tetrahedra and affine cells kept, and cells that are not affine.
+  EXPECT_GT(kept[0], 10);
+  EXPECT_GT(kept[1], 10);
+  EXPECT_GT(notAffine, 10);
 }
 
 } // namespace

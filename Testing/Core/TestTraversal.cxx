@@ -372,17 +372,17 @@ TEST(Traversal, TheThreadCountChangesNothingButTheTime)
   }
 }
 
-// Small meshes keep every tetrahedron's interpolant between frames (EmbreeBackend's
-// tetrahedraSetUpAhead): new scalars (the next time step) and new geometry must be rendered from
-// their own, not from the last frame's: the image and counts of a backend that saw the earlier
-// field and mesh first equal to the bit those of one given only the new ones (new mesh and
-// scalars, new scalars, new points under the same scalars).
-TEST(Traversal, KeptTetrahedraFollowNewScalarsAndGeometry)
+// Small meshes keep their cells set up between frames (EmbreeBackend::setUpCellsAhead): new
+// scalars (the next time step) and new geometry must be rendered from their own, not from the
+// last frame's: the image and counts of a backend that saw the earlier field and mesh first
+// equal to the bit those of one given only the new ones (new mesh and scalars, new scalars, new
+// points under the same scalars), on a mesh of every shape (both tables kept).
+TEST(Traversal, KeptCellSetupsFollowNewScalarsAndGeometry)
 {
   Scene kept, fresh;
-  setUp(kept, sqtest::mixedCells(3), 0.25);
+  setUp(kept, sqtest::boxOfTetrahedra(3, glm::dvec3(0), glm::dvec3(1)), 0.25);
   kept.backend.render(kept.request);
-  const sq::Mesh mesh = sqtest::boxOfTetrahedra(3, glm::dvec3(0), glm::dvec3(1));
+  const sq::Mesh mesh = sqtest::mixedCells(3);
   const auto fieldOf = [&](double (*f)(const glm::dvec3&)) {
     auto field = std::make_shared<sq::ScalarField>();
     field->setValues(sq::ScalarCentering::Point, sqtest::pointField(mesh, f));
@@ -404,10 +404,11 @@ TEST(Traversal, KeptTetrahedraFollowNewScalarsAndGeometry)
   }
   const auto sameFrame = [&](const char* what) {
     const sq::RenderResult a = kept.backend.render(kept.request), b = fresh.backend.render(fresh.request);
-    EXPECT_GT(b.stats.samplesTotal, 1000u) << what; // the box seen, not missed
+    EXPECT_GT(b.stats.samplesTotal, 1000u) << what; // the mesh seen, not missed
     EXPECT_EQ(sqtest::largestDifference(a, b), 0.0) << what;
     EXPECT_EQ(a.stats.samplesTotal, b.stats.samplesTotal) << what;
-    EXPECT_EQ(a.stats.tetrahedraSetUpBytes, mesh.cellCount() * sizeof(sq::LinearTetrahedron)) << what;
+    EXPECT_EQ(a.stats.cellsSetUpBytes, mesh.cellCount() * (sizeof(sq::LinearTetrahedron) + sizeof(sq::AffineCell)))
+      << what;
   };
   sameFrame("new mesh and scalars");
   kept.backend.setScalars(otherField);
