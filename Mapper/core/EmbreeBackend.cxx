@@ -577,48 +577,51 @@ constexpr std::size_t CellsSetUpAheadMaxBytes = std::size_t(64) << 20;
 
 void EmbreeBackend::setUpCellsAhead()
 {
-  const Mesh& mesh = geometry_->mesh;
   if (cellsSetUpValid_)
   {
     return;
   }
-  cellsSetUpValid_ = true;
+  // Built aside and kept only once whole: a build cut short (out of memory) leaves none.
   tetrahedra_.clear();
   affineCells_.clear();
-  if (field_->centering != ScalarCentering::Point || field_->componentCount != 1)
-  {
-    return;
-  }
+  const Mesh& mesh = geometry_->mesh;
   const std::size_t cells = mesh.cellCount();
   const auto has = [&](CellShape shape) {
     return std::find(mesh.cellShapes.begin(), mesh.cellShapes.end(), shape) != mesh.cellShapes.end();
   };
-  if (has(CellShape::Tetrahedron) && cells * sizeof(LinearTetrahedron) <= CellsSetUpAheadMaxBytes)
+  std::vector<LinearTetrahedron> tetrahedra;
+  std::vector<AffineCell> affineCells;
+  if (field_->centering == ScalarCentering::Point && field_->componentCount == 1)
   {
-    tetrahedra_.resize(cells);
-  }
-  if ((has(CellShape::Hexahedron) || has(CellShape::Wedge)) && cells * sizeof(AffineCell) <= CellsSetUpAheadMaxBytes)
-  {
-    affineCells_.resize(cells);
-  }
-  if (tetrahedra_.empty() && affineCells_.empty())
-  {
-    return;
-  }
-  forEachChunk(cells, 4096, BuildProgress(), [&](std::size_t, std::size_t begin, std::size_t end) {
-    for (std::size_t c = begin; c < end; ++c)
+    if (has(CellShape::Tetrahedron) && cells * sizeof(LinearTetrahedron) <= CellsSetUpAheadMaxBytes)
     {
-      const CellShape shape = mesh.cellShapes[c];
-      if (shape == CellShape::Tetrahedron && !tetrahedra_.empty())
-      {
-        tetrahedra_[c] = linearTetrahedron(mesh, field_->values.data(), c);
-      }
-      else if ((shape == CellShape::Hexahedron || shape == CellShape::Wedge) && !affineCells_.empty())
-      {
-        affineCells_[c] = affineCell(mesh, field_->values.data(), c);
-      }
+      tetrahedra.resize(cells);
     }
-  });
+    if ((has(CellShape::Hexahedron) || has(CellShape::Wedge)) && cells * sizeof(AffineCell) <= CellsSetUpAheadMaxBytes)
+    {
+      affineCells.resize(cells);
+    }
+  }
+  if (!tetrahedra.empty() || !affineCells.empty())
+  {
+    forEachChunk(cells, 4096, BuildProgress(), [&](std::size_t, std::size_t begin, std::size_t end) {
+      for (std::size_t c = begin; c < end; ++c)
+      {
+        const CellShape shape = mesh.cellShapes[c];
+        if (shape == CellShape::Tetrahedron && !tetrahedra.empty())
+        {
+          tetrahedra[c] = linearTetrahedron(mesh, field_->values.data(), c);
+        }
+        else if ((shape == CellShape::Hexahedron || shape == CellShape::Wedge) && !affineCells.empty())
+        {
+          affineCells[c] = affineCell(mesh, field_->values.data(), c);
+        }
+      }
+    });
+  }
+  tetrahedra_ = std::move(tetrahedra);
+  affineCells_ = std::move(affineCells);
+  cellsSetUpValid_ = true;
 }
 
 void EmbreeBackend::setTransferFunction(const TransferFunction& transferFunction)
