@@ -43,6 +43,16 @@ struct LinearTetrahedron
   float high = 0.0f;          ///< the vertex values' greatest
 };
 
+/// The least and greatest of a cell's n vertex values; `low` NaN where one is not finite (the
+/// cell's samples are then NaN, which the integrator skips).
+template <class T>
+inline void vertexValueRange(const T* values, int n, float& low, float& high)
+{
+  const bool finite = std::all_of(values, values + n, [](T x) { return std::isfinite(x); });
+  low = finite ? static_cast<float>(*std::min_element(values, values + n)) : std::numeric_limits<float>::quiet_NaN();
+  high = static_cast<float>(*std::max_element(values, values + n));
+}
+
 /// Tetrahedron `cell`'s interpolant of the point values `values`.
 inline LinearTetrahedron linearTetrahedron(const Mesh& mesh, const float* values, std::size_t cell)
 {
@@ -50,19 +60,15 @@ inline LinearTetrahedron linearTetrahedron(const Mesh& mesh, const float* values
   glm::dvec3 vertices[4];
   double vertexValues[4];
   LinearTetrahedron t;
-  bool finite = true;
   for (int i = 0; i < 4; ++i)
   {
     vertices[i] = mesh.points[ids[i]];
     vertexValues[i] = values[ids[i]];
-    finite = finite && std::isfinite(values[ids[i]]);
   }
   t.corner = vertices[0];
   t.cornerValue = values[ids[0]];
   t.gradient = shared::tetrahedronGradient(vertices, vertexValues);
-  t.low = finite ? static_cast<float>(*std::min_element(vertexValues, vertexValues + 4))
-                 : std::numeric_limits<float>::quiet_NaN();
-  t.high = static_cast<float>(*std::max_element(vertexValues, vertexValues + 4));
+  vertexValueRange(vertexValues, 4, t.low, t.high);
   return t;
 }
 
@@ -90,16 +96,13 @@ inline AffineCell affineCell(const Mesh& mesh, const float* values, std::size_t 
   glm::dvec3 vertices[8];
   glm::dvec3 map[8];
   AffineCell a;
-  bool finite = true;
   for (int i = 0; i < n; ++i)
   {
     vertices[i] = mesh.points[ids[i]];
     a.values[i] = values[ids[i]];
-    finite = finite && std::isfinite(a.values[i]);
   }
   a.corner = vertices[0];
-  a.low = finite ? *std::min_element(a.values, a.values + n) : std::numeric_limits<float>::quiet_NaN();
-  a.high = *std::max_element(a.values, a.values + n);
+  vertexValueRange(a.values, n, a.low, a.high);
   shared::cellMapCoefficients(static_cast<int>(shape), vertices, map);
   a.affine = shared::affineMapInverse(static_cast<int>(shape), map, 1e-9, a.inverseRows);
   return a;
@@ -324,11 +327,11 @@ private:
     {
       vertexValues_[i] = values_[ids[i]];
     }
-    low_ = *std::min_element(vertexValues_, vertexValues_ + n);
-    high_ = *std::max_element(vertexValues_, vertexValues_ + n);
-    // A non-finite vertex value makes the whole cell's samples NaN: the integrator skips them.
-    finite_ = std::all_of(
-      vertexValues_, vertexValues_ + n, [](double x) { return std::isfinite(x); });
+    float low, high;
+    vertexValueRange(vertexValues_, n, low, high);
+    finite_ = !std::isnan(low);
+    low_ = low;
+    high_ = high;
     if (shape_ == CellShape::Tetrahedron)
     {
       gradient_ = shared::tetrahedronGradient(vertices_, vertexValues_);
