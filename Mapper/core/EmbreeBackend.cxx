@@ -87,7 +87,9 @@ struct EmbreeClosestHit
   RTCScene scene;
   const MeshGeometry* geometry;
   float tieTolerance;
-  std::atomic<std::uint64_t>* tieRuleQueries = nullptr; ///< counted where given (rare: outside the mesh, cracks)
+  /// Counted where given (outside the mesh, cracks): each worker of a frame counts into its own
+  /// (a count shared by the workers was a cache line passed between cores at every count).
+  std::uint64_t* tieRuleQueries = nullptr;
 
   QueryHit operator()(const glm::dvec3& origin, const glm::vec3& direction) const
   {
@@ -116,7 +118,7 @@ struct EmbreeClosestHit
     }
     if (tieRuleQueries)
     {
-      tieRuleQueries->fetch_add(1, std::memory_order_relaxed);
+      ++*tieRuleQueries;
     }
     return true;
   }
@@ -348,6 +350,7 @@ struct TileCounters
   std::uint64_t walked = 0;
   std::uint64_t lost = 0;
   std::uint64_t nan = 0;
+  std::uint64_t tieRuleQueries = 0;
 
   /// One pixel's ray: its colour into the image (a non-finite colour is counted and stored as
   /// transparent black: no NaN reaches the image) and its counts.
@@ -393,6 +396,7 @@ struct TileCounters
     stats.walkedCells += walked;
     stats.lostRays += lost;
     stats.nanPixels += nan;
+    stats.tieRuleQueries += tieRuleQueries;
   }
 };
 
@@ -727,8 +731,6 @@ void EmbreeBackend::renderTiles(const RenderRequest& request, RenderResult& resu
   {
     setUpCellsAhead();
   }
-  std::atomic<std::uint64_t> tieRuleQueries{ 0 };
-  const EmbreeClosestHit query{ scene_, geometry_.get(), static_cast<float>(context.faceTolerance), &tieRuleQueries };
 
   int threadCount = request.threads > 0 ? request.threads : availableThreads();
   threadCount = std::clamp(threadCount, 1, std::max(1, tileCount));
@@ -743,8 +745,13 @@ void EmbreeBackend::renderTiles(const RenderRequest& request, RenderResult& resu
   // first query is known before its traversal (firstQueryDistance).
   const bool packets =
     firstQueryKnownAhead<Method, Mode, Integrate>() && request.queryPackets && packetWidth_ > 0;
+  // Each worker counts on its own stack and hands its counts over once, at its end: counters
+  // side by side in one array shared cache lines between the cores, and every ray's counts
+  // passed such a line from core to core (a tenth of a small mesh's frame; Bench/RESULTS.md,
+  // "Counts kept apart").
   auto work = [&](int worker) {
-    TileCounters& c = counters[worker];
+    TileCounters c;
+    const EmbreeClosestHit query{ scene_, geometry_.get(), static_cast<float>(context.faceTolerance), &c.tieRuleQueries };
     CellSampler<Centering> sampler(geometry_->mesh, *field_);
     if constexpr (Centering == ScalarCentering::Point)
     {
@@ -781,13 +788,13 @@ void EmbreeBackend::renderTiles(const RenderRequest& request, RenderResult& resu
         }
       }
     }
+    counters[worker] = c;
   };
   runTeam(*arena_, threadCount, work);
   for (const TileCounters& c : counters)
   {
     c.addTo(result.stats);
   }
-  result.stats.tieRuleQueries = tieRuleQueries.load();
   result.stats.threads = threadCount;
 }
 
