@@ -1,7 +1,10 @@
 #include "Camera.h"
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 
+#include <glm/common.hpp>
 #include <glm/ext/matrix_clip_space.hpp>
 #include <glm/ext/matrix_transform.hpp>
 #include <glm/geometric.hpp>
@@ -36,6 +39,39 @@ Camera Camera::lookAt(const glm::dvec3& eye, const glm::dvec3& center, const glm
     projection = glm::ortho(-h * aspect, h * aspect, -h, h, nearPlane, farPlane);
   }
   return fromLocalToNdc(projection * view, width, height);
+}
+
+PixelRect Camera::pixelsCovering(const glm::dvec3& lower, const glm::dvec3& upper) const
+{
+  const PixelRect whole{ 0, 0, width, height };
+  const glm::dmat4 localToNdc = glm::inverse(ndcToLocal);
+  glm::dvec2 least(std::numeric_limits<double>::infinity());
+  glm::dvec2 greatest(-std::numeric_limits<double>::infinity());
+  for (int corner = 0; corner < 8; ++corner)
+  {
+    const glm::dvec3 p((corner & 1) ? upper.x : lower.x, (corner & 2) ? upper.y : lower.y, (corner & 4) ? upper.z : lower.z);
+    const glm::dvec4 clip = localToNdc * glm::dvec4(p, 1.0);
+    if (!(clip.w > 0.0))
+    {
+      return whole; // behind the eye (or a matrix of the other sign): no bound from the corners
+    }
+    // The pixel whose centre the corner projects onto: centre x + 0.5 lies at NDC 2 (x + 0.5) / width - 1.
+    const glm::dvec2 pixel((clip.x / clip.w + 1.0) * 0.5 * width - 0.5, (clip.y / clip.w + 1.0) * 0.5 * height - 0.5);
+    least = glm::min(least, pixel);
+    greatest = glm::max(greatest, pixel);
+  }
+  if (!std::isfinite(least.x) || !std::isfinite(least.y) || !std::isfinite(greatest.x) || !std::isfinite(greatest.y))
+  {
+    return whole;
+  }
+  // Clamped in double before the conversion: a corner far off the image has no int pixel.
+  auto cut = [](double x, int size) { return static_cast<int>(std::clamp(x, 0.0, static_cast<double>(size))); };
+  PixelRect rect;
+  rect.x0 = cut(std::floor(least.x) - 1.0, width);
+  rect.y0 = cut(std::floor(least.y) - 1.0, height);
+  rect.x1 = cut(std::ceil(greatest.x) + 2.0, width);
+  rect.y1 = cut(std::ceil(greatest.y) + 2.0, height);
+  return rect;
 }
 
 glm::dvec3 Camera::unproject(double ndcX, double ndcY, double ndcZ) const

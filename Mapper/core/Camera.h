@@ -20,6 +20,12 @@ struct Ray
   double nearDistance = 0.0;
 };
 
+/// A rectangle of pixels, [x0, x1) x [y0, y1).
+struct PixelRect
+{
+  int x0 = 0, y0 = 0, x1 = 0, y1 = 0;
+};
+
 struct Camera
 {
   /// Maps normalized device coordinates to the mesh's local frame: the inverse of
@@ -45,6 +51,13 @@ struct Camera
   /// Distance along `ray` to the point of pixel (x, y) at normalized depth ndcZ (-1 near,
   /// +1 far): how far a ray may go before opaque geometry at that depth hides the rest.
   double distanceAtDepth(const Ray& ray, int x, int y, double ndcZ) const;
+
+  /// The pixels whose rays can meet the box [lower, upper]: the rectangle around the projection
+  /// of its corners, a pixel wider on each side (rounding), cut to the image. A ray meets the box
+  /// only where its pixel lies in the box's projection, the convex hull of its corners' where the
+  /// whole box is in front of the eye; where it is not (a corner behind the eye or on its plane,
+  /// the camera inside the box), the whole image.
+  PixelRect pixelsCovering(const glm::dvec3& lower, const glm::dvec3& upper) const;
 
 private:
   glm::dvec3 unproject(double ndcX, double ndcY, double ndcZ) const;

@@ -686,9 +686,11 @@ void EmbreeBackend::renderTiles(const RenderRequest& request, RenderResult& resu
 {
   constexpr int TileSize = TileRow::Size;
   const int width = result.width;
-  const int height = result.height;
-  const int tilesX = (width + TileSize - 1) / TileSize;
-  const int tilesY = (height + TileSize - 1) / TileSize;
+  // Only the pixels whose rays can meet the box of the rendered cells are traced (the rest of
+  // the image stays transparent black, as a ray that misses the box leaves it): tiles over them.
+  const PixelRect covered = request.camera.pixelsCovering(geometry_->boundsLower, geometry_->boundsUpper);
+  const int tilesX = (covered.x1 - covered.x0 + TileSize - 1) / TileSize;
+  const int tilesY = (covered.y1 - covered.y0 + TileSize - 1) / TileSize;
   const int tileCount = tilesX * tilesY;
   const StepTable table(transferFunction_, request.step,
     Mode == Sampling::Adaptive ? StepTable::Stores::OpticalDepth : StepTable::Stores::Opacity);
@@ -761,10 +763,10 @@ void EmbreeBackend::renderTiles(const RenderRequest& request, RenderResult& resu
     TileRow row;
     for (int tile = nextTile++; tile < tileCount; tile = nextTile++)
     {
-      const int x0 = (tile % tilesX) * TileSize;
-      const int y0 = (tile / tilesX) * TileSize;
-      const int count = std::min(x0 + TileRow::Size, width) - x0;
-      for (int y = y0; y < std::min(y0 + TileSize, height); ++y)
+      const int x0 = covered.x0 + (tile % tilesX) * TileSize;
+      const int y0 = covered.y0 + (tile / tilesX) * TileSize;
+      const int count = std::min(x0 + TileRow::Size, covered.x1) - x0;
+      for (int y = y0; y < std::min(y0 + TileSize, covered.y1); ++y)
       {
         setUpRow(request, x0, y, count, row);
         if (packets)

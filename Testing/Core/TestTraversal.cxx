@@ -658,6 +658,58 @@ TEST(Traversal, CameraInsideTheMesh)
   }
 }
 
+// The frame traces only the pixels of Camera::pixelsCovering: every pixel whose ray meets the box
+// must lie in it, and where the box is in front of the eye the rectangle must bound it (not the
+// whole image), else nothing would be saved.
+TEST(Traversal, OnlyPixelsWhoseRaysMissTheBoxAreLeftUntraced)
+{
+  const glm::dvec3 lower(-0.3, 0.1, -0.2), upper(0.9, 0.7, 0.4);
+  const glm::dvec3 up(0, 0, 1);
+  struct View
+  {
+    sq::Camera camera;
+    bool bounded; // whether the rectangle must be smaller than the image
+  };
+  const int w = 96, h = 64;
+  const View views[] = {
+    // Perspective from outside, the box off the image's centre and cut by its right edge.
+    { sq::Camera::lookAt(glm::dvec3(-3, -2, 1), glm::dvec3(1.3, 0.4, 0.1), up, 30.0, 0.0, 0.1, 20.0, w, h), true },
+    // Parallel, looking along an axis and along a diagonal.
+    { sq::Camera::lookAt(glm::dvec3(0.3, -5, 0.1), glm::dvec3(0.3, 0.4, 0.1), up, 0.0, 3.0, 0.1, 20.0, w, h), true },
+    { sq::Camera::lookAt(glm::dvec3(4, 4, 3), glm::dvec3(0.3, 0.4, 0.1), up, 0.0, 2.0, 0.1, 20.0, w, h), true },
+    // Close by with a wide angle: the box's corners project far apart.
+    { sq::Camera::lookAt(glm::dvec3(0.3, -0.4, 0.1), glm::dvec3(0.3, 0.4, 0.1), up, 120.0, 0.0, 0.01, 20.0, w, h), false },
+    // Inside the box, and with the box behind the eye: no bound from the corners.
+    { sq::Camera::lookAt(glm::dvec3(0.3, 0.4, 0.1), glm::dvec3(2, 0.4, 0.1), up, 60.0, 0.0, 0.01, 20.0, w, h), false },
+    { sq::Camera::lookAt(glm::dvec3(2, 0.4, 0.1), glm::dvec3(4, 0.4, 0.1), up, 60.0, 0.0, 0.01, 20.0, w, h), false },
+  };
+  int bounded = 0;
+  for (const View& view : views)
+  {
+    const sq::PixelRect rect = view.camera.pixelsCovering(lower, upper);
+    int meeting = 0;
+    for (int y = 0; y < h; ++y)
+      for (int x = 0; x < w; ++x)
+      {
+        const sq::Ray ray = view.camera.pixelRay(x, y);
+        double tEnter = 0.0, tExit = 0.0;
+        if (!sq::shared::clipToBox(ray.origin, ray.direction, lower, upper, tEnter, tExit))
+          continue;
+        ++meeting;
+        EXPECT_TRUE(x >= rect.x0 && x < rect.x1 && y >= rect.y0 && y < rect.y1)
+          << "pixel " << x << ", " << y << " meets the box outside " << rect.x0 << ".." << rect.x1 << " x "
+          << rect.y0 << ".." << rect.y1;
+      }
+    if (view.bounded)
+    {
+      EXPECT_GT(meeting, 0);
+      EXPECT_LT((rect.x1 - rect.x0) * (rect.y1 - rect.y0), w * h);
+      ++bounded;
+    }
+  }
+  EXPECT_EQ(bounded, 3);
+}
+
 TEST(Backend, RejectsUnusableRequestsWithAMessage)
 {
   Scene scene;
