@@ -71,8 +71,15 @@ SQ_REAL_FUNCTION void cellMapCoefficients(int shape, SQ_IN_ARRAY(SqVec3, v, 8), 
 }
 
 /// Newton's iteration for the parametric point of p in the cell whose map has the monomial
-/// coefficients c (cellMapCoefficients), from `start`. Stops when the update falls under
-/// `tolerance` (parametric units, so relative to the cell size: `converged`), after
+/// coefficients c (cellMapCoefficients), from `start`. Stops when the error left after an update
+/// is under `tolerance` (parametric units, so relative to the cell size: `converged`): where the
+/// update u_k itself is, or where the updates contract, q = u_k / u_k-1 < 1, and the error they
+/// leave, at most u_k q / (1 - q) while the contraction does not slow (Newton's only quickens
+/// near the root), is: u_k^2 < tolerance (u_k-1 - u_k). That saves the last iteration where the
+/// updates fall fast (1e-4, then 1e-8: the bound is 1e-12) and none where they fall slowly
+/// (Deuflhard, "Newton Methods for Nonlinear Problems", 2004, section 2.1: contraction-based
+/// error estimates). Newton's quadratic estimate, u_k^3 / u_k-1^2, stops sooner still but left
+/// 4e-9 on a pyramid before its convergence turned quadratic. Also stops after
 /// `maxIterations`, or where the Jacobian is singular, |det J| <= singular * the product of its
 /// columns' lengths (a pyramid's apex, a collapsed cell: the clamped estimate still interpolates
 /// a bounded value). The iterate stays within [-0.5, 1.5]^3 so that a poor start cannot diverge;
@@ -83,6 +90,7 @@ SQ_REAL_FUNCTION SqVec3 invertCellMapCoefficients(int shape, SQ_IN_ARRAY(SqVec3,
   SqVec3 pc = start;
   iterations = 0;
   converged = false;
+  Real previousUpdate = SQ_REAL_MAX;
   for (int it = 0; it < maxIterations && !converged; ++it)
   {
     const Real r = pc.x, s = pc.y, t = pc.z;
@@ -103,7 +111,10 @@ SQ_REAL_FUNCTION SqVec3 invertCellMapCoefficients(int shape, SQ_IN_ARRAY(SqVec3,
     const SqVec3 residual = p - x;
     const SqVec3 update = SqVec3(dot(residual, bd), dot(residual, da), dot(residual, ab)) / det;
     pc = clamp(pc + update, SqVec3(Real(-0.5)), SqVec3(Real(1.5)));
-    converged = max(abs(update.x), max(abs(update.y), abs(update.z))) < tolerance;
+    const Real size = max(abs(update.x), max(abs(update.y), abs(update.z)));
+    converged =
+      size < tolerance || (it > 0 && size < previousUpdate && size * size < tolerance * (previousUpdate - size));
+    previousUpdate = size;
   }
   return clampToParametricDomain(shape, pc);
 }

@@ -87,7 +87,8 @@ TEST_P(Interpolation, NewtonConvergesAndRecoversParametricCoordinates)
       p += w[k] * v[k];
     const sq::ParametricResult r = sq::parametricCoordinates(shape, v.data(), p, sq::parametricCenter(shape));
     EXPECT_TRUE(r.converged);
-    // Newton stops at an update under 1e-10; quadratic convergence puts the error far below.
+    // Newton stops where the error its contracting updates leave is under 1e-10 (the last update
+    // under 1e-10, or u_k^2 < 1e-10 (u_k-1 - u_k)); 1e-9 leaves room for the contraction's slowing.
     EXPECT_NEAR(r.pcoords.x, pc.x, 1e-9);
     EXPECT_NEAR(r.pcoords.y, pc.y, 1e-9);
     EXPECT_NEAR(r.pcoords.z, pc.z, 1e-9);
