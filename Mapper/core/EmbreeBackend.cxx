@@ -735,7 +735,10 @@ void EmbreeBackend::renderTiles(const RenderRequest& request, RenderResult& resu
   }
 
   int threadCount = request.threads > 0 ? request.threads : availableThreads();
-  threadCount = std::clamp(threadCount, 1, std::max(1, tileCount));
+  // At most a thread per tile of the whole image (not only of the covered part: the team, and
+  // the statistics' thread count, follow the setting and the image, not the view).
+  const int imageTiles = ((width + TileSize - 1) / TileSize) * ((result.height + TileSize - 1) / TileSize);
+  threadCount = std::clamp(threadCount, 1, std::max(1, imageTiles));
   if (!arena_ || arena_->max_concurrency() != threadCount)
   {
     arena_ = std::make_unique<tbb::task_arena>(threadCount);
