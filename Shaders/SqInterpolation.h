@@ -79,13 +79,17 @@ SQ_REAL_FUNCTION void cellMapCoefficients(int shape, SQ_IN_ARRAY(SqVec3, v, 8), 
 /// updates fall fast (1e-4, then 1e-8: the bound is 1e-12) and none where they fall slowly
 /// (Deuflhard, "Newton Methods for Nonlinear Problems", 2004, section 2.1: contraction-based
 /// error estimates). Newton's quadratic estimate, u_k^3 / u_k-1^2, stops sooner still but left
-/// 4e-9 on a pyramid before its convergence turned quadratic. Also stops after
+/// 4e-9 on a pyramid before its convergence turned quadratic. The contraction's stop is taken
+/// where `stopOnContraction` asks (the CPU); the GPU passes false, a constant its compiler folds
+/// away: the bound's one more live value cost NVIDIA's hybrid frame 4.5% on tetrahedra, where
+/// Newton never runs (Bench/VULKAN_GPU.md, 2026-12-24, fourth session). Also stops after
 /// `maxIterations`, or where the Jacobian is singular, |det J| <= singular * the product of its
 /// columns' lengths (a pyramid's apex, a collapsed cell: the clamped estimate still interpolates
 /// a bounded value). The iterate stays within [-0.5, 1.5]^3 so that a poor start cannot diverge;
 /// the result is clamped into the parametric domain.
 SQ_REAL_FUNCTION SqVec3 invertCellMapCoefficients(int shape, SQ_IN_ARRAY(SqVec3, c, 8), SqVec3 p, SqVec3 start,
-  Real tolerance, Real singular, int maxIterations, SQ_OUT(int) iterations, SQ_OUT(bool) converged)
+  Real tolerance, Real singular, int maxIterations, bool stopOnContraction, SQ_OUT(int) iterations,
+  SQ_OUT(bool) converged)
 {
   SqVec3 pc = start;
   iterations = 0;
@@ -112,8 +116,9 @@ SQ_REAL_FUNCTION SqVec3 invertCellMapCoefficients(int shape, SQ_IN_ARRAY(SqVec3,
     const SqVec3 update = SqVec3(dot(residual, bd), dot(residual, da), dot(residual, ab)) / det;
     pc = clamp(pc + update, SqVec3(Real(-0.5)), SqVec3(Real(1.5)));
     const Real size = max(abs(update.x), max(abs(update.y), abs(update.z)));
-    converged =
-      size < tolerance || (it > 0 && size < previousUpdate && size * size < tolerance * (previousUpdate - size));
+    converged = size < tolerance;
+    if (stopOnContraction) // a branch, not a term of ||: the GPU's false removes it whole
+      converged = converged || (it > 0 && size < previousUpdate && size * size < tolerance * (previousUpdate - size));
     previousUpdate = size;
   }
   return clampToParametricDomain(shape, pc);
@@ -121,11 +126,13 @@ SQ_REAL_FUNCTION SqVec3 invertCellMapCoefficients(int shape, SQ_IN_ARRAY(SqVec3,
 
 /// invertCellMapCoefficients from the cell's vertices.
 SQ_REAL_FUNCTION SqVec3 invertCellMap(int shape, SQ_IN_ARRAY(SqVec3, vertices, 8), SqVec3 p, SqVec3 start,
-  Real tolerance, Real singular, int maxIterations, SQ_OUT(int) iterations, SQ_OUT(bool) converged)
+  Real tolerance, Real singular, int maxIterations, bool stopOnContraction, SQ_OUT(int) iterations,
+  SQ_OUT(bool) converged)
 {
   SqVec3 c[8];
   cellMapCoefficients(shape, vertices, c);
-  return invertCellMapCoefficients(shape, c, p, start, tolerance, singular, maxIterations, iterations, converged);
+  return invertCellMapCoefficients(shape, c, p, start, tolerance, singular, maxIterations, stopOnContraction, iterations,
+    converged);
 }
 
 /// Whether a hexahedron's or a wedge's map, given in monomials (cellMapCoefficients), is affine

@@ -219,7 +219,7 @@ void samplerLocate(vec3 p)
     int iterations;
     bool converged;
     cellSampler.pcoords = invertCellMap(cellSampler.shape, cellSampler.vertices, p, cellSampler.pcoords, 1e-5, 1e-7, 12,
-      iterations, converged);
+      false, iterations, converged);
   }
 }
 

@@ -152,7 +152,7 @@ ParametricResult parametricCoordinatesFromMap(
   // 1e-10 parametric units, singular below 1e-14 of the columns' lengths, 20 steps.
   ParametricResult result;
   result.pcoords = shared::invertCellMapCoefficients(
-    static_cast<int>(shape), mapCoefficients, p, start, 1e-10, 1e-14, 20, result.iterations, result.converged);
+    static_cast<int>(shape), mapCoefficients, p, start, 1e-10, 1e-14, 20, true, result.iterations, result.converged);
   return result;
 }
 
