@@ -685,12 +685,13 @@ template <ScalarCentering Centering, TraversalMethod Method, Sampling Mode, Inte
 void EmbreeBackend::renderTiles(const RenderRequest& request, RenderResult& result)
 {
   constexpr int TileSize = TileRow::Size;
+  const auto tilesAcross = [](int pixels) { return (pixels + TileSize - 1) / TileSize; };
   const int width = result.width;
   // Only the pixels whose rays can meet the box of the rendered cells are traced (the rest of
   // the image stays transparent black, as a ray that misses the box leaves it): tiles over them.
   const PixelRect covered = request.camera.pixelsCovering(geometry_->boundsLower, geometry_->boundsUpper);
-  const int tilesX = (covered.x1 - covered.x0 + TileSize - 1) / TileSize;
-  const int tilesY = (covered.y1 - covered.y0 + TileSize - 1) / TileSize;
+  const int tilesX = tilesAcross(covered.x1 - covered.x0);
+  const int tilesY = tilesAcross(covered.y1 - covered.y0);
   const int tileCount = tilesX * tilesY;
   const StepTable table(transferFunction_, request.step,
     Mode == Sampling::Adaptive ? StepTable::Stores::OpticalDepth : StepTable::Stores::Opacity);
@@ -737,7 +738,7 @@ void EmbreeBackend::renderTiles(const RenderRequest& request, RenderResult& resu
   int threadCount = request.threads > 0 ? request.threads : availableThreads();
   // At most a thread per tile of the whole image (not only of the covered part: the team, and
   // the statistics' thread count, follow the setting and the image, not the view).
-  const int imageTiles = ((width + TileSize - 1) / TileSize) * ((result.height + TileSize - 1) / TileSize);
+  const int imageTiles = tilesAcross(width) * tilesAcross(result.height);
   threadCount = std::clamp(threadCount, 1, std::max(1, imageTiles));
   if (!arena_ || arena_->max_concurrency() != threadCount)
   {
