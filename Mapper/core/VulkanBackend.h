@@ -67,6 +67,13 @@ struct VulkanOptions
   /// tile (SQ_SPEC_TILED_LAUNCH), instead of the image's rows and columns as the launch's; also
   /// $SQ_VULKAN_TILED_LAUNCH=1. The compute path's workgroups are 8 x 8 tiles either way.
   bool tiledLaunch = false;
+  /// Build the acceleration structures for the fastest queries alone, without the driver's
+  /// low-memory build; also $SQ_VULKAN_STRUCTURES=fast-trace. By default they are built with
+  /// both hints (VK_BUILD_ACCELERATION_STRUCTURE_LOW_MEMORY_BIT_KHR and PREFER_FAST_TRACE): on
+  /// an NVIDIA H200 that took 9.6% off the structures (202.8 -> 183.3 bytes per cell, 7.5% of
+  /// the device's bytes) for 2% of point and segment query's frame rate and nothing of the
+  /// hybrid method's, which queries about twice a ray (Bench/VULKAN_GPU.md).
+  bool fastTraceStructures = false;
 };
 
 /// How the mesh lies in device memory (Documentation/ARCHITECTURE.md, "Device limits").

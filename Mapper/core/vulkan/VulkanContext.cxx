@@ -170,6 +170,10 @@ Context::Context(const VulkanOptions& options)
   : bufferLimitForTesting_(options.bufferLimitForTesting)
   , capturesStatistics_(options.pipelineStatistics)
   , tiledLaunch_(options.tiledLaunch || environment("SQ_VULKAN_TILED_LAUNCH") == "1")
+  , structureBuildFlags_(VK_BUILD_ACCELERATION_STRUCTURE_PREFER_FAST_TRACE_BIT_KHR |
+      (options.fastTraceStructures || environment("SQ_VULKAN_STRUCTURES") == "fast-trace"
+          ? 0
+          : VK_BUILD_ACCELERATION_STRUCTURE_LOW_MEMORY_BIT_KHR))
 {
   const bool validation = options.validation || environment("SQ_VULKAN_VALIDATION") == "1";
   bool validationEnabled = false;

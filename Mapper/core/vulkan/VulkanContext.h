@@ -65,6 +65,8 @@ public:
   /// Whether the ray-tracing pipeline's launch is in tiles (VulkanOptions::tiledLaunch; never on
   /// the ray-query path).
   bool tiledLaunch() const { return tiledLaunch_ && path_ == VulkanQueryPath::Pipeline; }
+  /// The build hints of every acceleration structure (VulkanOptions::fastTraceStructures).
+  VkBuildAccelerationStructureFlagsKHR structureBuildFlags() const { return structureBuildFlags_; }
 
   // Extension entry points.
   PFN_vkGetAccelerationStructureBuildSizesKHR getBuildSizes = nullptr;
@@ -97,6 +99,7 @@ private:
   VkDeviceSize bufferLimitForTesting_ = 0;
   bool capturesStatistics_ = false;
   bool tiledLaunch_ = false;
+  VkBuildAccelerationStructureFlagsKHR structureBuildFlags_ = 0;
   float timestampPeriod_ = 0.0f;
   Instance instance_;
   VkPhysicalDevice physical_ = VK_NULL_HANDLE;

@@ -47,16 +47,17 @@ VkAccelerationStructureGeometryKHR triangleGeometry(VkDeviceAddress vertices, st
   return geometry;
 }
 
-// A build of one structure of `type` over `geometry`, made for tracing fast; a bottom-level one
-// may be compacted after its build (Scene::compact).
-VkAccelerationStructureBuildGeometryInfoKHR buildInfo(
-  VkAccelerationStructureTypeKHR type, const VkAccelerationStructureGeometryKHR& geometry)
+// A build of one structure of `type` over `geometry` with the context's hints (low memory and
+// fast tracing, or fast tracing alone); a bottom-level one may be compacted after its build
+// (Scene::compact).
+VkAccelerationStructureBuildGeometryInfoKHR buildInfo(VkAccelerationStructureTypeKHR type,
+  const VkAccelerationStructureGeometryKHR& geometry, VkBuildAccelerationStructureFlagsKHR hints)
 {
   VkAccelerationStructureBuildGeometryInfoKHR build{
     VK_STRUCTURE_TYPE_ACCELERATION_STRUCTURE_BUILD_GEOMETRY_INFO_KHR
   };
   build.type = type;
-  build.flags = VK_BUILD_ACCELERATION_STRUCTURE_PREFER_FAST_TRACE_BIT_KHR |
+  build.flags = hints |
     (type == VK_ACCELERATION_STRUCTURE_TYPE_BOTTOM_LEVEL_KHR ? VK_BUILD_ACCELERATION_STRUCTURE_ALLOW_COMPACTION_BIT_KHR : 0);
   build.mode = VK_BUILD_ACCELERATION_STRUCTURE_MODE_BUILD_KHR;
   build.geometryCount = 1;
@@ -126,7 +127,7 @@ DeviceObject<VkAccelerationStructureKHR> Scene::buildStructure(VkAccelerationStr
     std::max<VkDeviceSize>(1, context_.structureProperties().minAccelerationStructureScratchOffsetAlignment);
   const Buffer scratch = context_.createBuffer(sizes.buildScratchSize + alignment, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT,
     false, "an acceleration structure's build scratch");
-  VkAccelerationStructureBuildGeometryInfoKHR build = buildInfo(type, geometryInfo);
+  VkAccelerationStructureBuildGeometryInfoKHR build = buildInfo(type, geometryInfo, context_.structureBuildFlags());
   build.dstAccelerationStructure = handle;
   build.scratchData.deviceAddress = (scratch.address + alignment - 1) / alignment * alignment;
   VkAccelerationStructureBuildRangeInfoKHR range{ primitiveCount, 0, 0, 0 };
@@ -188,7 +189,7 @@ void Scene::compact(DeviceObject<VkAccelerationStructureKHR>& structure, Buffer&
 VkAccelerationStructureBuildSizesInfoKHR Scene::structureSizes(VkAccelerationStructureTypeKHR type,
   const VkAccelerationStructureGeometryKHR& geometryInfo, std::uint32_t primitiveCount) const
 {
-  VkAccelerationStructureBuildGeometryInfoKHR build = buildInfo(type, geometryInfo);
+  VkAccelerationStructureBuildGeometryInfoKHR build = buildInfo(type, geometryInfo, context_.structureBuildFlags());
   VkAccelerationStructureBuildSizesInfoKHR sizes{ VK_STRUCTURE_TYPE_ACCELERATION_STRUCTURE_BUILD_SIZES_INFO_KHR };
   context_.getBuildSizes(context_.device(), VK_ACCELERATION_STRUCTURE_BUILD_TYPE_DEVICE_KHR, &build, &primitiveCount, &sizes);
   return sizes;
