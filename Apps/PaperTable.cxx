@@ -1,6 +1,7 @@
 #include "PaperTable.h"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -32,14 +33,23 @@ sq::TransferFunction paperTableTransferFunction(const sq::MeshGeometry& geometry
   return tf;
 }
 
+void warmUp(sq::Backend& backend, const sq::RenderRequest& request, double seconds)
+{
+  const auto start = std::chrono::steady_clock::now();
+  do
+    backend.render(request);
+  while (std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() < seconds);
+}
+
 namespace
 {
 
-double medianSeconds(sq::Backend& backend, const sq::RenderRequest& request, int frames, sq::RenderStats& stats)
+double medianSeconds(sq::Backend& backend, const sq::RenderRequest& request, const PaperTableOptions& options,
+  sq::RenderStats& stats)
 {
-  backend.render(request); // warm-up: pipelines, buffers, macrocells
+  warmUp(backend, request, options.warmUpSeconds);
   std::vector<double> seconds;
-  for (int f = 0; f < frames; ++f)
+  for (int f = 0; f < options.frames; ++f)
   {
     const sq::RenderResult result = backend.render(request);
     seconds.push_back(result.stats.renderSeconds);
@@ -105,7 +115,7 @@ std::vector<PaperTableRow> runPaperTable(sq::Backend& backend, const std::string
       progress.flush();
       request.method = method;
       sq::RenderStats stats;
-      const double seconds = medianSeconds(backend, request, options.frames, stats);
+      const double seconds = medianSeconds(backend, request, options, stats);
       const double fps = seconds > 0.0 ? 1.0 / seconds : 0.0;
       const double rays = static_cast<double>(std::max<std::uint64_t>(1, stats.rays));
       if (method == sq::TraversalMethod::Point)

@@ -26,7 +26,8 @@ struct PaperTableOptions
 {
   int width = 512;
   int height = 512;
-  int frames = 3; ///< timed frames per setting (median), after one warm-up frame
+  int frames = 3; ///< timed frames per setting (median), after warmUp
+  double warmUpSeconds = 1.0; ///< warmUp's least duration per setting (0: one frame)
   std::vector<double> minSteps{ 0.005, 0.05, 0.1, 0.2, 0.4, 0.8, 1.0 };
   /// The minimum step of the Figure 3 images.
   double figureMinStep = 0.1;
@@ -57,6 +58,13 @@ struct PaperFigure
 /// The paper-table camera and transfer function for `geometry` and `field`.
 sq::RenderRequest paperTableRequest(const sq::MeshGeometry& geometry, int width, int height);
 sq::TransferFunction paperTableTransferFunction(const sq::MeshGeometry& geometry, const sq::ScalarField& field);
+
+/// The benchmarks' warm-up before timed frames: renders `request` until a frame has been rendered
+/// and at least `seconds` have passed. One frame builds what a setting builds (pipelines,
+/// buffers, macrocells), but a GPU's clocks take longer to rise after the host's work: on an
+/// NVIDIA H200 a 3-frame median of 30-40 ms frames after one warm-up frame came out anywhere
+/// from a third of the speed to full speed (Bench/VULKAN_GPU.md, fifth session of 2026-12-24).
+void warmUp(sq::Backend& backend, const sq::RenderRequest& request, double seconds = 1.0);
 
 /// Runs every minimum step by both methods on `backend` (geometry, scalars and transfer function
 /// set by this call); progress on `progress`. Throws what the backend throws.

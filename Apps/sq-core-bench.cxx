@@ -6,6 +6,8 @@
 //                 [--step-factors 0.5,0.125] [--vulkan-device D] [--image unorm8|float]
 //                 (--image: the image a frame hands back; unorm8, the mapper's default, or
 //                 float, as with GenerateFloatImage: on a GPU four times the colour read back)
+//                 Each setting's frames (median) come after at least --warm-up S seconds of frames
+//                 (default 1; 0: one frame): a GPU's clocks rise slowly after the host's work.
 //   sq-core-bench --paper-table MESH.sqmesh... [--size WxH] [--frames N] [--backends ...]
 //                 [--min-steps 0.005,...,1.0] [--figure-step 0.1] [--out DIR]
 //                 (sq-bench paper-table's tables, PaperTable.h; Figure 3 as PPM into DIR)
@@ -86,9 +88,10 @@ double peakResidentMiB()
 
 // One row of --scale: what the build cost and what a frame of the default method costs.
 void printScaleRow(const std::string& mesh, const std::string& backendName, sq::Backend& backend,
-  const sq::MeshGeometry& geometry, const sq::RenderRequest& request, int frames, std::size_t meshBytes)
+  const sq::MeshGeometry& geometry, const sq::RenderRequest& request, int frames, double warmUpSeconds,
+  std::size_t meshBytes)
 {
-  backend.render(request); // warm-up
+  sqapp::warmUp(backend, request, warmUpSeconds);
   std::vector<double> seconds;
   sq::RenderStats stats;
   for (int f = 0; f < frames; ++f)
@@ -164,7 +167,7 @@ int usage(const std::string& why)
 {
   std::cerr << "sq-core-bench: " << why
             << "\nusage: sq-core-bench MESH.sqmesh... [--size WxH] [--frames N] "
-               "[--backends embree,vulkan] [--step-factors 0.5,0.125] [--vulkan-device D] [--image unorm8|float] [--passes]\n"
+               "[--backends embree,vulkan] [--step-factors 0.5,0.125] [--vulkan-device D] [--image unorm8|float] [--passes] [--warm-up S]\n"
                "       sq-core-bench --paper-table MESH.sqmesh... [--min-steps 0.005,...] [--figure-step F] [--out DIR]\n";
   return 1;
 }
@@ -203,6 +206,7 @@ int main(int argc, char* argv[])
 {
   std::vector<std::string> meshes;
   int width = 1024, height = 1024, frames = 10;
+  double warmUpSeconds = 1.0; // sqapp::warmUp
   std::vector<std::string> backends = { "embree" };
 #ifdef SQ_HAVE_VULKAN
   backends.push_back("vulkan");
@@ -226,6 +230,8 @@ int main(int argc, char* argv[])
     }
     else if (arg == "--frames")
       frames = std::max(1, std::atoi(value().c_str()));
+    else if (arg == "--warm-up")
+      warmUpSeconds = std::max(0.0, std::atof(value().c_str()));
     else if (arg == "--backends")
       backends = split(value());
     else if (arg == "--step-factors")
@@ -293,6 +299,7 @@ int main(int argc, char* argv[])
   paperOptions.width = width;
   paperOptions.height = height;
   paperOptions.frames = frames;
+  paperOptions.warmUpSeconds = warmUpSeconds;
 
   if (scale)
     std::cout << "| mesh | cells | backend | face set s | acceleration structure s | build s per 1M cells "
@@ -421,7 +428,7 @@ int main(int argc, char* argv[])
         {
           request.step = 0.5 * geometry->meanCellSize; // the mapper's default step
           request.method = sq::TraversalMethod::Hybrid;
-          printScaleRow(path.substr(path.find_last_of('/') + 1), name, *backend, *geometry, request, frames, meshBytes);
+          printScaleRow(path.substr(path.find_last_of('/') + 1), name, *backend, *geometry, request, frames, warmUpSeconds, meshBytes);
           continue;
         }
         if (packets)
@@ -448,7 +455,7 @@ int main(int argc, char* argv[])
           { sq::TraversalMethod::Point, sq::TraversalMethod::Segment, sq::TraversalMethod::Hybrid })
         {
           request.method = method;
-          backend->render(request); // warm-up: pipelines, buffers
+          sqapp::warmUp(*backend, request, warmUpSeconds);
           std::vector<double> seconds, traversal, finish, copies;
           sq::RenderStats stats;
           for (int f = 0; f < frames; ++f)

@@ -24,7 +24,7 @@ const char* Usage = R"(usage: sq-bench accuracy MESH... [--out DIR] [--size WxH]
                 [--step-factors 4,2,1,0.5,0.25,0.125] [--azimuth DEG] [--elevation DEG]
                 [--early-termination A] [--vtk-mappers vtk-raycast,vtk-zsweep,vtk-projected]
        sq-bench paper-table MESH... [--out DIR] [--size WxH] [--frames N] [--backends embree,vulkan]
-                [--min-steps 0.005,0.05,0.1,0.2,0.4,0.8,1.0] [--figure-step 0.1]
+                [--min-steps 0.005,0.05,0.1,0.2,0.4,0.8,1.0] [--figure-step 0.1] [--warm-up 1]
        sq-bench effects MESH [--out DIR] [--size WxH] [--frames N] [--backends embree,vulkan]
                 [--azimuth DEG] [--elevation DEG]
 
@@ -49,7 +49,9 @@ query with adaptive sampling at each minimum step (in mean cell sizes), their ra
 samples and cells per ray, and the highest speed-up, per mesh and backend (both methods in one
 process). Figure 3: DIR/figure3_<mesh>_<backend>_{render,segment_queries,point_queries}.png at
 --figure-step, both query images on one colour scale. The scene is PaperTable.h's (the same as
-sq-core-bench --paper-table). Writes DIR/paper_table.md and the markdown to stdout.
+sq-core-bench --paper-table). Writes DIR/paper_table.md and the markdown to stdout. Time: the
+median of N frames after at least --warm-up seconds of frames (default 1; 0: one frame), the
+time a GPU's clocks take to rise after the host's work.
 
 effects: the time of each optional effect off and on, by segment query, point query and the
 hybrid method on each backend (--backends; default step): against the plainest scene (point
@@ -143,6 +145,8 @@ Options parse(int argc, char** argv)
         o.minSteps = parseFactors(value(), arg);
       else if (arg == "--figure-step")
         o.figureStep = parseFactors(value(), arg).at(0);
+      else if (arg == "--warm-up")
+        o.warmUpSeconds = std::max(0.0, std::atof(value().c_str()));
       else if (arg == "--backends")
       {
         o.backends.clear();

@@ -36,6 +36,7 @@ struct Options
   std::vector<std::string> vtkMappers{ "vtk-raycast", "vtk-zsweep", "vtk-projected" };
   std::vector<double> minSteps{ 0.005, 0.05, 0.1, 0.2, 0.4, 0.8, 1.0 };
   double figureStep = 0.1;
+  double warmUpSeconds = 1.0; ///< paper-table: PaperTableOptions::warmUpSeconds
 };
 
 /// The command line; prints the usage and exits 1 when it is wrong.

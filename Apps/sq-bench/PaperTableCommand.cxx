@@ -49,6 +49,7 @@ int paperTable(const Options& o)
   options.frames = o.frames;
   options.minSteps = o.minSteps;
   options.figureMinStep = o.figureStep;
+  options.warmUpSeconds = o.warmUpSeconds;
   std::vector<sqapp::PaperTableRow> rows;
   int status = 0;
   for (const std::string& path : o.meshes)

@@ -7,7 +7,7 @@ cmake_minimum_required(VERSION 3.16)
 file(REMOVE_RECURSE "${OUTPUT_DIR}")
 string(REPLACE ";" "," backends "${BACKENDS}")
 execute_process(
-  COMMAND "${SQ_BENCH}" paper-table "${INPUT}" --out "${OUTPUT_DIR}" --size 48x48 --frames 1
+  COMMAND "${SQ_BENCH}" paper-table "${INPUT}" --out "${OUTPUT_DIR}" --size 48x48 --frames 1 --warm-up 0
     --min-steps 0.05,1 --backends ${backends}
   RESULT_VARIABLE exit_code OUTPUT_VARIABLE out ERROR_VARIABLE err)
 if(NOT exit_code EQUAL 0)

@@ -3,7 +3,7 @@
 # -D SQ_CORE_BENCH=<exe>
 cmake_minimum_required(VERSION 3.16) # lists keep empty elements (CMP0007)
 execute_process(
-  COMMAND "${SQ_CORE_BENCH}" --scale generate:tet:100000 --size 32x32 --frames 1 --backends embree
+  COMMAND "${SQ_CORE_BENCH}" --scale generate:tet:100000 --size 32x32 --frames 1 --warm-up 0 --backends embree
   RESULT_VARIABLE exit_code OUTPUT_VARIABLE out ERROR_VARIABLE err)
 if(NOT exit_code EQUAL 0)
   message(FATAL_ERROR "sq-core-bench --scale: exit ${exit_code}\n${out}\n${err}")
