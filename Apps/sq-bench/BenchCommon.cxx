@@ -146,7 +146,11 @@ Options parse(int argc, char** argv)
       else if (arg == "--figure-step")
         o.figureStep = parseFactors(value(), arg).at(0);
       else if (arg == "--warm-up")
-        o.warmUpSeconds = std::max(0.0, std::atof(value().c_str()));
+      {
+        o.warmUpSeconds = std::stod(value());
+        if (!(o.warmUpSeconds >= 0.0))
+          bad("--warm-up needs seconds, 0 or more");
+      }
       else if (arg == "--backends")
       {
         o.backends.clear();
