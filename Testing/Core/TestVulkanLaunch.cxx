@@ -7,6 +7,7 @@
 
 #ifdef SQ_HAVE_VULKAN
 
+#include <cstdint>
 #include <iostream>
 #include <memory>
 #include <stdexcept>
@@ -19,11 +20,14 @@
 namespace
 {
 
-sq::RenderResult renderBox(sq::VulkanQueryPath path, bool tiledLaunch, bool tetrahedra)
+sq::RenderResult renderBox(sq::VulkanQueryPath path, bool tiledLaunch, bool tetrahedra, bool fastTraceStructures = false,
+  std::uint64_t* validationMessages = nullptr)
 {
   sq::VulkanOptions options;
   options.path = path;
   options.tiledLaunch = tiledLaunch;
+  options.fastTraceStructures = fastTraceStructures;
+  options.validation = validationMessages != nullptr;
   sq::VulkanBackend backend(options);
   // 13 x 11 tiles and a part: a launch of whole tiles with pixels past the image's edges.
   sq::Mesh mesh = tetrahedra ? sqtest::boxOfTetrahedra(6, glm::dvec3(0.0), glm::dvec3(1.0))
@@ -43,6 +47,8 @@ sq::RenderResult renderBox(sq::VulkanQueryPath path, bool tiledLaunch, bool tetr
   request.step = 0.25 * geometry->meanCellSize;
   sq::RenderResult result = backend.render(request);
   result.stats.device = sq::vulkanQueryPathName(backend.queryPath());
+  if (validationMessages)
+    *validationMessages = backend.validationMessages();
   return result;
 }
 
@@ -78,6 +84,45 @@ TEST(VulkanLaunch, TheRayTracingPipelineInRowsOrTilesRendersAsTheRayQueries)
       EXPECT_LE(sqtest::largestDifference(pipeline, queries), 1e-6);
     }
   }
+}
+
+// The acceleration structures built with the driver's low-memory hint (the default) and for
+// fast tracing alone (VulkanOptions::fastTraceStructures): both builds valid to the Khronos
+// validation layer (the hints' combinations are restricted: fast trace and fast build exclude
+// each other), and both answer every query alike: the hints change how a driver lays out its
+// structure, never which triangle is closest. lavapipe ignores the hint (its structures are the
+// same size); on NVIDIA they differ by a tenth (Bench/VULKAN_GPU.md).
+TEST(VulkanStructures, LowMemoryAndFastTraceBuildsAnswerEveryQueryAlike)
+{
+  // One layout: both build their structures through the same hints (Scene::buildStructure).
+  const bool tetrahedra = true;
+  std::uint64_t messages[2] = { 0, 0 };
+  sq::RenderResult results[2];
+  for (int fastTrace = 0; fastTrace < 2; ++fastTrace)
+  {
+    try
+    {
+      results[fastTrace] =
+        renderBox(sq::VulkanQueryPath::Auto, false, tetrahedra, fastTrace == 1, &messages[fastTrace]);
+    }
+    catch (const std::runtime_error& e)
+    {
+      // A machine without the layer (the install script installs it): the images alone.
+      if (std::string(e.what()).find("validation layer") == std::string::npos)
+        throw;
+      std::cout << "without validation: " << e.what() << "\n";
+      results[fastTrace] = renderBox(sq::VulkanQueryPath::Auto, false, tetrahedra, fastTrace == 1);
+    }
+  }
+  EXPECT_EQ(messages[0], 0u) << "low-memory build";
+  EXPECT_EQ(messages[1], 0u) << "fast-trace build";
+  ASSERT_GT(results[0].stats.samplesTotal, 0u);
+  EXPECT_EQ(results[1].stats.queriesTotal, results[0].stats.queriesTotal);
+  EXPECT_EQ(results[1].stats.samplesTotal, results[0].stats.samplesTotal);
+  EXPECT_EQ(results[1].stats.walkedCells, results[0].stats.walkedCells);
+  EXPECT_EQ(results[1].stats.lostRays, 0u);
+  // The same kernel over the same triangles: equal to the bit.
+  EXPECT_EQ(sqtest::largestDifference(results[0], results[1]), 0.0);
 }
 
 } // namespace
