@@ -28,6 +28,21 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
 
+# Link-time optimization of Release builds with GCC: the traversal's hot loop (EmbreeBackend.cxx)
+# then takes the cell sampler's value and most of its setup inline, which GCC's inliner left
+# as calls within the one translation unit (post.vtk's hybrid frame, Bench/RESULTS.md, "The
+# core linked whole"). Sanitizer and fuzzing builds (RelWithDebInfo) are left as they are.
+option(SQ_LINK_TIME_OPTIMIZATION "Link-time optimization of Release builds (GCC)" ON)
+if(SQ_LINK_TIME_OPTIMIZATION AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  include(CheckIPOSupported)
+  check_ipo_supported(RESULT sq_ipo_supported OUTPUT sq_ipo_output LANGUAGES C CXX)
+  if(sq_ipo_supported)
+    set(CMAKE_INTERPROCEDURAL_OPTIMIZATION_RELEASE ON)
+  else()
+    message(STATUS "Link-time optimization not supported here: ${sq_ipo_output}")
+  endif()
+endif()
+
 if(SQ_SANITIZE)
   # -fno-sanitize-recover: undefined behaviour fails the test instead of printing and going on.
   add_compile_options(-fsanitize=${SQ_SANITIZE} -fno-omit-frame-pointer -fno-sanitize-recover=all)
