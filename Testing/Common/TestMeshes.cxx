@@ -8,6 +8,9 @@
 #include <map>
 #include <random>
 #include <vector>
+#include <string>
+#include <stdexcept>
+#include <iostream>
 
 namespace sqtest
 {
@@ -505,5 +508,23 @@ std::vector<sq::BackendKind> backendsHere()
   }
   return kinds;
 }
+
+#ifdef SQ_HAVE_VULKAN
+std::unique_ptr<sq::VulkanBackend> vulkanBackend(sq::VulkanOptions options)
+{
+  try
+  {
+    return std::make_unique<sq::VulkanBackend>(options);
+  }
+  catch (const std::runtime_error& e)
+  {
+    if (!options.validation || std::string(e.what()).find("validation layer") == std::string::npos)
+      throw;
+    std::cout << "without validation: " << e.what() << "\n";
+    options.validation = false;
+    return std::make_unique<sq::VulkanBackend>(options);
+  }
+}
+#endif
 
 } // namespace sqtest

@@ -2,12 +2,16 @@
 #pragma once
 
 #include <functional>
+#include <memory>
 
 #include <glm/vec3.hpp>
 
 #include "Backend.h"
 #include "Camera.h"
 #include "Mesh.h"
+#ifdef SQ_HAVE_VULKAN
+#include "VulkanBackend.h"
+#endif
 
 namespace sqtest
 {
@@ -91,5 +95,11 @@ double largestDifference(const sq::RenderResult& a, const sq::RenderResult& b);
 
 /// The backends this build has: Embree, and Vulkan where it is built in.
 std::vector<sq::BackendKind> backendsHere();
+
+#ifdef SQ_HAVE_VULKAN
+/// A Vulkan backend with `options`; where they ask for the validation layer and it is not
+/// installed (a bare GPU host: the project's install script installs it), without it, saying so.
+std::unique_ptr<sq::VulkanBackend> vulkanBackend(sq::VulkanOptions options);
+#endif
 
 } // namespace sqtest

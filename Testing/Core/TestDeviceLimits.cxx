@@ -69,18 +69,7 @@ std::unique_ptr<sq::VulkanBackend> vulkan(std::uint64_t cap, bool validation)
   sq::VulkanOptions options;
   options.validation = validation;
   options.bufferLimitForTesting = cap;
-  try
-  {
-    return std::make_unique<sq::VulkanBackend>(options);
-  }
-  catch (const std::runtime_error& e)
-  {
-    if (!validation || std::string(e.what()).find("validation layer") == std::string::npos)
-      throw;
-    std::cout << "without validation: " << e.what() << "\n";
-    options.validation = false;
-    return std::make_unique<sq::VulkanBackend>(options);
-  }
+  return sqtest::vulkanBackend(options);
 }
 
 // Split and whole: the same samples in the same cells, the same queries, and the same image.

@@ -28,7 +28,7 @@ sq::RenderResult renderBox(sq::VulkanQueryPath path, bool tiledLaunch, bool tetr
   options.tiledLaunch = tiledLaunch;
   options.fastTraceStructures = fastTraceStructures;
   options.validation = validationMessages != nullptr;
-  sq::VulkanBackend backend(options);
+  const std::unique_ptr<sq::VulkanBackend> backend = sqtest::vulkanBackend(options);
   // 13 x 11 tiles and a part: a launch of whole tiles with pixels past the image's edges.
   sq::Mesh mesh = tetrahedra ? sqtest::boxOfTetrahedra(6, glm::dvec3(0.0), glm::dvec3(1.0))
                              : sqtest::boxOfHexahedra(6, glm::dvec3(0.0), glm::dvec3(1.0));
@@ -36,19 +36,19 @@ sq::RenderResult renderBox(sq::VulkanQueryPath path, bool tiledLaunch, bool tetr
   field->setValues(sq::ScalarCentering::Point,
     sqtest::pointField(mesh, [](const glm::dvec3& p) { return p.x + p.y * p.y - p.z; }));
   const auto geometry = sq::MeshGeometry::build(std::move(mesh));
-  backend.setGeometry(geometry);
-  backend.setScalars(field);
-  backend.setTransferFunction(sq::TransferFunction::ramp(field->rangeMin, field->rangeMax, glm::vec3(0.2f, 0.3f, 0.9f),
+  backend->setGeometry(geometry);
+  backend->setScalars(field);
+  backend->setTransferFunction(sq::TransferFunction::ramp(field->rangeMin, field->rangeMax, glm::vec3(0.2f, 0.3f, 0.9f),
     glm::vec3(0.9f, 0.5f, 0.1f), 0.05f, 0.8f));
   sq::RenderRequest request;
   const glm::dvec3 centre = glm::dvec3(0.5) - geometry->mesh.origin;
   request.camera = sq::Camera::lookAt(centre + glm::dvec3(1.9, -1.4, 1.2), centre, glm::dvec3(0, 0, 1), 30.0, 0.0, 0.1,
     10.0, 101, 91);
   request.step = 0.25 * geometry->meanCellSize;
-  sq::RenderResult result = backend.render(request);
-  result.stats.device = sq::vulkanQueryPathName(backend.queryPath());
+  sq::RenderResult result = backend->render(request);
+  result.stats.device = sq::vulkanQueryPathName(backend->queryPath());
   if (validationMessages)
-    *validationMessages = backend.validationMessages();
+    *validationMessages = backend->validationMessages();
   return result;
 }
 
@@ -99,21 +99,7 @@ TEST(VulkanStructures, LowMemoryAndFastTraceBuildsAnswerEveryQueryAlike)
   std::uint64_t messages[2] = { 0, 0 };
   sq::RenderResult results[2];
   for (int fastTrace = 0; fastTrace < 2; ++fastTrace)
-  {
-    try
-    {
-      results[fastTrace] =
-        renderBox(sq::VulkanQueryPath::Auto, false, tetrahedra, fastTrace == 1, &messages[fastTrace]);
-    }
-    catch (const std::runtime_error& e)
-    {
-      // A machine without the layer (the install script installs it): the images alone.
-      if (std::string(e.what()).find("validation layer") == std::string::npos)
-        throw;
-      std::cout << "without validation: " << e.what() << "\n";
-      results[fastTrace] = renderBox(sq::VulkanQueryPath::Auto, false, tetrahedra, fastTrace == 1);
-    }
-  }
+    results[fastTrace] = renderBox(sq::VulkanQueryPath::Auto, false, tetrahedra, fastTrace == 1, &messages[fastTrace]);
   EXPECT_EQ(messages[0], 0u) << "low-memory build";
   EXPECT_EQ(messages[1], 0u) << "fast-trace build";
   ASSERT_GT(results[0].stats.samplesTotal, 0u);
