@@ -264,7 +264,7 @@ bool accuracyOf(const Options& o, const std::string& path, std::vector<Row>& row
     ours->SetAutomaticSampleDistanceFactor(factor);
     ours->GenerateFloatImageOn(); // for measureRgba; the window's image is the same to 8 bits
     Row row{ name, "ours", method, mode, factor, backend, exact ? "-" : jitter ? "on" : "off" };
-    row.seconds = medianFrameSeconds(window, o.frames);
+    row.seconds = medianFrameSeconds(window, o.frames, o.warmUpSeconds);
     measure(readRgb(window), referenceRgb, o, row);
     measureRgba(ours->GetLastImage(), reference, row);
     rows.push_back(row);
@@ -297,7 +297,7 @@ bool accuracyOf(const Options& o, const std::string& path, std::vector<Row>& row
     mapper->SelectScalarArray(array.c_str());
     volume->SetMapper(mapper);
     Row row{ name, vtkName, "-", "-", 0.0 };
-    row.seconds = medianFrameSeconds(window, o.frames);
+    row.seconds = medianFrameSeconds(window, o.frames, o.warmUpSeconds);
     measure(readRgb(window), referenceRgb, o, row);
     rows.push_back(row);
   }

@@ -22,7 +22,7 @@ namespace
 
 const char* Usage = R"(usage: sq-bench accuracy MESH... [--out DIR] [--size WxH] [--frames N] [--backends embree,vulkan]
                 [--step-factors 4,2,1,0.5,0.25,0.125] [--azimuth DEG] [--elevation DEG]
-                [--early-termination A] [--vtk-mappers vtk-raycast,vtk-zsweep,vtk-projected]
+                [--early-termination A] [--vtk-mappers vtk-raycast,vtk-zsweep,vtk-projected] [--warm-up 1]
        sq-bench paper-table MESH... [--out DIR] [--size WxH] [--frames N] [--backends embree,vulkan]
                 [--min-steps 0.005,0.05,0.1,0.2,0.4,0.8,1.0] [--figure-step 0.1] [--warm-up 1]
        sq-bench effects MESH [--out DIR] [--size WxH] [--frames N] [--backends embree,vulkan]
@@ -38,7 +38,8 @@ double-precision reference (per-cell segments integrated in closed form): RMSE o
 RGB, the same after a 7x7 box filter (low-passed: bands and rings, which jittering turns into
 grain), largest difference, PSNR. Writes DIR/accuracy.csv, DIR/accuracy.md and
 DIR/accuracy_<mesh>.png (error against time, log-log, Pareto front), and the markdown to
-stdout. Time: the median of N frames (default 3) after one warm-up frame.
+stdout. Time: the median of N frames (default 3) after at least --warm-up seconds of frames
+(default 1; 0: one frame), ours and VTK's alike.
 --early-termination: the opacity at which our rays stop (default 0.99, the mapper's; 1 never).
 --backends (accuracy, paper-table): ours to time; default those that serve here, Embree and,
 where a GPU has Vulkan ray tracing, Vulkan (lavapipe, on the CPU, is named to be timed).
@@ -202,9 +203,15 @@ BenchScene::BenchScene(vtkAbstractVolumeMapper* mapper, vtkVolumeProperty* prope
   sqapp::FrameCamera(renderer, o.azimuth, o.elevation);
 }
 
-double medianFrameSeconds(vtkRenderWindow* window, int frames)
+double medianFrameSeconds(vtkRenderWindow* window, int frames, double warmUpSeconds)
 {
-  window->Render(); // warm-up: builds what is built once
+  // Warm-up: the first frame builds what is built once; frames for warmUpSeconds more let the
+  // machine's clocks and caches settle (sqapp::warmUp's rule, for a VTK window).
+  const auto warmUpStart = std::chrono::steady_clock::now();
+  do
+  {
+    window->Render();
+  } while (std::chrono::duration<double>(std::chrono::steady_clock::now() - warmUpStart).count() < warmUpSeconds);
   std::vector<double> seconds;
   for (int f = 0; f < frames; ++f)
   {

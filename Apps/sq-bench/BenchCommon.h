@@ -36,7 +36,7 @@ struct Options
   std::vector<std::string> vtkMappers{ "vtk-raycast", "vtk-zsweep", "vtk-projected" };
   std::vector<double> minSteps{ 0.005, 0.05, 0.1, 0.2, 0.4, 0.8, 1.0 };
   double figureStep = 0.1;
-  double warmUpSeconds = 1.0; ///< paper-table: PaperTableOptions::warmUpSeconds
+  double warmUpSeconds = 1.0; ///< accuracy and paper-table: each setting's least warm-up (0: one frame)
 };
 
 /// The command line; prints the usage and exits 1 when it is wrong.
@@ -56,7 +56,7 @@ struct BenchScene
 double median(std::vector<double> values);
 
 /// The median of `frames` frames, after one warm-up frame that builds what is built once.
-double medianFrameSeconds(vtkRenderWindow* window, int frames);
+double medianFrameSeconds(vtkRenderWindow* window, int frames, double warmUpSeconds = 0.0);
 
 /// vtkSegmentQueryVolumeMapper's BACKEND_* for a backend named on the command line ("vulkan",
 /// else Embree) and its traversal method for "segment", "point" or "hybrid".

@@ -7,7 +7,7 @@
 cmake_minimum_required(VERSION 3.16) # lists keep empty elements (CMP0007)
 file(REMOVE_RECURSE "${OUTPUT_DIR}")
 execute_process(
-  COMMAND "${SQ_BENCH}" accuracy "${INPUT}" --out "${OUTPUT_DIR}" --size 64x64 --frames 1
+  COMMAND "${SQ_BENCH}" accuracy "${INPUT}" --out "${OUTPUT_DIR}" --size 64x64 --frames 1 --warm-up 0
     --step-factors 1,0.25
   RESULT_VARIABLE exit_code OUTPUT_VARIABLE out ERROR_VARIABLE err)
 if(NOT exit_code EQUAL 0)
