@@ -80,12 +80,18 @@ glm::dvec3 Camera::unproject(double ndcX, double ndcY, double ndcZ) const
   return glm::dvec3(p) / p.w;
 }
 
-Ray Camera::pixelRay(int x, int y) const
+namespace
 {
-  const double ndcX = 2.0 * (x + 0.5) / width - 1.0;
-  const double ndcY = 2.0 * (y + 0.5) / height - 1.0;
-  const glm::dvec3 nearPoint = unproject(ndcX, ndcY, -1.0);
-  const glm::dvec3 farPoint = unproject(ndcX, ndcY, 1.0);
+
+/// The normalized device coordinate of pixel i's centre in an image `size` pixels across.
+double pixelCentreNdc(int i, int size)
+{
+  return 2.0 * (i + 0.5) / size - 1.0;
+}
+
+/// The ray from a pixel's near point to its far point.
+Ray rayBetween(const glm::dvec3& nearPoint, const glm::dvec3& farPoint)
+{
   Ray ray;
   ray.origin = nearPoint;
   const glm::dvec3 span = farPoint - nearPoint;
@@ -94,11 +100,29 @@ Ray Camera::pixelRay(int x, int y) const
   return ray;
 }
 
+} // namespace
+
+Ray Camera::pixelRay(int x, int y) const
+{
+  const double ndcX = pixelCentreNdc(x, width), ndcY = pixelCentreNdc(y, height);
+  return rayBetween(unproject(ndcX, ndcY, -1.0), unproject(ndcX, ndcY, 1.0));
+}
+
+void Camera::rowRays(int x0, int y, int count, Ray* rays) const
+{
+  const double ndcY = pixelCentreNdc(y, height);
+  const double ndcX0 = pixelCentreNdc(x0, width), ndcX1 = pixelCentreNdc(x0 + 1, width);
+  const glm::dvec3 near0 = unproject(ndcX0, ndcY, -1.0), far0 = unproject(ndcX0, ndcY, 1.0);
+  const glm::dvec3 nearStep = unproject(ndcX1, ndcY, -1.0) - near0, farStep = unproject(ndcX1, ndcY, 1.0) - far0;
+  for (int i = 0; i < count; ++i)
+  {
+    rays[i] = rayBetween(near0 + double(i) * nearStep, far0 + double(i) * farStep);
+  }
+}
+
 double Camera::distanceAtDepth(const Ray& ray, int x, int y, double ndcZ) const
 {
-  const double ndcX = 2.0 * (x + 0.5) / width - 1.0;
-  const double ndcY = 2.0 * (y + 0.5) / height - 1.0;
-  return glm::dot(unproject(ndcX, ndcY, ndcZ) - ray.origin, ray.direction);
+  return glm::dot(unproject(pixelCentreNdc(x, width), pixelCentreNdc(y, height), ndcZ) - ray.origin, ray.direction);
 }
 
 } // namespace sq

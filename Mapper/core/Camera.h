@@ -48,6 +48,12 @@ struct Camera
   /// The ray through the centre of pixel (x, y); y = 0 is the bottom row, as in VTK images.
   Ray pixelRay(int x, int y) const;
 
+  /// The rays of pixels x0 .. x0 + count - 1 of row y into rays[0 .. count - 1]: pixelRay's
+  /// rays to rounding, their near and far points stepped along the row (affine in x: the
+  /// unprojection's w does not depend on x or y for perspective and parallel projections), four
+  /// unprojections a row instead of two a pixel.
+  void rowRays(int x0, int y, int count, Ray* rays) const;
+
   /// Distance along `ray` to the point of pixel (x, y) at normalized depth ndcZ (-1 near,
   /// +1 far): how far a ray may go before opaque geometry at that depth hides the rest.
   double distanceAtDepth(const Ray& ray, int x, int y, double ndcZ) const;

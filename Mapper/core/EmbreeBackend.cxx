@@ -296,11 +296,11 @@ void setUpRow(const RenderRequest& request, int x0, int y, int count, TileRow& r
 {
   const int width = request.camera.width;
   const bool jitter = request.jittersSamples();
+  request.camera.rowRays(x0, y, count, row.rays);
   for (int i = 0; i < count; ++i)
   {
     const int x = x0 + i;
     Ray& ray = row.rays[i];
-    ray = request.camera.pixelRay(x, y);
     row.maxDistances[i] = ray.farDistance;
     if (!request.depthNdc.empty())
     {
