@@ -55,7 +55,8 @@ struct BenchScene
 /// The median of `values` (the upper one of an even count).
 double median(std::vector<double> values);
 
-/// The median of `frames` frames, after one warm-up frame that builds what is built once.
+/// The median of `frames` frames, after one warm-up frame that builds what is built once and
+/// more for at least `warmUpSeconds` in all.
 double medianFrameSeconds(vtkRenderWindow* window, int frames, double warmUpSeconds = 0.0);
 
 /// vtkSegmentQueryVolumeMapper's BACKEND_* for a backend named on the command line ("vulkan",

@@ -6,6 +6,9 @@
 
 #include <sched.h>
 
+#include <glm/ext/matrix_clip_space.hpp>
+#include <glm/ext/matrix_transform.hpp>
+
 #include "Backend.h"
 #include "CellGeometry.h"
 #include "EmbreeBackend.h"
@@ -705,6 +708,42 @@ TEST(Traversal, OnlyPixelsWhoseRaysMissTheBoxAreLeftUntraced)
       EXPECT_LT((rect.x1 - rect.x0) * (rect.y1 - rect.y0), w * h);
     }
   }
+}
+
+// The Embree backend's rays come a row at a time (Camera::rowRays, the near and far points
+// stepped along the row); they must be pixelRay's rays to rounding, under perspective, parallel
+// and off-axis projections (an asymmetric frustum, as VTK's window centre makes), the camera
+// inside the scene included, from any pixel of a row on. Tolerance: stepping adds a rounding
+// of the step per pixel, some 1e-16 of the view's size times 96 pixels; 1e-12 is well above
+// that and far below a face tolerance (1e-6 of a mesh's diagonal).
+TEST(Traversal, RowRaysArePixelRaysToRounding)
+{
+  const glm::dvec3 up(0, 0, 1);
+  const int w = 96, h = 40;
+  const glm::dmat4 view = glm::lookAt(glm::dvec3(-3, -2, 1), glm::dvec3(1.3, 0.4, 0.1), up);
+  const sq::Camera cameras[] = {
+    sq::Camera::lookAt(glm::dvec3(-3, -2, 1), glm::dvec3(1.3, 0.4, 0.1), up, 30.0, 0.0, 0.1, 20.0, w, h),
+    sq::Camera::lookAt(glm::dvec3(4, 4, 3), glm::dvec3(0.3, 0.4, 0.1), up, 0.0, 2.0, 0.1, 20.0, w, h),
+    sq::Camera::lookAt(glm::dvec3(0.3, 0.4, 0.1), glm::dvec3(2, 0.4, 0.1), up, 120.0, 0.0, 0.01, 20.0, w, h),
+    sq::Camera::fromLocalToNdc(glm::frustum(-0.02, 0.07, -0.01, 0.03, 0.1, 20.0) * view, w, h),
+  };
+  for (const sq::Camera& camera : cameras)
+    for (int y = 0; y < h; y += 13)
+      for (int x0 : { 0, 37 })
+      {
+        sq::Ray rays[64];
+        const int count = std::min(64, w - x0);
+        camera.rowRays(x0, y, count, rays);
+        for (int i = 0; i < count; ++i)
+        {
+          const sq::Ray expected = camera.pixelRay(x0 + i, y);
+          const double scale = expected.farDistance;
+          EXPECT_LT(glm::length(rays[i].origin - expected.origin), 1e-12 * scale) << "pixel " << x0 + i << ", " << y;
+          EXPECT_LT(glm::length(rays[i].direction - expected.direction), 1e-12) << "pixel " << x0 + i << ", " << y;
+          EXPECT_NEAR(rays[i].farDistance, expected.farDistance, 1e-12 * scale) << "pixel " << x0 + i << ", " << y;
+          EXPECT_EQ(rays[i].nearDistance, 0.0);
+        }
+      }
 }
 
 TEST(Backend, RejectsUnusableRequestsWithAMessage)
