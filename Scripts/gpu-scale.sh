@@ -51,8 +51,8 @@ for gpu in sorted(glob.glob(os.path.join(sys.argv[1], '*vulkan*.ppm'))):
               np.sqrt(np.mean(d ** 2)), d.max(), 100.0 * np.mean(d.max(axis=2) > 2.0 / 255)))
 EOF
 {
-  timeout 100 "$bin/sq-core-bench" generate:tet:35000000 --size 1024x1024 --frames 3 --backends vulkan --step-factors 1.0 --passes
-  timeout 80 "$bin/sq-core-bench" --paper-table generate:tet:10000000 --size 1024x1024 --frames 3 --backends vulkan --min-steps 0.5
+  timeout 100 "$bin/sq-core-bench" generate:tet:35000000 --size 1024x1024 --frames 6 --backends vulkan --step-factors 1.0 --passes
+  timeout 80 "$bin/sq-core-bench" --paper-table generate:tet:10000000 --size 1024x1024 --frames 5 --warm-up 2 --backends vulkan --min-steps 0.5
   timeout 150 "$bin/sq-core-bench" generate:tet:100000000 --size 1024x1024 --frames 3 --backends vulkan --step-factors 1.0
 } > "$out/scale.txt" 2>&1
 # With --baseline OLD_SQ_CORE_BENCH: the 35M scene of scale.txt again with an older build.
