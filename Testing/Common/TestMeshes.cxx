@@ -5,12 +5,12 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <iostream>
 #include <map>
 #include <random>
-#include <vector>
-#include <string>
 #include <stdexcept>
-#include <iostream>
+#include <string>
+#include <vector>
 
 namespace sqtest
 {
