@@ -250,18 +250,41 @@ Options parseArguments(int argc, char* argv[])
 }
 
 // Statistics of a frame rendered by one of VTK's mappers: only what can be known from outside.
-std::string vtkMapperStatsJson(const Options& o, double frameSeconds)
+std::string vtkMapperStatsJson(const Options& o, double frameSeconds, const std::string& renderer)
 {
   std::ostringstream json;
   json.precision(9);
   json << "{\n  \"backend\": \"vtk\",\n  \"method\": null,\n  \"mapper\": \"" << o.mapper
-       << "\",\n  \"width\": " << o.width << ",\n  \"height\": " << o.height
+       << "\",\n  \"opengl_renderer\": \"" << renderer << "\",\n  \"width\": " << o.width << ",\n  \"height\": " << o.height
        << ",\n  \"build_seconds\": null,\n  \"render_seconds\": " << frameSeconds
        << ",\n  \"frame_seconds\": " << frameSeconds
        << ",\n  \"rays\": null,\n  \"queries_total\": null,\n  \"queries_per_ray_mean\": null,"
           "\n  \"queries_per_ray_max\": null,\n  \"samples_total\": null,\n  \"cells_crossed\": null,"
           "\n  \"lost_rays\": null,\n  \"nan_pixels\": null\n}\n";
   return json.str();
+}
+
+// The OpenGL device that drew the frame, as VTK reports it ("OpenGL renderer string:  NAME"),
+// with what JSON would need escaped dropped.
+std::string openGLRenderer(vtkRenderWindow* window)
+{
+  const std::string report = window->ReportCapabilities();
+  const std::string key = "OpenGL renderer string:";
+  const std::size_t start = report.find(key);
+  if (start == std::string::npos)
+  {
+    return "unknown";
+  }
+  std::string name;
+  for (std::size_t i = start + key.size(); i < report.size() && report[i] != '\n'; ++i)
+  {
+    if (report[i] != '"' && report[i] != '\\' && static_cast<unsigned char>(report[i]) >= 0x20)
+    {
+      name += report[i];
+    }
+  }
+  const std::size_t first = name.find_first_not_of(' ');
+  return first == std::string::npos ? "unknown" : name.substr(first);
 }
 
 bool writePng(vtkImageData* image, const std::string& path)
@@ -375,6 +398,9 @@ int main(int argc, char* argv[])
     vtkNew<vtkTimerLog> timer;
     timer->StartTimer();
     window->Render();
+    // Until the OpenGL device has drawn the frame: VTK's mappers leave their draws queued
+    // (llvmpipe and NVIDIA's driver run them later), ours reads its image back before it returns.
+    window->WaitForCompletion();
     timer->StopTimer();
     frameSeconds = timer->GetElapsedTime();
     if (o.mapper == "ours" && ours->GetLastErrorMessage()[0] != '\0')
@@ -417,7 +443,7 @@ int main(int argc, char* argv[])
   }
   else
   {
-    json = vtkMapperStatsJson(o, frameSeconds);
+    json = vtkMapperStatsJson(o, frameSeconds, openGLRenderer(window));
   }
   std::cout << json;
   if (!o.stats.empty())
