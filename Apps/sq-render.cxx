@@ -255,7 +255,8 @@ std::string vtkMapperStatsJson(const Options& o, double frameSeconds, const std:
   std::ostringstream json;
   json.precision(9);
   json << "{\n  \"backend\": \"vtk\",\n  \"method\": null,\n  \"mapper\": \"" << o.mapper
-       << "\",\n  \"opengl_renderer\": \"" << renderer << "\",\n  \"width\": " << o.width << ",\n  \"height\": " << o.height
+       << "\",\n  \"opengl_renderer\": \"" << renderer << "\",\n  \"width\": " << o.width
+       << ",\n  \"height\": " << o.height
        << ",\n  \"build_seconds\": null,\n  \"render_seconds\": " << frameSeconds
        << ",\n  \"frame_seconds\": " << frameSeconds
        << ",\n  \"rays\": null,\n  \"queries_total\": null,\n  \"queries_per_ray_mean\": null,"
