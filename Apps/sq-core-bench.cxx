@@ -174,10 +174,20 @@ int usage(const std::string& why)
 
 // --passes: where a Vulkan frame's time goes, and what the compiler made of the traversal.
 void printPasses(const sq::Backend& backend, const std::vector<double>& traversal,
-  const std::vector<double>& finish, const std::vector<double>& copies, double frameSeconds, double queryTickShare)
+  const std::vector<double>& finish, const std::vector<double>& copies, double frameSeconds, double queryTickShare,
+  const sq::RenderStats& last)
 {
   const double t = medianOf(traversal), f = medianOf(finish), c = medianOf(copies);
-  std::cout << "  passes (GPU timestamps, medians): traversal " << 1e3 * t << " ms, finishing " << 1e3 * f
+  std::string split;
+  if (last.deviceSplitRounds > 0)
+  {
+    const double walk = last.deviceSplitWalkSeconds, query = last.deviceSplitQuerySeconds;
+    split = " (the split walk, " + std::to_string(last.deviceSplitRounds) + " rounds of queries; the last frame's " +
+      std::to_string(1e3 * last.deviceTraversalSeconds) + " ms: walker " + std::to_string(1e3 * walk) +
+      " ms, query passes " + std::to_string(1e3 * query) + " ms, finisher " +
+      std::to_string(1e3 * (last.deviceTraversalSeconds - walk - query)) + " ms)";
+  }
+  std::cout << "  passes (GPU timestamps, medians): traversal " << 1e3 * t << " ms" << split << ", finishing " << 1e3 * f
             << " ms, copies " << 1e3 * c << " ms; frame " << 1e3 * frameSeconds << " ms, of which outside the passes "
             << 1e3 * (frameSeconds - t - f - c) << " ms\n";
   if (queryTickShare >= 0.0) // the SQ_PHASE_CLOCKS build
@@ -477,7 +487,7 @@ int main(int argc, char* argv[])
                     << (stats.rays ? double(stats.samplesTotal) / stats.rays : 0.0) << " | "
                     << (m >= 1 && fps[0] > 0.0 ? std::to_string(fps[m] / fps[0]) : std::string("")) << " |\n";
           if (passes && kind == sq::BackendKind::Vulkan)
-            printPasses(*backend, traversal, finish, copies, median, stats.deviceQueryTickShare);
+            printPasses(*backend, traversal, finish, copies, median, stats.deviceQueryTickShare, stats);
           std::cout.flush();
         }
       }

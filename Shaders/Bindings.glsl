@@ -21,7 +21,9 @@ layout(constant_id = SQ_SPEC_TETRAHEDRAL_LAYOUT) const int TetrahedralLayout = 0
 layout(constant_id = SQ_SPEC_TILED_LAUNCH) const int TiledLaunch = 0;
 layout(constant_id = SQ_SPEC_COMPONENT_MIX) const int ComponentMix = SQ_MIX_ONE;
 
+#ifndef SQ_SPLIT_WALK // the split walk's compute shader traces no rays (Traversal.glsl)
 layout(set = 0, binding = SQ_BINDING_TLAS) uniform accelerationStructureEXT faceStructure;
+#endif
 layout(std140, set = 0, binding = SQ_BINDING_FRAME) uniform Frame { FrameParams frame; };
 layout(std430, set = 0, binding = SQ_BINDING_STEP_TABLE) readonly buffer StepTable { vec4 stepTable[]; };
 layout(std430, set = 0, binding = SQ_BINDING_DEPTH) readonly buffer Depth { float depthNdc[]; };
@@ -31,6 +33,8 @@ layout(std430, set = 0, binding = SQ_BINDING_MACROCELLS) readonly buffer Macroce
 layout(std430, set = 0, binding = SQ_BINDING_PREINTEGRATION) readonly buffer PreIntegration { float preIntegration[]; };
 layout(std430, set = 0, binding = SQ_BINDING_TRANSFER_KNOTS) readonly buffer TransferKnots { TransferKnot transferKnots[]; };
 layout(std430, set = 0, binding = SQ_BINDING_TRANSFER_INTERVALS) readonly buffer TransferIntervals { int transferIntervals[]; };
+layout(std430, set = 0, binding = SQ_BINDING_SUSPENDED_RAYS) buffer SuspendedRays { SuspendedRay suspendedRays[]; };
+layout(std430, set = 0, binding = SQ_BINDING_RAY_STATUS) buffer RayStatus { uint rayStatus[]; };
 #ifdef SQ_PHASE_CLOCKS
 #extension GL_ARB_shader_clock : require
 layout(std430, set = 0, binding = SQ_BINDING_PHASE_CLOCKS) writeonly buffer PhaseClocks { uvec2 pixelClocks[]; };

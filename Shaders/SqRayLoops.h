@@ -224,6 +224,34 @@ SQ_SCENE_HOT bool addSample(SQ_SCENE_PARAM SqVec3 p, vec3 viewDirection, SqIndex
   return outcome.color.a >= earlyTerminationOpacity;
 }
 
+#if defined(SQ_SPLIT_WALK) || defined(SQ_SPLIT_FINISH)
+// The GPU's split walk (Traversal.glsl): a resumed ray's stopped sample k, from its locate on
+// (its walk was done before it stopped), as traceSamples' loop takes it. True where the ray goes
+// on at sample nextK; false where it ended (nothing ahead, opaque) or stopped again. Kept out of
+// traceSamples' loop, which the one traversal kernel compiles unchanged: NVIDIA's compiler made
+// that kernel 4x slower with a resume flag inside its loop (Bench/VULKAN_GPU.md).
+SQ_SCENE_FUNCTION bool resumeStoppedSample(SQ_SCENE_PARAM SqVec3 origin, SqVec3 direction, vec3 queryDirection,
+  RayConstants constants, SqIndex k, SQ_INOUT(SqIndex) nextK, SQ_INOUT(SegmentState) segment,
+  SQ_INOUT(RayOutcome) outcome)
+{
+  const Real t = Real(k) * constants.step;
+  const SqVec3 p = origin + t * direction;
+#ifdef SQ_SPLIT_WALK
+  suspendBeforeQuery(k, nextK, segment, outcome, p, queryDirection); // stores the state; the answer waits
+#endif
+  const int found = locateSegment(SQ_SCENE t, p, origin, direction, queryDirection, constants.faceTolerance,
+    segment, outcome);
+  if (raySuspended || found == SQ_FOUND_NOTHING_AHEAD)
+    return false;
+  if (found == SQ_FOUND_OUTSIDE)
+  {
+    nextK = max(k + 1, SqIndex(ceil(segment.cellAfterEntry / constants.step - SQ_BOUNDARY_SLACK)));
+    return true;
+  }
+  return !addSample(SQ_SCENE p, vec3(direction), nextK - k, constants.earlyTerminationOpacity, outcome);
+}
+#endif
+
 SQ_SCENE_HOT RayOutcome traceSamples(SQ_SCENE_PARAM SqVec3 origin, SqVec3 direction, Real tEnter, Real tExit,
   RayConstants constants)
 {
@@ -242,6 +270,16 @@ SQ_SCENE_HOT RayOutcome traceSamples(SQ_SCENE_PARAM SqVec3 origin, SqVec3 direct
   macrocell.stride = 1;
   SegmentState segment = noSegment(); // segment query and hybrid
   int cell = -1;                      // point query: the last sample's cell
+#if defined(SQ_SPLIT_WALK) || defined(SQ_SPLIT_FINISH)
+  // The GPU's split walk: a stopped ray resumes at its stopped sample (the CPU traces each ray
+  // whole, as the one traversal kernel does).
+  if (resumeSuspendedRay(k, nextK, segment, outcome))
+  {
+    if (!resumeStoppedSample(SQ_SCENE origin, direction, queryDirection, constants, k, nextK, segment, outcome))
+      return outcome;
+    k = nextK;
+  }
+#endif
   for (;; k = nextK)
   {
     const Real t = Real(k) * step;
@@ -263,8 +301,16 @@ SQ_SCENE_HOT RayOutcome traceSamples(SQ_SCENE_PARAM SqVec3 origin, SqVec3 direct
         walked = walkToSample(SQ_SCENE t, origin, direction, constants.faceTolerance, segment, outcome);
       if (!walked && (segment.cell < 0 || t >= segment.end))
       {
+#ifdef SQ_SPLIT_WALK
+        if (suspendBeforeQuery(k, nextK, segment, outcome, p, queryDirection))
+          return outcome; // stopped before its query
+#endif
         const int found = locateSegment(SQ_SCENE t, p, origin, direction, queryDirection, constants.faceTolerance,
           segment, outcome);
+#ifdef SQ_SPLIT_WALK
+        if (raySuspended)
+          return outcome; // the locate needed a second query: left to the finisher
+#endif
         if (found == SQ_FOUND_NOTHING_AHEAD)
           break;
         if (found == SQ_FOUND_OUTSIDE)

@@ -35,7 +35,9 @@ using uint = std::uint32_t;
 #define SQ_BINDING_COLOR8 10         // uint per pixel: RGBA8 (FinishFrame.comp), R in the low byte
 #define SQ_BINDING_GROUP_COUNTS 11   // GroupCounts per SQ_FINISH_GROUP_SIZE pixels (FinishFrame.comp)
 #define SQ_BINDING_PHASE_CLOCKS 12   // uvec2 per pixel: clock ticks in queries, in the whole pixel (CMake SQ_PHASE_CLOCKS)
-#define SQ_BINDING_END 13            // one past the last binding
+#define SQ_BINDING_SUSPENDED_RAYS 13 // SuspendedRay per pixel (the split walk, Traversal.glsl)
+#define SQ_BINDING_RAY_STATUS 14     // uint per pixel: SQ_RAY_* (the split walk)
+#define SQ_BINDING_END 15            // one past the last binding
 
 // The mesh's arrays on the device (Documentation/ARCHITECTURE.md, "Device limits"), each in
 // chunks of 2^ChunkBits bytes (SQ_SPEC_CHUNK_BITS; one chunk where ChunkBits is 0) whose
@@ -96,6 +98,13 @@ using uint = std::uint32_t;
 #define SQ_PREINTEGRATION_SIZE 256 // PreIntegrationTable::Size
 
 #define SQ_WORKGROUP_SIZE 8     // 8 x 8 pixels per workgroup (compute path)
+
+// A pixel's ray in the split walk (Traversal.glsl, "The split walk"): SQ_BINDING_RAY_STATUS.
+#define SQ_RAY_FRESH 0u     // not started this frame (the buffer is cleared to 0 per frame)
+#define SQ_RAY_PENDING 1u   // suspended before a query, which SuspendedRay::query describes
+#define SQ_RAY_ANSWERED 2u  // the query pass answered it (SuspendedRay::answer)
+#define SQ_RAY_ABANDONED 3u // a second query in one locate: the ray-tracing kernel finishes it
+#define SQ_RAY_DONE 4u      // colour and counters written
 #define SQ_LAUNCH_TILE 8        // 8 x 8 pixels per tile of a tiled ray-tracing launch
 #define SQ_FINISH_GROUP_SIZE 256 // pixels per workgroup of FinishFrame.comp, one GroupCounts each
 
@@ -205,7 +214,23 @@ struct FrameParams
   uvec4 structures;
 };
 
+// One suspended ray of the split walk: the sample loop's state where it stopped before a query
+// (SqRayLoops.h traceSamples: the sample's index, the next one's, the segment state, the outcome
+// so far), the query, and its answer.
+struct SuspendedRay
+{
+  vec4 color;            // RayOutcome::color
+  uvec4 counts;          // RayOutcome::queries, samples, cellsCrossed, walkedCells
+  ivec4 loop;            // k, nextK, flags (1 reached the mesh, 2 lost), tie-rule queries so far
+  ivec4 segmentIds;      // SegmentState::cell, cellAfter, endFace (as int), exitClear
+  vec4 segmentDistances; // SegmentState::end, cellAfterEntry, queriedFrom; w unused
+  vec4 queryOrigin;      // xyz: the query's origin (w unused)
+  vec4 queryDirection;   // xyz: its direction
+  uvec4 answer;          // hit, triangle, tie-rule queries it took, distance's bits
+};
+
 #ifdef __cplusplus
+static_assert(sizeof(SuspendedRay) == 128, "std430 layout of SuspendedRay");
 static_assert(sizeof(TriangleRecord) == 32, "std430 layout of TriangleRecord");
 static_assert(sizeof(FaceRecord) == 16, "std430 layout of FaceRecord");
 static_assert(sizeof(PixelCounts) == 16, "std430 layout of PixelCounts");

@@ -28,10 +28,40 @@ uint tieRuleQueries = 0u;
 uint queryTicks = 0u;
 #endif
 
+// ---- the split walk ----
+// Where the device has ray-tracing pipelines but no ray queries (NVIDIA's data-centre GPUs), a
+// kernel that traces rays runs the walk itself about 3x slower than a compute kernel does (the
+// same walk, its queries replayed: 46 against 14.8 fps, 35M tetrahedra, 1024 x 1024, an NVIDIA
+// H200; Bench/VULKAN_GPU.md). So the hybrid method's sampled frame is split: a compute kernel
+// (TraverseSplitWalk.comp) walks each ray until it needs a query, stores the sample loop's
+// state there (SuspendedRay) and stops; a ray-tracing kernel (TraverseSplitQuery.rgen) answers
+// the stopped rays' queries; the compute kernel resumes them, a few rounds; the rays still
+// stopped then are finished by the traversal kernel compiled as the finisher (queries traced as
+// usual), as is a ray whose one locate needs a second query (recoverCell's). The state is the
+// loop's before the query, so a resumed ray does what an unbroken one does (VulkanFrame.cxx
+// dispatches the passes; SQ_RAY_* of SqShared.h).
+// The walker is compiled with SQ_SPLIT_WALK, the finisher (TraverseSplitFinish.rgen) with
+// SQ_SPLIT_FINISH; the one traversal kernel with neither, unchanged.
+uint splitPixel = 0u;          // this invocation's pixel
+bool splitAnswerReady = false; // a resumed ray's answered query waits for closestFace
+QueryHit splitAnswer;
+bool raySuspended = false;     // the walker stopped this ray: tracePixel writes nothing
+
 // The query the traversal asks (SqCellSearch.h, SqSegments.h).
 QueryHit closestFace(vec3 origin, vec3 direction)
 {
-#ifdef SQ_PHASE_CLOCKS
+#if defined(SQ_SPLIT_WALK)
+  // The walker traces nothing: the answer of the query it stopped for, once; a second query in
+  // the same locate leaves the ray to the finisher.
+  if (splitAnswerReady)
+  {
+    splitAnswerReady = false;
+    return splitAnswer;
+  }
+  rayStatus[splitPixel] = SQ_RAY_ABANDONED;
+  raySuspended = true;
+  return QueryHit(false, 0.0, 0u);
+#elif defined(SQ_PHASE_CLOCKS)
   const uint start = clock2x32ARB().x;
   const QueryHit hit = queryFace(origin, direction);
   queryTicks += clock2x32ARB().x - start;
@@ -423,6 +453,66 @@ void integrateSegment(float s0, float s1, float len, inout vec4 color)
 #include "SqCellExits.h"
 #include "SqCellSearch.h"
 #include "SqSegments.h"
+
+#if defined(SQ_SPLIT_WALK) || defined(SQ_SPLIT_FINISH)
+// The split walk's state (SuspendedRay, SqShared.h): the sample loop's k and next k, its
+// segment state and the outcome so far, restored where the pixel's ray was stopped (true), with
+// the answer of its query where the query pass gave one. The sampler sets the cell up again.
+bool resumeSuspendedRay(inout int k, inout int nextK, inout SegmentState segment, inout RayOutcome outcome)
+{
+  const uint status = rayStatus[splitPixel];
+  if (status == SQ_RAY_FRESH)
+    return false;
+  const SuspendedRay r = suspendedRays[splitPixel];
+  outcome.color = r.color;
+  outcome.queries = r.counts.x;
+  outcome.samples = r.counts.y;
+  outcome.cellsCrossed = r.counts.z;
+  outcome.walkedCells = r.counts.w;
+  outcome.reachedMesh = (r.loop.z & 1) != 0;
+  outcome.lost = (r.loop.z & 2) != 0;
+  tieRuleQueries = uint(r.loop.w);
+  k = r.loop.x;
+  nextK = r.loop.y;
+  segment.cell = r.segmentIds.x;
+  segment.cellAfter = r.segmentIds.y;
+  segment.endFace = uint(r.segmentIds.z);
+  segment.exitClear = r.segmentIds.w != 0;
+  segment.end = r.segmentDistances.x;
+  segment.cellAfterEntry = r.segmentDistances.y;
+  segment.queriedFrom = r.segmentDistances.z;
+  if (segment.cell >= 0)
+    samplerPrepare(segment.cell);
+  if (status == SQ_RAY_ANSWERED)
+  {
+    splitAnswerReady = true;
+    splitAnswer = QueryHit(r.answer.x != 0u, uintBitsToFloat(r.answer.w), r.answer.y);
+    tieRuleQueries += r.answer.z;
+  }
+  return true;
+}
+
+// The walker, before each query: the loop's state stored (what the finisher resumes from if the
+// locate needs a second query); true, the ray stopped, unless the query's answer is waiting.
+bool suspendBeforeQuery(int k, int nextK, SegmentState segment, RayOutcome outcome, vec3 origin, vec3 direction)
+{
+  suspendedRays[splitPixel].color = outcome.color;
+  suspendedRays[splitPixel].counts = uvec4(outcome.queries, outcome.samples, outcome.cellsCrossed, outcome.walkedCells);
+  suspendedRays[splitPixel].loop = ivec4(k, nextK, (outcome.reachedMesh ? 1 : 0) | (outcome.lost ? 2 : 0),
+    int(tieRuleQueries));
+  suspendedRays[splitPixel].segmentIds = ivec4(segment.cell, segment.cellAfter, int(segment.endFace),
+    segment.exitClear ? 1 : 0);
+  suspendedRays[splitPixel].segmentDistances = vec4(segment.end, segment.cellAfterEntry, segment.queriedFrom, 0.0);
+  if (splitAnswerReady)
+    return false;
+  suspendedRays[splitPixel].queryOrigin = vec4(origin, 0.0);
+  suspendedRays[splitPixel].queryDirection = vec4(direction, 0.0);
+  rayStatus[splitPixel] = SQ_RAY_PENDING;
+  raySuspended = true;
+  return true;
+}
+#endif
+
 #include "SqRayLoops.h"
 
 // ---- the pixel's ray ----
@@ -445,6 +535,15 @@ void tracePixel(uvec2 pixelXY)
   const uint pixelStart = clock2x32ARB().x;
 #endif
   const uint pixel = pixelXY.y * width + pixelXY.x;
+  splitPixel = pixel;
+  // The split walk: the walker takes fresh and answered rays, the finisher the stopped ones.
+#if defined(SQ_SPLIT_WALK)
+  if (rayStatus[pixel] != SQ_RAY_FRESH && rayStatus[pixel] != SQ_RAY_ANSWERED)
+    return;
+#elif defined(SQ_SPLIT_FINISH)
+  if (rayStatus[pixel] != SQ_RAY_PENDING && rayStatus[pixel] != SQ_RAY_ABANDONED)
+    return;
+#endif
   const vec2 ndc = 2.0 * (vec2(pixelXY) + 0.5) / vec2(width, height) - 1.0;
   const vec2 centre = vec2(pixelXY) + 0.5;
   const vec3 nearPoint = frame.nearCorner.xyz + centre.x * frame.nearDx.xyz + centre.y * frame.nearDy.xyz;
@@ -475,6 +574,11 @@ void tracePixel(uvec2 pixelXY)
     else
       outcome = traceSamples(origin, direction, tEnter, tExit, constants);
   }
+#if defined(SQ_SPLIT_WALK) || defined(SQ_SPLIT_FINISH)
+  if (raySuspended)
+    return;
+  rayStatus[pixel] = SQ_RAY_DONE;
+#endif
   uvec3 counts = uvec3(outcome.queries, outcome.samples, outcome.cellsCrossed);
 #ifdef SQ_LOST_RAY_REPORT
   if (lostRecorded)

@@ -56,7 +56,8 @@ if(SQ_ENABLE_VULKAN)
     set(sq_spirv_optimize "${SQ_SPIRV_OPT}" --target-env=vulkan1.2) # no passes: a validated copy
   endif()
   foreach(shader TraverseRayQuery.comp TraversePipeline.rgen TraversePipeline.rahit
-      TraversePipeline.rchit TraversePipeline.rmiss FinishFrame.comp)
+      TraversePipeline.rchit TraversePipeline.rmiss TraverseSplitWalk.comp TraverseSplitQuery.rgen TraverseSplitFinish.rgen
+      FinishFrame.comp)
     string(REPLACE "." "_" symbol "${shader}")
     set(header "${sq_shader_out}/${shader}.h")
     set(compiled "${sq_shader_out}/${shader}.spv")

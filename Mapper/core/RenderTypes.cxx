@@ -203,6 +203,7 @@ std::string RenderStats::toJson(const std::string& mapperName) const
        << "  \"device_bytes_per_cell\": "
        << (renderedCells ? static_cast<double>(deviceBytes) / renderedCells : 0.0) << ",\n"
        << "  \"device_layout\": \"" << deviceLayout << "\",\n"
+       << "  \"device_split_rounds\": " << deviceSplitRounds << ",\n"
        << "  \"rendered_cells\": " << renderedCells << ",\n"
        << "  \"degenerate_cells_dropped\": " << degenerateCellsDropped << ",\n"
        << "  \"inverted_cells_reoriented\": " << invertedCellsReoriented << "\n"

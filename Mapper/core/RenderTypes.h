@@ -179,6 +179,10 @@ struct RenderStats
   double deviceTraversalSeconds = 0.0;
   double deviceFinishSeconds = 0.0;
   double deviceCopySeconds = 0.0;
+  /// Of deviceTraversalSeconds, with the split walk (deviceSplitRounds > 0): its walker passes
+  /// together and its query passes together (the rest: the finisher).
+  double deviceSplitWalkSeconds = 0.0;
+  double deviceSplitQuerySeconds = 0.0;
   /// The diagnostic build's (CMake SQ_PHASE_CLOCKS) share of the traversal's shader-clock ticks,
   /// summed over the pixels, spent in queries (the rest: walking, sampling, compositing); -1
   /// where not measured.
@@ -212,6 +216,9 @@ struct RenderStats
   /// ("general" or "tetrahedral": DeviceMesh; empty on the CPU).
   std::uint64_t deviceMeshBytes = 0;
   std::string deviceLayout;
+  /// Vulkan: the split walk's rounds of queries this frame took (Shaders/Traversal.glsl); 0 where
+  /// one traversal kernel traced it (the ray-query path, other methods, exact integration).
+  int deviceSplitRounds = 0;
   std::uint64_t renderedCells = 0;
   std::uint64_t degenerateCellsDropped = 0;
   std::uint64_t invertedCellsReoriented = 0;

@@ -74,6 +74,15 @@ struct VulkanOptions
   /// the device's bytes) for 2% of point and segment query's frame rate and nothing of the
   /// hybrid method's, which queries about twice a ray (Bench/VULKAN_GPU.md).
   bool fastTraceStructures = false;
+  /// Ray-tracing pipeline path, hybrid method, sampled frames: the split walk (a compute kernel
+  /// walks each ray until it needs a query, a ray-tracing kernel answers the queries, in rounds;
+  /// Shaders/Traversal.glsl). Off: one ray-tracing kernel does it all, as before; also
+  /// $SQ_VULKAN_SPLIT_WALK=0.
+  bool splitWalk = true;
+  /// The split walk's rounds of queries before the ray-tracing kernel finishes the rays still
+  /// waiting; also $SQ_VULKAN_SPLIT_ROUNDS. A ray of the hybrid method asks about two queries
+  /// (its entry, and past its exit whether it enters again).
+  int splitRounds = 3;
 };
 
 /// How the mesh lies in device memory (Documentation/ARCHITECTURE.md, "Device limits").

@@ -7,6 +7,8 @@
 
 #ifdef SQ_HAVE_VULKAN
 
+#include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <iostream>
 #include <memory>
@@ -109,6 +111,110 @@ TEST(VulkanStructures, LowMemoryAndFastTraceBuildsAnswerEveryQueryAlike)
   EXPECT_EQ(results[1].stats.lostRays, 0u);
   // The same kernel over the same triangles: equal to the bit.
   EXPECT_EQ(sqtest::largestDifference(results[0], results[1]), 0.0);
+}
+
+// A backend on the ray-tracing pipeline path with the split walk's given rounds of queries (0:
+// off, one traversal kernel).
+std::unique_ptr<sq::VulkanBackend> splitBackend(int splitRounds)
+{
+  sq::VulkanOptions options;
+  options.path = sq::VulkanQueryPath::Pipeline;
+  options.splitWalk = splitRounds > 0;
+  options.splitRounds = std::max(1, splitRounds);
+  return sqtest::vulkanBackend(options);
+}
+
+// The split walk (Shaders/Traversal.glsl): a compute kernel walks each ray until it needs a
+// query, a ray-tracing kernel answers the queries in rounds, the traversal kernel finishes the
+// rest. Each ray resumes at the query it stopped for, so the frame is the one traversal kernel's:
+// the same queries, samples and walked cells, the same image. On a convex box of tetrahedra
+// (two queries a ray: its entry, and past its exit whether it enters again), on the U shape of
+// hexahedra (rays that leave the mesh and enter it again: more queries than rounds, so the
+// finisher takes over) with adaptive sampling, jittering and shading, and on mixed cells cut by
+// a clipping plane; one round of queries and three.
+TEST(VulkanSplitWalk, RendersAsTheOneTraversalKernel)
+{
+  struct Case
+  {
+    const char* name;
+    sq::Mesh mesh;
+    int variant; // 0 fixed steps, 1 adaptive sampling jittered and shaded, 2 a clipping plane
+  };
+  const int rounds[3] = { 0, 1, 3 }; // 0: the one traversal kernel, the reference
+  std::unique_ptr<sq::VulkanBackend> backends[3];
+  for (int b = 0; b < 3; ++b)
+    backends[b] = splitBackend(rounds[b]);
+  Case cases[] = { { "box of tetrahedra, fixed steps", sqtest::boxOfTetrahedra(6, glm::dvec3(0.0), glm::dvec3(1.0)), 0 },
+    { "U shape of hexahedra, adaptive, jittered, shaded", sqtest::uShape(4), 1 },
+    { "mixed cells, a clipping plane", sqtest::mixedCells(4), 2 } };
+  for (Case& c : cases)
+  {
+    SCOPED_TRACE(c.name);
+    auto field = std::make_shared<sq::ScalarField>();
+    field->setValues(sq::ScalarCentering::Point,
+      sqtest::pointField(c.mesh, [](const glm::dvec3& p) { return p.x + p.y * p.y - p.z; }));
+    const auto geometry = sq::MeshGeometry::build(std::move(c.mesh));
+    for (const auto& backend : backends)
+    {
+      backend->setGeometry(geometry);
+      backend->setScalars(field);
+      backend->setTransferFunction(sq::TransferFunction::ramp(field->rangeMin, field->rangeMax,
+        glm::vec3(0.2f, 0.3f, 0.9f), glm::vec3(0.9f, 0.5f, 0.1f), 0.05f, 0.8f));
+    }
+    const glm::dvec3 lower = geometry->boundsLower, upper = geometry->boundsUpper, centre = 0.5 * (lower + upper);
+    const double size = glm::length(upper - lower);
+    const int variant = c.variant;
+    {
+      sq::RenderRequest request;
+      request.method = sq::TraversalMethod::Hybrid;
+      request.camera = sq::Camera::lookAt(centre + size * glm::dvec3(0.9, -0.7, 0.6), centre, glm::dvec3(0, 0, 1), 35.0,
+        0.0, 0.01 * size, 10.0 * size, 67, 59);
+      request.step = 0.25 * geometry->meanCellSize;
+      request.queryCounts = true;
+      if (variant == 1)
+      {
+        request.sampling = sq::Sampling::Adaptive;
+        request.jitter = true;
+        request.shading.enabled = true;
+      }
+      if (variant == 2)
+        request.clipPlanes.push_back(glm::dvec4(glm::normalize(glm::dvec3(1.0, 0.3, 0.2)), -glm::dot(
+          glm::normalize(glm::dvec3(1.0, 0.3, 0.2)), centre)));
+      const sq::RenderResult whole = backends[0]->render(request);
+      ASSERT_EQ(whole.stats.deviceSplitRounds, 0);
+      ASSERT_GT(whole.stats.samplesTotal, 0u);
+      for (int b = 1; b < 3; ++b)
+      {
+        SCOPED_TRACE(std::to_string(rounds[b]) + " rounds of queries");
+        const sq::RenderResult split = backends[b]->render(request);
+        EXPECT_EQ(split.stats.deviceSplitRounds, rounds[b]);
+        EXPECT_EQ(split.stats.lostRays, whole.stats.lostRays);
+        // lavapipe compiles both kernels with one compiler to the same float operations: the same
+        // counts, pixel for pixel. A GPU's driver compiles a compute and a ray-tracing stage
+        // apart and may contract their float math otherwise, so that a ray at a face's tolerance
+        // locates or walks differently: within 0.5% (an NVIDIA H100: 3011 queries against 3006,
+        // 41951 samples against 41958).
+        const double slack = backends[b]->device().isGpu() ? 0.005 : 0.0;
+        const auto near = [slack](std::uint64_t a, std::uint64_t e) {
+          return std::abs(static_cast<double>(a) - static_cast<double>(e)) <= slack * static_cast<double>(e);
+        };
+        EXPECT_PRED2(near, split.stats.queriesTotal, whole.stats.queriesTotal);
+        EXPECT_PRED2(near, split.stats.samplesTotal, whole.stats.samplesTotal);
+        EXPECT_PRED2(near, split.stats.walkedCells, whole.stats.walkedCells);
+        EXPECT_PRED2(near, split.stats.tieRuleQueries, whole.stats.tieRuleQueries);
+        std::size_t differing = 0;
+        for (std::size_t i = 0; i < whole.queryCounts.size(); ++i)
+          differing += split.queryCounts[i] != whole.queryCounts[i] || split.sampleCounts[i] != whole.sampleCounts[i];
+        ASSERT_EQ(split.queryCounts.size(), whole.queryCounts.size());
+        EXPECT_LE(static_cast<double>(differing), slack * static_cast<double>(whole.queryCounts.size()));
+        // The same traversal in two programs (a compute and a ray-tracing kernel), whose float
+        // math a compiler may contract otherwise, and a resumed hexahedron's Newton iteration
+        // started from the cell's centre instead of the last sample's point (its tolerance,
+        // 1e-5 of the cell, moves a sample's value by about that): 1e-4 of a colour.
+        EXPECT_LE(sqtest::largestDifference(split, whole), 1e-4);
+      }
+    }
+  }
 }
 
 } // namespace

@@ -175,6 +175,12 @@ Context::Context(const VulkanOptions& options)
           ? 0
           : VK_BUILD_ACCELERATION_STRUCTURE_LOW_MEMORY_BIT_KHR))
 {
+  // The split walk: on unless the options or $SQ_VULKAN_SPLIT_WALK=0 turn it off; at least one
+  // round of queries, at most 64.
+  const std::string rounds = environment("SQ_VULKAN_SPLIT_ROUNDS");
+  splitRounds_ = std::clamp(rounds.empty() ? options.splitRounds : std::atoi(rounds.c_str()), 1, 64);
+  if (!options.splitWalk || environment("SQ_VULKAN_SPLIT_WALK") == "0")
+    splitRounds_ = 0;
   const bool validation = options.validation || environment("SQ_VULKAN_VALIDATION") == "1";
   bool validationEnabled = false;
   std::string error;

@@ -65,6 +65,10 @@ public:
   /// Whether the ray-tracing pipeline's launch is in tiles (VulkanOptions::tiledLaunch; never on
   /// the ray-query path).
   bool tiledLaunch() const { return tiledLaunch_ && path_ == VulkanQueryPath::Pipeline; }
+  /// The split walk's rounds of queries on the ray-tracing pipeline path (VulkanOptions::splitWalk,
+  /// splitRounds); 0: no split walk (and always on the ray-query path, whose one compute kernel
+  /// queries itself).
+  int splitRounds() const { return path_ == VulkanQueryPath::Pipeline ? splitRounds_ : 0; }
   /// The build hints of every acceleration structure (VulkanOptions::fastTraceStructures).
   VkBuildAccelerationStructureFlagsKHR structureBuildFlags() const { return structureBuildFlags_; }
 
@@ -99,6 +103,7 @@ private:
   VkDeviceSize bufferLimitForTesting_ = 0;
   bool capturesStatistics_ = false;
   bool tiledLaunch_ = false;
+  int splitRounds_ = 0;
   VkBuildAccelerationStructureFlagsKHR structureBuildFlags_ = 0;
   float timestampPeriod_ = 0.0f;
   Instance instance_;

@@ -20,7 +20,7 @@ Frame::Frame(const Context& context)
   {
     VkQueryPoolCreateInfo info{ VK_STRUCTURE_TYPE_QUERY_POOL_CREATE_INFO };
     info.queryType = VK_QUERY_TYPE_TIMESTAMP;
-    info.queryCount = PassTimestamps;
+    info.queryCount = PassTimestamps + SplitTimestamps;
     VkQueryPool pool = VK_NULL_HANDLE;
     check(vkCreateQueryPool(context.device(), &info, nullptr, &pool), "vkCreateQueryPool");
     timestamps_ = DeviceObject<VkQueryPool>(context.device(), pool, vkDestroyQueryPool);
@@ -28,20 +28,33 @@ Frame::Frame(const Context& context)
 }
 
 // The passes' GPU times from the timestamps dispatch() wrote (RenderStats::device*Seconds).
-void Frame::readPassTimes(RenderStats& stats) const
+void Frame::readPassTimes(RenderStats& stats, int splitRounds) const
 {
   if (!timestamps_)
   {
     return;
   }
-  std::uint64_t ticks[PassTimestamps] = {};
-  check(vkGetQueryPoolResults(context_.device(), timestamps_.get(), 0, PassTimestamps, sizeof(ticks), ticks,
+  // Only the timestamps this frame wrote (waiting on another would not return).
+  const std::uint32_t written = PassTimestamps + (splitRounds > 0 ? 1 + 2 * splitRounds : 0);
+  std::uint64_t ticks[PassTimestamps + SplitTimestamps] = {};
+  check(vkGetQueryPoolResults(context_.device(), timestamps_.get(), 0, written, written * sizeof(std::uint64_t), ticks,
           sizeof(std::uint64_t), VK_QUERY_RESULT_64_BIT | VK_QUERY_RESULT_WAIT_BIT),
     "vkGetQueryPoolResults");
   const double secondsPerTick = 1e-9 * context_.timestampPeriod();
-  stats.deviceTraversalSeconds = secondsPerTick * static_cast<double>(ticks[1] - ticks[0]);
-  stats.deviceFinishSeconds = secondsPerTick * static_cast<double>(ticks[2] - ticks[1]);
-  stats.deviceCopySeconds = secondsPerTick * static_cast<double>(ticks[3] - ticks[2]);
+  const auto between = [&](std::uint32_t a, std::uint32_t b) { return secondsPerTick * static_cast<double>(ticks[b] - ticks[a]); };
+  stats.deviceTraversalSeconds = between(0, 1);
+  stats.deviceFinishSeconds = between(1, 2);
+  stats.deviceCopySeconds = between(2, 3);
+  if (splitRounds > 0)
+  {
+    // Slot 4: after the first walk; 5 + 2r after round r's query pass, 6 + 2r after its walk.
+    stats.deviceSplitWalkSeconds = between(0, 4);
+    for (std::uint32_t r = 0; r < static_cast<std::uint32_t>(splitRounds); ++r)
+    {
+      stats.deviceSplitQuerySeconds += between(4 + 2 * r, 5 + 2 * r);
+      stats.deviceSplitWalkSeconds += between(5 + 2 * r, 6 + 2 * r);
+    }
+  }
 }
 
 // A buffer of at least `bytes`: kept while large enough, else replaced.
@@ -84,6 +97,24 @@ void reportLostRays(const RenderResult& result, const gpu::PixelCounts* counts, 
 } // namespace
 #endif
 
+namespace
+{
+// Whether `request` takes the split walk (Shaders/Traversal.glsl): the ray-tracing pipeline
+// path with the split walk on, the hybrid method, sampled integration, an image whose stopped
+// rays fit one buffer (else the one traversal kernel traces it); not in the diagnostic builds,
+// whose records the one traversal kernel writes.
+bool splits(const RenderRequest& request, const Context& context)
+{
+#if SQ_LOST_RAY_REPORT || SQ_PHASE_CLOCKS
+  return false;
+#else
+  const VkDeviceSize pixels = static_cast<VkDeviceSize>(request.camera.width) * request.camera.height;
+  return context.splitRounds() > 0 && request.method == TraversalMethod::Hybrid &&
+    request.integration != Integration::Exact && pixels * sizeof(gpu::SuspendedRay) <= context.bufferLimit();
+#endif
+}
+} // namespace
+
 RenderResult Frame::render(const RenderRequest& original, const Scene& scene, Pipelines& pipelines)
 {
 #if SQ_LOST_RAY_REPORT
@@ -118,14 +149,15 @@ RenderResult Frame::render(const RenderRequest& original, const Scene& scene, Pi
   key.tetrahedralLayout = scene.tetrahedralLayout() ? 1 : 0;
   key.tiledLaunch = context_.tiledLaunch() ? 1 : 0;
   key.componentMix = static_cast<int>(scene.transferFunction()->mix);
+  key.split = splits(request, context_) ? 1 : 0;
   const Pipeline& pipeline = pipelines.pipelineFor(key);
   lastStatistics_ = pipeline.statistics;
 
   const auto start = std::chrono::steady_clock::now();
-  dispatch(request, pipeline, pipelines);
+  dispatch(request, pipeline, pipelines, key.split != 0);
   const auto stop = std::chrono::steady_clock::now();
   RenderResult result = readBack(request);
-  readPassTimes(result.stats);
+  readPassTimes(result.stats, key.split ? context_.splitRounds() : 0);
 #if SQ_PHASE_CLOCKS
   {
     const auto* clocks = static_cast<const glm::uvec2*>(clocksReadback_.mapped);
@@ -151,6 +183,7 @@ RenderResult Frame::render(const RenderRequest& original, const Scene& scene, Pi
   result.stats.device = context_.info().name;
   result.stats.deviceMeshBytes = scene.meshBytes();
   result.stats.deviceLayout = scene.tetrahedralLayout() ? "tetrahedral" : "general";
+  result.stats.deviceSplitRounds = key.split ? context_.splitRounds() : 0;
   return result;
 }
 
@@ -182,6 +215,11 @@ void Frame::allocate(const RenderRequest& request)
   ensureBuffer(countsReadback_, request.queryCounts ? pixels * sizeof(gpu::PixelCounts) : 16, destination, true,
     counts.c_str());
   ensureBuffer(groupsReadback_, groupCount(pixels) * sizeof(gpu::GroupCounts), destination, true, counts.c_str());
+  const bool split = splits(request, context_);
+  ensureBuffer(suspendedRays_, split ? pixels * sizeof(gpu::SuspendedRay) : 16, storage, false,
+    ("the split walk's suspended rays" + image).c_str());
+  ensureBuffer(rayStatus_, split ? pixels * sizeof(gpu::uint) : 16, storage | VK_BUFFER_USAGE_TRANSFER_DST_BIT, false,
+    ("the split walk's ray status" + image).c_str());
 #if SQ_PHASE_CLOCKS
   ensureBuffer(clocks_, pixels * sizeof(glm::uvec2), source, false, counts.c_str());
   ensureBuffer(clocksReadback_, pixels * sizeof(glm::uvec2), destination, true, counts.c_str());
@@ -244,6 +282,8 @@ void Frame::writeDescriptors(const Scene& scene, VkDescriptorSet set, bool adapt
       case SQ_BINDING_COUNTS: return counts_;
       case SQ_BINDING_COLOR8: return color8_;
       case SQ_BINDING_GROUP_COUNTS: return groups_;
+      case SQ_BINDING_SUSPENDED_RAYS: return suspendedRays_;
+      case SQ_BINDING_RAY_STATUS: return rayStatus_;
 #if SQ_PHASE_CLOCKS
       case SQ_BINDING_PHASE_CLOCKS: return clocks_;
 #endif
@@ -272,42 +312,34 @@ void Frame::writeDescriptors(const Scene& scene, VkDescriptorSet set, bool adapt
 }
 
 // The traversal, then the finishing pass (FinishFrame.comp), then the copies the host reads.
-void Frame::dispatch(const RenderRequest& request, const Pipeline& p, const Pipelines& pipelines)
+void Frame::dispatch(const RenderRequest& request, const Pipeline& p, const Pipelines& pipelines, bool split)
 {
   const int width = request.camera.width, height = request.camera.height;
   const std::size_t pixels = static_cast<std::size_t>(width) * height;
   const VkDescriptorSet set = pipelines.descriptorSet();
   const VkQueryPool timestamps = timestamps_.get();
-  auto stamp = [timestamps](VkCommandBuffer commands, std::uint32_t i) {
-    if (timestamps != VK_NULL_HANDLE)
-      vkCmdWriteTimestamp(commands, i ? VK_PIPELINE_STAGE_BOTTOM_OF_PIPE_BIT : VK_PIPELINE_STAGE_TOP_OF_PIPE_BIT,
-        timestamps, i);
-  };
   context_.submitAndWait([&](VkCommandBuffer commands) {
     if (timestamps != VK_NULL_HANDLE)
-      vkCmdResetQueryPool(commands, timestamps, 0, PassTimestamps);
+      vkCmdResetQueryPool(commands, timestamps, 0, PassTimestamps + SplitTimestamps);
     stamp(commands, 0);
     const bool rayQuery = context_.path() == VulkanQueryPath::RayQuery;
     const VkPipelineBindPoint bindPoint = rayQuery ? VK_PIPELINE_BIND_POINT_COMPUTE : VK_PIPELINE_BIND_POINT_RAY_TRACING_KHR;
-    vkCmdBindPipeline(commands, bindPoint, p.pipeline.get());
-    vkCmdBindDescriptorSets(commands, bindPoint, pipelines.layout(), 0, 1, &set, 0, nullptr);
-    if (rayQuery)
+    if (split)
     {
-      vkCmdDispatch(commands, (width + SQ_WORKGROUP_SIZE - 1) / SQ_WORKGROUP_SIZE,
-        (height + SQ_WORKGROUP_SIZE - 1) / SQ_WORKGROUP_SIZE, 1);
+      recordSplitWalk(commands, request, p, set, pipelines.layout());
     }
     else
     {
-      if (context_.tiledLaunch())
+      vkCmdBindPipeline(commands, bindPoint, p.pipeline.get());
+      vkCmdBindDescriptorSets(commands, bindPoint, pipelines.layout(), 0, 1, &set, 0, nullptr);
+      if (rayQuery)
       {
-        const std::uint32_t tiles = ((width + SQ_LAUNCH_TILE - 1) / SQ_LAUNCH_TILE) *
-          ((height + SQ_LAUNCH_TILE - 1) / SQ_LAUNCH_TILE);
-        context_.cmdTraceRays(commands, &p.raygen, &p.miss, &p.hit, &p.callable,
-          tiles * SQ_LAUNCH_TILE * SQ_LAUNCH_TILE, 1, 1);
+        vkCmdDispatch(commands, (width + SQ_WORKGROUP_SIZE - 1) / SQ_WORKGROUP_SIZE,
+          (height + SQ_WORKGROUP_SIZE - 1) / SQ_WORKGROUP_SIZE, 1);
       }
       else
       {
-        context_.cmdTraceRays(commands, &p.raygen, &p.miss, &p.hit, &p.callable, width, height, 1);
+        traceRays(commands, p, width, height);
       }
     }
     stamp(commands, 1);
@@ -336,6 +368,63 @@ void Frame::dispatch(const RenderRequest& request, const Pipeline& p, const Pipe
     stamp(commands, 3);
     Context::barrier(commands, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_PIPELINE_STAGE_HOST_BIT);
   });
+}
+
+void Frame::stamp(VkCommandBuffer commands, std::uint32_t index) const
+{
+  if (timestamps_)
+    vkCmdWriteTimestamp(commands, index ? VK_PIPELINE_STAGE_BOTTOM_OF_PIPE_BIT : VK_PIPELINE_STAGE_TOP_OF_PIPE_BIT,
+      timestamps_.get(), index);
+}
+
+// The ray-tracing launch of `p` over the image: its rows and columns, or one row of tiles.
+void Frame::traceRays(VkCommandBuffer commands, const Pipeline& p, int width, int height) const
+{
+  if (context_.tiledLaunch())
+  {
+    const std::uint32_t tiles =
+      ((width + SQ_LAUNCH_TILE - 1) / SQ_LAUNCH_TILE) * ((height + SQ_LAUNCH_TILE - 1) / SQ_LAUNCH_TILE);
+    context_.cmdTraceRays(commands, &p.raygen, &p.miss, &p.hit, &p.callable, tiles * SQ_LAUNCH_TILE * SQ_LAUNCH_TILE, 1, 1);
+  }
+  else
+  {
+    context_.cmdTraceRays(commands, &p.raygen, &p.miss, &p.hit, &p.callable, width, height, 1);
+  }
+}
+
+// The split walk (Shaders/Traversal.glsl): every ray fresh; the walker; each round the query
+// pass, then the walker again; the finisher. Each pass runs over the whole image and passes over
+// the pixels whose status is not its own (SQ_RAY_* of SqShared.h).
+void Frame::recordSplitWalk(VkCommandBuffer commands, const RenderRequest& request, const Pipeline& p,
+  VkDescriptorSet set, VkPipelineLayout layout) const
+{
+  const int width = request.camera.width, height = request.camera.height;
+  const VkPipelineStageFlags compute = VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT,
+                             tracing = VK_PIPELINE_STAGE_RAY_TRACING_SHADER_BIT_KHR;
+  vkCmdFillBuffer(commands, rayStatus_.get(), 0, VK_WHOLE_SIZE, SQ_RAY_FRESH);
+  Context::barrier(commands, VK_PIPELINE_STAGE_TRANSFER_BIT, compute);
+  vkCmdBindDescriptorSets(commands, VK_PIPELINE_BIND_POINT_COMPUTE, layout, 0, 1, &set, 0, nullptr);
+  vkCmdBindDescriptorSets(commands, VK_PIPELINE_BIND_POINT_RAY_TRACING_KHR, layout, 0, 1, &set, 0, nullptr);
+  const auto walk = [&] {
+    vkCmdBindPipeline(commands, VK_PIPELINE_BIND_POINT_COMPUTE, p.splitWalk.get());
+    vkCmdDispatch(commands, (width + SQ_WORKGROUP_SIZE - 1) / SQ_WORKGROUP_SIZE,
+      (height + SQ_WORKGROUP_SIZE - 1) / SQ_WORKGROUP_SIZE, 1);
+    Context::barrier(commands, compute, tracing);
+  };
+  walk();
+  stamp(commands, PassTimestamps);
+  for (int round = 0; round < context_.splitRounds(); ++round)
+  {
+    const Pipeline& query = *p.splitQuery;
+    vkCmdBindPipeline(commands, VK_PIPELINE_BIND_POINT_RAY_TRACING_KHR, query.pipeline.get());
+    context_.cmdTraceRays(commands, &query.raygen, &query.miss, &query.hit, &query.callable, width, height, 1);
+    Context::barrier(commands, tracing, compute);
+    stamp(commands, PassTimestamps + 1 + 2 * round);
+    walk();
+    stamp(commands, PassTimestamps + 2 + 2 * round);
+  }
+  vkCmdBindPipeline(commands, VK_PIPELINE_BIND_POINT_RAY_TRACING_KHR, p.pipeline.get());
+  traceRays(commands, p, width, height);
 }
 
 RenderResult Frame::readBack(const RenderRequest& request) const

@@ -16,6 +16,9 @@
 #include "TraversePipeline.rgen.h"
 #include "TraversePipeline.rmiss.h"
 #include "TraverseRayQuery.comp.h"
+#include "TraverseSplitFinish.rgen.h"
+#include "TraverseSplitQuery.rgen.h"
+#include "TraverseSplitWalk.comp.h"
 #include "FinishFrame.comp.h"
 
 namespace sq::vulkan
@@ -114,6 +117,9 @@ Pipelines::Pipelines(const Context& context)
     modules_[2] = createModule("TraversePipeline.rahit", TraversePipeline_rahit, sizeof(TraversePipeline_rahit));
     modules_[3] = createModule("TraversePipeline.rchit", TraversePipeline_rchit, sizeof(TraversePipeline_rchit));
     modules_[4] = createModule("TraversePipeline.rmiss", TraversePipeline_rmiss, sizeof(TraversePipeline_rmiss));
+    modules_[5] = createModule("TraverseSplitWalk.comp", TraverseSplitWalk_comp, sizeof(TraverseSplitWalk_comp));
+    modules_[6] = createModule("TraverseSplitQuery.rgen", TraverseSplitQuery_rgen, sizeof(TraverseSplitQuery_rgen));
+    modules_[7] = createModule("TraverseSplitFinish.rgen", TraverseSplitFinish_rgen, sizeof(TraverseSplitFinish_rgen));
   }
   finishModule_ = createModule("FinishFrame.comp", FinishFrame_comp, sizeof(FinishFrame_comp));
   VkComputePipelineCreateInfo info{ VK_STRUCTURE_TYPE_COMPUTE_PIPELINE_CREATE_INFO };
@@ -136,13 +142,13 @@ const Pipeline& Pipelines::pipelineFor(const PipelineKey& k)
   const int method = k.method, cellData = k.cellData, hasDepth = k.hasDepth, shapes = k.shapes,
     adaptive = k.adaptive, exact = k.exact, shade = k.shade, clipPlanes = k.clipPlanes, chunkBits = k.chunkBits,
     jitter = k.jitter, tetrahedralLayout = k.tetrahedralLayout, tiledLaunch = k.tiledLaunch,
-    componentMix = k.componentMix;
+    componentMix = k.componentMix, split = k.split;
   // Bits: method 0-1 (0, 1, 2), cell data 2, depth 3, shapes 4-7, adaptive 8, exact 9, shade 10,
   // clipping planes 11-13 (at most SQ_MAX_CLIP_PLANES = 6), chunk bits 14-19 (at most 63),
-  // jitter 20, tetrahedral layout 21, tiled launch 22, component mix 23-24.
+  // jitter 20, tetrahedral layout 21, tiled launch 22, component mix 23-24, split 25.
   const std::uint32_t key = method | (cellData << 2) | (hasDepth << 3) | (shapes << 4) | (adaptive << 8) |
     (exact << 9) | (shade << 10) | (clipPlanes << 11) | (chunkBits << 14) | (jitter << 20) |
-    (tetrahedralLayout << 21) | (tiledLaunch << 22) | (componentMix << 23);
+    (tetrahedralLayout << 21) | (tiledLaunch << 22) | (componentMix << 23) | (split << 25);
   auto found = pipelines_.find(key);
   if (found != pipelines_.end())
   {
@@ -164,28 +170,43 @@ const Pipeline& Pipelines::pipelineFor(const PipelineKey& k)
   Pipeline p;
   if (context_.path() == VulkanQueryPath::RayQuery)
   {
-    VkComputePipelineCreateInfo info{ VK_STRUCTURE_TYPE_COMPUTE_PIPELINE_CREATE_INFO };
-    info.stage = { VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO };
-    info.stage.stage = VK_SHADER_STAGE_COMPUTE_BIT;
-    info.stage.module = modules_[0].get();
-    info.stage.pName = "main";
-    info.stage.pSpecializationInfo = &specialization;
-    info.layout = pipelineLayout_.get();
-    info.flags = context_.capturesStatistics() ? VK_PIPELINE_CREATE_CAPTURE_STATISTICS_BIT_KHR : 0;
-    VkPipeline pipeline = VK_NULL_HANDLE;
-    check(vkCreateComputePipelines(context_.device(), VK_NULL_HANDLE, 1, &info, nullptr, &pipeline),
-      "vkCreateComputePipelines");
-    p.pipeline = DeviceObject<VkPipeline>(context_.device(), pipeline, vkDestroyPipeline);
+    p.pipeline = createComputePipeline(modules_[0].get(), specialization);
   }
   else
   {
-    createRayTracingPipeline(p, specialization);
+    // The split walk's finisher is the traversal kernel compiled to resume stopped rays.
+    createRayTracingPipeline(p, modules_[split ? 7 : 1].get(), specialization);
+    if (split)
+    {
+      p.splitWalk = createComputePipeline(modules_[5].get(), specialization);
+      p.splitQuery = std::make_unique<Pipeline>();
+      createRayTracingPipeline(*p.splitQuery, modules_[6].get(), specialization);
+    }
   }
   if (context_.capturesStatistics())
   {
     p.statistics = describeExecutables(p.pipeline.get());
+    if (split)
+      p.statistics += describeExecutables(p.splitWalk.get()) + describeExecutables(p.splitQuery->pipeline.get());
   }
   return pipelines_.emplace(key, std::move(p)).first->second;
+}
+
+DeviceObject<VkPipeline> Pipelines::createComputePipeline(
+  VkShaderModule module, const VkSpecializationInfo& specialization) const
+{
+  VkComputePipelineCreateInfo info{ VK_STRUCTURE_TYPE_COMPUTE_PIPELINE_CREATE_INFO };
+  info.stage = { VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO };
+  info.stage.stage = VK_SHADER_STAGE_COMPUTE_BIT;
+  info.stage.module = module;
+  info.stage.pName = "main";
+  info.stage.pSpecializationInfo = &specialization;
+  info.layout = pipelineLayout_.get();
+  info.flags = context_.capturesStatistics() ? VK_PIPELINE_CREATE_CAPTURE_STATISTICS_BIT_KHR : 0;
+  VkPipeline pipeline = VK_NULL_HANDLE;
+  check(vkCreateComputePipelines(context_.device(), VK_NULL_HANDLE, 1, &info, nullptr, &pipeline),
+    "vkCreateComputePipelines");
+  return DeviceObject<VkPipeline>(context_.device(), pipeline, vkDestroyPipeline);
 }
 
 // "NAME: statistic value, ..." per executable of `pipeline` (VK_KHR_pipeline_executable_properties):
@@ -233,7 +254,7 @@ std::string Pipelines::describeExecutables(VkPipeline pipeline) const
 }
 
 
-void Pipelines::createRayTracingPipeline(Pipeline& p, const VkSpecializationInfo& specialization) const
+void Pipelines::createRayTracingPipeline(Pipeline& p, VkShaderModule raygen, const VkSpecializationInfo& specialization) const
 {
   const VkShaderStageFlagBits stageBits[4] = { VK_SHADER_STAGE_RAYGEN_BIT_KHR,
     VK_SHADER_STAGE_ANY_HIT_BIT_KHR, VK_SHADER_STAGE_CLOSEST_HIT_BIT_KHR, VK_SHADER_STAGE_MISS_BIT_KHR };
@@ -242,7 +263,7 @@ void Pipelines::createRayTracingPipeline(Pipeline& p, const VkSpecializationInfo
   {
     stageInfos[i] = { VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO };
     stageInfos[i].stage = stageBits[i];
-    stageInfos[i].module = modules_[i + 1].get();
+    stageInfos[i].module = i == 0 ? raygen : modules_[i + 1].get();
     stageInfos[i].pName = "main";
     stageInfos[i].pSpecializationInfo = &specialization;
   }

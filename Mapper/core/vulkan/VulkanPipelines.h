@@ -5,6 +5,7 @@
 
 #include <cstdint>
 #include <map>
+#include <memory>
 #include <string>
 
 #include "VulkanContext.h"
@@ -28,13 +29,19 @@ struct PipelineKey
   int tetrahedralLayout = 0; ///< 1: the mesh's arrays in the tetrahedral layout (DeviceMesh::tetrahedralLayout)
   int tiledLaunch = 0; ///< 1: the ray-tracing launch in tiles (VulkanOptions::tiledLaunch)
   int componentMix = 0; ///< SQ_MIX_*: how multi-component scalars mix (0: one component)
+  int split = 0; ///< 1: the split walk's kernels (Shaders/Traversal.glsl), the pipeline path only
 };
 
 struct Pipeline
 {
   Buffer shaderBindingTable; // ray-tracing pipelines only
+  /// The traversal; with PipelineKey::split the finisher (Shaders/TraverseSplitFinish.rgen).
   DeviceObject<VkPipeline> pipeline;
   VkStridedDeviceAddressRegionKHR raygen{}, miss{}, hit{}, callable{};
+  /// PipelineKey::split: the walker (Shaders/TraverseSplitWalk.comp, compute) and the query pass
+  /// (Shaders/TraverseSplitQuery.rgen, a ray-tracing pipeline of its own).
+  DeviceObject<VkPipeline> splitWalk;
+  std::unique_ptr<Pipeline> splitQuery;
   /// The compiler's statistics, one line per executable (Context::capturesStatistics()).
   std::string statistics;
 };
@@ -57,7 +64,9 @@ private:
   /// The module of shader `name` (e.g. "TraversePipeline.rgen"): the embedded SPIR-V, or
   /// $SQ_VULKAN_SHADER_DIR/name.spv where that file exists.
   DeviceObject<VkShaderModule> createModule(const char* name, const std::uint32_t* code, std::size_t bytes) const;
-  void createRayTracingPipeline(Pipeline& p, const VkSpecializationInfo& specialization) const;
+  /// A ray-tracing pipeline with raygen shader `raygen` and the query's hit and miss shaders.
+  void createRayTracingPipeline(Pipeline& p, VkShaderModule raygen, const VkSpecializationInfo& specialization) const;
+  DeviceObject<VkPipeline> createComputePipeline(VkShaderModule module, const VkSpecializationInfo& specialization) const;
   std::string describeExecutables(VkPipeline pipeline) const;
 
   const Context& context_;
@@ -65,7 +74,9 @@ private:
   DeviceObject<VkPipelineLayout> pipelineLayout_;
   DeviceObject<VkDescriptorPool> descriptorPool_; // frees the set with it
   VkDescriptorSet descriptorSet_ = VK_NULL_HANDLE;
-  DeviceObject<VkShaderModule> modules_[5]; // ray query: [0]; pipeline: rgen, rahit, rchit, rmiss
+  // Ray query: [0]; pipeline: rgen, rahit, rchit, rmiss, the split walk's walker, query pass and
+  // finisher.
+  DeviceObject<VkShaderModule> modules_[8];
   DeviceObject<VkShaderModule> finishModule_;
   DeviceObject<VkPipeline> finish_;
   std::map<std::uint32_t, Pipeline> pipelines_;
