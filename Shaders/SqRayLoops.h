@@ -245,7 +245,7 @@ SQ_SCENE_FUNCTION bool resumeStoppedSample(SQ_SCENE_PARAM SqVec3 origin, SqVec3 
     return false;
   if (found == SQ_FOUND_OUTSIDE)
   {
-    nextK = max(k + 1, SqIndex(ceil(segment.cellAfterEntry / constants.step - SQ_BOUNDARY_SLACK)));
+    nextK = max(k + 1, firstSampleIndex(segment.cellAfterEntry, constants.step)); // the re-entry's first sample
     return true;
   }
   return !addSample(SQ_SCENE p, vec3(direction), nextK - k, constants.earlyTerminationOpacity, outcome);

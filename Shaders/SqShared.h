@@ -98,15 +98,15 @@ using uint = std::uint32_t;
 #define SQ_PREINTEGRATION_SIZE 256 // PreIntegrationTable::Size
 
 #define SQ_WORKGROUP_SIZE 8     // 8 x 8 pixels per workgroup (compute path)
-
-// A pixel's ray in the split walk (Traversal.glsl, "The split walk"): SQ_BINDING_RAY_STATUS.
-#define SQ_RAY_FRESH 0u     // not started this frame (the buffer is cleared to 0 per frame)
-#define SQ_RAY_PENDING 1u   // suspended before a query, which SuspendedRay::query describes
-#define SQ_RAY_ANSWERED 2u  // the query pass answered it (SuspendedRay::answer)
-#define SQ_RAY_ABANDONED 3u // a second query in one locate: the ray-tracing kernel finishes it
-#define SQ_RAY_DONE 4u      // colour and counters written
 #define SQ_LAUNCH_TILE 8        // 8 x 8 pixels per tile of a tiled ray-tracing launch
 #define SQ_FINISH_GROUP_SIZE 256 // pixels per workgroup of FinishFrame.comp, one GroupCounts each
+
+// A pixel's ray in the split walk (Traversal.glsl, "the split walk"): SQ_BINDING_RAY_STATUS.
+#define SQ_RAY_FRESH 0u     // not started this frame (the buffer is cleared to 0 per frame)
+#define SQ_RAY_PENDING 1u   // stopped before a query (SuspendedRay::queryOrigin, queryDirection)
+#define SQ_RAY_ANSWERED 2u  // the query pass answered it (SuspendedRay::answer)
+#define SQ_RAY_ABANDONED 3u // a second query in one locate: the finisher takes it
+#define SQ_RAY_DONE 4u      // colour and counters written
 
 // MeshGeometry::InPlaneCosine: a ray whose direction makes at most this cosine with a face's
 // unit normal lies in the face's plane.

@@ -538,10 +538,12 @@ void tracePixel(uvec2 pixelXY)
   splitPixel = pixel;
   // The split walk: the walker takes fresh and answered rays, the finisher the stopped ones.
 #if defined(SQ_SPLIT_WALK)
-  if (rayStatus[pixel] != SQ_RAY_FRESH && rayStatus[pixel] != SQ_RAY_ANSWERED)
+  const uint status = rayStatus[pixel];
+  if (status != SQ_RAY_FRESH && status != SQ_RAY_ANSWERED)
     return;
 #elif defined(SQ_SPLIT_FINISH)
-  if (rayStatus[pixel] != SQ_RAY_PENDING && rayStatus[pixel] != SQ_RAY_ABANDONED)
+  const uint status = rayStatus[pixel];
+  if (status != SQ_RAY_PENDING && status != SQ_RAY_ABANDONED)
     return;
 #endif
   const vec2 ndc = 2.0 * (vec2(pixelXY) + 0.5) / vec2(width, height) - 1.0;

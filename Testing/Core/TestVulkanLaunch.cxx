@@ -22,6 +22,22 @@
 namespace
 {
 
+// The field and transfer function every frame here shows: p.x + p.y^2 - p.z at the points, a
+// colour and opacity ramp over its range.
+std::shared_ptr<sq::ScalarField> testField(const sq::Mesh& mesh)
+{
+  auto field = std::make_shared<sq::ScalarField>();
+  field->setValues(sq::ScalarCentering::Point,
+    sqtest::pointField(mesh, [](const glm::dvec3& p) { return p.x + p.y * p.y - p.z; }));
+  return field;
+}
+
+sq::TransferFunction testTransferFunction(const sq::ScalarField& field)
+{
+  return sq::TransferFunction::ramp(field.rangeMin, field.rangeMax, glm::vec3(0.2f, 0.3f, 0.9f),
+    glm::vec3(0.9f, 0.5f, 0.1f), 0.05f, 0.8f);
+}
+
 sq::RenderResult renderBox(sq::VulkanQueryPath path, bool tiledLaunch, bool tetrahedra, bool fastTraceStructures = false,
   std::uint64_t* validationMessages = nullptr)
 {
@@ -34,14 +50,11 @@ sq::RenderResult renderBox(sq::VulkanQueryPath path, bool tiledLaunch, bool tetr
   // 13 x 11 tiles and a part: a launch of whole tiles with pixels past the image's edges.
   sq::Mesh mesh = tetrahedra ? sqtest::boxOfTetrahedra(6, glm::dvec3(0.0), glm::dvec3(1.0))
                              : sqtest::boxOfHexahedra(6, glm::dvec3(0.0), glm::dvec3(1.0));
-  auto field = std::make_shared<sq::ScalarField>();
-  field->setValues(sq::ScalarCentering::Point,
-    sqtest::pointField(mesh, [](const glm::dvec3& p) { return p.x + p.y * p.y - p.z; }));
+  const auto field = testField(mesh);
   const auto geometry = sq::MeshGeometry::build(std::move(mesh));
   backend->setGeometry(geometry);
   backend->setScalars(field);
-  backend->setTransferFunction(sq::TransferFunction::ramp(field->rangeMin, field->rangeMax, glm::vec3(0.2f, 0.3f, 0.9f),
-    glm::vec3(0.9f, 0.5f, 0.1f), 0.05f, 0.8f));
+  backend->setTransferFunction(testTransferFunction(*field));
   sq::RenderRequest request;
   const glm::dvec3 centre = glm::dvec3(0.5) - geometry->mesh.origin;
   request.camera = sq::Camera::lookAt(centre + glm::dvec3(1.9, -1.4, 1.2), centre, glm::dvec3(0, 0, 1), 30.0, 0.0, 0.1,
@@ -150,69 +163,66 @@ TEST(VulkanSplitWalk, RendersAsTheOneTraversalKernel)
   for (Case& c : cases)
   {
     SCOPED_TRACE(c.name);
-    auto field = std::make_shared<sq::ScalarField>();
-    field->setValues(sq::ScalarCentering::Point,
-      sqtest::pointField(c.mesh, [](const glm::dvec3& p) { return p.x + p.y * p.y - p.z; }));
+    const auto field = testField(c.mesh);
     const auto geometry = sq::MeshGeometry::build(std::move(c.mesh));
     for (const auto& backend : backends)
     {
       backend->setGeometry(geometry);
       backend->setScalars(field);
-      backend->setTransferFunction(sq::TransferFunction::ramp(field->rangeMin, field->rangeMax,
-        glm::vec3(0.2f, 0.3f, 0.9f), glm::vec3(0.9f, 0.5f, 0.1f), 0.05f, 0.8f));
+      backend->setTransferFunction(testTransferFunction(*field));
     }
     const glm::dvec3 lower = geometry->boundsLower, upper = geometry->boundsUpper, centre = 0.5 * (lower + upper);
     const double size = glm::length(upper - lower);
     const int variant = c.variant;
+    sq::RenderRequest request;
+    request.method = sq::TraversalMethod::Hybrid;
+    request.camera = sq::Camera::lookAt(centre + size * glm::dvec3(0.9, -0.7, 0.6), centre, glm::dvec3(0, 0, 1), 35.0,
+      0.0, 0.01 * size, 10.0 * size, 67, 59);
+    request.step = 0.25 * geometry->meanCellSize;
+    request.queryCounts = true;
+    if (variant == 1)
     {
-      sq::RenderRequest request;
-      request.method = sq::TraversalMethod::Hybrid;
-      request.camera = sq::Camera::lookAt(centre + size * glm::dvec3(0.9, -0.7, 0.6), centre, glm::dvec3(0, 0, 1), 35.0,
-        0.0, 0.01 * size, 10.0 * size, 67, 59);
-      request.step = 0.25 * geometry->meanCellSize;
-      request.queryCounts = true;
-      if (variant == 1)
-      {
-        request.sampling = sq::Sampling::Adaptive;
-        request.jitter = true;
-        request.shading.enabled = true;
-      }
-      if (variant == 2)
-        request.clipPlanes.push_back(glm::dvec4(glm::normalize(glm::dvec3(1.0, 0.3, 0.2)), -glm::dot(
-          glm::normalize(glm::dvec3(1.0, 0.3, 0.2)), centre)));
-      const sq::RenderResult whole = backends[0]->render(request);
-      ASSERT_EQ(whole.stats.deviceSplitRounds, 0);
-      ASSERT_GT(whole.stats.samplesTotal, 0u);
-      for (int b = 1; b < 3; ++b)
-      {
-        SCOPED_TRACE(std::to_string(rounds[b]) + " rounds of queries");
-        const sq::RenderResult split = backends[b]->render(request);
-        EXPECT_EQ(split.stats.deviceSplitRounds, rounds[b]);
-        EXPECT_EQ(split.stats.lostRays, whole.stats.lostRays);
-        // lavapipe compiles both kernels with one compiler to the same float operations: the same
-        // counts, pixel for pixel. A GPU's driver compiles a compute and a ray-tracing stage
-        // apart and may contract their float math otherwise, so that a ray at a face's tolerance
-        // locates or walks differently: within 0.5% (an NVIDIA H100: 3011 queries against 3006,
-        // 41951 samples against 41958).
-        const double slack = backends[b]->device().isGpu() ? 0.005 : 0.0;
-        const auto near = [slack](std::uint64_t a, std::uint64_t e) {
-          return std::abs(static_cast<double>(a) - static_cast<double>(e)) <= slack * static_cast<double>(e);
-        };
-        EXPECT_PRED2(near, split.stats.queriesTotal, whole.stats.queriesTotal);
-        EXPECT_PRED2(near, split.stats.samplesTotal, whole.stats.samplesTotal);
-        EXPECT_PRED2(near, split.stats.walkedCells, whole.stats.walkedCells);
-        EXPECT_PRED2(near, split.stats.tieRuleQueries, whole.stats.tieRuleQueries);
-        std::size_t differing = 0;
-        for (std::size_t i = 0; i < whole.queryCounts.size(); ++i)
-          differing += split.queryCounts[i] != whole.queryCounts[i] || split.sampleCounts[i] != whole.sampleCounts[i];
-        ASSERT_EQ(split.queryCounts.size(), whole.queryCounts.size());
-        EXPECT_LE(static_cast<double>(differing), slack * static_cast<double>(whole.queryCounts.size()));
-        // The same traversal in two programs (a compute and a ray-tracing kernel), whose float
-        // math a compiler may contract otherwise, and a resumed hexahedron's Newton iteration
-        // started from the cell's centre instead of the last sample's point (its tolerance,
-        // 1e-5 of the cell, moves a sample's value by about that): 1e-4 of a colour.
-        EXPECT_LE(sqtest::largestDifference(split, whole), 1e-4);
-      }
+      request.sampling = sq::Sampling::Adaptive;
+      request.jitter = true;
+      request.shading.enabled = true;
+    }
+    if (variant == 2)
+    {
+      const glm::dvec3 normal = glm::normalize(glm::dvec3(1.0, 0.3, 0.2)); // through the centre
+      request.clipPlanes.push_back(glm::dvec4(normal, -glm::dot(normal, centre)));
+    }
+    const sq::RenderResult whole = backends[0]->render(request);
+    ASSERT_EQ(whole.stats.deviceSplitRounds, 0);
+    ASSERT_GT(whole.stats.samplesTotal, 0u);
+    for (int b = 1; b < 3; ++b)
+    {
+      SCOPED_TRACE(std::to_string(rounds[b]) + " rounds of queries");
+      const sq::RenderResult split = backends[b]->render(request);
+      EXPECT_EQ(split.stats.deviceSplitRounds, rounds[b]);
+      EXPECT_EQ(split.stats.lostRays, whole.stats.lostRays);
+      // lavapipe compiles both kernels with one compiler to the same float operations: the same
+      // counts, pixel for pixel. A GPU's driver compiles a compute and a ray-tracing stage
+      // apart and may contract their float math otherwise, so that a ray at a face's tolerance
+      // locates or walks differently: within 0.5% (an NVIDIA H100: 3011 queries against 3006,
+      // 41951 samples against 41958).
+      const double slack = backends[b]->device().isGpu() ? 0.005 : 0.0;
+      const auto near = [slack](std::uint64_t a, std::uint64_t e) {
+        return std::abs(static_cast<double>(a) - static_cast<double>(e)) <= slack * static_cast<double>(e);
+      };
+      EXPECT_PRED2(near, split.stats.queriesTotal, whole.stats.queriesTotal);
+      EXPECT_PRED2(near, split.stats.samplesTotal, whole.stats.samplesTotal);
+      EXPECT_PRED2(near, split.stats.walkedCells, whole.stats.walkedCells);
+      EXPECT_PRED2(near, split.stats.tieRuleQueries, whole.stats.tieRuleQueries);
+      ASSERT_EQ(split.queryCounts.size(), whole.queryCounts.size());
+      std::size_t differing = 0;
+      for (std::size_t i = 0; i < whole.queryCounts.size(); ++i)
+        differing += split.queryCounts[i] != whole.queryCounts[i] || split.sampleCounts[i] != whole.sampleCounts[i];
+      EXPECT_LE(static_cast<double>(differing), slack * static_cast<double>(whole.queryCounts.size()));
+      // The same traversal in two programs (a compute and a ray-tracing kernel), whose float
+      // math a compiler may contract otherwise, and a resumed hexahedron's Newton iteration
+      // started from the cell's centre instead of the last sample's point (its tolerance,
+      // 1e-5 of the cell, moves a sample's value by about that): 1e-4 of a colour.
+      EXPECT_LE(sqtest::largestDifference(split, whole), 1e-4);
     }
   }
 }

@@ -127,7 +127,9 @@ RenderResult Frame::render(const RenderRequest& original, const Scene& scene, Pi
   const bool adaptive = request.sampling == Sampling::Adaptive;
   const bool exact = request.integration == Integration::Exact;
   const bool hasDepth = !request.depthNdc.empty();
-  allocate(request);
+  const bool split = splits(request, context_);
+  const int splitRounds = split ? context_.splitRounds() : 0;
+  allocate(request, split);
   const gpu::FrameParams frameParams = params(request, scene);
   std::memcpy(frame_.mapped, &frameParams, sizeof(frameParams));
   writeDescriptors(scene, pipelines.descriptorSet(), adaptive, exact);
@@ -149,15 +151,15 @@ RenderResult Frame::render(const RenderRequest& original, const Scene& scene, Pi
   key.tetrahedralLayout = scene.tetrahedralLayout() ? 1 : 0;
   key.tiledLaunch = context_.tiledLaunch() ? 1 : 0;
   key.componentMix = static_cast<int>(scene.transferFunction()->mix);
-  key.split = splits(request, context_) ? 1 : 0;
+  key.split = split ? 1 : 0;
   const Pipeline& pipeline = pipelines.pipelineFor(key);
   lastStatistics_ = pipeline.statistics;
 
   const auto start = std::chrono::steady_clock::now();
-  dispatch(request, pipeline, pipelines, key.split != 0);
+  dispatch(request, pipeline, pipelines, split);
   const auto stop = std::chrono::steady_clock::now();
   RenderResult result = readBack(request);
-  readPassTimes(result.stats, key.split ? context_.splitRounds() : 0);
+  readPassTimes(result.stats, splitRounds);
 #if SQ_PHASE_CLOCKS
   {
     const auto* clocks = static_cast<const glm::uvec2*>(clocksReadback_.mapped);
@@ -183,11 +185,11 @@ RenderResult Frame::render(const RenderRequest& original, const Scene& scene, Pi
   result.stats.device = context_.info().name;
   result.stats.deviceMeshBytes = scene.meshBytes();
   result.stats.deviceLayout = scene.tetrahedralLayout() ? "tetrahedral" : "general";
-  result.stats.deviceSplitRounds = key.split ? context_.splitRounds() : 0;
+  result.stats.deviceSplitRounds = splitRounds;
   return result;
 }
 
-void Frame::allocate(const RenderRequest& request)
+void Frame::allocate(const RenderRequest& request, bool split)
 {
   const int width = request.camera.width, height = request.camera.height;
   const std::size_t pixels = static_cast<std::size_t>(width) * height;
@@ -215,7 +217,6 @@ void Frame::allocate(const RenderRequest& request)
   ensureBuffer(countsReadback_, request.queryCounts ? pixels * sizeof(gpu::PixelCounts) : 16, destination, true,
     counts.c_str());
   ensureBuffer(groupsReadback_, groupCount(pixels) * sizeof(gpu::GroupCounts), destination, true, counts.c_str());
-  const bool split = splits(request, context_);
   ensureBuffer(suspendedRays_, split ? pixels * sizeof(gpu::SuspendedRay) : 16, storage, false,
     ("the split walk's suspended rays" + image).c_str());
   ensureBuffer(rayStatus_, split ? pixels * sizeof(gpu::uint) : 16, storage | VK_BUFFER_USAGE_TRANSFER_DST_BIT, false,
@@ -334,8 +335,7 @@ void Frame::dispatch(const RenderRequest& request, const Pipeline& p, const Pipe
       vkCmdBindDescriptorSets(commands, bindPoint, pipelines.layout(), 0, 1, &set, 0, nullptr);
       if (rayQuery)
       {
-        vkCmdDispatch(commands, (width + SQ_WORKGROUP_SIZE - 1) / SQ_WORKGROUP_SIZE,
-          (height + SQ_WORKGROUP_SIZE - 1) / SQ_WORKGROUP_SIZE, 1);
+        dispatchPixels(commands, width, height);
       }
       else
       {
@@ -377,6 +377,12 @@ void Frame::stamp(VkCommandBuffer commands, std::uint32_t index) const
       timestamps_.get(), index);
 }
 
+void Frame::dispatchPixels(VkCommandBuffer commands, int width, int height)
+{
+  vkCmdDispatch(commands, (width + SQ_WORKGROUP_SIZE - 1) / SQ_WORKGROUP_SIZE,
+    (height + SQ_WORKGROUP_SIZE - 1) / SQ_WORKGROUP_SIZE, 1);
+}
+
 // The ray-tracing launch of `p` over the image: its rows and columns, or one row of tiles.
 void Frame::traceRays(VkCommandBuffer commands, const Pipeline& p, int width, int height) const
 {
@@ -407,8 +413,7 @@ void Frame::recordSplitWalk(VkCommandBuffer commands, const RenderRequest& reque
   vkCmdBindDescriptorSets(commands, VK_PIPELINE_BIND_POINT_RAY_TRACING_KHR, layout, 0, 1, &set, 0, nullptr);
   const auto walk = [&] {
     vkCmdBindPipeline(commands, VK_PIPELINE_BIND_POINT_COMPUTE, p.splitWalk.get());
-    vkCmdDispatch(commands, (width + SQ_WORKGROUP_SIZE - 1) / SQ_WORKGROUP_SIZE,
-      (height + SQ_WORKGROUP_SIZE - 1) / SQ_WORKGROUP_SIZE, 1);
+    dispatchPixels(commands, width, height);
     Context::barrier(commands, compute, tracing);
   };
   walk();

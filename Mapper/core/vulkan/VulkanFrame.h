@@ -25,7 +25,7 @@ public:
 
 private:
   void ensureBuffer(Buffer& b, VkDeviceSize bytes, VkBufferUsageFlags usage, bool hostVisible, const char* what);
-  void allocate(const RenderRequest& request);
+  void allocate(const RenderRequest& request, bool split);
   gpu::FrameParams params(const RenderRequest& request, const Scene& scene) const;
   void writeDescriptors(const Scene& scene, VkDescriptorSet set, bool adaptive, bool exact) const;
   void dispatch(const RenderRequest& request, const Pipeline& pipeline, const Pipelines& pipelines, bool split);
@@ -37,6 +37,8 @@ private:
   /// writes no timestamps).
   void stamp(VkCommandBuffer commands, std::uint32_t index) const;
   void traceRays(VkCommandBuffer commands, const Pipeline& p, int width, int height) const;
+  /// The bound compute pipeline over the image, 8 x 8 pixels a workgroup.
+  static void dispatchPixels(VkCommandBuffer commands, int width, int height);
   RenderResult readBack(const RenderRequest& request) const;
   void readPassTimes(RenderStats& stats, int splitRounds) const;
 
