@@ -298,7 +298,7 @@ SQ_SCENE_HOT RayOutcome traceSamples(SQ_SCENE_PARAM SqVec3 origin, SqVec3 direct
       // makes of short-circuit evaluation).
       bool walked = false;
       if (SQ_K(Method) == SQ_METHOD_HYBRID && (segment.cell >= 0 ? t >= segment.end : segment.cellAfter >= 0))
-        walked = walkToSample(SQ_SCENE t, origin, direction, constants.faceTolerance, segment, outcome);
+        walked = walkToSample(SQ_SCENE t, origin, direction, constants.faceTolerance, true, segment, outcome);
       if (!walked && (segment.cell < 0 || t >= segment.end))
       {
 #ifdef SQ_SPLIT_WALK
@@ -391,7 +391,7 @@ SQ_SCENE_HOT RayOutcome traceSegments(SQ_SCENE_PARAM SqVec3 origin, SqVec3 direc
     const SqVec3 p = origin + t * direction;
     bool walked = false;
     if (SQ_K(Method) == SQ_METHOD_HYBRID)
-      walked = walkToSample(SQ_SCENE t, origin, direction, faceTolerance, segment, outcome);
+      walked = walkToSample(SQ_SCENE t, origin, direction, faceTolerance, false, segment, outcome);
     int found = SQ_FOUND_IN_CELL;
     if (!walked)
       found = locateSegment(SQ_SCENE t, p, origin, direction, queryDirection, faceTolerance, segment, outcome);

@@ -19,6 +19,9 @@
 // A walk crosses at most this many cells between two samples: past them (adaptive sampling's
 // long strides) a query is cheaper than the walk's plane tests.
 #define SQ_MAX_WALK 64
+// A sampled walk guesses its way past at most this many exits that are not clear between two
+// samples (walkToSample): the cells around a vertex a ray passes by.
+#define SQ_MAX_GUESSES 8
 
 SQ_TRAVERSAL_BEGIN
 
@@ -186,14 +189,15 @@ SQ_SCENE_HOT int locateSegment(SQ_SCENE_PARAM Real t, SqVec3 p, SqVec3 origin, S
   return SQ_FOUND_IN_CELL;
 }
 
-// The walk entered `cell`, which it leaves by `exit` (clear, from the cell's own faces).
+// The walk entered `cell`, which it leaves by `exit` (from the cell's own faces; clear unless the
+// walk guessed, walkToSample).
 SQ_FUNCTION void walkInto(SQ_INOUT(SegmentState) state, int cell, CellExit exit)
 {
   state.cell = cell;
   state.end = exit.distance;
   state.cellAfter = exit.cellAfter;
   state.cellAfterEntry = exit.distance;
-  state.exitClear = true;
+  state.exitClear = exit.clear;
   state.endFace = exit.face;
 }
 
@@ -227,7 +231,19 @@ SQ_SCENE_FUNCTION bool enterAfterQuery(SQ_SCENE_PARAM Real t, SqVec3 origin, SqV
 // be trusted: a cell that is not walkable, an exit that is not clear, the mesh's boundary (a
 // non-convex mesh may be re-entered, a crack may hide an unconnected neighbour), a cell reached
 // after a query whose faces do not confirm the query's exit, more than SQ_MAX_WALK cells.
-SQ_SCENE_HOT bool walkToSample(SQ_SCENE_PARAM Real t, SqVec3 origin, SqVec3 direction, Real faceTolerance,
+//
+// With `guess` (sampled frames) the walk goes on past a convex cell's exit that is not clear, at
+// most SQ_MAX_GUESSES times, through the nearest face: where the ray passes within the tolerance
+// of an edge or vertex, or only touches a cell, each face there leads to a cell at the same
+// place along the ray. Where it guessed, the cell it ends in must hold the sample (cellContains:
+// any cell holding it gives the sample its value); if not, the state is still the one at the
+// first unclear exit, and the query runs as without the guess. Exact integration, which
+// integrates every cell's stretch, does not guess: a wrong way round an edge could skip a cell.
+// On generated meshes of 35M tetrahedra these exits were a sixth of all queries (2.48 -> 2.08 a
+// ray), and where a GPU walks apart from its queries (the split walk) each such ray waited for
+// a query pass. No copy of the state to put back: with one, NVIDIA's ray-tracing stage ran the
+// optimized kernel wrong (ARCHITECTURE.md).
+SQ_SCENE_HOT bool walkToSample(SQ_SCENE_PARAM Real t, SqVec3 origin, SqVec3 direction, Real faceTolerance, bool guess,
   SQ_INOUT(SegmentState) state, SQ_INOUT(RayOutcome) outcome)
 {
   if (state.cell < 0)
@@ -245,31 +261,46 @@ SQ_SCENE_HOT bool walkToSample(SQ_SCENE_PARAM Real t, SqVec3 origin, SqVec3 dire
     return false;
   if (!state.exitClear)
   {
-    // The exit came from a query: the cell's own faces must name the same face, clearly (a
-    // convex cell's planes from anywhere on the ray's line, a star-shaped cell's triangles from
-    // the sample the query was made from).
+    // The exit came from a query (or was a guess's): the cell's own faces must name the same
+    // face, clearly (a convex cell's planes from anywhere on the ray's line, a star-shaped
+    // cell's triangles from the sample the query was made from).
     const Real from = cellConvex(SQ_SCENE state.cell) ? -SQ_REAL_MAX : state.queriedFrom;
     const CellExit exit = exitWalkableCell(SQ_SCENE state.cell, origin, direction, from, faceTolerance, SQ_NO_FACE);
     state.endFace = exit.face;
     if (!exit.clear || exit.cellAfter != state.cellAfter || abs(exit.distance - state.end) > faceTolerance)
       return false;
   }
+  // The walk's way on; `state` follows it while every exit was clear, and where it guessed only
+  // once the cell reached holds the sample.
+  int next = state.cellAfter;
+  Real entry = state.end;
+  uint entryFace = state.endFace;
+  int guesses = 0;
   for (int i = 0; i < SQ_MAX_WALK; ++i)
   {
-    const int next = state.cellAfter;
     if (next < 0 || !cellWalkable(SQ_SCENE next))
       return false;
-    const CellExit exit = exitWalkableCell(SQ_SCENE next, origin, direction, state.end, faceTolerance, state.endFace);
+    const CellExit exit = exitWalkableCell(SQ_SCENE next, origin, direction, entry, faceTolerance, entryFace);
     if (!exit.clear)
-      return false;
+    {
+      if (!guess || guesses == SQ_MAX_GUESSES || exit.face == SQ_NO_FACE || !cellConvex(SQ_SCENE next))
+        return false;
+      ++guesses;
+    }
     ++outcome.walkedCells;
-    walkInto(state, next, exit);
+    if (exit.distance > t && guesses > 0 && !cellContains(SQ_SCENE next, origin + t * direction, faceTolerance))
+      return false;
+    if (guesses == 0 || exit.distance > t)
+      walkInto(state, next, exit);
     if (exit.distance > t)
     {
       ++outcome.cellsCrossed;
       samplerPrepare(SQ_SCENE next);
       return true;
     }
+    next = exit.cellAfter;
+    entry = exit.distance;
+    entryFace = exit.face;
   }
   return false;
 }

@@ -83,6 +83,11 @@ struct VulkanOptions
   /// waiting; also $SQ_VULKAN_SPLIT_ROUNDS. A ray of the hybrid method asks about two queries
   /// (its entry, and past its exit whether it enters again).
   int splitRounds = 3;
+  /// The split walk also for meshes in the general layout (not all tetrahedra). Off by default:
+  /// on an NVIDIA H200, 10M generated mixed cells at 1024x1024 ran at 2.35 fps split against
+  /// 3.17 in one kernel (their walk reads triangle records and the finisher took half the frame;
+  /// Bench/VULKAN_GPU.md); the tests turn it on to cover the split on every cell shape.
+  bool splitGeneralLayout = false;
 };
 
 /// How the mesh lies in device memory (Documentation/ARCHITECTURE.md, "Device limits").

@@ -624,6 +624,63 @@ TEST(Traversal, AnEdgeRayFromOutsideDoesNotClaimACellItOnlyTouches)
   }
 }
 
+// Rays through vertices and edges of a lattice of tetrahedra: at each, every face around the
+// vertex or edge is the exit to within the face tolerance, so no exit there is clear. The hybrid
+// walk goes on through the nearest face and checks that the cell it reaches holds the next
+// sample (walkToSample's guess): a convex box of tetrahedra is then crossed with its two queries
+// alone (the first sample's and the one after the box; without the guess each vertex or edge
+// cost one more), and each ray takes the samples segment query takes, of the opacity of the
+// chord through the box (a constant field: 1 - exp(-chord), to the samples' spacing, 2 steps as
+// in the test above).
+TEST(Traversal, HybridWalksPastVerticesAndEdgesWithoutQueries)
+{
+  sq::Mesh mesh = sqtest::boxOfTetrahedra(4, glm::dvec3(0), glm::dvec3(1));
+  const glm::dvec3 origin = mesh.origin;
+  auto field = std::make_shared<sq::ScalarField>();
+  field->setValues(sq::ScalarCentering::Point, std::vector<float>(mesh.pointCount(), 1.0f));
+  auto geometry = sq::MeshGeometry::build(std::move(mesh));
+  sq::TransferFunction tf = sq::TransferFunction::ramp(0, 1, glm::vec3(1), glm::vec3(1), 1.0f, 1.0f);
+  tf.unitDistance = 1.0;
+  const glm::dvec3 direction = glm::normalize(glm::dvec3(1.0, 0.31, 0.17));
+  // Lattice points the rays pass through: interior vertices, and midpoints of interior edges
+  // along x, along a face diagonal and along the cube's diagonal (Kuhn's split shares 0-6).
+  std::vector<glm::dvec3> through;
+  for (const glm::dvec3 offset : { glm::dvec3(0), glm::dvec3(0.5, 0, 0), glm::dvec3(0.5, 0.5, 0), glm::dvec3(0.5) })
+    for (const glm::dvec3 vertex : { glm::dvec3(1, 1, 1), glm::dvec3(2, 1, 2), glm::dvec3(1, 2, 2) })
+      through.push_back((vertex + offset) / 4.0);
+  for (const sq::BackendKind kind : sqtest::backendsHere())
+  {
+    std::unique_ptr<sq::Backend> backend = sq::createBackend(kind);
+    backend->setGeometry(geometry);
+    backend->setScalars(field);
+    backend->setTransferFunction(tf);
+    for (const glm::dvec3& point : through)
+    {
+      const glm::dvec3 eye = point - 3.0 * direction; // outside the unit box
+      // The chord: where the line leaves the last of the box's slabs minus where it enters the last.
+      const glm::dvec3 near = (glm::dvec3(0) - eye) / direction, far = (glm::dvec3(1) - eye) / direction;
+      const glm::dvec3 enter = glm::min(near, far), leave = glm::max(near, far);
+      const double chord = glm::min(leave.x, glm::min(leave.y, leave.z)) - glm::max(enter.x, glm::max(enter.y, enter.z));
+      sq::RenderRequest request;
+      request.camera = sq::Camera::lookAt(eye - origin, eye - origin + direction, glm::dvec3(0, 0, 1), 0.0, 0.02,
+        0.1, 10.0, 1, 1);
+      request.step = 1.0 / 256.0;
+      request.earlyTerminationOpacity = 1.0f;
+      request.method = sq::TraversalMethod::Segment;
+      const sq::RenderResult segment = backend->render(request);
+      request.method = sq::TraversalMethod::Hybrid;
+      const sq::RenderResult hybrid = backend->render(request);
+      const std::string where = std::string(sq::backendKindName(kind)) + " through " + std::to_string(point.x) + ", " +
+        std::to_string(point.y) + ", " + std::to_string(point.z);
+      EXPECT_NEAR(hybrid.rgba[0].a, 1.0 - std::exp(-chord), 2.0 * request.step) << where;
+      EXPECT_NEAR(hybrid.rgba[0].a, segment.rgba[0].a, 1e-5) << where; // the same samples, float sums
+      EXPECT_EQ(hybrid.stats.samplesTotal, segment.stats.samplesTotal) << where;
+      EXPECT_LE(hybrid.stats.queriesTotal, 2u) << where;
+      EXPECT_EQ(hybrid.stats.lostRays, 0u) << where;
+    }
+  }
+}
+
 TEST(Traversal, CameraInsideTheMesh)
 {
   sq::Mesh mesh = sqtest::boxOfTetrahedra(4, glm::dvec3(0), glm::dvec3(1));

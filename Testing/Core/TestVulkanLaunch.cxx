@@ -134,6 +134,7 @@ std::unique_ptr<sq::VulkanBackend> splitBackend(int splitRounds)
   options.path = sq::VulkanQueryPath::Pipeline;
   options.splitWalk = splitRounds > 0;
   options.splitRounds = std::max(1, splitRounds);
+  options.splitGeneralLayout = true; // hexahedra and mixed cells too
   return sqtest::vulkanBackend(options);
 }
 
@@ -224,6 +225,35 @@ TEST(VulkanSplitWalk, RendersAsTheOneTraversalKernel)
       // 1e-5 of the cell, moves a sample's value by about that): 1e-4 of a colour.
       EXPECT_LE(sqtest::largestDifference(split, whole), 1e-4);
     }
+  }
+}
+
+// By default the split walk takes only meshes in the tetrahedral layout: on a GPU it lost on
+// mixed cells (VulkanOptions::splitGeneralLayout). The same frame of a box of tetrahedra splits,
+// of mixed cells not.
+TEST(VulkanSplitWalk, TakesTetrahedralMeshesByDefault)
+{
+  sq::VulkanOptions options;
+  options.path = sq::VulkanQueryPath::Pipeline;
+  const std::unique_ptr<sq::VulkanBackend> backend = sqtest::vulkanBackend(options);
+  for (const bool tetrahedra : { true, false })
+  {
+    sq::Mesh mesh = tetrahedra ? sqtest::boxOfTetrahedra(3, glm::dvec3(0.0), glm::dvec3(1.0)) : sqtest::mixedCells(2);
+    const auto field = testField(mesh);
+    const auto geometry = sq::MeshGeometry::build(std::move(mesh));
+    backend->setGeometry(geometry);
+    backend->setScalars(field);
+    backend->setTransferFunction(testTransferFunction(*field));
+    const glm::dvec3 lower = geometry->boundsLower, upper = geometry->boundsUpper;
+    sq::RenderRequest request;
+    request.method = sq::TraversalMethod::Hybrid;
+    request.camera = sq::Camera::lookAt(upper + (upper - lower), 0.5 * (lower + upper), glm::dvec3(0, 0, 1), 35.0,
+      0.0, 0.01, 100.0, 16, 16);
+    request.step = 0.25 * geometry->meanCellSize;
+    const sq::RenderResult result = backend->render(request);
+    EXPECT_GT(result.stats.samplesTotal, 0u) << (tetrahedra ? "tetrahedra" : "mixed cells");
+    EXPECT_EQ(result.stats.deviceSplitRounds, tetrahedra ? options.splitRounds : 0)
+      << (tetrahedra ? "tetrahedra" : "mixed cells");
   }
 }
 

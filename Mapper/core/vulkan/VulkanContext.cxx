@@ -170,6 +170,7 @@ Context::Context(const VulkanOptions& options)
   : bufferLimitForTesting_(options.bufferLimitForTesting)
   , capturesStatistics_(options.pipelineStatistics)
   , tiledLaunch_(options.tiledLaunch || environment("SQ_VULKAN_TILED_LAUNCH") == "1")
+  , splitGeneralLayout_(options.splitGeneralLayout)
   , structureBuildFlags_(VK_BUILD_ACCELERATION_STRUCTURE_PREFER_FAST_TRACE_BIT_KHR |
       (options.fastTraceStructures || environment("SQ_VULKAN_STRUCTURES") == "fast-trace"
           ? 0

@@ -69,6 +69,8 @@ public:
   /// splitRounds); 0: no split walk (and always on the ray-query path, whose one compute kernel
   /// queries itself).
   int splitRounds() const { return path_ == VulkanQueryPath::Pipeline ? splitRounds_ : 0; }
+  /// VulkanOptions::splitGeneralLayout.
+  bool splitsGeneralLayout() const { return splitGeneralLayout_; }
   /// The build hints of every acceleration structure (VulkanOptions::fastTraceStructures).
   VkBuildAccelerationStructureFlagsKHR structureBuildFlags() const { return structureBuildFlags_; }
 
@@ -104,6 +106,7 @@ private:
   bool capturesStatistics_ = false;
   bool tiledLaunch_ = false;
   int splitRounds_ = 0;
+  bool splitGeneralLayout_ = false;
   VkBuildAccelerationStructureFlagsKHR structureBuildFlags_ = 0;
   float timestampPeriod_ = 0.0f;
   Instance instance_;

@@ -100,17 +100,19 @@ void reportLostRays(const RenderResult& result, const gpu::PixelCounts* counts, 
 namespace
 {
 // Whether `request` takes the split walk (Shaders/Traversal.glsl): the ray-tracing pipeline
-// path with the split walk on, the hybrid method, sampled integration, an image whose stopped
-// rays fit one buffer (else the one traversal kernel traces it); not in the diagnostic builds,
-// whose records the one traversal kernel writes.
-bool splits(const RenderRequest& request, const Context& context)
+// path with the split walk on, the hybrid method, sampled integration, a mesh in the
+// tetrahedral layout (VulkanOptions::splitGeneralLayout), an image whose stopped rays fit one
+// buffer (else the one traversal kernel traces it); not in the diagnostic builds, whose records
+// the one traversal kernel writes.
+bool splits(const RenderRequest& request, const Scene& scene, const Context& context)
 {
 #if SQ_LOST_RAY_REPORT || SQ_PHASE_CLOCKS
   return false;
 #else
   const VkDeviceSize pixels = static_cast<VkDeviceSize>(request.camera.width) * request.camera.height;
   return context.splitRounds() > 0 && request.method == TraversalMethod::Hybrid &&
-    request.integration != Integration::Exact && pixels * sizeof(gpu::SuspendedRay) <= context.bufferLimit();
+    request.integration != Integration::Exact && (scene.tetrahedralLayout() || context.splitsGeneralLayout()) &&
+    pixels * sizeof(gpu::SuspendedRay) <= context.bufferLimit();
 #endif
 }
 } // namespace
@@ -127,7 +129,7 @@ RenderResult Frame::render(const RenderRequest& original, const Scene& scene, Pi
   const bool adaptive = request.sampling == Sampling::Adaptive;
   const bool exact = request.integration == Integration::Exact;
   const bool hasDepth = !request.depthNdc.empty();
-  const bool split = splits(request, context_);
+  const bool split = splits(request, scene, context_);
   const int splitRounds = split ? context_.splitRounds() : 0;
   allocate(request, split);
   const gpu::FrameParams frameParams = params(request, scene);
