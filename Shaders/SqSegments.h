@@ -36,7 +36,8 @@ struct SegmentState
   int cellAfter SQ_INIT(-1);
   Real cellAfterEntry SQ_INIT(0.0);
   // Hybrid: `cell` is walkable and its exit (end, cellAfter) comes from its own faces and is
-  // clear (CellExit::clear), so a walk may follow it; false after a query.
+  // clear (CellExit::clear), so a walk may follow it; false after a query, and where the walk
+  // guessed its way into `cell` and its own exit is not clear (walkToSample).
   bool exitClear SQ_INIT(false);
   uint endFace SQ_INIT(SQ_NO_FACE);   // the face at `end` where a walk found it (the next cell's way in)
   // Where the last query was made from (a sample in `cell`): where a star-shaped cell's own faces
