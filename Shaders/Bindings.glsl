@@ -150,9 +150,14 @@ ivec2 faceCells(uint f)
   if (TetrahedralLayout == 1)
   {
     const uvec2 record = tetFaceRecord(f);
-    return ivec2(int(record.x & SQ_TET_ID_BITS), int(record.y));
+    return ivec2(int(record.x & SQ_TET_ID_BITS), max(int(record.y), -1));
   }
-  return faceRecord(f).xy;
+  return max(faceRecord(f).xy, ivec2(-1)); // SQ_OUTSIDE_HULL is outside
+}
+
+bool faceOnHull(uint f)
+{
+  return (TetrahedralLayout == 1 ? int(tetFaceRecord(f).y) : faceRecord(f).y) == SQ_OUTSIDE_HULL;
 }
 
 uvec2 faceTriangles(uint f)

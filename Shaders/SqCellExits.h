@@ -12,6 +12,7 @@
 //   faceCells(f)                  ivec2 (inner cell, outer cell; -1 outside the mesh)
 //   faceTriangles(f)              uvec2 (first triangle, one past the last)
 //   faceFolded(f)                 both cells on one side (FaceSet::folded)
+//   faceOnHull(f)                 a boundary face on the mesh's convex hull (MeshGeometry::onHull)
 //   cellFaceEntries(c)            uvec2 (first cell-face entry, one past the last)
 //   cellFaceAt(k), cellFaceOutward(k)  entry k's face, and +1 where its normal points out of the cell
 //   cellForm(c), cellShape(c)     SQ_CELL_*, SQ_SHAPE_*

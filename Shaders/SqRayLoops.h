@@ -301,6 +301,8 @@ SQ_SCENE_HOT RayOutcome traceSamples(SQ_SCENE_PARAM SqVec3 origin, SqVec3 direct
         walked = walkToSample(SQ_SCENE t, origin, direction, constants.faceTolerance, true, segment, outcome);
       if (!walked && (segment.cell < 0 || t >= segment.end))
       {
+        if (SQ_K(Method) == SQ_METHOD_HYBRID && leftForGood(SQ_SCENE t, constants.faceTolerance, segment))
+          break;
 #ifdef SQ_SPLIT_WALK
         if (suspendBeforeQuery(k, nextK, segment, outcome, p, queryDirection))
           return outcome; // stopped before its query
@@ -392,6 +394,8 @@ SQ_SCENE_HOT RayOutcome traceSegments(SQ_SCENE_PARAM SqVec3 origin, SqVec3 direc
     bool walked = false;
     if (SQ_K(Method) == SQ_METHOD_HYBRID)
       walked = walkToSample(SQ_SCENE t, origin, direction, faceTolerance, false, segment, outcome);
+    if (!walked && SQ_K(Method) == SQ_METHOD_HYBRID && leftForGood(SQ_SCENE t, faceTolerance, segment))
+      break;
     int found = SQ_FOUND_IN_CELL;
     if (!walked)
       found = locateSegment(SQ_SCENE t, p, origin, direction, queryDirection, faceTolerance, segment, outcome);

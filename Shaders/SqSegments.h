@@ -306,6 +306,18 @@ SQ_SCENE_HOT bool walkToSample(SQ_SCENE_PARAM Real t, SqVec3 origin, SqVec3 dire
   return false;
 }
 
+// Hybrid: whether the ray left the mesh for good before the sample at t: a walk took it out
+// through a face of the mesh's convex hull (faceOnHull; walkInto set endFace with `end`), and t
+// lies beyond that face by more than the face tolerance. The ray is then on the outer side of a
+// plane with the whole mesh on its inner side (to the face tolerance, MeshGeometry::onHull) and
+// meets nothing of it again: no query need look for a re-entry. Where the exit came from a query
+// (endFace SQ_NO_FACE) the query after it runs as before.
+SQ_SCENE_FUNCTION bool leftForGood(SQ_SCENE_PARAM Real t, Real faceTolerance, SegmentState state)
+{
+  return state.cell >= 0 && state.cellAfter < 0 && state.endFace != SQ_NO_FACE && t > state.end + faceTolerance &&
+    faceOnHull(SQ_SCENE state.endFace);
+}
+
 // Point data, exact integration: the value where a walk leaves the tetrahedron `segment.cell`
 // through its exit face, from that face's three vertex values at the ray's crossing
 // (triangleValueAlongRay, relative to the crossing, where the weights do not cancel), clamped to

@@ -127,6 +127,9 @@ struct FaceRecord
                     // SQ_FACE_FOLDED where the face is folded (FaceSet::folded)
 };
 #define SQ_FACE_FOLDED 0x40000000
+// The outer cell the GPU's face records (both layouts) hold for a boundary face on the mesh's
+// convex hull (MeshGeometry::onHull); -1 for the other boundary faces.
+#define SQ_OUTSIDE_HULL -2
 
 // One knot of the piecewise linear transfer function (PreIntegration.h).
 struct TransferKnot

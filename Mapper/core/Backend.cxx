@@ -105,11 +105,13 @@ void finishRenderStats(RenderStats& stats, BackendKind kind, const RenderRequest
   stats.queriesPerRayMean = stats.rays ? static_cast<double>(stats.queriesTotal) / stats.rays : 0.0;
   stats.accelerationStructureBytes = accelerationStructureBytes;
   const FaceSetStatistics& faceStats = geometry.faces.statistics;
-  stats.faceSetBytes = faceStats.bytes;
+  stats.faceSetBytes = faceStats.bytes + geometry.hullFaceBits.size() * sizeof(std::uint64_t);
   stats.deviceBytes = kind == BackendKind::Vulkan ? accelerationStructureBytes : 0;
   stats.renderedCells = faceStats.inputCells - faceStats.degenerateCellsDropped;
   stats.degenerateCellsDropped = faceStats.degenerateCellsDropped;
   stats.invertedCellsReoriented = faceStats.invertedCellsReoriented;
+  stats.boundaryFaces = faceStats.boundaryFaces;
+  stats.hullFaces = faceStats.hullFaces;
 }
 
 bool vulkanBuiltIn()

@@ -6,6 +6,7 @@ add_library(sq_core STATIC
   CellGeometry.cxx
   DeviceMesh.cxx
   FaceSet.cxx
+  HullFaces.cxx
   Macrocells.cxx
   Mesh.cxx
   MeshGeometry.cxx

@@ -32,6 +32,13 @@ bool fitsTetrahedralLayout(const MeshGeometry& g)
   return true;
 }
 
+// The outer cell a face record holds: SQ_OUTSIDE_HULL for a boundary face on the convex hull.
+int deviceOuterCell(const MeshGeometry& g, std::size_t f)
+{
+  const int outer = g.faces.faces[f].outerCell;
+  return outer < 0 && g.onHull(static_cast<std::uint32_t>(f)) ? SQ_OUTSIDE_HULL : outer;
+}
+
 void fillGeneralLayout(const MeshGeometry& g, DeviceMesh& d)
 {
   const FaceSet& fs = g.faces;
@@ -50,7 +57,7 @@ void fillGeneralLayout(const MeshGeometry& g, DeviceMesh& d)
   {
     const Face& face = fs.faces[f];
     const IndexRange triangles = fs.triangleRange(static_cast<std::uint32_t>(f));
-    d.faces[f].cells = glm::ivec4(face.innerCell, face.outerCell, static_cast<int>(triangles.begin),
+    d.faces[f].cells = glm::ivec4(face.innerCell, deviceOuterCell(g, f), static_cast<int>(triangles.begin),
       static_cast<int>(triangles.end - triangles.begin) | (fs.folded(static_cast<std::uint32_t>(f)) ? SQ_FACE_FOLDED : 0));
   }
   d.cells.resize(mesh.cellCount());
@@ -100,7 +107,7 @@ bool fillTetrahedralLayout(const MeshGeometry& g, DeviceMesh& d)
     seen = inward;
     faces[f] = glm::uvec2(static_cast<std::uint32_t>(face.innerCell) |
         (fs.folded(static_cast<std::uint32_t>(f)) ? SQ_TET_FACE_FOLDED : 0u),
-      static_cast<std::uint32_t>(face.outerCell));
+      static_cast<std::uint32_t>(deviceOuterCell(g, f)));
   }
   for (std::size_t c = 0; c < cellCount; ++c)
   {

@@ -49,6 +49,9 @@ struct FaceSetStatistics
   /// Interior faces whose two cells lie on the same side (an inverted cell folded over its
   /// neighbour); the outer cell's own orientation is kept in cellFaces.
   std::size_t foldedFaces = 0;
+  /// Boundary faces on the convex hull of the rendered cells (MeshGeometry::onHull; counted
+  /// when the geometry is built).
+  std::size_t hullFaces = 0;
   double renderedVolume = 0.0; ///< sum of |volume| of the rendered cells
   std::size_t bytes = 0; ///< memory held by the FaceSet's arrays
 };

@@ -8,6 +8,8 @@
 
 #include <glm/common.hpp>
 
+#include "HullFaces.h"
+
 namespace sq
 {
 
@@ -69,6 +71,9 @@ std::shared_ptr<const MeshGeometry> MeshGeometry::build(Mesh mesh, const BuildPr
   geometry->boundsUpper = upper;
   geometry->meanCellSize =
     std::cbrt(geometry->faces.statistics.renderedVolume / static_cast<double>(rendered));
+  geometry->hullFaceBits = findHullFaces(mesh, geometry->faces, geometry->faceTolerance());
+  for (const std::uint64_t word : geometry->hullFaceBits)
+    geometry->faces.statistics.hullFaces += static_cast<std::size_t>(__builtin_popcountll(word));
   geometry->mesh = std::move(mesh);
   return geometry;
 }

@@ -23,6 +23,14 @@ struct MeshGeometry
   /// The default sampling step is relative to it.
   double meanCellSize = 0.0;
   double faceSetSeconds = 0.0;
+  /// The boundary faces on the convex hull of the rendered cells (HullFaces.h), bit f % 64 of
+  /// word f / 64; empty where there are none.
+  BuildArray<std::uint64_t> hullFaceBits;
+  /// Face f lies on the convex hull: a ray that leaves the mesh through it does not come back.
+  bool onHull(std::uint32_t f) const
+  {
+    return !hullFaceBits.empty() && ((hullFaceBits[f >> 6] >> (f & 63u)) & 1u) != 0;
+  }
 
   /// A query hit closer than this is a sample lying on the face it hit, and two hits closer
   /// than this to each other are one place: float positions of the local frame are good to

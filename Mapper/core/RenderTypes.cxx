@@ -206,7 +206,9 @@ std::string RenderStats::toJson(const std::string& mapperName) const
        << "  \"device_split_rounds\": " << deviceSplitRounds << ",\n"
        << "  \"rendered_cells\": " << renderedCells << ",\n"
        << "  \"degenerate_cells_dropped\": " << degenerateCellsDropped << ",\n"
-       << "  \"inverted_cells_reoriented\": " << invertedCellsReoriented << "\n"
+       << "  \"inverted_cells_reoriented\": " << invertedCellsReoriented << ",\n"
+       << "  \"boundary_faces\": " << boundaryFaces << ",\n"
+       << "  \"hull_faces\": " << hullFaces << "\n"
        << "}\n";
   return json.str();
 }

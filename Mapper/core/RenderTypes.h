@@ -222,6 +222,10 @@ struct RenderStats
   std::uint64_t renderedCells = 0;
   std::uint64_t degenerateCellsDropped = 0;
   std::uint64_t invertedCellsReoriented = 0;
+  /// Boundary faces, and those of them on the convex hull (rays leaving through these need no
+  /// query for a re-entry: MeshGeometry::onHull).
+  std::uint64_t boundaryFaces = 0;
+  std::uint64_t hullFaces = 0;
 
   /// The statistics as one JSON object (keys of the sq-render stats file).
   std::string toJson(const std::string& mapperName) const;

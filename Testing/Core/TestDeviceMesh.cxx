@@ -45,7 +45,10 @@ void expectDecodesToTheFaceSet(const sq::MeshGeometry& g, const sq::DeviceMesh& 
     const glm::uvec2 record = d.tetrahedralFaces[f];
     const auto inner = static_cast<std::int32_t>(record.x & SQ_TET_ID_BITS);
     EXPECT_EQ(inner, fs.faces[f].innerCell) << "face " << f;
-    EXPECT_EQ(static_cast<std::int32_t>(record.y), fs.faces[f].outerCell) << "face " << f;
+    // A boundary face on the convex hull holds SQ_OUTSIDE_HULL as its outer cell.
+    const std::int32_t outer = static_cast<std::int32_t>(record.y);
+    EXPECT_EQ(outer == SQ_OUTSIDE_HULL ? -1 : outer, fs.faces[f].outerCell) << "face " << f;
+    EXPECT_EQ(outer == SQ_OUTSIDE_HULL, g.onHull(f)) << "face " << f;
     EXPECT_EQ((record.x & SQ_TET_FACE_FOLDED) != 0, fs.folded(f)) << "face " << f;
     const glm::ivec4 own(entries[4 * inner], entries[4 * inner + 1], entries[4 * inner + 2], entries[4 * inner + 3]);
     EXPECT_EQ(tetFaceTriangle(d.cells[inner], tetSideOfFace(own, f)), fs.triangles[f]) << "face " << f;

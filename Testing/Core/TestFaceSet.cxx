@@ -2,11 +2,14 @@
 // set's orientation").
 #include <gtest/gtest.h>
 
+#include <glm/ext/matrix_transform.hpp>
 #include <glm/geometric.hpp>
+#include <glm/mat3x3.hpp>
 #include <tbb/global_control.h>
 
 #include "CellGeometry.h"
 #include "FaceSet.h"
+#include "MeshGeometry.h"
 #include "TestMeshes.h"
 
 namespace
@@ -307,6 +310,45 @@ TEST(FaceSet, AFaceWithBothCellsOnOneSideIsFolded)
   expectCellFaceListsMatchTheFaces(faces);
   // Without folded faces no bits are kept.
   EXPECT_TRUE(sq::FaceSet::build(sqtest::twoTetrahedra()).foldedFaceBits.empty());
+}
+
+// The boundary faces on the convex hull (MeshGeometry::onHull, HullFaces.h), counted against
+// each mesh's known shape: a box has all its boundary on the hull, turned or not and with its
+// inner points moved (its boundary stays flat: the tolerance takes the rounding); the U shape's
+// notch (two walls of 2n x n quads and a floor of n x n) and the facing sides of two pieces
+// (n x n each) are not on it.
+TEST(FaceSet, TheBoundaryFacesOnTheConvexHullAreKnown)
+{
+  const auto hull = [](sq::Mesh mesh) {
+    const auto g = sq::MeshGeometry::build(std::move(mesh));
+    std::size_t count = 0;
+    for (std::uint32_t f = 0; f < g->faces.faces.size(); ++f)
+    {
+      EXPECT_TRUE(!g->onHull(f) || g->faces.faces[f].outerCell < 0) << "interior face " << f << " on the hull";
+      count += g->onHull(f) ? 1 : 0;
+    }
+    EXPECT_EQ(count, g->faces.statistics.hullFaces);
+    return std::make_pair(count, g->faces.statistics.boundaryFaces);
+  };
+  const int n = 3;
+  const sq::Mesh box = sqtest::boxOfTetrahedra(n, glm::dvec3(0.0), glm::dvec3(1.0));
+  const auto [boxHull, boxBoundary] = hull(box);
+  EXPECT_EQ(boxBoundary, std::size_t(6 * 2 * n * n));
+  EXPECT_EQ(boxHull, boxBoundary);
+  // Turned about an axis off every coordinate axis, far from the origin.
+  const glm::dmat3 turn = glm::dmat3(glm::rotate(glm::dmat4(1.0), 0.7, glm::normalize(glm::dvec3(1.0, 2.0, 3.0))));
+  std::vector<glm::dvec3> turned;
+  for (const glm::dvec3& p : box.points)
+    turned.push_back(turn * (p + box.origin) + glm::dvec3(1e4, -2e4, 3e4));
+  sq::Mesh turnedBox = box;
+  turnedBox.setWorldPoints(turned);
+  EXPECT_EQ(hull(turnedBox).first, boxBoundary);
+  EXPECT_EQ(hull(sqtest::jitterPoints(box, 1.0 / n, 0.4, 3u)).first, boxBoundary);
+  const auto [uHull, uBoundary] = hull(sqtest::uShape(n));
+  EXPECT_EQ(uHull, uBoundary - std::size_t(5 * n * n));
+  const auto [piecesHull, piecesBoundary] = hull(sqtest::twoPieces(n));
+  EXPECT_EQ(piecesBoundary, std::size_t(2 * 6 * n * n));
+  EXPECT_EQ(piecesHull, piecesBoundary - std::size_t(2 * n * n));
 }
 
 TEST(CellGeometry, SignedVolumesOfReferenceCells)

@@ -624,12 +624,23 @@ TEST(Traversal, AnEdgeRayFromOutsideDoesNotClaimACellItOnlyTouches)
   }
 }
 
+// The same request rendered with segment query and with the hybrid method.
+std::pair<sq::RenderResult, sq::RenderResult> segmentAndHybrid(sq::Backend& backend, sq::RenderRequest request)
+{
+  request.method = sq::TraversalMethod::Segment;
+  sq::RenderResult segment = backend.render(request);
+  request.method = sq::TraversalMethod::Hybrid;
+  return { std::move(segment), backend.render(request) };
+}
+
 // Rays through vertices and edges of a lattice of tetrahedra: at each, every face around the
 // vertex or edge is the exit to within the face tolerance, so no exit there is clear. The hybrid
 // walk goes on through the nearest face and checks that the cell it reaches holds the next
-// sample (walkToSample's guess): a convex box of tetrahedra is then crossed with its two queries
-// alone (the first sample's and the one after the box; without the guess each vertex or edge
-// cost one more), and each ray takes the samples segment query takes, of the opacity of the
+// sample (walkToSample's guess): a convex box of tetrahedra is then crossed with at most two
+// queries, the first sample's and one where the ray runs exactly through the lattice point and
+// no guess reaches a cell holding the next sample (it leaves through a face of the convex hull,
+// with no query after it: leftForGood; without the guess each vertex or edge cost one more), and
+// each ray takes the samples segment query takes, of the opacity of the
 // chord through the box (a constant field: 1 - exp(-chord), to the samples' spacing, 2 steps as
 // in the test above).
 TEST(Traversal, HybridWalksPastVerticesAndEdgesWithoutQueries)
@@ -666,10 +677,7 @@ TEST(Traversal, HybridWalksPastVerticesAndEdgesWithoutQueries)
         0.1, 10.0, 1, 1);
       request.step = 1.0 / 256.0;
       request.earlyTerminationOpacity = 1.0f;
-      request.method = sq::TraversalMethod::Segment;
-      const sq::RenderResult segment = backend->render(request);
-      request.method = sq::TraversalMethod::Hybrid;
-      const sq::RenderResult hybrid = backend->render(request);
+      const auto [segment, hybrid] = segmentAndHybrid(*backend, request);
       const std::string where = std::string(sq::backendKindName(kind)) + " through " + std::to_string(point.x) + ", " +
         std::to_string(point.y) + ", " + std::to_string(point.z);
       EXPECT_NEAR(hybrid.rgba[0].a, 1.0 - std::exp(-chord), 2.0 * request.step) << where;
@@ -677,6 +685,65 @@ TEST(Traversal, HybridWalksPastVerticesAndEdgesWithoutQueries)
       EXPECT_EQ(hybrid.stats.samplesTotal, segment.stats.samplesTotal) << where;
       EXPECT_LE(hybrid.stats.queriesTotal, 2u) << where;
       EXPECT_EQ(hybrid.stats.lostRays, 0u) << where;
+    }
+  }
+}
+
+// A ray that leaves a convex mesh short of the box it is clipped to (a box of tetrahedra turned
+// about an axis: its own bounding box is larger) needs no query after it: it left through a face
+// of the convex hull (leftForGood). The hybrid method then makes each ray's first query alone.
+// Where a ray leaves through a face off the hull (the U shape's notch, looked through along x),
+// the query after it finds where the ray comes back. Both take the samples segment query takes,
+// of its opacity (float sums in another order: 1e-5).
+TEST(Traversal, HybridMakesNoQueryAfterLeavingThroughTheHull)
+{
+  const sq::Mesh box = sqtest::boxOfTetrahedra(3, glm::dvec3(0.0), glm::dvec3(1.0));
+  const glm::dmat3 turn = glm::dmat3(glm::rotate(glm::dmat4(1.0), 0.6, glm::normalize(glm::dvec3(1.0, 2.0, 3.0))));
+  std::vector<glm::dvec3> turned;
+  for (const glm::dvec3& p : box.points)
+    turned.push_back(turn * (p + box.origin - glm::dvec3(0.5)));
+  sq::Mesh turnedBox = box;
+  turnedBox.setWorldPoints(turned);
+  struct Case
+  {
+    const char* name;
+    sq::Mesh mesh;
+    glm::dvec3 eye, target; // world coordinates
+    bool convex;
+  };
+  Case cases[] = {
+    { "turned box", std::move(turnedBox), glm::dvec3(0.3, -2.5, 0.4), glm::dvec3(0.0), true },
+    { "U shape through its notch", sqtest::uShape(3), glm::dvec3(-2.0, 2.0, 0.5), glm::dvec3(3.0, 2.0, 0.5), false },
+  };
+  sq::TransferFunction tf = sq::TransferFunction::ramp(0, 1, glm::vec3(1), glm::vec3(1), 1.0f, 1.0f);
+  tf.unitDistance = 1.0;
+  for (Case& c : cases)
+  {
+    auto field = std::make_shared<sq::ScalarField>();
+    field->setValues(sq::ScalarCentering::Point, std::vector<float>(c.mesh.pointCount(), 1.0f));
+    const glm::dvec3 origin = c.mesh.origin;
+    auto geometry = sq::MeshGeometry::build(std::move(c.mesh));
+    for (const sq::BackendKind kind : sqtest::backendsHere())
+    {
+      const std::string where = std::string(c.name) + ", " + sq::backendKindName(kind);
+      std::unique_ptr<sq::Backend> backend = sq::createBackend(kind);
+      backend->setGeometry(geometry);
+      backend->setScalars(field);
+      backend->setTransferFunction(tf);
+      sq::RenderRequest request;
+      request.camera =
+        sq::Camera::lookAt(c.eye - origin, c.target - origin, glm::dvec3(0, 0, 1), 10.0, 0.0, 0.1, 10.0, 8, 8);
+      request.step = 1.0 / 64.0;
+      request.earlyTerminationOpacity = 1.0f;
+      const auto [segment, hybrid] = segmentAndHybrid(*backend, request);
+      ASSERT_GT(hybrid.stats.rays, 0u) << where;
+      EXPECT_EQ(hybrid.stats.samplesTotal, segment.stats.samplesTotal) << where;
+      for (std::size_t i = 0; i < hybrid.rgba.size(); ++i)
+        EXPECT_NEAR(hybrid.rgba[i].a, segment.rgba[i].a, 1e-5) << where << ", pixel " << i;
+      if (c.convex)
+        EXPECT_EQ(hybrid.stats.queriesTotal, hybrid.stats.rays) << where;
+      else
+        EXPECT_GE(hybrid.stats.queriesTotal, 2 * hybrid.stats.rays) << where; // in, and back in after the notch
     }
   }
 }

@@ -59,8 +59,12 @@ template <class S> uint triangleFace(const S& s, uint t) { return tetLayout(s) ?
 template <class S> ivec2 faceCells(const S& s, uint f)
 {
   if (tetLayout(s))
-    return ivec2(int(s.device.tetrahedralFaces[f].x & SQ_TET_ID_BITS), int(s.device.tetrahedralFaces[f].y));
-  return ivec2(s.device.faces[f].cells);
+    return ivec2(int(s.device.tetrahedralFaces[f].x & SQ_TET_ID_BITS), max(int(s.device.tetrahedralFaces[f].y), -1));
+  return max(ivec2(s.device.faces[f].cells), ivec2(-1)); // SQ_OUTSIDE_HULL is outside
+}
+template <class S> bool faceOnHull(const S& s, uint f)
+{
+  return (tetLayout(s) ? int(s.device.tetrahedralFaces[f].y) : s.device.faces[f].cells.y) == SQ_OUTSIDE_HULL;
 }
 template <class S> uvec2 faceTriangles(const S& s, uint f)
 {

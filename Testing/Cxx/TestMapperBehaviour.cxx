@@ -384,7 +384,8 @@ TEST(VulkanBackend, TheGroupSumsAreThePixelCountersSums)
 
 // What each backend keeps is reported apart: the face set (host memory, both backends), then
 // Embree's BVH beside it in host memory, or the Vulkan buffers and acceleration structure in
-// device memory. The face set's own count: each array's size times its element's.
+// device memory. The face set's own count: each array's size times its element's, and the bits
+// of its faces on the convex hull (MeshGeometry::hullFaceBits).
 TEST(Backends, ReportHostAndDeviceBytesApart)
 {
   CoreScene scene;
@@ -394,7 +395,8 @@ TEST(Backends, ReportHostAndDeviceBytesApart)
     faces.triangles.size() * sizeof(glm::u32vec3) + faces.faceTriangleOffsets.size() * sizeof(std::uint32_t) +
     faces.triangleFace.size() * sizeof(std::uint32_t) + faces.cellFaceOffsets.size() * sizeof(std::uint32_t) +
     faces.cellFaces.size() * sizeof(std::int32_t) + faces.foldedFaceBits.size() * sizeof(std::uint64_t) +
-    faces.cellRendered.size() + faces.cellForm.size();
+    faces.cellRendered.size() + faces.cellForm.size() +
+    scene.geometry->hullFaceBits.size() * sizeof(std::uint64_t);
   scene.request.step = scene.geometry->meanCellSize / 2.0;
   for (sq::BackendKind kind : { sq::BackendKind::Embree, sq::BackendKind::Vulkan })
   {

@@ -122,6 +122,7 @@ template <class S> uint triangleFace(const S& s, uint t) { return s.geometry.fac
 template <class S> ivec2 faceCells(const S& s, uint f) { const Face& face = s.geometry.faces.faces[f]; return ivec2(face.innerCell, face.outerCell); }
 template <class S> uvec2 faceTriangles(const S& s, uint f) { const IndexRange r = s.geometry.faces.triangleRange(f); return uvec2(r.begin, r.end); }
 template <class S> bool faceFolded(const S& s, uint f) { return s.geometry.faces.folded(f); }
+template <class S> bool faceOnHull(const S& s, uint f) { return s.geometry.onHull(f); }
 template <class S> uvec2 cellFaceEntries(const S& s, int cell) { const IndexRange r = s.geometry.faces.cellFaceRange(std::size_t(cell)); return uvec2(r.begin, r.end); }
 template <class S> uint cellFaceAt(const S& s, uint k) { return s.geometry.faces.cellFace(k); }
 template <class S> double cellFaceOutward(const S& s, uint k) { return s.geometry.faces.cellFaceOutward(k); }
